@@ -1,0 +1,129 @@
+cmake_minimum_required(VERSION 3.25)
+project(snakesim VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SNAKESIM_WERROR "Treat warnings as errors" ON)
+set(SNAKESIM_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+option(SNAKESIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SNAKESIM_BUILD_BENCH "Build the Google Benchmark executable" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ccd REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings apply to our own targets only (dependencies come in as system includes).
+set(SNAKESIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local)
+if(SNAKESIM_WERROR)
+  list(APPEND SNAKESIM_WARNINGS -Werror)
+endif()
+if(SNAKESIM_SANITIZE)
+  add_compile_options(-fsanitize=${SNAKESIM_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SNAKESIM_SANITIZE})
+endif()
+
+function(snakesim_target t)
+  get_target_property(kind ${t} TYPE)
+  if(kind STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${t} INTERFACE ${PROJECT_SOURCE_DIR})
+  else()
+    target_compile_options(${t} PRIVATE ${SNAKESIM_WARNINGS})
+    target_include_directories(${t} PUBLIC ${PROJECT_SOURCE_DIR})
+  endif()
+endfunction()
+
+# A library whose folder has no sources yet is an interface library, so the tree always builds.
+function(snakesim_library name)
+  if(ARGN)
+    add_library(${name} STATIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+  endif()
+endfunction()
+
+macro(snakesim_link t)
+  get_target_property(_kind ${t} TYPE)
+  if(_kind STREQUAL "INTERFACE_LIBRARY")
+    set(_deps ${ARGN})
+    list(REMOVE_ITEM _deps PUBLIC PRIVATE)
+    target_link_libraries(${t} INTERFACE ${_deps})
+  else()
+    target_link_libraries(${t} ${ARGN})
+  endif()
+endmacro()
+
+# engine/ and the analytic part of geometry/: Eigen only, no FCL, no GL, no files.
+file(GLOB SNAKE_ENGINE_SRC CONFIGURE_DEPENDS engine/*.cpp)
+file(GLOB SNAKE_GEOM_SRC CONFIGURE_DEPENDS geometry/*.cpp)
+list(FILTER SNAKE_GEOM_SRC EXCLUDE REGEX ".*/fcl_[^/]*\\.cpp$")
+snakesim_library(snake_core ${SNAKE_ENGINE_SRC} ${SNAKE_GEOM_SRC})
+snakesim_link(snake_core PUBLIC Eigen3::Eigen)
+snakesim_target(snake_core)
+
+# geometry/fcl_*.cpp: FCL's broad and narrow phase behind the ObstacleDetector seam.
+file(GLOB SNAKE_FCL_SRC CONFIGURE_DEPENDS geometry/fcl_*.cpp)
+snakesim_library(snake_fcl ${SNAKE_FCL_SRC})
+snakesim_link(snake_fcl PUBLIC snake_core PRIVATE fcl ccd)
+snakesim_target(snake_fcl)
+
+# io/: scene files, output writers (CSV, JSON), mesh loading.
+file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
+snakesim_library(snake_io ${SNAKE_IO_SRC})
+snakesim_link(snake_io PUBLIC snake_core PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+snakesim_target(snake_io)
+
+# render/: plain render scene, OSMesa back end, PNG, video.
+file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
+snakesim_library(snake_render ${SNAKE_RENDER_SRC})
+snakesim_link(snake_render PUBLIC snake_core PRIVATE PkgConfig::OSMESA PNG::PNG
+                      assimp::assimp Threads::Threads)
+snakesim_target(snake_render)
+
+# apps/: the thin command line front end.
+file(GLOB SNAKESIM_APP_SRC CONFIGURE_DEPENDS apps/*.cpp)
+add_executable(snakesim ${SNAKESIM_APP_SRC})
+target_link_libraries(snakesim PRIVATE snake_core snake_fcl snake_io snake_render
+                      CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+snakesim_target(snakesim)
+target_compile_definitions(snakesim PRIVATE SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+
+if(SNAKESIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB SNAKESIM_TEST_SRC CONFIGURE_DEPENDS tests/*_test.cpp)
+  add_executable(snakesim_tests ${SNAKESIM_TEST_SRC})
+  target_link_libraries(snakesim_tests PRIVATE snake_core snake_fcl snake_io snake_render
+                        GTest::gtest_main nlohmann_json::nlohmann_json fcl ccd)
+  snakesim_target(snakesim_tests)
+  target_compile_definitions(snakesim_tests PRIVATE
+    SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+    SNAKESIM_EXE="$<TARGET_FILE:snakesim>")
+  add_dependencies(snakesim_tests snakesim)
+  gtest_discover_tests(snakesim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(SNAKESIM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  file(GLOB SNAKESIM_BENCH_SRC CONFIGURE_DEPENDS bench/*.cpp)
+  if(benchmark_FOUND AND SNAKESIM_BENCH_SRC)
+    add_executable(snakesim_bench ${SNAKESIM_BENCH_SRC})
+    target_link_libraries(snakesim_bench PRIVATE snake_core snake_fcl snake_io snake_render
+                          benchmark::benchmark)
+    snakesim_target(snakesim_bench)
+    target_compile_definitions(snakesim_bench PRIVATE
+      SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+  endif()
+endif()

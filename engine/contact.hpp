@@ -1,0 +1,52 @@
+// Contacts of one link with a fixed body (the ground, or obstacle j): the gap, its force
+// directions w and where the contact sits. This is the seam between geometry/ and the stepper:
+// every detector, analytic or FCL-based, produces these; the stepper turns them into rows of
+// the prox problem (60).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/kinematics.hpp"
+#include "engine/model.hpp"
+
+namespace snake {
+
+/// Targets of a contact, as written in events.csv: ground_front, ground_rear, obstacle_J.
+enum : int { kGroundFront = -1, kGroundRear = -2 };  // target >= 0: obstacle index j (0-based)
+
+struct ContactPoint {
+  int link = 0;             // link index i, 0-based
+  int target = kGroundFront;
+  double g = 0.0;           // gap g_N (13) or g_H (7)/(8) [m]
+  Vec6 w_N = Vec6::Zero();  // normal force direction: gamma_N = w_N^T u_i (32), (20), (25)
+  Vec6 w_T1 = Vec6::Zero(); // tangential force directions (35)-(36); only used when mu > 0
+  Vec6 w_T2 = Vec6::Zero();
+  double mu = 0.0;          // friction coefficient of the pair [-]
+  Vec3 point = Vec3::Zero();   // contact point on the link surface, in I [m]
+  Vec3 normal = Vec3::UnitZ(); // unit normal in I, from the fixed body towards the link
+  Vec3 t1 = Vec3::UnitX();     // unit tangents in I matching w_T1, w_T2 (for force display)
+  Vec3 t2 = Vec3::UnitY();
+};
+
+/// Finds the obstacle contacts of all links: appends to `out` one ContactPoint per link and
+/// obstacle whose gap is at most `margin` (it may append farther ones too; the stepper checks
+/// g against its activation tolerance). Implementations: BruteForceDetector (geometry/,
+/// analytic cylinders only) and FclDetector (geometry/, FCL broad phase, every shape).
+class ObstacleDetector {
+ public:
+  virtual ~ObstacleDetector() = default;
+  virtual void detect(const Model& model, const LinkPose* poses, double margin,
+                      std::vector<ContactPoint>& out) = 0;
+};
+
+/// The contact force of one active contact after a step, for display and analysis.
+struct ContactForce {
+  int link = 0;
+  int target = kGroundFront;
+  Vec3 point = Vec3::Zero();     // in I [m]
+  Vec3 normal_force = Vec3::Zero();    // Lambda_N / dt along the normal, in I [N]
+  Vec3 friction_force = Vec3::Zero();  // Lambda_T / dt, in I [N]
+};
+
+}  // namespace snake

@@ -1,0 +1,151 @@
+#include "engine/kinematics.hpp"
+
+#include <cmath>
+
+#include "engine/state.hpp"
+
+namespace snake {
+
+Mat3 skew(const Vec3& a) {
+  Mat3 S;
+  S << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return S;
+}
+
+Eigen::Matrix<double, 3, 4> H_of(const Vec4& p) {
+  const Vec3 e = p.tail<3>();
+  Eigen::Matrix<double, 3, 4> H;
+  H.col(0) = -e;
+  H.rightCols<3>() = skew(e) + p(0) * Mat3::Identity();
+  return H;
+}
+
+Eigen::Matrix<double, 3, 4> Hbar_of(const Vec4& p) {
+  const Vec3 e = p.tail<3>();
+  Eigen::Matrix<double, 3, 4> Hb;
+  Hb.col(0) = -e;
+  Hb.rightCols<3>() = -skew(e) + p(0) * Mat3::Identity();
+  return Hb;
+}
+
+Mat3 rotation(const Vec4& p) {
+  // H Hbar^T expanded: 2 e e^T + (e0^2 - e.e) I + 2 e0 e~.
+  const double e0 = p(0);
+  const Vec3 e = p.tail<3>();
+  return 2.0 * e * e.transpose() + (e0 * e0 - e.squaredNorm()) * Mat3::Identity() +
+         2.0 * e0 * skew(e);
+}
+
+Vec4 p_dot(const Vec4& p, const Vec3& omega_B) { return 0.5 * Hbar_of(p).transpose() * omega_B; }
+
+Vec4 euler_parameters(const Mat3& R) {
+  // Shepperd's method: pick the largest of the four squared parameters for stability.
+  const double tr = R.trace();
+  const double c[4] = {1.0 + tr, 1.0 + 2.0 * R(0, 0) - tr, 1.0 + 2.0 * R(1, 1) - tr,
+                       1.0 + 2.0 * R(2, 2) - tr};
+  int k = 0;
+  for (int j = 1; j < 4; ++j)
+    if (c[j] > c[k]) k = j;
+  const double s = 2.0 * std::sqrt(c[k]);
+  Vec4 p;
+  switch (k) {
+    case 0:
+      p << 0.25 * s, (R(2, 1) - R(1, 2)) / s, (R(0, 2) - R(2, 0)) / s, (R(1, 0) - R(0, 1)) / s;
+      break;
+    case 1:
+      p << (R(2, 1) - R(1, 2)) / s, 0.25 * s, (R(0, 1) + R(1, 0)) / s, (R(0, 2) + R(2, 0)) / s;
+      break;
+    case 2:
+      p << (R(0, 2) - R(2, 0)) / s, (R(0, 1) + R(1, 0)) / s, 0.25 * s, (R(1, 2) + R(2, 1)) / s;
+      break;
+    default:
+      p << (R(1, 0) - R(0, 1)) / s, (R(0, 2) + R(2, 0)) / s, (R(1, 2) + R(2, 1)) / s, 0.25 * s;
+      break;
+  }
+  if (p(0) < 0.0) p = -p;
+  return p.normalized();
+}
+
+LinkPose link_pose(const Eigen::VectorXd& q, int i) {
+  LinkPose P;
+  P.r_G = q.segment<3>(7 * i);
+  P.p = q.segment<4>(7 * i + 3).normalized();
+  P.R = rotation(P.p);
+  P.e_z = P.R.col(2);
+  return P;
+}
+
+void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out) {
+  for (int i = 0; i < model.n; ++i) out[i] = link_pose(q, i);
+}
+
+void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+           Eigen::VectorXd& qdot) {
+  for (int i = 0; i < model.n; ++i) {
+    qdot.segment<3>(7 * i) = u.segment<3>(6 * i);
+    qdot.segment<4>(7 * i + 3) = p_dot(q.segment<4>(7 * i + 3), u.segment<3>(6 * i + 3));
+  }
+}
+
+void advance(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h,
+             Eigen::VectorXd& q_out) {
+  for (int i = 0; i < model.n; ++i) {
+    const Vec4 p = q.segment<4>(7 * i + 3);
+    const Vec4 pd = p_dot(p, u.segment<3>(6 * i + 3));
+    q_out.segment<3>(7 * i) = q.segment<3>(7 * i) + h * u.segment<3>(6 * i);
+    q_out.segment<4>(7 * i + 3) = p + h * pd;
+  }
+}
+
+void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& delta) {
+  for (int i = 0; i < model.n; ++i) {
+    q.segment<3>(7 * i) += delta.segment<3>(6 * i);
+    const Vec3 w = delta.segment<3>(6 * i + 3);  // rotation vector in B_i
+    const double a = w.norm();
+    Vec4 dq;  // quaternion of the body-frame rotation exp(w~)
+    if (a < 1e-12) {
+      dq << 1.0, 0.5 * w;
+    } else {
+      dq << std::cos(0.5 * a), std::sin(0.5 * a) / a * w;
+    }
+    const Vec4 p = q.segment<4>(7 * i + 3);
+    // p (x) dq: rotation R(p) R(dq), i.e. a rotation about body axes.
+    Vec4 r;
+    r(0) = p(0) * dq(0) - p.tail<3>().dot(dq.tail<3>());
+    r.tail<3>() = p(0) * dq.tail<3>() + dq(0) * p.tail<3>() + p.tail<3>().cross(dq.tail<3>());
+    q.segment<4>(7 * i + 3) = r.normalized();
+  }
+}
+
+void normalize_quaternions(const Model& model, Eigen::VectorXd& q) {
+  for (int i = 0; i < model.n; ++i) q.segment<4>(7 * i + 3).normalize();
+}
+
+Vec3 center_of_gravity(const Model& model, const Eigen::VectorXd& q) {
+  Vec3 c = Vec3::Zero();
+  for (int i = 0; i < model.n; ++i) c += q.segment<3>(7 * i);
+  return c / model.n;
+}
+
+State initial_state(const Model& model, const StartParams& start) {
+  State s;
+  s.t = 0.0;
+  s.q.resize(7 * model.n);
+  s.u.setZero(6 * model.n);
+  const Vec3 h(std::cos(start.heading), std::sin(start.heading), 0.0);  // e_z^B: the heading
+  Mat3 R;
+  R.col(2) = h;
+  R.col(1) = Vec3::UnitZ();             // e_y^B vertical: a flat snake
+  R.col(0) = R.col(1).cross(R.col(2));  // right-handed
+  const Vec4 p = euler_parameters(R);
+  const Vec3 c(start.position.x(), start.position.y(), start.height + model.L_SC);
+  for (int i = 0; i < model.n; ++i) {
+    const double s_i = (i - 0.5 * (model.n - 1)) * model.L;  // link n (index n-1) at the front
+    s.q.segment<3>(7 * i) = c + s_i * h;
+    s.q.segment<4>(7 * i + 3) = p;
+    s.u.segment<3>(6 * i) = start.velocity;
+  }
+  return s;
+}
+
+}  // namespace snake

@@ -1,0 +1,66 @@
+// Kinematics with Euler parameters (section II-A): R = H Hbar^T (eq. 3), pdot = 1/2 Hbar^T omega_B,
+// and the map qdot = F(q) u.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "engine/model.hpp"
+
+namespace snake {
+
+using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
+using Mat3 = Eigen::Matrix3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// Skew-symmetric matrix a~ with a~ b = a x b.
+Mat3 skew(const Vec3& a);
+
+/// H(p) = [-e, e~ + e0 I] (eq. 3), 3x4.
+Eigen::Matrix<double, 3, 4> H_of(const Vec4& p);
+/// Hbar(p) = [-e, -e~ + e0 I] (eq. 3), 3x4.
+Eigen::Matrix<double, 3, 4> Hbar_of(const Vec4& p);
+/// R_IB = H Hbar^T (eq. 3; the OCR dropped the transpose). Exact rotation for |p| = 1.
+Mat3 rotation(const Vec4& p);
+/// pdot = 1/2 Hbar^T omega_B.
+Vec4 p_dot(const Vec4& p, const Vec3& omega_B);
+/// Euler parameters of a rotation matrix (e0 >= 0).
+Vec4 euler_parameters(const Mat3& R);
+
+/// Pose of link i as read from q (p normalised).
+struct LinkPose {
+  Vec3 r_G;  // centre of gravity in I [m]
+  Vec4 p;    // Euler parameters [-]
+  Mat3 R;    // R_IB_i [-]
+  Vec3 e_z;  // e_z^B_i in I: the link axis, rear to front [-]
+};
+
+LinkPose link_pose(const Eigen::VectorXd& q, int i);
+/// All link poses at once; out must have size n.
+void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out);
+
+/// Sphere centres S_F = r_G + L_GS e_z^B, S_R = r_G - L_GS e_z^B (eq. 13).
+inline Vec3 S_F(const LinkPose& P, double L_GS) { return P.r_G + L_GS * P.e_z; }
+inline Vec3 S_R(const LinkPose& P, double L_GS) { return P.r_G - L_GS * P.e_z; }
+
+/// qdot = F(q) u for every link: rdot = v, pdot = 1/2 Hbar^T omega_B.
+void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+           Eigen::VectorXd& qdot);
+/// q_out = q + h F(q) u (a half step of the Moreau scheme when h = dt/2). q_out may alias q.
+void advance(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h,
+             Eigen::VectorXd& q_out);
+/// Displace q by a velocity-like 6n vector delta: r += delta_v, p rotated by delta_omega (exact
+/// exponential map), then p normalised. Used by the joint projection.
+void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& delta);
+/// Normalise every p_i in q.
+void normalize_quaternions(const Model& model, Eigen::VectorXd& q);
+
+/// Centre of gravity of the whole snake (uniform links: mean of r_Gi) [m].
+Vec3 center_of_gravity(const Model& model, const Eigen::VectorXd& q);
+
+/// The straight start of the contract: links along the heading, link n the head, lowest
+/// points at z = height, CG at position, every link with the given translational velocity.
+struct State;
+State initial_state(const Model& model, const StartParams& start);
+
+}  // namespace snake

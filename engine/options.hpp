@@ -1,0 +1,35 @@
+// Numerical options of a run: time step, solver and stepper settings (section VI).
+#pragma once
+
+namespace snake {
+
+/// Which point's velocity the ground friction acts on.
+enum class FrictionPoint {
+  SphereCentre,  // eqs. (35)-(36): the paper's model, rolling about the axis is free
+  ContactPoint,  // the point of the sphere touching the ground (adds omega x (-L_SC e_z^I))
+};
+
+struct Options {
+  double dt = 1e-3;            // time step Delta t [s]
+  double duration = 20.0;      // simulated time t_stop - t_start [s]
+  double sample_rate = 100.0;  // output samples per second [Hz]
+  double r_N = 2.0;            // prox parameter, ground normal law (60) [s/kg-ish, > 0]
+  double r_H = 2.0;            // prox parameter, obstacle normal law (60)
+  double r_T = 0.5;            // prox parameter, friction law (60)
+  double tolerance = 1e-10;    // max-norm residual of the prox equations (60) [N s]
+  int max_iterations = 100;    // Newton iterations before the fallback takes over [-]
+  int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
+  // A contact is in the active set when g(q_M) <= activation_tol. A small positive value keeps
+  // resting contacts from flickering (a gap that rounds to +1e-17 would be inactive) [m].
+  double activation_tol = 1e-9;
+  // Candidate margin for obstacle contacts: pairs farther apart than this are skipped. It
+  // must exceed the largest relative speed times dt; the stepper widens it when needed [m].
+  double obstacle_margin = 0.05;
+  bool joint_projection = true;  // project q_E back onto g_J = 0 after each step
+  int joint_projection_iterations = 3;  // Gauss-Newton iterations of that projection [-]
+  FrictionPoint friction_point = FrictionPoint::SphereCentre;
+  double stick_velocity = 1e-6;  // |gamma_T| below this counts as stick (events only) [m/s]
+  double impact_velocity = 1e-2; // closing with gamma_N below -this counts as impact (events) [m/s]
+};
+
+}  // namespace snake

@@ -1,0 +1,34 @@
+// Scene files (JSON, ../shared/contract.md): the model, the options and the start of a run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/model.hpp"
+#include "engine/options.hpp"
+
+namespace snake::io {
+
+struct Scene {
+  Model model;
+  Options options;
+  StartParams start;
+  std::string path;  // the file it came from ("" when parsed from text)
+};
+
+struct SceneLoad {
+  bool ok = false;
+  Scene scene;
+  // One line per problem: "<file>: <field>: <message>", e.g.
+  // "scene.json: snake.radius: must be > 0". Field paths are dotted, arrays as obstacles[2].
+  std::vector<std::string> errors;
+};
+
+/// Reads and validates a scene file. Every field has the paper's value as default except
+/// `obstacles` (none) and `start` (origin, heading 0, at rest). Unknown fields are errors.
+SceneLoad load_scene(const std::string& path);
+/// The same from text; `name` is used in messages, `base_dir` resolves relative mesh paths.
+SceneLoad parse_scene(const std::string& text, const std::string& name,
+                      const std::string& base_dir);
+
+}  // namespace snake::io
