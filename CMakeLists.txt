@@ -25,7 +25,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Warnings apply to our own targets only (dependencies come in as system includes).
-set(SNAKESIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local)
+# -Wno-restrict: GCC 12 false positive on std::string assignment (GCC PR 105329).
+set(SNAKESIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-restrict)
 if(SNAKESIM_WERROR)
   list(APPEND SNAKESIM_WARNINGS -Werror)
 endif()
@@ -87,7 +88,7 @@ snakesim_target(snake_io)
 # render/: plain render scene, OSMesa back end, PNG, video.
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
 snakesim_library(snake_render ${SNAKE_RENDER_SRC})
-snakesim_link(snake_render PUBLIC snake_core PRIVATE PkgConfig::OSMESA PNG::PNG
+snakesim_link(snake_render PUBLIC snake_core snake_io PRIVATE PkgConfig::OSMESA PNG::PNG
                       assimp::assimp Threads::Threads)
 snakesim_target(snake_render)
 

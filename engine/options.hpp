@@ -30,6 +30,10 @@ struct Options {
   FrictionPoint friction_point = FrictionPoint::SphereCentre;
   double stick_velocity = 1e-6;  // |gamma_T| below this counts as stick (events only) [m/s]
   double impact_velocity = 1e-2; // closing with gamma_N below -this counts as impact (events) [m/s]
+  // A run stops (and says why) when any of these is exceeded:
+  int stop_unconverged_steps = 200;  // unconverged solver steps in a row [-]
+  double stop_joint_gap = 1e-2;      // max |g_J| at a step end [m]
+  double stop_penetration = 5e-2;    // max penetration depth at a step end [m]
 };
 
 }  // namespace snake

@@ -1,0 +1,61 @@
+#include "apps/app_common.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "engine/kinematics.hpp"
+#include "engine/runner.hpp"
+#include "geometry/brute_force_detector.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "io/output_file.hpp"
+#include "io/run_writers.hpp"
+
+namespace snake::app {
+
+bool load_scene_or_report(const std::string& path, io::Scene& scene) {
+  io::SceneLoad load = io::load_scene(path);
+  if (!load.ok) {
+    for (const std::string& e : load.errors) std::cerr << e << "\n";
+    return false;
+  }
+  scene = std::move(load.scene);
+  return true;
+}
+
+std::unique_ptr<ObstacleDetector> make_detector(const Model& model, const std::string& kind) {
+  if (model.obstacles.empty()) return nullptr;
+  if (kind == "brute") return std::make_unique<geometry::BruteForceDetector>(model);
+  return std::make_unique<geometry::FclDetector>(model);
+}
+
+bool make_dirs(const std::string& dir, std::string& error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    error = dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string& error,
+                     const std::atomic<bool>* interrupt) {
+  const std::string dir = req.out_dir;
+  io::TrajectoryWriter traj(dir + "/trajectory.csv", scene.options.sample_rate);
+  io::EventWriter events(dir + "/events.csv");
+  std::vector<RunObserver*> obs{&traj, &events};
+  obs.insert(obs.end(), req.extra_observers.begin(), req.extra_observers.end());
+  std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, req.detector);
+  State state = initial_state(scene.model, scene.start);
+  RunResult res = run(scene.model, scene.options, state, det.get(), obs, interrupt);
+  std::string e;
+  if (!traj.error().empty()) error = traj.error();
+  if (!events.error().empty()) error = events.error();
+  if (!io::write_file_atomic(dir + "/summary.json",
+                             io::summary_json(scene.model, scene.options, res, scene.path), e))
+    error = e;
+  return res;
+}
+
+}  // namespace snake::app

@@ -1,0 +1,36 @@
+// Shared pieces of the snakesim subcommands: loading a scene with messages, running it into an
+// output folder with the contract's files.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/contact.hpp"
+#include "engine/run.hpp"
+#include "io/scene.hpp"
+
+namespace snake::app {
+
+/// Loads a scene; on failure prints every problem to stderr and returns false.
+bool load_scene_or_report(const std::string& path, io::Scene& scene);
+
+/// The obstacle detector for a model: FCL's broad phase (default) or brute force.
+std::unique_ptr<ObstacleDetector> make_detector(const Model& model, const std::string& kind);
+
+struct RunRequest {
+  std::string out_dir;
+  std::string detector = "fcl";
+  std::vector<RunObserver*> extra_observers;  // e.g. a frame recorder, a progress bar
+};
+
+/// Runs the scene, writing trajectory.csv, events.csv and summary.json into out_dir. Returns
+/// the run's result; `error` is set when an output could not be written.
+RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string& error,
+                     const std::atomic<bool>* interrupt = nullptr);
+
+/// Creates a directory and its parents; false with `error` on failure.
+bool make_dirs(const std::string& dir, std::string& error);
+
+}  // namespace snake::app

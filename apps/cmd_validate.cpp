@@ -1,0 +1,31 @@
+// snakesim validate SCENE.json: exit 0 if valid, else 2 with one line per problem on stderr.
+#include <iostream>
+
+#include "apps/app_common.hpp"
+#include "apps/commands.hpp"
+
+namespace snake::app {
+
+namespace {
+int g_exit = 0;
+}
+
+void set_exit_code(int code) { g_exit = code; }
+int exit_code() { return g_exit; }
+
+void add_validate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("validate", "Check a scene file; exit 0 if valid, else 2");
+  auto scene = std::make_shared<std::string>();
+  cmd->add_option("scene", *scene, "Scene file (JSON)")->required();
+  cmd->callback([scene] {
+    io::Scene s;
+    if (!load_scene_or_report(*scene, s)) {
+      set_exit_code(2);
+      return;
+    }
+    std::cout << *scene << ": ok (" << s.model.n << " links, " << s.model.obstacles.size()
+              << " obstacles, " << s.options.duration << " s at dt = " << s.options.dt << " s)\n";
+  });
+}
+
+}  // namespace snake::app

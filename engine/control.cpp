@@ -1,0 +1,43 @@
+#include "engine/control.hpp"
+
+#include <cmath>
+
+#include "engine/gait.hpp"
+
+namespace snake {
+
+JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next) {
+  const Mat3 R_rel = R_i.transpose() * R_next;  // R^Bi_B(i+1) (53)
+  JointAngles a;
+  a.alpha_h = std::atan2(-R_rel(2, 0), R_rel(0, 0));
+  a.alpha_v = std::atan2(-R_rel(1, 2), R_rel(1, 1));
+  return a;
+}
+
+JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,
+                        const Vec3& omega_i, const Vec3& omega_next, int i, double t) {
+  const JointAngles a = joint_angles(P_i.R, P_next.R);
+  const ControlParams& k = model.control;
+  JointTorques tq;
+  tq.tau_h = k.K_hp * (a.alpha_h - alpha_h_ref(model.gait, i, t)) - k.K_hd * omega_i(1);   // (61)
+  tq.tau_v = k.K_vp * (a.alpha_v - alpha_v_ref(model.gait, i, t)) + k.K_vd * omega_next(0); // (62)
+  return tq;
+}
+
+void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorXd& u, double t,
+                     Eigen::VectorXd& tau_C) {
+  tau_C.setZero();
+  for (int i = 0; i + 1 < model.n; ++i) {
+    const Vec3 w_i = u.segment<3>(6 * i + 3);
+    const Vec3 w_next = u.segment<3>(6 * (i + 1) + 3);
+    const JointTorques tq = pd_torques(model, P[i], P[i + 1], w_i, w_next, i, t);
+    const Mat3 R_rel = P[i].R.transpose() * P[i + 1].R;  // R^Bi_B(i+1)
+    // (52) for link i: +[0 tau_h 0] + R^Bi_B(i+1) [tau_v 0 0];
+    //      for link i+1: -R^B(i+1)_Bi [0 tau_h 0] - [tau_v 0 0].
+    tau_C.segment<3>(6 * i + 3) += Vec3(0.0, tq.tau_h, 0.0) + R_rel * Vec3(tq.tau_v, 0.0, 0.0);
+    tau_C.segment<3>(6 * (i + 1) + 3) +=
+        -R_rel.transpose() * Vec3(0.0, tq.tau_h, 0.0) - Vec3(tq.tau_v, 0.0, 0.0);
+  }
+}
+
+}  // namespace snake

@@ -1,0 +1,32 @@
+// Joint angles and PD joint control (section V-A, section IV-A eqs. 52-54).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "engine/kinematics.hpp"
+#include "engine/model.hpp"
+
+namespace snake {
+
+/// The cardan angles of joint i from R_rel = R_i^T R_(i+1) = R_y(alpha_h) R_x(alpha_v) (eq. 53).
+struct JointAngles {
+  double alpha_h = 0.0;  // about e_y^Bi: bends the snake in the ground plane [rad]
+  double alpha_v = 0.0;  // about e_x^B(i+1): lifts it [rad]
+};
+JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next);
+
+/// PD torques of joint i (eqs. 61-62): tau_h = K_hp (alpha_h - alpha_h,r) - K_hd (omega_i)_2,
+/// tau_v = K_vp (alpha_v - alpha_v,r) + K_vd (omega_(i+1))_1, with body rates (the paper's form).
+struct JointTorques {
+  double tau_h = 0.0;  // [N m]
+  double tau_v = 0.0;  // [N m]
+};
+JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,
+                        const Vec3& omega_i, const Vec3& omega_next, int i, double t);
+
+/// tau_C (eq. 54): size 6n, zero translational slots, body-frame torques tau_Ci (eq. 52)
+/// in the rotational slots. Evaluated at poses `P` (n of them), velocities u and time t.
+void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorXd& u, double t,
+                     Eigen::VectorXd& tau_C);
+
+}  // namespace snake

@@ -1,0 +1,82 @@
+// The Moreau midpoint time-step of section VI, as a short list of named stages:
+//   1. midpoint         q_M = q_A + dt/2 F(q_A) u_A
+//   2. smooth forces    h_M = h(q_M, u_A), tau_C(q_M, u_A, t_M), u_free = u_A + M^-1 (h_M + tau_C) dt
+//   3. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol,
+//                       their force directions W_N, W_T, W_H
+//   4. joints           W_J at q_M, A = W_J^T M^-1 W_J (block tridiagonal), factored in O(n)
+//   5. contact problem  G = W^T M_J^-1 W, c = W^T u_free,J with M_J^-1 the inverse mass on the
+//                       joint-consistent velocities; solve the prox equations (60) for Lambda
+//   6. velocities       u_E = u_free + M^-1 (W Lambda + W_J Lambda_J), W_J^T u_E = 0
+//   7. end point        q_E = q_M + dt/2 F(q_M) u_E, p normalised, joints projected onto g_J = 0
+// Impacts need no special code: the inelastic impact law (57) is the same equation on gamma^+.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/contact.hpp"
+#include "engine/joints.hpp"
+#include "engine/model.hpp"
+#include "engine/options.hpp"
+#include "engine/run.hpp"
+#include "engine/solver.hpp"
+#include "engine/state.hpp"
+
+namespace snake {
+
+/// Scratch of one step, grouped by the stage that fills it. Sized once for a model; a step
+/// allocates nothing unless the number of active contacts exceeds every earlier step's.
+struct Workspace {
+  explicit Workspace(const Model& model);
+
+  // 1. midpoint
+  Eigen::VectorXd q_M;             // 7n
+  std::vector<LinkPose> P_M;       // n poses at q_M
+  // 2. smooth forces
+  Eigen::VectorXd h_M, tau_C;      // 6n [N, N m]
+  Eigen::VectorXd u_free;          // 6n, u_A + M^-1 (h_M + tau_C) dt
+  // 3. contacts
+  std::vector<ContactPoint> candidates;  // obstacle contacts within the margin at q_M
+  std::vector<ContactPoint> active;      // the active set I and H, ground first
+  std::vector<int> active_id;            // contact id of each active contact (see contact_id)
+  std::vector<ContactRows> rows;         // their rows in Lambda
+  int m = 0;                             // rows of the contact problem
+  // 4. joints
+  std::vector<Mat12x4> W_J;              // n-1 blocks (40), (42)
+  std::vector<Eigen::Matrix4d> L_diag;   // Cholesky factor of A: diagonal blocks
+  std::vector<Eigen::Matrix4d> L_sub;    // sub-diagonal blocks
+  Eigen::VectorXd joint_rhs;             // 4(n-1)
+  // 5. contact problem
+  Eigen::MatrixXd Y;        // 6 x m: M^-1 w of each contact row (on its link)
+  Eigen::MatrixXd Qt;       // 4(n-1) x m: L^-1 W_J^T M^-1 W
+  Eigen::MatrixXd G;        // m x m Delassus matrix
+  Eigen::VectorXd c, Lambda, gamma;  // m
+  ProxSolver solver;
+  // 6./7. end of step
+  Eigen::VectorXd u_A, u_E, q_A;  // 6n, 6n, 7n: the step's start and end
+  std::vector<LinkPose> P_E;      // n poses at q_E
+  Eigen::VectorXd delta;          // 6n, joint projection displacement
+  Eigen::VectorXd Lambda_J;       // 4(n-1)
+  std::vector<ContactForce> forces;  // contact forces of the step, for display
+  // Warm start: the impulses of the previous step by contact id, 3 per id.
+  Eigen::VectorXd Lambda_prev;
+  std::vector<long> Lambda_prev_step;  // step number that wrote each id (-1: never)
+  long step_count = 0;
+
+  int n_ids = 0;  // number of contact ids: 2n + n nu
+  void reserve_rows(int m_rows);
+};
+
+/// Contact id: ground front 2i, ground rear 2i+1, obstacle j of link i: 2n + i nu + j.
+int contact_id(const Model& model, const ContactPoint& c);
+
+/// Advances `state` by one step of length dt (section VI). `detector` may be null when the
+/// model has no obstacles.
+void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
+          State& state, Workspace& ws, StepReport& report);
+
+/// Projects q onto the joint manifold g_J(q) = 0 with mass-weighted Gauss-Newton iterations
+/// (displacement M^-1 W_J lambda); velocities are untouched. Returns the final max |g_J|.
+double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws);
+
+}  // namespace snake

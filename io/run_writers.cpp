@@ -1,0 +1,106 @@
+#include "io/run_writers.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "engine/kinematics.hpp"
+
+namespace snake::io {
+
+namespace {
+void append_number(std::string& s, double v) {
+  char buf[32];
+  const int k = std::snprintf(buf, sizeof buf, "%.17g", v);
+  s.append(buf, static_cast<std::size_t>(k));
+}
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(std::string path, double rate)
+    : path_(std::move(path)), rate_(rate) {}
+
+void TrajectoryWriter::on_start(const Model& model, const Options&, const State&) {
+  if (!file_.open(path_, error_)) return;
+  std::string h = "t,x_cg,y_cg,z_cg";
+  for (int i = 1; i <= model.n; ++i) {
+    const std::string k = std::to_string(i);
+    h += ",x_" + k + ",y_" + k + ",z_" + k + ",e0_" + k + ",e1_" + k + ",e2_" + k + ",e3_" + k;
+  }
+  h += "\n";
+  std::fputs(h.c_str(), file_.get());
+  line_.reserve(static_cast<std::size_t>(24 * (4 + 7 * model.n)));
+}
+
+void TrajectoryWriter::on_sample(const Model& model, const State& s,
+                                 const std::vector<ContactForce>&) {
+  if (!file_.get()) return;
+  line_.clear();
+  append_number(line_, s.t);
+  const Vec3 cg = center_of_gravity(model, s.q);
+  for (int k = 0; k < 3; ++k) {
+    line_ += ',';
+    append_number(line_, cg(k));
+  }
+  for (int i = 0; i < 7 * model.n; ++i) {
+    line_ += ',';
+    append_number(line_, s.q(i));
+  }
+  line_ += '\n';
+  std::fwrite(line_.data(), 1, line_.size(), file_.get());
+  ++rows_;
+}
+
+void TrajectoryWriter::on_finish(const Model&, const State&, const RunResult&) {
+  if (file_.get()) file_.commit(error_);
+}
+
+EventWriter::EventWriter(std::string path) : path_(std::move(path)) {}
+
+void EventWriter::on_start(const Model&, const Options&, const State&) {
+  if (file_.open(path_, error_)) std::fputs("t,kind,link,target\n", file_.get());
+}
+
+void EventWriter::on_event(const Event& e) {
+  if (!file_.get()) return;
+  std::fprintf(file_.get(), "%.17g,%s,%d,%s\n", e.t, event_kind_name(e.kind), e.link + 1,
+               target_name(e.target).c_str());
+  ++count_;
+}
+
+void EventWriter::on_finish(const Model&, const State&, const RunResult&) {
+  if (file_.get()) file_.commit(error_);
+}
+
+std::string summary_json(const Model& model, const Options& opt, const RunResult& r,
+                         const std::string& scene_path) {
+  using nlohmann::json;
+  auto vec = [](const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json j;
+  j["status"] = r.reason == StopReason::Completed ? "ok" : "stopped";
+  j["stop_reason"] = stop_reason_name(r.reason);
+  j["message"] = r.message;
+  j["scene"] = scene_path;
+  j["links"] = model.n;
+  j["obstacles"] = model.obstacles.size();
+  j["dt"] = opt.dt;
+  j["duration"] = opt.duration;
+  j["t_end"] = r.t_end;
+  j["steps"] = r.steps;
+  j["wall_seconds"] = r.wall_seconds;
+  j["step_microseconds"] = r.steps > 0 ? 1e6 * r.wall_seconds / r.steps : 0.0;
+  j["max_penetration"] = r.max_penetration;
+  j["max_joint_gap"] = r.max_joint_gap;
+  j["solver"] = {{"max_residual", r.max_residual},
+                 {"mean_iterations", r.mean_iterations},
+                 {"max_iterations", r.max_iterations},
+                 {"unconverged_steps", r.unconverged_steps},
+                 {"fallback_steps", r.fallback_steps},
+                 {"tolerance", opt.tolerance}};
+  j["cg_start"] = vec(r.cg_start);
+  j["cg_end"] = vec(r.cg_end);
+  const Vec3 d = r.cg_end - r.cg_start;
+  j["distance"] = d.head<2>().norm();
+  j["mean_speed"] = r.t_end > 0.0 ? d.head<2>().norm() / r.t_end : 0.0;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace snake::io

@@ -1,0 +1,58 @@
+// Observers that write a run's outputs (../shared/contract.md): trajectory.csv, events.csv and
+// summary.json. Each writes to a temporary name and renames when the run ends, whatever the
+// reason, so the files always hold complete rows up to the moment the run stopped.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/run.hpp"
+#include "io/output_file.hpp"
+
+namespace snake::io {
+
+/// trajectory.csv: t,x_cg,y_cg,z_cg, then x_i,y_i,z_i,e0_i,e1_i,e2_i,e3_i for i = 1..n,
+/// one row per sample at `rate` Hz, numbers with 17 significant digits.
+class TrajectoryWriter : public RunObserver {
+ public:
+  TrajectoryWriter(std::string path, double rate);
+  double sample_rate() const override { return rate_; }
+  void on_start(const Model& model, const Options&, const State&) override;
+  void on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) override;
+  void on_finish(const Model&, const State&, const RunResult&) override;
+  const std::string& error() const { return error_; }
+  long rows() const { return rows_; }
+
+ private:
+  std::string path_;
+  double rate_;
+  OutputFile file_;
+  std::string error_;
+  std::string line_;
+  long rows_ = 0;
+};
+
+/// events.csv: t,kind,link,target (link 1-based, target ground_front | ground_rear | obstacle_J).
+class EventWriter : public RunObserver {
+ public:
+  explicit EventWriter(std::string path);
+  void on_start(const Model&, const Options&, const State&) override;
+  void on_event(const Event& e) override;
+  void on_finish(const Model&, const State&, const RunResult&) override;
+  const std::string& error() const { return error_; }
+  long count() const { return count_; }
+
+ private:
+  std::string path_;
+  OutputFile file_;
+  std::string error_;
+  long count_ = 0;
+};
+
+/// summary.json: the contract's fields (steps, wall_seconds, max_penetration, max_joint_gap,
+/// solver.{max_residual, mean_iterations, max_iterations, unconverged_steps, fallback_steps},
+/// cg_start, cg_end) plus status, stop_reason, message, t_end, distance and mean speed.
+std::string summary_json(const Model& model, const Options& opt, const RunResult& r,
+                         const std::string& scene_path);
+
+}  // namespace snake::io
