@@ -1,0 +1,86 @@
+#include "geometry/box_contact.hpp"
+
+#include <Eigen/Geometry>  // cross(): declared in Core, defined in Geometry
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/contact_frame.hpp"
+#include "geometry/convex_min.hpp"
+
+namespace snake::geometry {
+
+BoxShape box_shape(const Obstacle& box) {
+  BoxShape B;
+  const double top = box.size.z();
+  const double bottom = -kBoxBelowFloor;
+  B.center = Vec3(box.center.x(), box.center.y(), 0.5 * (top + bottom));
+  B.half = Vec3(0.5 * box.size.x(), 0.5 * box.size.y(), 0.5 * (top - bottom));
+  B.cos_yaw = std::cos(box.yaw);
+  B.sin_yaw = std::sin(box.yaw);
+  return B;
+}
+
+double box_signed_distance(const BoxShape& B, const Vec3& x, Vec3* grad) {
+  // To the box frame: x_B = Rz(-yaw) (x - c).
+  const Vec3 r = x - B.center;
+  const Vec3 xb(B.cos_yaw * r.x() + B.sin_yaw * r.y(), -B.sin_yaw * r.x() + B.cos_yaw * r.y(),
+                r.z());
+  const Vec3 q = xb.cwiseAbs() - B.half;
+  const Vec3 qp = q.cwiseMax(0.0);
+  const double out = qp.norm();
+  double phi;
+  Vec3 gb;  // gradient in the box frame
+  if (out > 0.0) {
+    phi = out;
+    gb = qp / out;
+  } else {
+    int k = 0;  // nearest face: the largest (least negative) q_k; ties -> the lowest k
+    for (int j = 1; j < 3; ++j)
+      if (q(j) > q(k)) k = j;
+    phi = q(k);
+    gb = Vec3::Zero();
+    gb(k) = 1.0;
+  }
+  if (grad) {
+    for (int j = 0; j < 3; ++j)
+      if (xb(j) < 0.0) gb(j) = -gb(j);
+    *grad = Vec3(B.cos_yaw * gb.x() - B.sin_yaw * gb.y(), B.sin_yaw * gb.x() + B.cos_yaw * gb.y(),
+                 gb.z());
+  }
+  return phi;
+}
+
+namespace {
+
+// Golden-section minimisation of the convex phi(S_R + t (S_F - S_R)) over t in [0, 1]; returns t*.
+double deepest_t(const LinkPose& P, const LinkShape& L, const BoxShape& B) {
+  const Vec3 A = P.r_G - L.L_GS * P.e_z;
+  const Vec3 D = 2.0 * L.L_GS * P.e_z;
+  auto f = [&](double t) { return box_signed_distance(B, A + t * D, nullptr); };
+  return minimize_convex_unit(f, kBoxIterations);
+}
+
+}  // namespace
+
+double box_gap(const LinkPose& P, const LinkShape& L, const BoxShape& B) {
+  const double t = deepest_t(P, L, B);
+  return box_signed_distance(B, P.r_G + (2.0 * t - 1.0) * L.L_GS * P.e_z, nullptr) - L.L_SC;
+}
+
+ContactPoint box_contact(const LinkPose& P, const LinkShape& L, const BoxShape& B, int link_index,
+                         int target, double mu) {
+  const double t = deepest_t(P, L, B);
+  const Vec3 x = P.r_G + (2.0 * t - 1.0) * L.L_GS * P.e_z;  // deepest point of the axis
+  Vec3 n;
+  ContactPoint c;
+  c.link = link_index;
+  c.target = target;
+  c.mu = mu;
+  c.g = box_signed_distance(B, x, &n) - L.L_SC;
+  c.w_N = point_force_direction(P, x, n);
+  set_contact_frame(P, x - L.L_SC * n, n, c);
+  return c;
+}
+
+}  // namespace snake::geometry

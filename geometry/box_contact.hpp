@@ -1,0 +1,52 @@
+// Analytic contact of a link capsule with a box obstacle (beyond the paper). Eigen only.
+//
+// The box: centre (center.x, center.y) in the ground plane, rotated by `yaw` about e_z^I, full
+// extents `size`, standing on the ground: z in [0, size.z]. For contact it is extended below
+// the floor to z = -kBoxBelowFloor (like the cylinders), so its bottom face never makes contacts.
+//
+// Gap: with phi(x) the exact signed distance of a point to the box (negative inside) and
+// x(t) = S_R + t (S_F - S_R) the link axis, g = min_t phi(x(t)) - L_SC. phi is convex, so the
+// minimum is found by golden-section search on t in [0, 1] (kBoxIterations steps, bracket
+// 2 L_GS * 0.618^80 ~ 4e-18 m: the gap is exact to rounding). When the capsule and the box are
+// apart this is their exact distance; in penetration it is minus the depth of the axis' deepest
+// point (a lower bound of the penetration depth, continuous through g = 0).
+// Normal: the gradient of phi at the minimiser x* (outside: from the nearest box point to x*;
+// inside: the normal of the nearest face), obstacle -> link. w_N = [n; R^T ((x* - r_G) x n)]
+// is the gradient of g (envelope theorem), exact wherever phi is differentiable at x*.
+// When the axis is parallel to a face the minimiser is not unique; golden section returns one
+// point of the flat part (deterministic).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "engine/contact.hpp"
+#include "engine/kinematics.hpp"
+#include "engine/model.hpp"
+#include "geometry/cylinder_contact.hpp"
+
+namespace snake::geometry {
+
+inline constexpr double kBoxBelowFloor = 1.0;  // box extended below z = 0 by this [m]
+inline constexpr int kBoxIterations = 80;      // golden-section steps [-]
+
+/// A box in the form the contact uses: centre and half extents in its own frame.
+struct BoxShape {
+  Vec3 center = Vec3::Zero();  // centre in I (z included) [m]
+  Vec3 half = Vec3::Ones();    // half extents [m]
+  double cos_yaw = 1.0, sin_yaw = 0.0;
+};
+
+/// The contact box of an Obstacle of Shape::Box (extended below the floor).
+BoxShape box_shape(const Obstacle& box);
+
+/// Signed distance of x (in I) to the box [m]; *grad (if not null) receives its unit gradient in I.
+double box_signed_distance(const BoxShape& B, const Vec3& x, Vec3* grad);
+
+/// Contact of link P with box B; fills every field as cylinder_contact does (normal in 3D).
+ContactPoint box_contact(const LinkPose& P, const LinkShape& link, const BoxShape& B,
+                         int link_index, int target, double mu);
+
+/// The gap alone [m].
+double box_gap(const LinkPose& P, const LinkShape& link, const BoxShape& B);
+
+}  // namespace snake::geometry

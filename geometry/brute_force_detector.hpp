@@ -1,0 +1,41 @@
+// BruteForceDetector: every (link, obstacle) pair, analytic gaps only (no FCL).
+#pragma once
+
+#include <vector>
+
+#include "engine/contact.hpp"
+#include "engine/model.hpp"
+#include "geometry/box_contact.hpp"
+#include "geometry/cylinder_contact.hpp"
+
+namespace snake::geometry {
+
+/// Loops over all n * nu pairs, link-major (link 0 with obstacles 0..nu-1, then link 1, ...),
+/// and appends a ContactPoint for each pair with g <= margin.
+///  - Cylinders: cylinder_contact (eqs. (5)-(11), (20), (25)), exact.
+///  - Boxes: box_contact (golden section on the box's signed distance), exact to rounding.
+///  - Meshes: not supported: the constructor throws std::invalid_argument; use FclDetector.
+/// A pair is rejected before the narrow phase when the ground-plane bounding circles of the
+/// link (centre r_G,xy, radius L_GS |A_xy e_z^B| + L_SC) and of the obstacle (cylinder: L_H; box:
+/// its half diagonal in xy) are farther apart than margin. Cost: O(n nu).
+/// detect() does not allocate beyond `out`'s growth; it is const in effect (no mutable state),
+/// so one instance may serve several threads.
+class BruteForceDetector : public ObstacleDetector {
+ public:
+  explicit BruteForceDetector(const Model& model);
+  void detect(const Model& model, const LinkPose* poses, double margin,
+              std::vector<ContactPoint>& out) override;
+
+ private:
+  struct Entry {
+    Obstacle::Shape shape;
+    VerticalCylinder cylinder;  // Shape::Cylinder
+    BoxShape box;               // Shape::Box
+    Eigen::Vector2d center;     // bounding circle centre [m]
+    double radius;              // bounding circle radius [m]
+    double mu;
+  };
+  std::vector<Entry> obstacles_;
+};
+
+}  // namespace snake::geometry

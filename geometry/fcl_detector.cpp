@@ -1,0 +1,309 @@
+// The only translation unit that includes FCL.
+#include "geometry/fcl_detector.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "geometry/box_contact.hpp"
+#include "geometry/contact_frame.hpp"
+#include "geometry/convex_min.hpp"
+#include "geometry/cylinder_contact.hpp"
+
+namespace snake::geometry {
+namespace {
+
+constexpr double kCylinderHalfHeight = 50.0;  // obstacle cylinders span z in [-50, 50] m
+
+// A CollisionObject whose world AABB we set ourselves (FCL's own is a loose cube when rotated).
+class Object : public fcl::CollisionObjectd {
+ public:
+  using fcl::CollisionObjectd::CollisionObjectd;
+  void set_aabb(const Vec3& lo, const Vec3& hi) { aabb = fcl::AABBd(lo, hi); }
+};
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Closest point of segment [A, B] to p.
+Vec3 closest_on_segment(const Vec3& A, const Vec3& B, const Vec3& p) {
+  const Vec3 D = B - A;
+  const double dd = D.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp((p - A).dot(D) / dd, 0.0, 1.0) : 0.0;
+  return A + t * D;
+}
+
+}  // namespace
+
+struct FclDetector::Impl {
+  struct Entry {
+    Obstacle::Shape shape;
+    VerticalCylinder cylinder;
+    BoxShape box;
+    double mu = 0.0;
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    std::vector<Eigen::Vector4d> planes;  // mesh face planes in I: (n, d), n.x - d <= 0 inside
+    std::vector<Vec3> corners;            // mesh triangles in I, 3 corners each
+  };
+  Options opt;
+  LinkShape link;
+  std::vector<Entry> obstacles;
+  std::vector<std::unique_ptr<Object>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::shared_ptr<fcl::Capsuled> capsule;
+  std::unique_ptr<Object> query;  // the link being tested
+  std::vector<int> candidates;    // obstacle indices of the current link
+  int last_candidates = 0;
+  long fallbacks = 0;
+
+  static bool collect(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    fcl::CollisionObjectd* obs = o1->getUserData() ? o1 : o2;
+    const auto j = reinterpret_cast<std::intptr_t>(obs->getUserData()) - 1;
+    self->candidates.push_back(static_cast<int>(j));
+    return false;  // keep going
+  }
+
+  void mesh_contact(const LinkPose& P, int i, int j, double margin,
+                    std::vector<ContactPoint>& out);
+};
+
+FclDetector::FclDetector(const Model& model) : FclDetector(model, Options{}) {}
+
+FclDetector::FclDetector(const Model& model, const Options& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.opt = options;
+  m.link = LinkShape{model.L_GS, model.L_SC};
+  const std::size_t nu = model.obstacles.size();
+  m.obstacles.resize(nu);
+  m.objects.reserve(nu);
+  std::vector<fcl::CollisionObjectd*> raw;
+  raw.reserve(nu);
+  for (std::size_t j = 0; j < nu; ++j) {
+    const Obstacle& o = model.obstacles[j];
+    Impl::Entry& e = m.obstacles[j];
+    e.shape = o.shape;
+    e.mu = o.friction;
+    Vec3 lo, hi;
+    switch (o.shape) {
+      case Obstacle::Shape::Cylinder: {
+        e.cylinder = VerticalCylinder{o.center, o.radius};
+        e.geometry = std::make_shared<fcl::Cylinderd>(o.radius, 2.0 * kCylinderHalfHeight);
+        e.tf.translation() = Vec3(o.center.x(), o.center.y(), 0.0);
+        lo = Vec3(o.center.x() - o.radius, o.center.y() - o.radius, -kCylinderHalfHeight);
+        hi = Vec3(o.center.x() + o.radius, o.center.y() + o.radius, kCylinderHalfHeight);
+        break;
+      }
+      case Obstacle::Shape::Box: {
+        e.box = box_shape(o);
+        e.geometry = std::make_shared<fcl::Boxd>(2.0 * e.box.half);
+        e.tf.linear() = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
+        e.tf.translation() = e.box.center;
+        const double ex = std::abs(e.box.cos_yaw) * e.box.half.x() +
+                          std::abs(e.box.sin_yaw) * e.box.half.y();
+        const double ey = std::abs(e.box.sin_yaw) * e.box.half.x() +
+                          std::abs(e.box.cos_yaw) * e.box.half.y();
+        lo = e.box.center - Vec3(ex, ey, e.box.half.z());
+        hi = e.box.center + Vec3(ex, ey, e.box.half.z());
+        break;
+      }
+      case Obstacle::Shape::Mesh: {
+        if (o.mesh_vertices.size() < 4 || o.mesh_triangles.empty())
+          throw std::invalid_argument("FclDetector: mesh obstacle " + std::to_string(j + 1) +
+                                      " has no vertices/triangles (" + o.mesh + ")");
+        auto verts = std::make_shared<std::vector<fcl::Vector3d>>(o.mesh_vertices.begin(),
+                                                                  o.mesh_vertices.end());
+        auto faces = std::make_shared<std::vector<int>>();
+        faces->reserve(4 * o.mesh_triangles.size());
+        for (const Eigen::Vector3i& t : o.mesh_triangles) {
+          for (int k = 0; k < 3; ++k)
+            if (t(k) < 0 || t(k) >= static_cast<int>(verts->size()))
+              throw std::invalid_argument("FclDetector: mesh obstacle " + std::to_string(j + 1) +
+                                          " has a triangle index out of range");
+          faces->insert(faces->end(), {3, t(0), t(1), t(2)});
+        }
+        e.geometry = std::make_shared<fcl::Convexd>(
+            verts, static_cast<int>(o.mesh_triangles.size()), faces);
+        e.tf.linear() = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
+        e.tf.translation() = Vec3(o.center.x(), o.center.y(), 0.0);
+        for (const Eigen::Vector3i& t : o.mesh_triangles) {
+          const Vec3 a = e.tf * o.mesh_vertices[t(0)], b = e.tf * o.mesh_vertices[t(1)],
+                     c = e.tf * o.mesh_vertices[t(2)];
+          const Vec3 nf = (b - a).cross(c - a);
+          if (nf.norm() <= 1e-14) continue;  // degenerate triangle
+          const Vec3 u = nf.normalized();
+          e.planes.emplace_back(u.x(), u.y(), u.z(), u.dot(a));
+          e.corners.insert(e.corners.end(), {a, b, c});
+        }
+        lo = Vec3::Constant(INFINITY);
+        hi = Vec3::Constant(-INFINITY);
+        for (const Vec3& v : o.mesh_vertices) {
+          const Vec3 w = e.tf * v;
+          lo = lo.cwiseMin(w);
+          hi = hi.cwiseMax(w);
+        }
+        break;
+      }
+    }
+    e.geometry->computeLocalAABB();
+    auto obj = std::make_unique<Object>(e.geometry, e.tf);
+    // 2D broad phase: every AABB is flattened to z = 0 (see the header): with the tall cylinders'
+    // z extent the top-down tree splits along z, where all obstacles are alike, and degenerates
+    // to a list (measured: cost linear in the number of obstacles).
+    lo.z() = hi.z() = 0.0;
+    obj->set_aabb(lo, hi);
+    obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(j + 1)));
+    raw.push_back(obj.get());
+    m.objects.push_back(std::move(obj));
+  }
+  if (!raw.empty()) m.manager.registerObjects(raw);
+  m.manager.setup();
+  m.capsule = std::make_shared<fcl::Capsuled>(model.L_SC, 2.0 * model.L_GS);
+  m.capsule->computeLocalAABB();
+  m.query = std::make_unique<Object>(m.capsule);
+  m.candidates.reserve(nu);
+}
+
+FclDetector::~FclDetector() = default;
+
+int FclDetector::last_candidate_count() const { return impl_->last_candidates; }
+long FclDetector::fallback_count() const { return impl_->fallbacks; }
+
+void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double margin,
+                                     std::vector<ContactPoint>& out) {
+  const Entry& e = obstacles[j];
+  fcl::Transform3d tf_link = fcl::Transform3d::Identity();
+  tf_link.linear() = P.R;
+  tf_link.translation() = P.r_G;
+  const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
+
+  fcl::DistanceRequestd req(true, false, 0.0, 0.0, opt.gjk_tolerance, fcl::GST_LIBCCD);
+  fcl::DistanceResultd res;
+  fcl::distance(capsule.get(), tf_link, e.geometry.get(), e.tf, req, res);
+  double g = res.min_distance;
+  if (g > margin) return;  // GJK distance is accurate to ~gjk_tolerance
+
+  Vec3 p_obs = res.nearest_points[1];
+  Vec3 x = closest_on_segment(A, B, p_obs);
+  Vec3 dx = x - p_obs;
+  double len = dx.norm();
+  Vec3 n;
+  // Unsigned result trusted when well apart and self-consistent: |x - p_obs| - L_SC = g.
+  const bool ok = g > opt.touch_tolerance && std::abs(len - link.L_SC - g) <= 1e-6 + 1e-3 * g;
+  if (ok) {
+    n = dx / len;
+  } else {
+    // FCL's libccd signed distance (EPA) aborts on an assert for some Convex penetrations, so the
+    // fallback is geometric: the exact signed distance sd of a point to the convex mesh (inside:
+    // max over the face planes; outside: min over the triangles of the point-triangle distance)
+    // is convex, so g = min over the link axis of sd - L_SC (golden section, as for boxes).
+    ++fallbacks;
+    auto phi = [&](const Vec3& p, Vec3* grad) {
+      double best = -INFINITY;
+      for (const Eigen::Vector4d& pl : e.planes) {
+        const double v = pl.head<3>().dot(p) - pl(3);
+        if (v > best) {
+          best = v;
+          if (grad) *grad = pl.head<3>();
+        }
+      }
+      if (best <= 0.0) return best;  // inside (or on the surface): the nearest face
+      double d2 = INFINITY;
+      Vec3 q = p;
+      for (std::size_t k = 0; k + 2 < e.corners.size(); k += 3) {
+        const Vec3 cq = closest_on_triangle(p, e.corners[k], e.corners[k + 1], e.corners[k + 2]);
+        const double dd = (p - cq).squaredNorm();
+        if (dd < d2) {
+          d2 = dd;
+          q = cq;
+        }
+      }
+      const double dist = std::sqrt(d2);
+      if (grad && dist > 0.0) *grad = (p - q) / dist;
+      return dist;
+    };
+    const Vec3 D = B - A;
+    auto f = [&](double t) { return phi(A + t * D, nullptr); };
+    const double t = minimize_convex_unit(f, kBoxIterations);
+    x = A + t * D;
+    g = phi(x, &n) - link.L_SC;
+    if (g > margin) return;
+  }
+  ContactPoint c;
+  c.link = i;
+  c.target = j;
+  c.mu = e.mu;
+  c.g = g;
+  c.w_N = point_force_direction(P, x, n);
+  set_contact_frame(P, x - link.L_SC * n, n, c);
+  out.push_back(c);
+}
+
+void FclDetector::detect(const Model& model, const LinkPose* poses, double margin,
+                         std::vector<ContactPoint>& out) {
+  Impl& m = *impl_;
+  m.last_candidates = 0;
+  const double r = m.link.L_SC + std::max(margin, 0.0);
+  for (int i = 0; i < model.n; ++i) {
+    const LinkPose& P = poses[i];
+    const Vec3 A = P.r_G - m.link.L_GS * P.e_z, B = P.r_G + m.link.L_GS * P.e_z;
+    m.query->setTransform(P.R, P.r_G);
+    Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
+    lo.z() = hi.z() = 0.0;  // 2D broad phase
+    m.query->set_aabb(lo, hi);
+    m.candidates.clear();
+    m.manager.collide(m.query.get(), &m, &Impl::collect);
+    std::sort(m.candidates.begin(), m.candidates.end());
+    m.last_candidates += static_cast<int>(m.candidates.size());
+    for (const int j : m.candidates) {
+      const Impl::Entry& e = m.obstacles[j];
+      switch (e.shape) {
+        case Obstacle::Shape::Cylinder: {
+          const ContactPoint c = cylinder_contact(P, m.link, e.cylinder, i, j, e.mu);
+          if (c.g <= margin) out.push_back(c);
+          break;
+        }
+        case Obstacle::Shape::Box: {
+          const ContactPoint c = box_contact(P, m.link, e.box, i, j, e.mu);
+          if (c.g <= margin) out.push_back(c);
+          break;
+        }
+        case Obstacle::Shape::Mesh:
+          m.mesh_contact(P, i, j, margin, out);
+          break;
+      }
+    }
+  }
+}
+
+}  // namespace snake::geometry
