@@ -26,6 +26,14 @@ struct SceneLoad {
 
 /// Reads and validates a scene file. Every field has the paper's value as default except
 /// `obstacles` (none) and `start` (origin, heading 0, at rest). Unknown fields are errors.
+/// `ground` absent or null means no ground at all (contract); `ground: {}` is the paper's
+/// ground (friction 0.05). *_deg keys are converted to radians. Mesh obstacles are loaded
+/// (relative paths against the scene file's folder) into Obstacle::mesh_vertices/triangles.
+/// Every problem found is reported, not only the first; file-level problems have no field:
+/// "<file>: cannot open file", "<file>: empty file",
+/// "<file>: line L, column C: invalid JSON: <parser message>",
+/// "<file>: the scene must be a JSON object". A snake starting below the ground or inside an
+/// obstacle is an error ("snake.start.height: ...", "obstacles[J].center: ...", J 0-based).
 SceneLoad load_scene(const std::string& path);
 /// The same from text; `name` is used in messages, `base_dir` resolves relative mesh paths.
 SceneLoad parse_scene(const std::string& text, const std::string& name,

@@ -1,0 +1,91 @@
+// Triangle meshes through assimp: every mesh of the file, node transforms applied, one TriMesh.
+#include "io/mesh.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+namespace snake::io {
+namespace {
+
+// Appends the meshes of `node` and its children, with `parent` the accumulated transform.
+void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
+                 double scale, TriMesh& out) {
+  const aiMatrix4x4 T = parent * node.mTransformation;
+  // Normals transform with the inverse transpose of the linear part.
+  aiMatrix3x3 N(T);
+  N.Inverse().Transpose();
+  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
+    const int base = static_cast<int>(out.vertices.size());
+    const bool normals = mesh.HasNormals();
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = T * mesh.mVertices[v];
+      out.vertices.emplace_back(scale * p.x, scale * p.y, scale * p.z);
+      if (normals) {
+        aiVector3D n = N * mesh.mNormals[v];
+        const double len = n.Length();
+        out.normals.emplace_back(len > 0 ? Eigen::Vector3d(n.x / len, n.y / len, n.z / len)
+                                         : Eigen::Vector3d::UnitZ());
+      }
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines survive aiProcess_Triangulate
+      out.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                                 base + static_cast<int>(face.mIndices[1]),
+                                 base + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c)
+    append_node(scene, *node.mChildren[c], T, scale, out);
+}
+
+}  // namespace
+
+bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string& error) {
+  out = TriMesh{};
+  error.clear();
+  if (!std::isfinite(scale) || scale <= 0.0) {
+    error = "mesh scale must be > 0 for \"" + path + "\"";
+    return false;
+  }
+  std::error_code ec;
+  // assimp would report a directory or a missing file less clearly.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    error = "Unable to open file \"" + path + "\"";
+    return false;
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals);
+  if (scene == nullptr || scene->mRootNode == nullptr ||
+      (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
+    error = importer.GetErrorString();
+    if (error.empty()) error = "cannot read mesh";
+    // Every message names the file, whatever assimp said.
+    if (error.find(path) == std::string::npos) error = "\"" + path + "\": " + error;
+    return false;
+  }
+  append_node(*scene, *scene->mRootNode, aiMatrix4x4(), scale, out);
+  if (out.normals.size() != out.vertices.size()) out.normals.clear();
+  for (const Eigen::Vector3d& v : out.vertices) {
+    if (!v.allFinite()) {
+      out = TriMesh{};
+      error = "\"" + path + "\": mesh has a non-finite vertex";
+      return false;
+    }
+  }
+  if (out.triangles.empty()) {
+    out = TriMesh{};
+    error = "\"" + path + "\": mesh has no triangles";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace snake::io

@@ -1,0 +1,588 @@
+// Scene files (../shared/contract.md) read with nlohmann::json into Model, Options, StartParams.
+//
+// Every problem becomes one line "<file>: <field>: <message>" and reading goes on, so one run
+// reports all of them. File-level problems have no field: "<file>: cannot open file",
+// "<file>: empty file", "<file>: line L, column C: invalid JSON: ...".
+#include "io/scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "io/mesh.hpp"
+
+namespace snake::io {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+class Errors {
+ public:
+  Errors(std::string file, std::vector<std::string>& out) : file_(std::move(file)), out_(out) {}
+  void add(const std::string& field, const std::string& message) {
+    out_.push_back(file_ + ": " + field + ": " + message);
+  }
+  void add_file(const std::string& message) { out_.push_back(file_ + ": " + message); }
+  size_t count() const { return out_.size(); }
+
+ private:
+  std::string file_;
+  std::vector<std::string>& out_;
+};
+
+enum class Bound { Any, Positive, NonNegative };
+
+// Reads one JSON object of the scene. Each getter marks its key as known and returns true
+// when the key was absent (the default stays) or held a valid value; finish() reports the
+// keys nobody asked for. A reader of an absent section (obj == nullptr) reads defaults only.
+class ObjectReader {
+ public:
+  ObjectReader(const json* obj, std::string path, Errors& err)
+      : obj_(obj), path_(std::move(path)), err_(err) {}
+
+  std::string field(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const std::string& path() const { return path_; }
+
+  // The value of `key`, or nullptr when absent; marks the key as known.
+  const json* get(const std::string& key) {
+    known_.insert(key);
+    if (obj_ == nullptr) return nullptr;
+    auto it = obj_->find(key);
+    return it == obj_->end() ? nullptr : &*it;
+  }
+
+  bool number(const std::string& key, double& out, Bound bound, double factor = 1.0) {
+    const json* v = get(key);
+    if (v == nullptr) return true;
+    if (!v->is_number()) return fail(key, "must be a number");
+    const double x = v->get<double>();
+    if (!std::isfinite(x)) return fail(key, "must be a finite number");
+    if (bound == Bound::Positive && !(x > 0.0)) return fail(key, "must be > 0");
+    if (bound == Bound::NonNegative && !(x >= 0.0)) return fail(key, "must be >= 0");
+    out = x * factor;
+    return true;
+  }
+
+  bool integer(const std::string& key, int& out, int min) {
+    const json* v = get(key);
+    if (v == nullptr) return true;
+    if (!v->is_number()) return fail(key, "must be an integer");
+    double x = 0.0;
+    if (v->is_number_unsigned()) {
+      const std::uint64_t u = v->get<std::uint64_t>();
+      x = u > static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+              ? static_cast<double>(std::numeric_limits<int>::max()) + 1.0
+              : static_cast<double>(u);
+    } else if (v->is_number_integer()) {
+      x = static_cast<double>(v->get<std::int64_t>());
+    } else {
+      x = v->get<double>();
+      if (!std::isfinite(x) || x != std::floor(x)) return fail(key, "must be an integer");
+    }
+    if (x < min) return fail(key, "must be >= " + std::to_string(min));
+    if (x > std::numeric_limits<int>::max())
+      return fail(key, "must be <= " + std::to_string(std::numeric_limits<int>::max()));
+    out = static_cast<int>(x);
+    return true;
+  }
+
+  bool boolean(const std::string& key, bool& out) {
+    const json* v = get(key);
+    if (v == nullptr) return true;
+    if (!v->is_boolean()) return fail(key, "must be true or false");
+    out = v->get<bool>();
+    return true;
+  }
+
+  // A string member; `present` tells whether it was there.
+  bool string(const std::string& key, std::string& out, bool* present = nullptr) {
+    const json* v = get(key);
+    if (present != nullptr) *present = v != nullptr;
+    if (v == nullptr) return true;
+    if (!v->is_string()) return fail(key, "must be a string");
+    out = v->get<std::string>();
+    return true;
+  }
+
+  template <int N>
+  bool vector(const std::string& key, Eigen::Matrix<double, N, 1>& out) {
+    const json* v = get(key);
+    if (v == nullptr) return true;
+    const std::string what = "must be an array of " + std::to_string(N) + " numbers";
+    if (!v->is_array() || v->size() != N) return fail(key, what);
+    Eigen::Matrix<double, N, 1> x;
+    for (int k = 0; k < N; ++k) {
+      const json& e = (*v)[static_cast<size_t>(k)];
+      if (!e.is_number()) return fail(key, what);
+      x[k] = e.get<double>();
+      if (!std::isfinite(x[k])) return fail(key, "must contain finite numbers only");
+    }
+    out = x;
+    return true;
+  }
+
+  // A nested object: absent gives a reader of defaults; anything but an object is an error.
+  ObjectReader object(const std::string& key, bool* ok = nullptr) {
+    const json* v = get(key);
+    if (ok != nullptr) *ok = true;
+    if (v != nullptr && !v->is_object()) {
+      err_.add(field(key), "must be an object");
+      if (ok != nullptr) *ok = false;
+      v = nullptr;
+    }
+    return ObjectReader(v, field(key), err_);
+  }
+
+  bool fail(const std::string& key, const std::string& message) {
+    err_.add(field(key), message);
+    return false;
+  }
+
+  void finish() const {
+    if (obj_ == nullptr) return;
+    for (auto it = obj_->begin(); it != obj_->end(); ++it)
+      if (known_.count(it.key()) == 0) err_.add(field(it.key()), "unknown field");
+  }
+
+ private:
+  const json* obj_;
+  std::string path_;
+  Errors& err_;
+  std::set<std::string> known_;
+};
+
+// ---- 2D geometry for the "snake starts inside an obstacle" check -------------------------
+
+using V2 = Eigen::Vector2d;
+
+double cross(const V2& a, const V2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double point_segment_distance(const V2& p, const V2& a, const V2& b) {
+  const V2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+bool segments_intersect(const V2& a, const V2& b, const V2& c, const V2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  return ((d1 > 0) != (d2 > 0) && d1 != 0 && d2 != 0) &&
+         ((d3 > 0) != (d4 > 0) && d3 != 0 && d4 != 0);
+}
+
+double segment_segment_distance(const V2& a, const V2& b, const V2& c, const V2& d) {
+  if (segments_intersect(a, b, c, d)) return 0.0;
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+}
+
+// Inside (or on) a convex polygon of either orientation with non-zero area.
+bool inside_convex(const V2& p, const std::vector<V2>& poly) {
+  bool pos = false, neg = false;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const double c = cross(poly[(k + 1) % poly.size()] - poly[k], p - poly[k]);
+    pos = pos || c > 0;
+    neg = neg || c < 0;
+  }
+  return !(pos && neg);
+}
+
+// Distance from segment ab to a filled convex polygon (0 when they overlap).
+double segment_polygon_distance(const V2& a, const V2& b, const std::vector<V2>& poly) {
+  double area2 = 0.0;
+  for (size_t k = 0; k < poly.size(); ++k) area2 += cross(poly[k], poly[(k + 1) % poly.size()]);
+  if (std::abs(area2) > 1e-18 && (inside_convex(a, poly) || inside_convex(b, poly))) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < poly.size(); ++k)
+    d = std::min(d, segment_segment_distance(a, b, poly[k], poly[(k + 1) % poly.size()]));
+  return d;
+}
+
+V2 rotate(double yaw, const V2& v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return V2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
+// Distance in the ground plane from the segment ab to obstacle `ob`'s footprint, or +inf when
+// the obstacle cannot touch a snake lying in the height band [z_lo, z_hi].
+// Cylinders are infinitely tall (paper, section II-A) and boxes are treated as vertical prisms
+// of unlimited height (conservative). Meshes: exact footprint of all triangles, skipped when
+// the mesh's z range misses the band.
+double footprint_distance(const Obstacle& ob, const V2& a, const V2& b, double z_lo,
+                          double z_hi) {
+  switch (ob.shape) {
+    case Obstacle::Shape::Cylinder:
+      return std::max(0.0, point_segment_distance(ob.center, a, b) - ob.radius);
+    case Obstacle::Shape::Box: {
+      const V2 h = 0.5 * ob.size.head<2>();
+      std::vector<V2> poly;
+      for (const V2& c : {V2(-h.x(), -h.y()), V2(h.x(), -h.y()), V2(h.x(), h.y()), V2(-h.x(), h.y())})
+        poly.push_back(ob.center + rotate(ob.yaw, c));
+      return segment_polygon_distance(a, b, poly);
+    }
+    case Obstacle::Shape::Mesh: {
+      double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+      for (const Eigen::Vector3d& v : ob.mesh_vertices) {
+        zmin = std::min(zmin, v.z());
+        zmax = std::max(zmax, v.z());
+      }
+      if (zmax < z_lo || zmin > z_hi) return std::numeric_limits<double>::infinity();
+      double d = std::numeric_limits<double>::infinity();
+      std::vector<V2> tri(3);
+      for (const Eigen::Vector3i& t : ob.mesh_triangles) {
+        for (int k = 0; k < 3; ++k)
+          tri[static_cast<size_t>(k)] =
+              ob.center + rotate(ob.yaw, ob.mesh_vertices[static_cast<size_t>(t[k])].head<2>());
+        d = std::min(d, segment_polygon_distance(a, b, tri));
+        if (d == 0.0) break;
+      }
+      return d;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// ---- sections ----------------------------------------------------------------------------
+
+std::string in_quotes(const std::string& s) { return "\"" + s + "\""; }
+
+// Reads obstacles[j] into `ob`; returns whether it is valid (every field read without error).
+bool read_obstacle(const json& value, const std::string& path, const std::string& base_dir,
+                   Errors& err, Obstacle& ob) {
+  if (!value.is_object()) {
+    err.add(path, "must be an object");
+    return false;
+  }
+  ObjectReader r(&value, path, err);
+  bool ok = true;
+  std::string shape = "cylinder";  // the paper's obstacles; "shape" may be omitted
+  if (!r.string("shape", shape)) return false;
+  if (shape == "cylinder") {
+    ob.shape = Obstacle::Shape::Cylinder;
+  } else if (shape == "box") {
+    ob.shape = Obstacle::Shape::Box;
+  } else if (shape == "mesh") {
+    ob.shape = Obstacle::Shape::Mesh;
+  } else {
+    r.fail("shape", "unknown shape " + in_quotes(shape) + " (expected cylinder, box, mesh)");
+    return false;  // its other fields mean nothing without a shape
+  }
+  auto require = [&](const std::string& key) {
+    if (value.contains(key)) return true;
+    r.fail(key, "required field missing");
+    return false;
+  };
+  ok = require("center") && ok;
+  ok = r.vector<2>("center", ob.center) && ok;
+  ok = r.number("friction", ob.friction, Bound::NonNegative) && ok;
+  if (ob.shape == Obstacle::Shape::Cylinder) {
+    ok = require("radius") && ok;
+    ok = r.number("radius", ob.radius, Bound::Positive) && ok;
+  } else if (ob.shape == Obstacle::Shape::Box) {
+    ok = require("size") && ok;
+    if (r.vector<3>("size", ob.size)) {
+      if (!(ob.size.array() > 0.0).all()) ok = r.fail("size", "every extent must be > 0") && ok;
+    } else {
+      ok = false;
+    }
+    ok = r.number("yaw_deg", ob.yaw, Bound::Any, kDegToRad) && ok;
+  } else {
+    ok = r.number("yaw_deg", ob.yaw, Bound::Any, kDegToRad) && ok;
+    const bool scale_ok = r.number("scale", ob.scale, Bound::Positive);
+    ok = scale_ok && ok;
+    std::string file;
+    bool present = false;
+    const bool file_ok = r.string("file", file, &present);
+    if (!present) {
+      ok = r.fail("file", "required field missing") && ok;
+    } else if (!file_ok) {
+      ok = false;
+    } else if (file.empty()) {
+      ok = r.fail("file", "must not be empty") && ok;
+    } else if (scale_ok) {
+      fs::path p(file);
+      if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
+      std::error_code ec;
+      fs::path abs = fs::absolute(p, ec);
+      ob.mesh = (ec ? p : abs).lexically_normal().string();
+      TriMesh mesh;
+      std::string message;
+      if (!fs::is_regular_file(ob.mesh, ec)) {
+        ok = r.fail("file", "Unable to open file " + in_quotes(file)) && ok;
+      } else if (!load_mesh(ob.mesh, ob.scale, mesh, message)) {
+        ok = r.fail("file", message) && ok;
+      } else {
+        ob.mesh_vertices = std::move(mesh.vertices);
+        ob.mesh_triangles = std::move(mesh.triangles);
+      }
+    }
+  }
+  const size_t before = err.count();
+  r.finish();
+  return ok && err.count() == before;
+}
+
+// The snake of the contract's `start`: straight along the heading, link i (0-based, link n-1
+// the head) centred at position + (i - (n-1)/2) L heading. Reports every obstacle whose
+// footprint comes closer than L_SC to some link's axis segment (S_R to S_F).
+void check_start_overlap(const Model& model, const StartParams& start,
+                         const std::vector<bool>& valid, Errors& err) {
+  const V2 h(std::cos(start.heading), std::sin(start.heading));
+  const double z_lo = start.height, z_hi = start.height + 2.0 * model.L_SC;
+  for (size_t j = 0; j < model.obstacles.size(); ++j) {
+    if (!valid[j]) continue;
+    for (int i = 0; i < model.n; ++i) {
+      const V2 c = start.position + (i - 0.5 * (model.n - 1)) * model.L * h;
+      const V2 a = c - model.L_GS * h, b = c + model.L_GS * h;
+      if (footprint_distance(model.obstacles[j], a, b, z_lo, z_hi) < model.L_SC) {
+        err.add("obstacles[" + std::to_string(j) + "].center",
+                "snake starts inside this obstacle");
+        break;
+      }
+    }
+  }
+}
+
+void read_scene(const json& root, const std::string& base_dir, Errors& err, Scene& scene) {
+  Model& model = scene.model;
+  Options& opt = scene.options;
+  StartParams& start = scene.start;
+  ObjectReader top(&root, "", err);
+
+  // Optional free text describing the scene (beyond the contract; ignored).
+  std::string description;
+  top.string("description", description);
+
+  // snake: geometry and inertia of the (uniform) links, and where it starts.
+  bool geometry_ok = true;
+  {
+    ObjectReader s = top.object("snake", &geometry_ok);
+    geometry_ok = s.integer("links", model.n, 1) && geometry_ok;
+    geometry_ok = s.number("link_length", model.L, Bound::Positive) && geometry_ok;
+    geometry_ok = s.number("radius", model.L_SC, Bound::Positive) && geometry_ok;
+    geometry_ok = s.number("half_length", model.L_GS, Bound::NonNegative) && geometry_ok;
+    s.number("mass", model.m, Bound::Positive);
+    s.number("inertia_transverse", model.Theta1, Bound::Positive);
+    s.number("inertia_axial", model.Theta3, Bound::Positive);
+    bool start_ok = true;
+    ObjectReader st = s.object("start", &start_ok);
+    geometry_ok = start_ok && geometry_ok;
+    geometry_ok = st.vector<2>("position", start.position) && geometry_ok;
+    geometry_ok = st.number("heading_deg", start.heading, Bound::Any, kDegToRad) && geometry_ok;
+    geometry_ok = st.number("height", start.height, Bound::Any) && geometry_ok;
+    st.vector<3>("velocity", start.velocity);
+    st.finish();
+    s.finish();
+  }
+
+  // control: PD gains of eqs. (61)-(62).
+  {
+    ObjectReader c = top.object("control");
+    c.number("kp_h", model.control.K_hp, Bound::NonNegative);
+    c.number("kd_h", model.control.K_hd, Bound::NonNegative);
+    c.number("kp_v", model.control.K_vp, Bound::NonNegative);
+    c.number("kd_v", model.control.K_vd, Bound::NonNegative);
+    c.finish();
+  }
+
+  // gait: eq. (63).
+  {
+    ObjectReader g = top.object("gait");
+    std::string type;
+    bool present = false;
+    if (g.string("type", type, &present) && present) {
+      if (type == "lateral_undulation") {
+        model.gait.type = GaitParams::Type::LateralUndulation;
+      } else if (type == "none") {
+        model.gait.type = GaitParams::Type::None;
+      } else {
+        g.fail("type", "unknown gait type " + in_quotes(type) + " (expected lateral_undulation, none)");
+      }
+    }
+    g.number("amplitude_deg", model.gait.A_h, Bound::Any, kDegToRad);
+    g.number("frequency_deg_per_s", model.gait.omega_h, Bound::Any, kDegToRad);
+    g.number("phase_offset_deg", model.gait.delta_h, Bound::Any, kDegToRad);
+    g.number("direction_deg", model.gait.psi_h, Bound::Any, kDegToRad);
+    g.number("ramp_time", model.gait.ramp_time, Bound::NonNegative);
+    g.finish();
+  }
+
+  // ground: the contract says "omit it (or null) for no ground", so an absent or null
+  // `ground` means no ground plane at all; an object means the plane z = 0 with friction
+  // mu_T (default the paper's 0.05). This is the one field whose absence is not the paper's.
+  {
+    const json* gv = top.get("ground");
+    model.has_ground = gv != nullptr && !gv->is_null();
+    if (gv != nullptr && !gv->is_null() && !gv->is_object()) {
+      err.add("ground", "must be an object or null");
+      model.has_ground = false;
+    } else if (model.has_ground) {
+      ObjectReader g(gv, "ground", err);
+      g.number("friction", model.mu_T, Bound::NonNegative);
+      g.finish();
+    }
+  }
+
+  // simulation: time span, output rate, gravity and stepper extras.
+  {
+    ObjectReader s = top.object("simulation");
+    const bool duration_ok = s.number("duration", opt.duration, Bound::Positive);
+    const bool dt_ok = s.number("dt", opt.dt, Bound::Positive);
+    if (duration_ok && dt_ok && opt.dt > opt.duration)
+      s.fail("dt", "must be <= simulation.duration");
+    s.number("sample_rate", opt.sample_rate, Bound::Positive);
+    s.vector<3>("gravity", model.gravity);
+    s.number("activation_tol", opt.activation_tol, Bound::NonNegative);
+    s.boolean("joint_projection", opt.joint_projection);
+    s.integer("joint_projection_iterations", opt.joint_projection_iterations, 0);
+    s.number("obstacle_margin", opt.obstacle_margin, Bound::NonNegative);
+    s.number("stick_velocity", opt.stick_velocity, Bound::Positive);
+    s.number("impact_velocity", opt.impact_velocity, Bound::Positive);
+    s.integer("stop_unconverged_steps", opt.stop_unconverged_steps, 1);
+    s.number("stop_joint_gap", opt.stop_joint_gap, Bound::Positive);
+    s.number("stop_penetration", opt.stop_penetration, Bound::Positive);
+    s.finish();
+  }
+
+  // solver: prox parameters and iteration limits of section VI.
+  {
+    ObjectReader s = top.object("solver");
+    s.number("r_N", opt.r_N, Bound::Positive);
+    s.number("r_H", opt.r_H, Bound::Positive);
+    s.number("r_T", opt.r_T, Bound::Positive);
+    s.number("tolerance", opt.tolerance, Bound::Positive);
+    s.integer("max_iterations", opt.max_iterations, 1);
+    s.integer("max_fallback_iterations", opt.max_fallback_iterations, 0);
+    std::string point;
+    bool present = false;
+    if (s.string("friction_point", point, &present) && present) {
+      if (point == "sphere_centre") {
+        opt.friction_point = FrictionPoint::SphereCentre;
+      } else if (point == "contact_point") {
+        opt.friction_point = FrictionPoint::ContactPoint;
+      } else {
+        s.fail("friction_point", "unknown friction point " + in_quotes(point) +
+                                     " (expected sphere_centre, contact_point)");
+      }
+    }
+    s.finish();
+  }
+
+  // obstacles: default none.
+  std::vector<bool> valid;
+  if (const json* ov = top.get("obstacles"); ov != nullptr && !ov->is_null()) {
+    if (!ov->is_array()) {
+      err.add("obstacles", "must be an array");
+    } else {
+      // Invalid obstacles stay in the list (flagged), so index j is the file's index.
+      model.obstacles.resize(ov->size());
+      for (size_t j = 0; j < ov->size(); ++j)
+        valid.push_back(read_obstacle((*ov)[j], "obstacles[" + std::to_string(j) + "]",
+                                      base_dir, err, model.obstacles[j]));
+    }
+  }
+  top.finish();
+
+  if (geometry_ok && model.has_ground && start.height < 0.0)
+    err.add("snake.start.height", "snake starts below the ground");
+  if (geometry_ok) check_start_overlap(model, start, valid, err);
+}
+
+// Line and column (1-based) of a 0-based byte offset into text.
+std::string line_column(const std::string& text, size_t offset) {
+  offset = std::min(offset, text.size());
+  size_t line = 1, column = 1;
+  for (size_t k = 0; k < offset; ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// nlohmann's message without its "[json.exception...] parse error at line L, column C: ".
+std::string parse_message(const std::string& what) {
+  size_t p = what.find("parse error");
+  if (p != std::string::npos) {
+    const size_t colon = what.find(": ", p);
+    if (colon != std::string::npos) return what.substr(colon + 2);
+  }
+  p = what.find("] ");
+  return p == std::string::npos ? what : what.substr(p + 2);
+}
+
+}  // namespace
+
+SceneLoad parse_scene(const std::string& text, const std::string& name,
+                      const std::string& base_dir) {
+  SceneLoad result;
+  Errors err(name, result.errors);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    err.add_file("empty file");
+    return result;
+  }
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // e.byte counts the characters read, the offending one included.
+    err.add_file(line_column(text, e.byte > 0 ? e.byte - 1 : 0) +
+                 ": invalid JSON: " + parse_message(e.what()));
+    return result;
+  } catch (const json::exception& e) {
+    // Number overflow (e.g. 1e400): nlohmann quotes the literal; locate it for the user.
+    std::string message = parse_message(e.what());
+    const size_t q1 = message.find('\''), q2 = message.rfind('\'');
+    size_t at = std::string::npos;
+    if (q1 != std::string::npos && q2 > q1) at = text.find(message.substr(q1 + 1, q2 - q1 - 1));
+    err.add_file((at == std::string::npos ? std::string() : line_column(text, at) + ": ") +
+                 "invalid JSON: " + message);
+    return result;
+  }
+  if (!root.is_object()) {
+    err.add_file("the scene must be a JSON object");
+    return result;
+  }
+  result.scene.path = name;
+  read_scene(root, base_dir, err, result.scene);
+  result.ok = result.errors.empty();
+  return result;
+}
+
+SceneLoad load_scene(const std::string& path) {
+  std::error_code ec;
+  std::ifstream in;
+  if (!fs::is_directory(path, ec)) in.open(path, std::ios::binary);
+  if (!in.is_open() || !in) {
+    SceneLoad result;
+    result.errors.push_back(path + ": cannot open file");
+    return result;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    SceneLoad result;
+    result.errors.push_back(path + ": cannot read file");
+    return result;
+  }
+  return parse_scene(text.str(), path, fs::path(path).parent_path().string());
+}
+
+}  // namespace snake::io

@@ -1,0 +1,540 @@
+// io/scene: defaults, unit conversion, the contract's example, the shipped scenes, and a table
+// of bad scenes each with the exact error line it must produce.
+#include "io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using snake::io::parse_scene;
+using snake::io::SceneLoad;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+SceneLoad parse(const std::string& text, const std::string& base_dir = ".") {
+  return parse_scene(text, "scene.json", base_dir);
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const std::string& l : lines) s += "  " + l + "\n";
+  return s;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() /
+           ("snakesim_scene_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name, std::ios::binary) << text;
+    return (path / name).string();
+  }
+};
+
+const char* kCubeObj =
+    "v -0.1 -0.1 0\nv 0.1 -0.1 0\nv 0.1 0.1 0\nv -0.1 0.1 0\n"
+    "v -0.1 -0.1 0.2\nv 0.1 -0.1 0.2\nv 0.1 0.1 0.2\nv -0.1 0.1 0.2\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+// The example of ../shared/contract.md, verbatim.
+const char* kContractExample = R"({
+  "snake": {
+    "links": 11, "link_length": 0.269, "radius": 0.0795, "half_length": 0.1016,
+    "mass": 7.0, "inertia_transverse": 0.0450, "inertia_axial": 0.0055,
+    "start": { "position": [0.0, 0.0], "heading_deg": 0.0, "height": 0.0,
+               "velocity": [0.0, 0.0, 0.0] }
+  },
+  "control": { "kp_h": 400, "kd_h": 20, "kp_v": 200, "kd_v": 10 },
+  "gait": { "type": "lateral_undulation", "amplitude_deg": 30, "frequency_deg_per_s": 60,
+            "phase_offset_deg": 50, "direction_deg": 0 },
+  "ground": { "friction": 0.05 },
+  "obstacles": [ { "shape": "cylinder", "center": [1.0, 0.35], "radius": 0.2 } ],
+  "simulation": { "duration": 20.0, "dt": 0.001, "sample_rate": 100,
+                  "gravity": [0.0, 0.0, -9.81] },
+  "solver": { "r_N": 2.0, "r_H": 2.0, "r_T": 0.5, "tolerance": 1e-10, "max_iterations": 100 }
+})";
+
+// ---- defaults and conversions -----------------------------------------------------------
+
+TEST(SceneLoad, EmptyObjectGivesThePapersValues) {
+  const SceneLoad r = parse("{}");
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const snake::Model& m = r.scene.model;
+  EXPECT_EQ(m.n, 11);
+  EXPECT_DOUBLE_EQ(m.L, 0.269);
+  EXPECT_DOUBLE_EQ(m.L_SC, 0.0795);
+  EXPECT_DOUBLE_EQ(m.L_GS, 0.1016);
+  EXPECT_DOUBLE_EQ(m.m, 7.0);
+  EXPECT_DOUBLE_EQ(m.Theta1, 0.0450);
+  EXPECT_DOUBLE_EQ(m.Theta3, 0.0055);
+  EXPECT_DOUBLE_EQ(m.control.K_hp, 400.0);
+  EXPECT_DOUBLE_EQ(m.control.K_hd, 20.0);
+  EXPECT_DOUBLE_EQ(m.control.K_vp, 200.0);
+  EXPECT_DOUBLE_EQ(m.control.K_vd, 10.0);
+  EXPECT_EQ(m.gait.type, snake::GaitParams::Type::LateralUndulation);
+  EXPECT_DOUBLE_EQ(m.gait.A_h, 30.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.omega_h, 60.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.delta_h, 50.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.psi_h, 0.0);
+  EXPECT_DOUBLE_EQ(m.gait.ramp_time, 0.0);
+  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_FALSE(m.has_ground);  // contract: an omitted ground means no ground
+  EXPECT_TRUE(m.obstacles.empty());
+  EXPECT_EQ(m.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
+  const snake::Options& o = r.scene.options;
+  EXPECT_DOUBLE_EQ(o.duration, 20.0);
+  EXPECT_DOUBLE_EQ(o.dt, 1e-3);
+  EXPECT_DOUBLE_EQ(o.sample_rate, 100.0);
+  EXPECT_DOUBLE_EQ(o.r_N, 2.0);
+  EXPECT_DOUBLE_EQ(o.r_H, 2.0);
+  EXPECT_DOUBLE_EQ(o.r_T, 0.5);
+  EXPECT_DOUBLE_EQ(o.tolerance, 1e-10);
+  EXPECT_EQ(o.max_iterations, 100);
+  const snake::Options defaults;
+  EXPECT_EQ(o.max_fallback_iterations, defaults.max_fallback_iterations);
+  EXPECT_EQ(o.activation_tol, defaults.activation_tol);
+  EXPECT_EQ(o.obstacle_margin, defaults.obstacle_margin);
+  EXPECT_EQ(o.joint_projection, defaults.joint_projection);
+  EXPECT_EQ(o.friction_point, snake::FrictionPoint::SphereCentre);
+  const snake::StartParams& s = r.scene.start;
+  EXPECT_EQ(s.position, Eigen::Vector2d::Zero());
+  EXPECT_EQ(s.heading, 0.0);
+  EXPECT_EQ(s.height, 0.0);
+  EXPECT_EQ(s.velocity, Eigen::Vector3d::Zero());
+}
+
+TEST(SceneLoad, GroundAbsentNullOrObject) {
+  EXPECT_FALSE(parse("{}").scene.model.has_ground);
+  const SceneLoad null_ground = parse(R"({"ground": null})");
+  ASSERT_TRUE(null_ground.ok) << joined(null_ground.errors);
+  EXPECT_FALSE(null_ground.scene.model.has_ground);
+  const SceneLoad empty_ground = parse(R"({"ground": {}})");
+  ASSERT_TRUE(empty_ground.ok) << joined(empty_ground.errors);
+  EXPECT_TRUE(empty_ground.scene.model.has_ground);
+  EXPECT_DOUBLE_EQ(empty_ground.scene.model.mu_T, 0.05);
+  const SceneLoad rough = parse(R"({"ground": {"friction": 0.3}})");
+  ASSERT_TRUE(rough.ok) << joined(rough.errors);
+  EXPECT_TRUE(rough.scene.model.has_ground);
+  EXPECT_DOUBLE_EQ(rough.scene.model.mu_T, 0.3);
+}
+
+TEST(SceneLoad, DegreesBecomeRadians) {
+  const SceneLoad r = parse(R"({
+    "snake": {"start": {"heading_deg": 90, "position": [1, 2], "height": 0.5,
+                        "velocity": [0.1, 0.2, 0.3]}},
+    "gait": {"type": "none", "amplitude_deg": 45, "frequency_deg_per_s": 180,
+             "phase_offset_deg": -90, "direction_deg": 10, "ramp_time": 2},
+    "obstacles": [{"shape": "box", "center": [5, 5], "size": [1, 2, 3], "yaw_deg": 30}]
+  })");
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const snake::Model& m = r.scene.model;
+  EXPECT_DOUBLE_EQ(r.scene.start.heading, 90.0 * kDeg);
+  EXPECT_EQ(r.scene.start.position, Eigen::Vector2d(1, 2));
+  EXPECT_DOUBLE_EQ(r.scene.start.height, 0.5);
+  EXPECT_EQ(r.scene.start.velocity, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(m.gait.type, snake::GaitParams::Type::None);
+  EXPECT_DOUBLE_EQ(m.gait.A_h, 45.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.omega_h, 180.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.delta_h, -90.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.psi_h, 10.0 * kDeg);
+  EXPECT_DOUBLE_EQ(m.gait.ramp_time, 2.0);
+  ASSERT_EQ(m.obstacles.size(), 1u);
+  EXPECT_EQ(m.obstacles[0].shape, snake::Obstacle::Shape::Box);
+  EXPECT_DOUBLE_EQ(m.obstacles[0].yaw, 30.0 * kDeg);
+  EXPECT_EQ(m.obstacles[0].size, Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(SceneLoad, ContractExampleParses) {
+  const SceneLoad r = parse(kContractExample);
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const snake::Model& m = r.scene.model;
+  EXPECT_TRUE(m.has_ground);
+  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  ASSERT_EQ(m.obstacles.size(), 1u);
+  EXPECT_EQ(m.obstacles[0].shape, snake::Obstacle::Shape::Cylinder);
+  EXPECT_EQ(m.obstacles[0].center, Eigen::Vector2d(1.0, 0.35));
+  EXPECT_DOUBLE_EQ(m.obstacles[0].radius, 0.2);
+  EXPECT_DOUBLE_EQ(m.obstacles[0].friction, 0.0);
+  EXPECT_EQ(r.scene.path, "scene.json");
+}
+
+TEST(SceneLoad, ExtraOptions) {
+  const SceneLoad r = parse(R"({
+    "description": "extras beyond the contract",
+    "simulation": {"activation_tol": 1e-8, "joint_projection": false, "obstacle_margin": 0.1,
+                   "joint_projection_iterations": 2, "stick_velocity": 1e-5,
+                   "impact_velocity": 0.05, "gravity": [0, 1, -9]},
+    "solver": {"max_fallback_iterations": 50, "friction_point": "contact_point"},
+    "obstacles": [{"center": [0, 3], "radius": 0.1, "friction": 0.4}]
+  })");
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const snake::Options& o = r.scene.options;
+  EXPECT_DOUBLE_EQ(o.activation_tol, 1e-8);
+  EXPECT_FALSE(o.joint_projection);
+  EXPECT_DOUBLE_EQ(o.obstacle_margin, 0.1);
+  EXPECT_EQ(o.joint_projection_iterations, 2);
+  EXPECT_DOUBLE_EQ(o.stick_velocity, 1e-5);
+  EXPECT_DOUBLE_EQ(o.impact_velocity, 0.05);
+  EXPECT_EQ(o.max_fallback_iterations, 50);
+  EXPECT_EQ(o.friction_point, snake::FrictionPoint::ContactPoint);
+  EXPECT_EQ(r.scene.model.gravity, Eigen::Vector3d(0, 1, -9));
+  ASSERT_EQ(r.scene.model.obstacles.size(), 1u);
+  EXPECT_EQ(r.scene.model.obstacles[0].shape, snake::Obstacle::Shape::Cylinder);  // default
+  EXPECT_DOUBLE_EQ(r.scene.model.obstacles[0].friction, 0.4);
+}
+
+TEST(SceneLoad, IntegralFloatIsAnInteger) {
+  const SceneLoad r = parse(R"({"snake": {"links": 5.0}})");
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  EXPECT_EQ(r.scene.model.n, 5);
+}
+
+TEST(SceneLoad, BelowZeroWithoutGroundIsFine) {
+  const SceneLoad r = parse(R"({"snake": {"start": {"height": -1}}})");
+  EXPECT_TRUE(r.ok) << joined(r.errors);
+}
+
+TEST(SceneLoad, ObstacleTouchingButOutsideIsAccepted) {
+  // Surface 1 mm off the capsule (radius 0.0795) of the straight snake on the x axis.
+  const SceneLoad cyl = parse(R"({"obstacles": [{"center": [0.3, 0.2805], "radius": 0.2}]})");
+  EXPECT_TRUE(cyl.ok) << joined(cyl.errors);
+  // A box whose near face is at y = 0.0805; and one rotated 45 deg with a corner there.
+  const SceneLoad box = parse(R"({"obstacles": [
+      {"shape": "box", "center": [0, 0.2805], "size": [0.4, 0.4, 1]},
+      {"shape": "box", "center": [0.5, -0.36334], "size": [0.4, 0.4, 1], "yaw_deg": 45}]})");
+  EXPECT_TRUE(box.ok) << joined(box.errors);
+  // Past the head (link 11 ends at x = 5 L + L_GS = 1.4466): a cylinder just beyond the cap.
+  const SceneLoad ahead = parse(R"({"obstacles": [{"center": [1.63, 0.0], "radius": 0.1}]})");
+  EXPECT_TRUE(ahead.ok) << joined(ahead.errors);
+}
+
+TEST(SceneLoad, OverlapFollowsStartPose) {
+  // A cylinder at (0, 1) is clear of a snake along x but inside one along y.
+  const char* obstacle = R"("obstacles": [{"center": [0, 1], "radius": 0.1}])";
+  EXPECT_TRUE(parse(std::string("{") + obstacle + "}").ok);
+  const SceneLoad turned =
+      parse(std::string(R"({"snake": {"start": {"heading_deg": 90}}, )") + obstacle + "}");
+  ASSERT_EQ(turned.errors.size(), 1u) << joined(turned.errors);
+  EXPECT_EQ(turned.errors[0], "scene.json: obstacles[0].center: snake starts inside this obstacle");
+  const SceneLoad moved =
+      parse(std::string(R"({"snake": {"start": {"position": [0, 5]}}, )") + obstacle + "}");
+  EXPECT_TRUE(moved.ok) << joined(moved.errors);
+}
+
+TEST(SceneLoad, MeshObstacleLoadsRelativeToSceneFile) {
+  TempDir dir;
+  fs::create_directories(dir.path / "meshes");
+  dir.write("meshes/rock.obj", kCubeObj);
+  const std::string scene = dir.write("scene.json", R"({"obstacles": [
+      {"shape": "mesh", "file": "meshes/rock.obj", "center": [3, 1], "yaw_deg": 90,
+       "scale": 2, "friction": 0.2}]})");
+  const SceneLoad r = snake::io::load_scene(scene);
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  ASSERT_EQ(r.scene.model.obstacles.size(), 1u);
+  const snake::Obstacle& ob = r.scene.model.obstacles[0];
+  EXPECT_EQ(ob.shape, snake::Obstacle::Shape::Mesh);
+  EXPECT_EQ(ob.mesh_vertices.size(), 8u);
+  EXPECT_EQ(ob.mesh_triangles.size(), 12u);
+  EXPECT_DOUBLE_EQ(ob.scale, 2.0);
+  EXPECT_DOUBLE_EQ(ob.yaw, 90.0 * kDeg);
+  double zmax = 0.0;
+  for (const Eigen::Vector3d& v : ob.mesh_vertices) zmax = std::max(zmax, v.z());
+  EXPECT_NEAR(zmax, 0.4, 1e-6);  // scaled (assimp reads floats)
+  EXPECT_TRUE(fs::path(ob.mesh).is_absolute()) << ob.mesh;
+  EXPECT_TRUE(fs::equivalent(ob.mesh, dir.path / "meshes" / "rock.obj"));
+  EXPECT_EQ(r.scene.path, scene);
+}
+
+TEST(SceneLoad, MeshObstacleOverlapUsesFootprintAndHeight) {
+  TempDir dir;
+  dir.write("rock.obj", kCubeObj);  // 0.2 x 0.2 x 0.2 cube on z = 0
+  const std::string inside = R"({"obstacles": [
+      {"shape": "mesh", "file": "rock.obj", "center": [0.2, 0.15]}]})";
+  const SceneLoad r = parse_scene(inside, "scene.json", dir.path.string());
+  ASSERT_EQ(r.errors.size(), 1u) << joined(r.errors);
+  EXPECT_EQ(r.errors[0], "scene.json: obstacles[0].center: snake starts inside this obstacle");
+  // The same rock with the snake lying above it (no ground, so any height is allowed).
+  const std::string above = R"({"snake": {"start": {"height": 0.5}}, "obstacles": [
+      {"shape": "mesh", "file": "rock.obj", "center": [0.2, 0.15]}]})";
+  const SceneLoad a = parse_scene(above, "scene.json", dir.path.string());
+  EXPECT_TRUE(a.ok) << joined(a.errors);
+  // Clear of the snake in the plane.
+  const std::string beside = R"({"obstacles": [
+      {"shape": "mesh", "file": "rock.obj", "center": [0.2, 0.19]}]})";
+  const SceneLoad b = parse_scene(beside, "scene.json", dir.path.string());
+  EXPECT_TRUE(b.ok) << joined(b.errors);
+}
+
+TEST(SceneLoad, MissingFile) {
+  TempDir dir;
+  const std::string path = (dir.path / "nope.json").string();
+  const SceneLoad r = snake::io::load_scene(path);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0], path + ": cannot open file");
+  const SceneLoad d = snake::io::load_scene(dir.path.string());
+  ASSERT_EQ(d.errors.size(), 1u);
+  EXPECT_EQ(d.errors[0], dir.path.string() + ": cannot open file");
+}
+
+TEST(SceneLoad, EmptyFileOnDisk) {
+  TempDir dir;
+  const std::string path = dir.write("empty.json", "\n  \n");
+  const SceneLoad r = snake::io::load_scene(path);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0], path + ": empty file");
+}
+
+TEST(SceneLoad, ReportsEveryProblem) {
+  const SceneLoad r = parse(R"({
+    "snake": {"radius": 0, "links": 0, "colour": "green"},
+    "simulation": {"dt": -1},
+    "obstacles": [{"shape": "cone"}, {"center": [9, 9], "radius": -1}]
+  })");
+  EXPECT_FALSE(r.ok);
+  const std::vector<std::string> expected = {
+      "scene.json: snake.links: must be >= 1",
+      "scene.json: snake.radius: must be > 0",
+      "scene.json: snake.colour: unknown field",
+      "scene.json: simulation.dt: must be > 0",
+      "scene.json: obstacles[0].shape: unknown shape \"cone\" (expected cylinder, box, mesh)",
+      "scene.json: obstacles[1].radius: must be > 0",
+  };
+  EXPECT_EQ(r.errors, expected) << joined(r.errors);
+}
+
+TEST(SceneLoad, EveryShippedSceneLoads) {
+  const fs::path dir = fs::path(SNAKESIM_ASSETS) / "scenes";
+  int count = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++count;
+    const SceneLoad r = snake::io::load_scene(e.path().string());
+    EXPECT_TRUE(r.ok) << e.path() << "\n" << joined(r.errors);
+  }
+  EXPECT_GE(count, 3);
+}
+
+TEST(SceneLoad, PaperSceneHasThePapersObstacles) {
+  const SceneLoad r =
+      snake::io::load_scene((fs::path(SNAKESIM_ASSETS) / "scenes" / "paper.json").string());
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const snake::Model& m = r.scene.model;
+  const std::vector<double> radii = {0.05, 0.2, 0.02, 0.05, 0.3, 0.05, 0.2, 0.1, 0.05, 0.25};
+  ASSERT_EQ(m.obstacles.size(), radii.size());
+  for (size_t j = 0; j < radii.size(); ++j) {
+    EXPECT_EQ(m.obstacles[j].shape, snake::Obstacle::Shape::Cylinder);
+    EXPECT_DOUBLE_EQ(m.obstacles[j].radius, radii[j]) << j;
+  }
+  EXPECT_TRUE(m.has_ground);
+  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(r.scene.options.duration, 20.0);
+  EXPECT_DOUBLE_EQ(r.scene.options.dt, 1e-3);
+}
+
+TEST(SceneLoad, DenseFieldHas120Cylinders) {
+  const SceneLoad r =
+      snake::io::load_scene((fs::path(SNAKESIM_ASSETS) / "scenes" / "dense_field.json").string());
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  ASSERT_EQ(r.scene.model.obstacles.size(), 120u);
+  for (const snake::Obstacle& ob : r.scene.model.obstacles) {
+    EXPECT_GE(ob.radius, 0.05);
+    EXPECT_LE(ob.radius, 0.25);
+  }
+}
+
+// ---- the table of bad scenes --------------------------------------------------------------
+
+struct BadScene {
+  const char* name;
+  const char* text;
+  const char* error;  // the exact (first) error line
+};
+
+void PrintTo(const BadScene& c, std::ostream* os) { *os << c.name; }
+
+class SceneBad : public testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneBad, GivesTheExactLine) {
+  const BadScene& c = GetParam();
+  const SceneLoad r = parse(c.text);
+  EXPECT_FALSE(r.ok);
+  ASSERT_FALSE(r.errors.empty());
+  EXPECT_EQ(r.errors[0], c.error) << joined(r.errors);
+  EXPECT_EQ(r.errors.size(), 1u) << joined(r.errors);
+}
+
+const BadScene kBadScenes[] = {
+    // file level
+    {"EmptyText", "", "scene.json: empty file"},
+    {"Whitespace", " \n\t ", "scene.json: empty file"},
+    {"TrailingComma", "{\n  \"snake\": {\n    \"links\": 11,\n  }\n}",
+     "scene.json: line 4, column 3: invalid JSON: syntax error while parsing object key - "
+     "unexpected '}'; expected string literal"},
+    {"NaNLiteral", "{\"snake\": {\"mass\": NaN}}",
+     "scene.json: line 1, column 20: invalid JSON: syntax error while parsing value - invalid "
+     "literal; last read: '\"mass\": N'"},
+    {"NumberOverflow", "{\"snake\":\n {\"mass\": 1e400}}",
+     "scene.json: line 2, column 11: invalid JSON: number overflow parsing '1e400'"},
+    {"TopLevelArray", "[1, 2]", "scene.json: the scene must be a JSON object"},
+    // types
+    {"SectionNotObject", R"({"snake": 3})", "scene.json: snake: must be an object"},
+    {"NumberAsString", R"({"snake": {"radius": "0.08"}})",
+     "scene.json: snake.radius: must be a number"},
+    {"NanString", R"({"snake": {"mass": "nan"}})", "scene.json: snake.mass: must be a number"},
+    {"NumberAsBool", R"({"snake": {"mass": true}})", "scene.json: snake.mass: must be a number"},
+    {"NumberAsNull", R"({"control": {"kp_h": null}})",
+     "scene.json: control.kp_h: must be a number"},
+    {"LinksFraction", R"({"snake": {"links": 2.5}})", "scene.json: snake.links: must be an integer"},
+    {"LinksString", R"({"snake": {"links": "11"}})", "scene.json: snake.links: must be an integer"},
+    {"LinksHuge", R"({"snake": {"links": 1e12}})",
+     "scene.json: snake.links: must be <= 2147483647"},
+    {"PositionTooShort", R"({"snake": {"start": {"position": [1]}}})",
+     "scene.json: snake.start.position: must be an array of 2 numbers"},
+    {"VelocityNotArray", R"({"snake": {"start": {"velocity": "fast"}}})",
+     "scene.json: snake.start.velocity: must be an array of 3 numbers"},
+    {"VelocityStringElement", R"({"snake": {"start": {"velocity": [0, "1", 0]}}})",
+     "scene.json: snake.start.velocity: must be an array of 3 numbers"},
+    {"HeadingString", R"({"snake": {"start": {"heading_deg": "north"}}})",
+     "scene.json: snake.start.heading_deg: must be a number"},
+    {"GravityTwo", R"({"simulation": {"gravity": [0, -9.81]}})",
+     "scene.json: simulation.gravity: must be an array of 3 numbers"},
+    {"GaitTypeNumber", R"({"gait": {"type": 1}})", "scene.json: gait.type: must be a string"},
+    {"AmplitudeString", R"({"gait": {"amplitude_deg": "30"}})",
+     "scene.json: gait.amplitude_deg: must be a number"},
+    {"JointProjectionString", R"({"simulation": {"joint_projection": "yes"}})",
+     "scene.json: simulation.joint_projection: must be true or false"},
+    {"GroundNumber", R"({"ground": 0.05})", "scene.json: ground: must be an object or null"},
+    {"ObstaclesObject", R"({"obstacles": {"center": [1, 1]}})",
+     "scene.json: obstacles: must be an array"},
+    {"ObstacleNotObject", R"({"obstacles": [3]})", "scene.json: obstacles[0]: must be an object"},
+    // ranges
+    {"RadiusZero", R"({"snake": {"radius": 0}})", "scene.json: snake.radius: must be > 0"},
+    {"RadiusNegative", R"({"snake": {"radius": -0.1}})", "scene.json: snake.radius: must be > 0"},
+    {"LinksZero", R"({"snake": {"links": 0}})", "scene.json: snake.links: must be >= 1"},
+    {"LinksNegative", R"({"snake": {"links": -3}})", "scene.json: snake.links: must be >= 1"},
+    {"LinkLengthZero", R"({"snake": {"link_length": 0}})",
+     "scene.json: snake.link_length: must be > 0"},
+    {"HalfLengthNegative", R"({"snake": {"half_length": -0.01}})",
+     "scene.json: snake.half_length: must be >= 0"},
+    {"MassZero", R"({"snake": {"mass": 0}})", "scene.json: snake.mass: must be > 0"},
+    {"InertiaTransverseNegative", R"({"snake": {"inertia_transverse": -1}})",
+     "scene.json: snake.inertia_transverse: must be > 0"},
+    {"InertiaAxialZero", R"({"snake": {"inertia_axial": 0}})",
+     "scene.json: snake.inertia_axial: must be > 0"},
+    {"GainNegative", R"({"control": {"kd_v": -1}})", "scene.json: control.kd_v: must be >= 0"},
+    {"RampNegative", R"({"gait": {"ramp_time": -1}})", "scene.json: gait.ramp_time: must be >= 0"},
+    {"GroundFrictionNegative", R"({"ground": {"friction": -0.05}})",
+     "scene.json: ground.friction: must be >= 0"},
+    {"DurationZero", R"({"simulation": {"duration": 0}})",
+     "scene.json: simulation.duration: must be > 0"},
+    {"DtZero", R"({"simulation": {"dt": 0}})", "scene.json: simulation.dt: must be > 0"},
+    {"DtAboveDuration", R"({"simulation": {"duration": 0.5, "dt": 1}})",
+     "scene.json: simulation.dt: must be <= simulation.duration"},
+    {"SampleRateZero", R"({"simulation": {"sample_rate": 0}})",
+     "scene.json: simulation.sample_rate: must be > 0"},
+    {"ActivationTolNegative", R"({"simulation": {"activation_tol": -1e-9}})",
+     "scene.json: simulation.activation_tol: must be >= 0"},
+    {"MarginNegative", R"({"simulation": {"obstacle_margin": -0.1}})",
+     "scene.json: simulation.obstacle_margin: must be >= 0"},
+    {"RNZero", R"({"solver": {"r_N": 0}})", "scene.json: solver.r_N: must be > 0"},
+    {"RHNegative", R"({"solver": {"r_H": -2}})", "scene.json: solver.r_H: must be > 0"},
+    {"RTZero", R"({"solver": {"r_T": 0}})", "scene.json: solver.r_T: must be > 0"},
+    {"ToleranceZero", R"({"solver": {"tolerance": 0}})",
+     "scene.json: solver.tolerance: must be > 0"},
+    {"MaxIterationsZero", R"({"solver": {"max_iterations": 0}})",
+     "scene.json: solver.max_iterations: must be >= 1"},
+    {"FallbackNegative", R"({"solver": {"max_fallback_iterations": -1}})",
+     "scene.json: solver.max_fallback_iterations: must be >= 0"},
+    // enumerations
+    {"UnknownGaitType", R"({"gait": {"type": "walk"}})",
+     "scene.json: gait.type: unknown gait type \"walk\" (expected lateral_undulation, none)"},
+    {"UnknownFrictionPoint", R"({"solver": {"friction_point": "rim"}})",
+     "scene.json: solver.friction_point: unknown friction point \"rim\" (expected "
+     "sphere_centre, contact_point)"},
+    {"UnknownShape", R"({"obstacles": [{"shape": "cone", "center": [1, 1]}]})",
+     "scene.json: obstacles[0].shape: unknown shape \"cone\" (expected cylinder, box, mesh)"},
+    // unknown fields
+    {"UnknownTopLevel", R"({"colour": "green"})", "scene.json: colour: unknown field"},
+    {"UnknownSnakeField", R"({"snake": {"lenght": 0.3}})", "scene.json: snake.lenght: unknown field"},
+    {"UnknownNestedField", R"({"snake": {"start": {"yaw": 0}}})",
+     "scene.json: snake.start.yaw: unknown field"},
+    {"UnknownGroundField", R"({"ground": {"mu": 0.1}})", "scene.json: ground.mu: unknown field"},
+    {"UnknownObstacleField", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "h": 1}]})",
+     "scene.json: obstacles[0].h: unknown field"},
+    {"BoxFieldOnCylinder", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "size": [1, 1, 1]}]})",
+     "scene.json: obstacles[0].size: unknown field"},
+    // obstacles
+    {"CylinderRadiusMissing", R"({"obstacles": [{"shape": "cylinder", "center": [0, 3]}]})",
+     "scene.json: obstacles[0].radius: required field missing"},
+    {"CenterMissing", R"({"obstacles": [{"radius": 0.1}]})",
+     "scene.json: obstacles[0].center: required field missing"},
+    {"CenterThree", R"({"obstacles": [{"center": [0, 3, 0], "radius": 0.1}]})",
+     "scene.json: obstacles[0].center: must be an array of 2 numbers"},
+    {"SecondObstacleRadius", R"({"obstacles": [{"center": [0, 3], "radius": 0.1},
+                                              {"center": [0, -3], "radius": 0}]})",
+     "scene.json: obstacles[1].radius: must be > 0"},
+    {"ObstacleFrictionNegative", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "friction": -1}]})",
+     "scene.json: obstacles[0].friction: must be >= 0"},
+    {"BoxSizeMissing", R"({"obstacles": [{"shape": "box", "center": [0, 3]}]})",
+     "scene.json: obstacles[0].size: required field missing"},
+    {"BoxSizeZero", R"({"obstacles": [{"shape": "box", "center": [0, 3], "size": [1, 0, 1]}]})",
+     "scene.json: obstacles[0].size: every extent must be > 0"},
+    {"BoxYawString", R"({"obstacles": [{"shape": "box", "center": [0, 3], "size": [1, 1, 1],
+                                        "yaw_deg": "45"}]})",
+     "scene.json: obstacles[0].yaw_deg: must be a number"},
+    {"MeshFileMissing", R"({"obstacles": [{"shape": "mesh", "center": [0, 3]}]})",
+     "scene.json: obstacles[0].file: required field missing"},
+    {"MeshFileEmpty", R"({"obstacles": [{"shape": "mesh", "center": [0, 3], "file": ""}]})",
+     "scene.json: obstacles[0].file: must not be empty"},
+    {"MeshFileUnreadable", R"({"obstacles": [{"shape": "mesh", "center": [0, 3],
+                                              "file": "no_such_rock.obj"}]})",
+     "scene.json: obstacles[0].file: Unable to open file \"no_such_rock.obj\""},
+    {"MeshScaleZero", R"({"obstacles": [{"shape": "mesh", "center": [0, 3], "file": "r.obj",
+                                         "scale": 0}]})",
+     "scene.json: obstacles[0].scale: must be > 0"},
+    // the start pose
+    {"StartsBelowGround", R"({"ground": {}, "snake": {"start": {"height": -0.01}}})",
+     "scene.json: snake.start.height: snake starts below the ground"},
+    {"StartsInsideCylinder", R"({"obstacles": [{"center": [0.5, 0.1], "radius": 0.05}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"StartsInsideBigCylinder", R"({"obstacles": [{"center": [0, 0.5], "radius": 0.45}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"StartsAgainstHeadCap", R"({"obstacles": [{"center": [1.6, 0.0], "radius": 0.1}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"StartsInsideBox", R"({"obstacles": [{"shape": "box", "center": [0, 0.3], "size": [0.2, 0.5, 1]}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"StartsInsideRotatedBox", R"({"obstacles": [{"shape": "box", "center": [0.5, -0.34],
+                                                  "size": [0.4, 0.4, 1], "yaw_deg": 45}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"SnakeInsideHugeBox", R"({"obstacles": [{"shape": "box", "center": [0, 0], "size": [10, 10, 1]}]})",
+     "scene.json: obstacles[0].center: snake starts inside this obstacle"},
+    {"SecondObstacleOverlaps", R"({"obstacles": [{"center": [0, 3], "radius": 0.1},
+                                                {"center": [-1.0, -0.1], "radius": 0.1}]})",
+     "scene.json: obstacles[1].center: snake starts inside this obstacle"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Table, SceneBad, testing::ValuesIn(kBadScenes),
+                         [](const testing::TestParamInfo<BadScene>& p) {
+                           return std::string(p.param.name);
+                         });
+
+}  // namespace
