@@ -1,0 +1,96 @@
+// Figures of a run, drawn with gnuplot (io/gnuplot.hpp): the paper's Fig. 7 (x_CG and y_CG
+// against t), the CG path in the plane, a contact timeline, and Fig. 6 (four snapshots in a
+// 2x2 grid). Every figure is written as PNG (pngcairo, 1280x720 unless said otherwise) and
+// as a vector file, with the plotted data beside it as CSV.
+//
+// All functions return false with `error` set (naming the file at fault) on failure. Outputs
+// are written under temporary names and renamed into place only when every file of the
+// figure is complete: a failure never leaves a half-written file under a final name.
+// `out_dir` is created when missing. `basename` is the file name without extension
+// ("fig7" -> fig7.png, fig7.svg, fig7.csv) and must not contain '/'.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace snake::io {
+
+/// Width and height of a PNG file, read from its IHDR chunk. False with `error` naming the
+/// file when it is missing or is not a PNG.
+bool png_size(const std::string& path, int& width, int& height, std::string& error);
+
+/// Fig. 7: two panels above each other, (a) x_CG [m] and (b) y_CG [m] against t [s], from a
+/// trajectory.csv. Writes <basename>.png, <basename>.svg and <basename>.csv (t,x_cg,y_cg).
+/// `title` heads the figure ("" for none).
+bool plot_cg(const std::string& trajectory_csv, const std::string& out_dir,
+             const std::string& basename, const std::string& title, std::string& error);
+
+/// One run in plot_cg_paths.
+struct CgPathRun {
+  std::string label;           // key entry, e.g. "with obstacles"
+  std::string trajectory_csv;  // its trajectory.csv
+};
+
+/// A circle drawn in the plane: an obstacle's cross-section.
+struct PlotCircle {
+  double x = 0.0, y = 0.0;  // centre [m] in I
+  double r = 0.0;           // radius [m]
+};
+
+/// The CG paths of several runs in the (x, y) plane, equal scale on both axes, one line per
+/// run (open circle at its start, filled dot at its end), with the `obstacles` drawn as grey
+/// discs numbered 1, 2, ... Writes <basename>.png, .svg and .csv (run,label,t,x_cg,y_cg; run
+/// is 1-based in the order given).
+bool plot_cg_paths(const std::vector<CgPathRun>& runs, const std::string& out_dir,
+                   const std::string& basename, std::string& error,
+                   const std::vector<PlotCircle>& obstacles = {}, const std::string& title = "");
+
+/// Contact timeline from an events.csv: one row per link (1 at the bottom), in it three lanes
+/// (bottom to top): rear sphere on the ground, front sphere on the ground, obstacles. Ground
+/// bars are blue while sticking, orange while slipping, grey when closed with no stick/slip
+/// event yet; obstacle bars are green and carry the obstacle number; impacts are black dots.
+/// `n_links` <= 0 takes the largest link in the events; `n_obstacles` < 0 means unknown,
+/// otherwise an event on a higher obstacle number is an error, as is a link above n_links.
+/// Contacts still closed at the end run to `t_end` [s] (t_end <= 0: the last event).
+/// Writes <basename>.png, .svg and .csv (link,target,state,t_begin,t_end; see
+/// contact_intervals() in io/plot_data.hpp).
+bool plot_contact_timeline(const std::string& events_csv, int n_links, int n_obstacles,
+                           double t_end, const std::string& out_dir, const std::string& basename,
+                           std::string& error);
+
+/// One image of compose_snapshots.
+struct Snapshot {
+  std::string png_path;  // a rendered frame
+  std::string label;     // printed under it, e.g. "t = 5.0 s"
+};
+
+/// Fig. 6: the snapshots in a grid (2x2 for four; in general ceil(sqrt(n)) columns), each
+/// at its native size with its label centred under it, left to right then top to bottom.
+/// The cell size is that of the first image (others are scaled into it). Writes `out_png`
+/// and `out_vector`, whose extension picks the format: .pdf (pdfcairo, 16 cm wide) or .svg;
+/// both embed the raster images.
+bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string& out_png,
+                       const std::string& out_vector, std::string& error);
+
+/// What plot_run draws and where the numbers come from.
+struct RunPlotOptions {
+  int n_links = 0;                    // 0: from the trajectory header
+  int n_obstacles = -1;               // < 0: unknown (obstacles.size() if that is given)
+  std::vector<PlotCircle> obstacles;  // drawn in the CG path figure when given
+  std::string title;                  // "" : the run folder's name
+};
+
+/// The standard figures of one run folder (trajectory.csv and events.csv, as `snakesim run`
+/// writes them), for `snakesim plot DIR`:
+///   cg.{png,svg,csv}        Fig. 7 style, x_CG and y_CG against t
+///   cg_path.{png,svg,csv}   the CG path in the plane (with the obstacles when given)
+///   contacts.{png,svg,csv}  the contact timeline, up to the trajectory's last time
+/// `written`, when given, receives the paths of the files made.
+bool plot_run(const std::string& run_dir, const std::string& out_dir, const RunPlotOptions& options,
+              std::string& error, std::vector<std::string>* written = nullptr);
+
+/// The same with only the counts (n_links 0 / n_obstacles < 0: as in RunPlotOptions).
+bool plot_run(const std::string& run_dir, const std::string& out_dir, int n_links, int n_obstacles,
+              std::string& error);
+
+}  // namespace snake::io
