@@ -25,6 +25,9 @@ struct Options {
   // Candidate margin for obstacle contacts: pairs farther apart than this are skipped. It
   // must exceed the largest relative speed times dt; the stepper widens it when needed [m].
   double obstacle_margin = 0.05;
+  // Evaluate the gyroscopic term -omega~ Theta omega at a predicted midpoint rate (second order)
+  // rather than at omega_A (first order: a free spinning link's energy drifts ~3e-3 in 1 s).
+  bool gyroscopic_predictor = false;
   bool joint_projection = true;  // project q_E back onto g_J = 0 after each step
   int joint_projection_iterations = 3;  // Gauss-Newton iterations of that projection [-]
   FrictionPoint friction_point = FrictionPoint::SphereCentre;

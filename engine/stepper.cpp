@@ -189,8 +189,19 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   link_poses(model, ws.q_M, ws.P_M.data());
 
   // 2. smooth forces and control torques at the midpoint (velocities of t_A)
-  smooth_forces(model, state.u, ws.h_M);
   control_torques(model, ws.P_M.data(), state.u, t_M, ws.tau_C);
+  if (opt.gyroscopic_predictor) {
+    // The body rates at t_M, predicted by half an explicit step of the free Euler equations,
+    // make the gyroscopic term a midpoint evaluation (second order) instead of an explicit one.
+    smooth_forces(model, state.u, ws.h_M);
+    ws.delta = state.u;
+    for (int i = 0; i < n; ++i)
+      ws.delta.segment<3>(6 * i + 3) +=
+          0.5 * dt * Minv.tail<3>().cwiseProduct(ws.h_M.segment<3>(6 * i + 3) + ws.tau_C.segment<3>(6 * i + 3));
+    smooth_forces(model, ws.delta, ws.h_M);
+  } else {
+    smooth_forces(model, state.u, ws.h_M);
+  }
   for (int i = 0; i < n; ++i)
     ws.u_free.segment<6>(6 * i) =
         state.u.segment<6>(6 * i) +
