@@ -1,0 +1,117 @@
+#include "render/frame_writer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include "render/png.hpp"
+
+namespace snake::render {
+
+FrameWriter::FrameWriter(std::string frames_dir, int width, int height, int queue_depth)
+    : dir_(std::move(frames_dir)), width_(width), height_(height) {
+  if (width <= 0 || height <= 0) throw std::runtime_error("FrameWriter: frame size must be positive");
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw std::runtime_error(dir_ + ": cannot create the frames directory" + (ec ? ": " + ec.message() : ""));
+  const int depth = std::max(1, queue_depth);
+  for (int i = 0; i < depth; ++i) free_.emplace_back();
+  thread_ = std::thread([this] { worker(); });
+}
+
+FrameWriter::~FrameWriter() {
+  std::string err;
+  finish(err);
+}
+
+std::string FrameWriter::frame_name(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%05d.png", index);
+  return buf;
+}
+
+std::vector<std::uint8_t> FrameWriter::acquire() {
+  std::unique_lock<std::mutex> lock(mu_);
+  cv_free_.wait(lock, [this] { return !free_.empty(); });
+  std::vector<std::uint8_t> b = std::move(free_.back());
+  free_.pop_back();
+  return b;
+}
+
+void FrameWriter::submit(std::vector<std::uint8_t>&& rgb) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stop_) {  // finished already: drop the frame but keep the buffer count
+      ok_ = false;
+      ++failures_;
+      if (failures_ <= 3) errors_ += "frame submitted after finish()\n";
+      free_.push_back(std::move(rgb));
+      cv_free_.notify_one();
+      return;
+    }
+    jobs_.push_back(Job{next_index_++, std::move(rgb)});
+  }
+  cv_jobs_.notify_one();
+}
+
+void FrameWriter::write(const std::vector<std::uint8_t>& rgb) {
+  std::vector<std::uint8_t> b = acquire();
+  b.assign(rgb.begin(), rgb.end());
+  submit(std::move(b));
+}
+
+void FrameWriter::worker() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_jobs_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
+      if (jobs_.empty()) return;  // stop_ and drained
+      job = std::move(jobs_.front());
+      jobs_.pop_front();
+    }
+    const std::string path = (std::filesystem::path(dir_) / frame_name(job.index)).string();
+    std::string err;
+    bool ok = true;
+    if (job.rgb.size() != std::size_t(width_) * std::size_t(height_) * 3u) {
+      err = path + ": frame buffer has " + std::to_string(job.rgb.size()) + " bytes, expected " +
+            std::to_string(std::size_t(width_) * std::size_t(height_) * 3u);
+      ok = false;
+    } else {
+      ok = write_png(path, width_, height_, job.rgb, err);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!ok) {
+        ok_ = false;
+        if (++failures_ <= 3) errors_ += err + "\n";
+      }
+      free_.push_back(std::move(job.rgb));
+    }
+    cv_free_.notify_one();
+  }
+}
+
+bool FrameWriter::finish(std::string& err) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!finished_) {
+      finished_ = true;
+      stop_ = true;
+    }
+  }
+  cv_jobs_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!ok_) {
+    err = errors_;
+    if (failures_ > 3) err += "... and " + std::to_string(failures_ - 3) + " more frame errors\n";
+    if (!err.empty() && err.back() == '\n') err.pop_back();
+  }
+  return ok_;
+}
+
+}  // namespace snake::render

@@ -1,0 +1,41 @@
+// Off-screen rasteriser of a RenderScene with OSMesa (Mesa llvmpipe, GL 3.3 core profile):
+// Blinn-Phong shading, a sun shadow map, 4x MSAA through a multisampled FBO, a sky gradient,
+// and a bitmap time stamp drawn into the image after readback. No GL types in this header.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/render_scene.hpp"
+#include "render/text_overlay.hpp"
+
+namespace snake::render {
+
+class OsmesaRenderer {
+ public:
+  /// Creates the GL context and the unit meshes. `msaa_samples`: 4 (default) or 0/1 for none.
+  /// Throws std::runtime_error with a message saying what failed (context creation, a size
+  /// beyond OSMesa's maximum, shader compilation).
+  OsmesaRenderer(int width, int height, int msaa_samples = 4);
+  ~OsmesaRenderer();
+  OsmesaRenderer(const OsmesaRenderer&) = delete;
+  OsmesaRenderer& operator=(const OsmesaRenderer&) = delete;
+
+  int width() const;
+  int height() const;
+
+  /// Renders `scene` into `rgb`: RGB8, top row first, exactly width*height*3 bytes (resized
+  /// if needed; reusing one buffer avoids per-frame allocation). The scene's own width/height
+  /// are ignored: the renderer's size wins. Call from the thread that created the renderer.
+  void render(const RenderScene& scene, std::vector<std::uint8_t>& rgb);
+
+  /// Triangles drawn in the last render (colour pass), for benchmarks.
+  long last_triangle_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace snake::render

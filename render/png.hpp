@@ -1,0 +1,33 @@
+// PNG files of RGB8 images (top row first) with libpng: compression level 1 and the SUB filter,
+// the fastest settings measured here (about 7 ms for 1280x720).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace snake::render {
+
+/// Encodes `rgb` (width*height*3 bytes, top row first) into PNG bytes in `out`.
+bool encode_png(int width, int height, const std::uint8_t* rgb, std::vector<std::uint8_t>& out,
+                std::string& err);
+
+/// Writes `path` via "<path>.tmp" and rename(), so no half-written file is ever left under the
+/// final name. On failure returns false, sets `err` (naming the file) and removes the .tmp.
+bool write_png(const std::string& path, int width, int height, const std::uint8_t* rgb,
+               std::string& err);
+inline bool write_png(const std::string& path, int width, int height,
+                      const std::vector<std::uint8_t>& rgb, std::string& err) {
+  if (rgb.size() != std::size_t(width) * std::size_t(height) * 3u) {
+    err = path + ": image buffer has the wrong size";
+    return false;
+  }
+  return write_png(path, width, height, rgb.data(), err);
+}
+
+/// Reads a PNG as RGB8, top row first (palette, grey and 16-bit inputs are converted; alpha is
+/// dropped). For tests and tools.
+bool read_png(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& rgb,
+              std::string& err);
+
+}  // namespace snake::render
