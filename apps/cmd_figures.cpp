@@ -1,27 +1,202 @@
+// snakesim figures --out DIR: the paper's Fig. 6 (four top-view snapshots) and Fig. 7 (x_CG and
+// y_CG against t) from the paper's scene, plus the CG paths with and without obstacles and the
+// contact timeline; every figure as PNG and a vector file, with its data as CSV.
+// snakesim plot RUN_DIR: the Fig. 7-style plots and the contact timeline of any run's folder.
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <memory>
 
+#include "apps/app_common.hpp"
 #include "apps/commands.hpp"
+#include "apps/progress_observer.hpp"
+#include "io/plot.hpp"
+#include "io/run_writers.hpp"
+#include "render/frame_recorder.hpp"
+
+#ifndef SNAKESIM_ASSETS
+#define SNAKESIM_ASSETS "assets"
+#endif
 
 namespace snake::app {
 
+namespace {
+
+struct FiguresArgs {
+  std::string out;
+  std::string scene = std::string(SNAKESIM_ASSETS) + "/scenes/paper.json";
+  std::string open_scene = std::string(SNAKESIM_ASSETS) + "/scenes/open_ground.json";
+  double duration = -1.0;
+  int width = 960, height = 720;
+  bool quiet = false;
+};
+
+std::vector<io::PlotCircle> circles(const Model& m) {
+  std::vector<io::PlotCircle> c;
+  for (const Obstacle& o : m.obstacles) {
+    const double r = o.shape == Obstacle::Shape::Cylinder ? o.radius : 0.5 * o.size.head<2>().norm();
+    c.push_back({o.center.x(), o.center.y(), r});
+  }
+  return c;
+}
+
+// The ground rectangle that holds the start, the obstacles and ~4 m of travel along +x.
+render::ViewRect figure_rect(const io::Scene& s) {
+  const double half = 0.5 * s.model.n * s.model.L;
+  render::ViewRect r{s.start.position.x() - half - 0.5, s.start.position.y() - 1.2,
+                     s.start.position.x() + half + 2.0, s.start.position.y() + 1.2};
+  for (const Obstacle& o : s.model.obstacles) {
+    const double rad = o.shape == Obstacle::Shape::Cylinder ? o.radius : 0.5 * o.size.head<2>().norm();
+    r.x_min = std::min(r.x_min, o.center.x() - rad - 0.3);
+    r.x_max = std::max(r.x_max, o.center.x() + rad + 0.3);
+    r.y_min = std::min(r.y_min, o.center.y() - rad - 0.3);
+    r.y_max = std::max(r.y_max, o.center.y() + rad + 0.3);
+  }
+  return r;
+}
+
+bool run_quiet(const io::Scene& scene, const std::string& dir, std::vector<RunObserver*> extra,
+               bool quiet, RunResult& res) {
+  std::string err;
+  if (!make_dirs(dir, err)) {
+    std::cerr << "snakesim figures: " << err << "\n";
+    return false;
+  }
+  std::unique_ptr<ProgressObserver> progress;
+  if (!quiet) {
+    progress = std::make_unique<ProgressObserver>(scene.options.duration, io::ProgressMode::Auto);
+    extra.push_back(progress.get());
+  }
+  RunRequest req;
+  req.out_dir = dir;
+  req.extra_observers = extra;
+  res = run_to_dir(scene, req, err);
+  if (!err.empty()) {
+    std::cerr << "snakesim figures: " << err << "\n";
+    return false;
+  }
+  if (res.reason != StopReason::Completed) {
+    std::cerr << "snakesim figures: " << scene.path << ": run stopped: " << res.message << "\n";
+    return false;
+  }
+  return true;
+}
+
+int figures_command(const FiguresArgs& a) {
+  io::Scene paper, open;
+  if (!load_scene_or_report(a.scene, paper) || !load_scene_or_report(a.open_scene, open)) return 2;
+  if (a.duration > 0.0) paper.options.duration = open.options.duration = a.duration;
+  const double D = paper.options.duration;
+  std::string err;
+  if (!make_dirs(a.out, err)) {
+    std::cerr << "snakesim figures: " << err << "\n";
+    return 1;
+  }
+  // Fig. 6 snapshots at t = 0, D/3, 2D/3, D: a top-view frame recorder at 3/D frames per second,
+  // and the snapshot states themselves as CSV (the trajectory writer at the same rate).
+  render::RenderOptions ro;
+  ro.width = a.width;
+  ro.height = a.height;
+  ro.camera = render::CameraPreset::Top;
+  ro.top_view = figure_rect(paper);
+  ro.show_timestamp = false;
+  const std::string snap_dir = a.out + "/paper/snapshots";
+  std::unique_ptr<render::FrameRecorder> rec;
+  try {
+    rec = std::make_unique<render::FrameRecorder>(snap_dir, ro, 3.0 / D);
+  } catch (const std::exception& e) {
+    std::cerr << "snakesim figures: " << e.what() << "\n";
+    return 1;
+  }
+  io::TrajectoryWriter fig6_data(a.out + "/fig6.csv", 3.0 / D);
+  RunResult rp, ro_res;
+  std::vector<RunObserver*> fig6_obs;
+  fig6_obs.push_back(rec.get());
+  fig6_obs.push_back(&fig6_data);
+  if (!run_quiet(paper, a.out + "/paper", fig6_obs, a.quiet, rp)) return 1;
+  if (!rec->finish()) {
+    std::cerr << "snakesim figures: " << rec->error() << "\n";
+    return 1;
+  }
+  if (!run_quiet(open, a.out + "/open_ground", {}, a.quiet, ro_res)) return 1;
+
+  std::vector<io::Snapshot> snaps;
+  for (int k = 0; k < rec->frames() && k < 4; ++k) {
+    char name[64], label[64];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", k);
+    std::snprintf(label, sizeof label, "t = %.1f s", k * D / 3.0);
+    snaps.push_back({snap_dir + name, label});
+  }
+  bool ok = io::compose_snapshots(snaps, a.out + "/fig6.png", a.out + "/fig6.pdf", err);
+  ok = ok && io::plot_cg(a.out + "/paper/trajectory.csv", a.out, "fig7",
+                         "Fig. 7: position of the CG of the snake robot", err);
+  std::vector<io::CgPathRun> paths(2);
+  paths[0].label = "with obstacles";
+  paths[0].trajectory_csv = a.out + "/paper/trajectory.csv";
+  paths[1].label = "open ground";
+  paths[1].trajectory_csv = a.out + "/open_ground/trajectory.csv";
+  ok = ok && io::plot_cg_paths(paths, a.out, "cg_paths", err, circles(paper.model),
+                               "CG path with and without obstacles");
+  ok = ok && io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
+                                       static_cast<int>(paper.model.obstacles.size()), rp.t_end,
+                                       a.out, "contacts", err);
+  if (!ok) {
+    std::cerr << "snakesim figures: " << err << "\n";
+    return 1;
+  }
+  if (!a.quiet) {
+    std::printf("figures in %s: fig6.png/.pdf/.csv, fig7.png/.svg/.csv, cg_paths.*, contacts.*\n",
+                a.out.c_str());
+    std::printf("  CG advance along x in %.1f s: %.3f m with obstacles, %.3f m on open ground\n", D,
+                rp.cg_end.x() - rp.cg_start.x(), ro_res.cg_end.x() - ro_res.cg_start.x());
+  }
+  return 0;
+}
+
+int plot_command(const std::string& dir, std::string out, const std::string& scene_path) {
+  if (out.empty()) out = dir + "/plots";
+  io::RunPlotOptions po;
+  if (!scene_path.empty()) {
+    io::Scene s;
+    if (!load_scene_or_report(scene_path, s)) return 2;
+    po.n_links = s.model.n;
+    po.n_obstacles = static_cast<int>(s.model.obstacles.size());
+    po.obstacles = circles(s.model);
+  }
+  std::string err;
+  std::vector<std::string> written;
+  if (!io::plot_run(dir, out, po, err, &written)) {
+    std::cerr << "snakesim plot: " << err << "\n";
+    return 1;
+  }
+  for (const std::string& w : written) std::printf("%s\n", w.c_str());
+  return 0;
+}
+
+}  // namespace
+
 void add_figures_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("figures", "Reproduce the paper's Fig. 6 and Fig. 7");
-  auto out = std::make_shared<std::string>();
-  cmd->add_option("--out", *out, "Output folder")->required();
-  cmd->callback([] {
-    std::cerr << "snakesim figures: not built yet\n";
-    set_exit_code(1);
-  });
+  auto a = std::make_shared<FiguresArgs>();
+  auto* cmd = app.add_subcommand("figures", "Reproduce the paper's Fig. 6 and Fig. 7 (and more)");
+  cmd->add_option("--out", a->out, "Output folder")->required();
+  cmd->add_option("--scene", a->scene, "Scene with obstacles")->capture_default_str();
+  cmd->add_option("--open-scene", a->open_scene, "The same snake on open ground")->capture_default_str();
+  cmd->add_option("--duration", a->duration, "Simulated time [s] (default: the scenes')");
+  cmd->add_option("--width", a->width, "Snapshot width [px]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--height", a->height, "Snapshot height [px]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
+  cmd->callback([a] { set_exit_code(figures_command(*a)); });
 }
 
 void add_plot_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plot", "Plot a run's output folder");
   auto dir = std::make_shared<std::string>();
-  cmd->add_option("dir", *dir, "Run output folder")->required();
-  cmd->callback([] {
-    std::cerr << "snakesim plot: not built yet\n";
-    set_exit_code(1);
-  });
+  auto out = std::make_shared<std::string>();
+  auto scene = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("plot", "Plot a run's output folder (CG against t, CG path, contact timeline)");
+  cmd->add_option("dir", *dir, "Run output folder (with trajectory.csv and events.csv)")->required();
+  cmd->add_option("--out", *out, "Where the plots go (default: DIR/plots)");
+  cmd->add_option("--scene", *scene, "The run's scene, to draw its obstacles");
+  cmd->callback([dir, out, scene] { set_exit_code(plot_command(*dir, *out, *scene)); });
 }
 
 }  // namespace snake::app

@@ -8,6 +8,9 @@
 
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
+#include "apps/progress_observer.hpp"
+#include "render/frame_recorder.hpp"
+#include "render/video.hpp"
 
 namespace snake::app {
 
@@ -23,6 +26,7 @@ struct RunArgs {
   int fps = 30, width = 1280, height = 720;
   std::string camera = "follow";
   std::string detector = "fcl";
+  bool show_forces = false, no_timestamp = false;
 };
 
 int run_command(const RunArgs& a) {
@@ -41,10 +45,46 @@ int run_command(const RunArgs& a) {
   RunRequest req;
   req.out_dir = a.out;
   req.detector = a.detector;
+  const bool frames = a.frames || a.video;
+  std::unique_ptr<render::FrameRecorder> recorder;
+  if (frames) {
+    render::RenderOptions ro;
+    ro.width = a.width;
+    ro.height = a.height;
+    ro.show_forces = a.show_forces;
+    ro.show_timestamp = !a.no_timestamp;
+    if (!render::camera_from_name(a.camera, ro.camera)) {
+      std::cerr << "snakesim run: --camera: unknown camera \"" << a.camera
+                << "\" (expected follow, top, side)\n";
+      return 2;
+    }
+    try {
+      recorder = std::make_unique<render::FrameRecorder>(a.out + "/frames", ro, a.fps);
+    } catch (const std::exception& e) {
+      std::cerr << "snakesim run: " << e.what() << "\n";
+      return 1;
+    }
+    req.extra_observers.push_back(recorder.get());
+  }
+  std::unique_ptr<ProgressObserver> progress;
+  if (!a.quiet) {
+    progress = std::make_unique<ProgressObserver>(scene.options.duration, io::ProgressMode::Auto);
+    req.extra_observers.push_back(progress.get());
+  }
   const RunResult r = run_to_dir(scene, req, err, &g_interrupt);
+  if (recorder && !recorder->finish() && err.empty()) err = recorder->error();
   if (!err.empty()) {
     std::cerr << "snakesim run: " << err << "\n";
     return 1;
+  }
+  if (a.video && recorder) {
+    std::string msg;
+    if (!render::encode_video(recorder->frames_dir(), a.fps, a.out + "/video.mp4", msg)) {
+      std::cerr << "snakesim run: --video: " << msg << "\n";
+      if (render::ffmpeg_available()) return 1;  // ffmpeg missing: frames are there, say so only
+    } else if (!a.quiet) {
+      std::printf("  video: %s/video.mp4 (%d frames at %d fps)\n", a.out.c_str(), recorder->frames(), a.fps);
+    }
   }
   if (!a.quiet) {
     const Vec3 d = r.cg_end - r.cg_start;
@@ -84,6 +124,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--camera", a->camera, "Camera preset: follow, top, side")->capture_default_str();
   cmd->add_flag("--video", a->video, "Also encode DIR/video.mp4 with ffmpeg (implies --frames)");
   cmd->add_flag("--quiet", a->quiet, "No progress bar and no summary");
+  cmd->add_flag("--show-forces", a->show_forces, "Frames: draw contact force arrows");
+  cmd->add_flag("--no-timestamp", a->no_timestamp, "Frames: no time stamp overlay");
   cmd->add_option("--detector", a->detector, "Obstacle detection: fcl or brute")
       ->capture_default_str()->check(CLI::IsMember({"fcl", "brute"}));
   cmd->callback([a] { set_exit_code(run_command(*a)); });

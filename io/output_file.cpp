@@ -1,7 +1,9 @@
 #include "io/output_file.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <unistd.h>
 
 namespace snake::io {
 
@@ -45,10 +47,27 @@ bool OutputFile::commit(std::string& error) {
 }
 
 bool write_file_atomic(const std::string& path, const std::string& text, std::string& error) {
-  OutputFile f;
-  if (!f.open(path, error)) return false;
-  std::fwrite(text.data(), 1, text.size(), f.get());
-  return f.commit(error);
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp =
+      path + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) {
+    error = path + ": cannot create file";
+    return false;
+  }
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed) {
+    std::remove(tmp.c_str());
+    error = path + ": write error";
+    return false;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    error = path + ": cannot rename the temporary file into place";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace snake::io

@@ -26,7 +26,8 @@ class OutputFile {
   std::string path_, tmp_;
 };
 
-/// Writes `text` to `path` through a temporary name.
+/// Writes `text` to `path` through a temporary name unique to this process and call
+/// ("<path>.part-<pid>-<n>"), renamed into place when complete.
 bool write_file_atomic(const std::string& path, const std::string& text, std::string& error);
 
 }  // namespace snake::io

@@ -293,30 +293,6 @@ std::vector<ContactInterval> contact_intervals(const std::vector<ContactEvent>& 
   return out;
 }
 
-bool write_file_atomic(const std::string& path, const std::string& text, std::string& error) {
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp =
-      path + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    error = path + ": cannot create file";
-    return false;
-  }
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
-    std::remove(tmp.c_str());
-    error = path + ": write error";
-    return false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    error = path + ": cannot rename the temporary file into place";
-    return false;
-  }
-  return true;
-}
-
 std::string format_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

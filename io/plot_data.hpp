@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "io/output_file.hpp"
+
 namespace snake::io {
 
 /// The centre of gravity of the whole snake over time (columns t, x_cg, y_cg, z_cg).
@@ -62,9 +64,6 @@ struct ContactInterval {
 std::vector<ContactInterval> contact_intervals(const std::vector<ContactEvent>& events,
                                                double t_end);
 
-/// Writes `text` to `path` through a temporary file renamed at the end, so a reader never
-/// sees a half-written file under the final name. False with `error` naming the path.
-bool write_file_atomic(const std::string& path, const std::string& text, std::string& error);
 
 /// Shortest decimal text that reads back to the same double ("0.01", "1e-10", "nan").
 std::string format_number(double v);
