@@ -144,6 +144,7 @@ void Workspace::reserve_rows(int m_rows) {
   c.resize(cap);
   Lambda.resize(cap);
   gamma.resize(cap);
+  first_joint.resize(cap);
   solver.reserve(cap);
 }
 
@@ -268,6 +269,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       Y.col(col) = Minv.cwiseProduct(w);
       c(col) = w.dot(ws.u_free.segment<6>(6 * l));
       Lambda(col) = warm ? ws.Lambda_prev(3 * id + j) : 0.0;
+      ws.first_joint[col] = nj;
       if (nj == 0) continue;
       // Q = W_J^T M^-1 w: link l is the rear side of joint l-1 and the front side of joint l.
       int first = nj;
@@ -280,9 +282,20 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
         first = std::min(first, l);
       }
       forward_joints(ws, nj, first, Qt.col(col));
+      ws.first_joint[col] = first;
     }
   }
-  G.noalias() = -Qt.transpose() * Qt;  // -W^T M^-1 W_J A^-1 W_J^T M^-1 W
+  // -W^T M^-1 W_J A^-1 W_J^T M^-1 W = -Qt^T Qt. Column k of Qt is zero above the first joint
+  // of its link (the forward substitution starts there), so each entry is a dot product of the
+  // columns' common tails; G is symmetric.
+  for (int a = 0; a < m; ++a)
+    for (int b = a; b < m; ++b) {
+      const int start = 4 * std::max(ws.first_joint[a], ws.first_joint[b]);
+      const int len = 4 * nj - start;
+      const double v = len > 0 ? -Qt.col(a).segment(start, len).dot(Qt.col(b).segment(start, len)) : 0.0;
+      G(a, b) = v;
+      G(b, a) = v;
+    }
   for (std::size_t a = 0; a < ws.active.size(); ++a)
     for (std::size_t b = 0; b < ws.active.size(); ++b) {
       if (ws.active[a].link != ws.active[b].link) continue;

@@ -49,6 +49,7 @@ struct Workspace {
   // 5. contact problem
   Eigen::MatrixXd Y;        // 6 x m: M^-1 w of each contact row (on its link)
   Eigen::MatrixXd Qt;       // 4(n-1) x m: L^-1 W_J^T M^-1 W
+  std::vector<int> first_joint;  // m: first joint block where a column of Qt is non-zero
   Eigen::MatrixXd G;        // m x m Delassus matrix
   Eigen::VectorXd c, Lambda, gamma;  // m
   ProxSolver solver;

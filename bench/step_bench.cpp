@@ -1,0 +1,118 @@
+// Cost of one Moreau step: the paper scene at dt = 1e-3, scaling in links and obstacles, and
+// the share of a step spent in detection, assembly and solve. Each benchmark first runs the
+// scene for a while (so the snake is undulating among contacts), then times steps from there;
+// the residual reached is reported beside the time.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "engine/kinematics.hpp"
+#include "engine/stepper.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "io/scene.hpp"
+
+#ifndef SNAKESIM_ASSETS
+#define SNAKESIM_ASSETS "assets"
+#endif
+
+namespace {
+
+using namespace snake;
+
+io::Scene paper_scene() {
+  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
+  if (!l.ok) throw std::runtime_error("cannot load paper.json");
+  return l.scene;
+}
+
+// Obstacles on a jittered grid around the path, `count` of them, radius 0.05-0.25 m, none on
+// the start.
+std::vector<Obstacle> field(int count) {
+  std::vector<Obstacle> v;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int side = static_cast<int>(std::ceil(std::sqrt(count)));
+  const double pitch = 1.0;
+  while (static_cast<int>(v.size()) < count) {
+    const int k = static_cast<int>(v.size());
+    Obstacle o;
+    o.center = Eigen::Vector2d((k % side - side / 2) * pitch + 0.3 * U(rng),
+                               (k / side - side / 2) * pitch + 0.3 * U(rng));
+    o.radius = 0.05 + 0.2 * U(rng);
+    if (std::abs(o.center.y()) < 0.6 && std::abs(o.center.x()) < 2.2) o.center.y() += 1.6;
+    v.push_back(o);
+  }
+  return v;
+}
+
+void run_steps(benchmark::State& st, Model model, Options opt, double warmup) {
+  std::unique_ptr<ObstacleDetector> det;
+  if (!model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(model);
+  State s = initial_state(model, StartParams{});
+  Workspace ws(model);
+  StepReport rep;
+  for (long k = 0; k < std::lround(warmup / opt.dt); ++k) step(model, opt, opt.dt, det.get(), s, ws, rep);
+  double worst = 0.0, iters = 0.0, contacts = 0.0;
+  long n = 0;
+  for (auto _ : st) {
+    step(model, opt, opt.dt, det.get(), s, ws, rep);
+    worst = std::max(worst, rep.residual);
+    iters += rep.iterations;
+    contacts += rep.active_ground + rep.active_obstacle;
+    ++n;
+  }
+  st.counters["residual"] = worst;
+  st.counters["iterations"] = iters / std::max<long>(n, 1);
+  st.counters["contacts"] = contacts / std::max<long>(n, 1);
+}
+
+void BM_PaperStep(benchmark::State& st) {
+  const io::Scene sc = paper_scene();
+  run_steps(st, sc.model, sc.options, 2.0);
+}
+BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond);
+
+void BM_OpenGroundStepLinks(benchmark::State& st) {
+  io::Scene sc = paper_scene();
+  sc.model.obstacles.clear();
+  sc.model.n = static_cast<int>(st.range(0));
+  run_steps(st, sc.model, sc.options, 1.0);
+}
+BENCHMARK(BM_OpenGroundStepLinks)->Arg(5)->Arg(11)->Arg(22)->Arg(44)->Arg(88)->Unit(benchmark::kMicrosecond);
+
+void BM_StepObstacles(benchmark::State& st) {
+  io::Scene sc = paper_scene();
+  sc.model.obstacles = field(static_cast<int>(st.range(0)));
+  run_steps(st, sc.model, sc.options, 1.0);
+}
+BENCHMARK(BM_StepObstacles)->Arg(0)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// Share of a paper-scene step by stage: detection alone (both calls of a step), and the rest.
+void BM_PaperDetectionOnly(benchmark::State& st) {
+  const io::Scene sc = paper_scene();
+  geometry::FclDetector det(sc.model);
+  State s = initial_state(sc.model, StartParams{});
+  std::vector<LinkPose> P(sc.model.n);
+  link_poses(sc.model, s.q, P.data());
+  std::vector<ContactPoint> out;
+  out.reserve(256);
+  for (auto _ : st) {
+    out.clear();
+    det.detect(sc.model, P.data(), 0.05, out);
+    det.detect(sc.model, P.data(), 0.0, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_PaperDetectionOnly)->Unit(benchmark::kMicrosecond);
+
+void BM_PaperStepNoObstacleDetection(benchmark::State& st) {
+  io::Scene sc = paper_scene();
+  sc.model.obstacles.clear();
+  run_steps(st, sc.model, sc.options, 2.0);
+}
+BENCHMARK(BM_PaperStepNoObstacleDetection)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

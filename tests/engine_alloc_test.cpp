@@ -1,0 +1,54 @@
+// No heap allocation inside a time step: a counting global operator new, switched on only
+// around the steps under test (it counts, it never fails, so the rest of the suite is unaffected).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "engine/kinematics.hpp"
+#include "engine/stepper.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "io/scene.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace snake {
+namespace {
+
+TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
+  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
+  ASSERT_TRUE(l.ok);
+  const Model& model = l.scene.model;
+  const Options& opt = l.scene.options;
+  geometry::FclDetector det(model);
+  State s = initial_state(model, l.scene.start);
+  Workspace ws(model);
+  StepReport rep;
+  for (int k = 0; k < 1500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);  // warm up: buffers grow
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 500 steps";
+  // The counter does count: building a workspace allocates.
+  g_allocations = 0;
+  g_counting = true;
+  { Workspace other(model); }
+  g_counting = false;
+  EXPECT_GT(g_allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace snake
