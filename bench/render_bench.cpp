@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -80,6 +81,12 @@ void BM_Render(benchmark::State& st) {
   OsmesaRenderer r(1280, 720, int(st.range(1)));
   std::vector<std::uint8_t> rgb;
   r.render(s, rgb);  // warm up
+  if (const char* dir = std::getenv("SNAKESIM_BENCH_FRAMES")) {  // look at what is measured
+    std::string err;
+    write_png(std::string(dir) + "/bench_cam" + std::to_string(st.range(0)) + "_msaa" +
+                  std::to_string(st.range(1)) + ".png",
+              1280, 720, rgb, err);
+  }
   const double c0 = process_cpu_seconds();
   for (auto _ : st) {
     r.render(s, rgb);
@@ -145,11 +152,11 @@ void BM_Pipeline(benchmark::State& st) {
 
 }  // namespace
 
-// Args: camera (0 follow, 1 top, 2 side), MSAA samples.
-BENCHMARK(BM_Render)->Args({0, 4})->Args({1, 4})->Args({0, 0})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// Args: camera (0 follow, 1 top, 2 side), MSAA samples (0: FXAA, the default).
+BENCHMARK(BM_Render)->Args({0, 0})->Args({1, 0})->Args({0, 4})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PngEncodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-BENCHMARK(BM_RenderPng)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_Pipeline)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_RenderPng)->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Pipeline)->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 namespace {
 // Where the time goes: Args = (MSAA samples, shadows on, ground on, objects on).

@@ -1,6 +1,7 @@
 // OSMesa back end. Per frame: a depth-only pass into the sun's shadow map, then the colour
-// pass into a multisampled FBO (sky, ground, objects), a blit to OSMesa's buffer, and a copy
-// that flips GL's bottom-up rows into RGB8 top row first. Unit meshes (capsule, sphere,
+// pass (sky, ground, objects) into a single-sampled texture followed by an FXAA pass into
+// OSMesa's buffer (default), or into a multisampled FBO blitted to it (msaa_samples 4), and a
+// copy that flips GL's bottom-up rows into RGB8 top row first. Unit meshes (capsule, sphere,
 // cylinder, box, cone) are built once; objects differ only by uniforms.
 #define GL_GLEXT_PROTOTYPES 1
 #include "render/osmesa_renderer.hpp"
@@ -22,7 +23,7 @@ namespace snake::render {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kShadowSize = 2048;  // shadow map texels a side
+constexpr int kShadowSize = 1024;  // shadow map texels a side (2048 cost ~4x the clear/raster, no visible gain)
 
 using Mat4f = Eigen::Matrix4f;
 using Mat3f = Eigen::Matrix3f;
@@ -179,6 +180,47 @@ void main() {
 
 const char* kDepthFS = R"(#version 330 core
 void main() {}
+)";
+
+// Post-process anti-aliasing (FXAA, Lottes' "console" variant) for the no-MSAA path: a full
+// screen pass that finds luma edges from the 4 diagonal neighbours and blends along them with
+// 4 bilinear taps. Flat pixels (most of sky and ground) leave after 5 unfiltered fetches.
+// Costs a few ms at 1280x720 on llvmpipe, against ~25 ms for 4x MSAA.
+const char* kPostVS = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+const char* kFxaaFS = R"(#version 330 core
+uniform sampler2D u_src;
+uniform vec2 u_rcp;
+out vec4 frag;
+float luma(vec3 c) { return dot(c, vec3(0.299, 0.587, 0.114)); }
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  ivec2 hi = textureSize(u_src, 0) - 1;
+  vec3 cM = texelFetch(u_src, p, 0).rgb;
+  float lNW = luma(texelFetch(u_src, clamp(p + ivec2(-1, 1), ivec2(0), hi), 0).rgb);
+  float lNE = luma(texelFetch(u_src, clamp(p + ivec2(1, 1), ivec2(0), hi), 0).rgb);
+  float lSW = luma(texelFetch(u_src, clamp(p + ivec2(-1, -1), ivec2(0), hi), 0).rgb);
+  float lSE = luma(texelFetch(u_src, clamp(p + ivec2(1, -1), ivec2(0), hi), 0).rgb);
+  float lM = luma(cM);
+  float lMin = min(lM, min(min(lNW, lNE), min(lSW, lSE)));
+  float lMax = max(lM, max(max(lNW, lNE), max(lSW, lSE)));
+  if (lMax - lMin < max(0.05, 0.125 * lMax)) { frag = vec4(cM, 1.0); return; }
+  vec2 dir = vec2(-((lNW + lNE) - (lSW + lSE)), (lNW + lSW) - (lNE + lSE));
+  float reduce = max((lNW + lNE + lSW + lSE) * (0.25 / 8.0), 1.0 / 128.0);
+  float rcp_min = 1.0 / (min(abs(dir.x), abs(dir.y)) + reduce);
+  dir = clamp(dir * rcp_min, vec2(-8.0), vec2(8.0)) * u_rcp;
+  vec2 uv = gl_FragCoord.xy * u_rcp;
+  vec3 a = 0.5 * (texture(u_src, uv + dir * (1.0 / 3.0 - 0.5)).rgb +
+                  texture(u_src, uv + dir * (2.0 / 3.0 - 0.5)).rgb);
+  vec3 b = a * 0.5 + 0.25 * (texture(u_src, uv - 0.5 * dir).rgb + texture(u_src, uv + 0.5 * dir).rgb);
+  float lB = luma(b);
+  frag = vec4((lB < lMin || lB > lMax) ? a : b, 1.0);
+}
 )";
 
 // ---------------------------------------------------------------------------------------------
@@ -401,7 +443,7 @@ struct Program {
   GLint model = -1, normal_mat = -1, stretch = -1, view_proj = -1, light_vp = -1, color = -1;
   GLint sun_dir = -1, sun_color = -1, ambient = -1, eye = -1, view_dir = -1, ortho = -1;
   GLint shadows = -1, shadow_map = -1, texel = -1, line_color = -1, spacing = -1, fog = -1;
-  GLint top = -1, bottom = -1;
+  GLint top = -1, bottom = -1, src = -1, rcp = -1;
   void locate() {
     auto L = [&](const char* n) { return glGetUniformLocation(id, n); };
     model = L("u_model"); normal_mat = L("u_normal_mat"); stretch = L("u_stretch");
@@ -410,6 +452,7 @@ struct Program {
     eye = L("u_eye"); view_dir = L("u_view_dir"); ortho = L("u_ortho"); shadows = L("u_shadows");
     shadow_map = L("u_shadow_map"); texel = L("u_texel"); line_color = L("u_line_color");
     spacing = L("u_spacing"); fog = L("u_fog_color"); top = L("u_top"); bottom = L("u_bottom");
+    src = L("u_src"); rcp = L("u_rcp");
   }
 };
 
@@ -445,10 +488,11 @@ struct OsmesaRenderer::Impl {
   int width = 0, height = 0, samples = 0;
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;  // OSMesa's RGBA colour buffer, bottom row first
-  Program object, ground, sky, depth;
+  Program object, ground, sky, depth, fxaa;
   GpuMesh capsule, sphere, cylinder, cone, cube, quad;
   GLuint sky_vao = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  GLuint post_fbo = 0, post_tex = 0, post_depth = 0;  // no-MSAA path: scene -> texture -> FXAA
   GLuint shadow_fbo = 0, shadow_tex = 0;
   struct CachedMesh {
     std::weak_ptr<const MeshData> owner;
@@ -673,7 +717,7 @@ struct OsmesaRenderer::Impl {
     // 2. Colour pass into the multisampled FBO (or straight into OSMesa's buffer), front to
     // back so that the early depth test skips hidden fragments: objects, ground, then the sky
     // on the far plane where nothing else was drawn. Every pixel is written: no colour clear.
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo != 0 ? msaa_fbo : post_fbo);
     glViewport(0, 0, width, height);
     glClear(GL_DEPTH_BUFFER_BIT);
     glActiveTexture(GL_TEXTURE0);
@@ -717,6 +761,20 @@ struct OsmesaRenderer::Impl {
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    } else if (post_fbo != 0) {
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glDisable(GL_DEPTH_TEST);
+      glDisable(GL_CULL_FACE);
+      glUseProgram(fxaa.id);
+      glUniform1i(fxaa.src, 1);
+      glUniform2f(fxaa.rcp, 1.0f / float(width), 1.0f / float(height));
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, post_tex);
+      glBindVertexArray(sky_vao);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+      glActiveTexture(GL_TEXTURE0);
+      glEnable(GL_DEPTH_TEST);
     }
     glFinish();
 
@@ -746,7 +804,8 @@ struct OsmesaRenderer::Impl {
     ground.id = link_program(kGroundVS, header + kLightingGLSL + kGroundFS, "ground");
     sky.id = link_program(kSkyVS, kSkyFS, "sky");
     depth.id = link_program(kDepthVS, kDepthFS, "depth");
-    for (Program* p : {&object, &ground, &sky, &depth}) p->locate();
+    fxaa.id = link_program(kPostVS, kFxaaFS, "fxaa");
+    for (Program* p : {&object, &ground, &sky, &depth, &fxaa}) p->locate();
 
     capsule = upload(make_sphere(20, 5, true));
     sphere = upload(make_sphere(20, 5, false));
@@ -803,6 +862,25 @@ struct OsmesaRenderer::Impl {
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("OsmesaRenderer: multisampled framebuffer incomplete");
+    } else {
+      // No MSAA: render into a texture, then FXAA into OSMesa's buffer.
+      glGenTextures(1, &post_tex);
+      glBindTexture(GL_TEXTURE_2D, post_tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glBindTexture(GL_TEXTURE_2D, 0);
+      glGenRenderbuffers(1, &post_depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, post_depth);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+      glGenFramebuffers(1, &post_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, post_tex, 0);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, post_depth);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("OsmesaRenderer: post-process framebuffer incomplete");
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
@@ -814,8 +892,11 @@ struct OsmesaRenderer::Impl {
     for (auto& [k, c] : mesh_cache) release(c.gpu);
     mesh_cache.clear();
     for (GpuMesh* g : {&capsule, &sphere, &cylinder, &cone, &cube, &quad}) release(*g);
-    for (Program* p : {&object, &ground, &sky, &depth})
+    for (Program* p : {&object, &ground, &sky, &depth, &fxaa})
       if (p->id) glDeleteProgram(p->id);
+    if (post_fbo) glDeleteFramebuffers(1, &post_fbo);
+    if (post_tex) glDeleteTextures(1, &post_tex);
+    if (post_depth) glDeleteRenderbuffers(1, &post_depth);
     if (sky_vao) glDeleteVertexArrays(1, &sky_vao);
     if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
     if (msaa_color) glDeleteRenderbuffers(1, &msaa_color);

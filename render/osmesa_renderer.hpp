@@ -1,6 +1,7 @@
 // Off-screen rasteriser of a RenderScene with OSMesa (Mesa llvmpipe, GL 3.3 core profile):
-// Blinn-Phong shading, a sun shadow map, 4x MSAA through a multisampled FBO, a sky gradient,
-// and a bitmap time stamp drawn into the image after readback. No GL types in this header.
+// Blinn-Phong shading, a sun shadow map, anti-aliasing by an FXAA post-process (default) or 4x
+// MSAA through a multisampled FBO (about 2x slower on llvmpipe), a sky gradient, and a bitmap
+// time stamp drawn into the image after readback. No GL types in this header.
 #pragma once
 
 #include <cstdint>
@@ -14,10 +15,11 @@ namespace snake::render {
 
 class OsmesaRenderer {
  public:
-  /// Creates the GL context and the unit meshes. `msaa_samples`: 4 (default) or 0/1 for none.
+  /// Creates the GL context and the unit meshes. `msaa_samples`: 0/1 (default 0) renders without
+  /// multisampling and anti-aliases with an FXAA pass (fast); 4 uses 4x MSAA instead (slow).
   /// Throws std::runtime_error with a message saying what failed (context creation, a size
   /// beyond OSMesa's maximum, shader compilation).
-  OsmesaRenderer(int width, int height, int msaa_samples = 4);
+  OsmesaRenderer(int width, int height, int msaa_samples = 0);
   ~OsmesaRenderer();
   OsmesaRenderer(const OsmesaRenderer&) = delete;
   OsmesaRenderer& operator=(const OsmesaRenderer&) = delete;

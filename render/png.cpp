@@ -60,6 +60,8 @@ bool encode(EncodeJob* job) {
   else png_set_write_fn(p, job->memory, write_to_memory, flush_nothing);
   png_set_compression_level(p, 1);
   png_set_filter(p, 0, PNG_FILTER_SUB);
+  // A bigger zlib buffer: fewer write calls. (Z_RLE was measured: ~5% less CPU, 20% bigger files.)
+  png_set_compression_buffer_size(p, 1u << 17);
   png_set_IHDR(p, info, png_uint_32(job->width), png_uint_32(job->height), 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(p, info);

@@ -50,7 +50,7 @@ struct RenderOptions {
   // z along the link axis, origin at G_i. Empty: capsules (the default).
   std::string link_mesh;
   double link_mesh_scale = 1.0;  // [-]
-  int msaa_samples = 4;          // 4 (default) or 0/1 for none; read by the renderer [-]
+  int msaa_samples = 0;          // 0/1 (default): FXAA post-process; 4: 4x MSAA, ~2x slower [-]
 };
 
 /// A capsule: segment a-b swept by a sphere of `radius`.
