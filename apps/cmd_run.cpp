@@ -1,10 +1,12 @@
 // snakesim run SCENE.json --out DIR [options]: simulate and write trajectory.csv, events.csv,
 // summary.json (and frames/, video.mp4 on request).
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <new>
 
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
@@ -19,6 +21,17 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 void on_signal(int) { g_interrupt.store(true); }
 
+// --duration, --dt, --sample-rate: a finite number > 0 (CLI::PositiveNumber lets nan and inf
+// through, and a silently ignored override is worse than an error).
+const CLI::Validator kPositiveFinite(
+    [](std::string& s) {
+      double v = 0.0;
+      if (!CLI::detail::lexical_cast(s, v) || !std::isfinite(v) || v <= 0.0)
+        return std::string("must be a finite number > 0, got ") + s;
+      return std::string();
+    },
+    "POSITIVE");
+
 struct RunArgs {
   std::string scene, out;
   double duration = -1.0, dt = -1.0, sample_rate = -1.0;
@@ -30,18 +43,24 @@ struct RunArgs {
 };
 
 int run_command(const RunArgs& a) {
+  // From the start, so a Ctrl-C while the scene loads still ends the run cleanly (exit 130).
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   io::Scene scene;
   if (!load_scene_or_report(a.scene, scene)) return 2;
-  if (a.duration >= 0.0) scene.options.duration = a.duration;
+  if (a.duration > 0.0) scene.options.duration = a.duration;
   if (a.dt > 0.0) scene.options.dt = a.dt;
   if (a.sample_rate > 0.0) scene.options.sample_rate = a.sample_rate;
+  if (scene.options.duration / scene.options.dt > 1e12) {  // the step count must fit a long
+    std::cerr << "snakesim run: " << a.scene << ": simulation.duration / simulation.dt: more than "
+              << "1e12 steps\n";
+    return 2;
+  }
   std::string err;
   if (!make_dirs(a.out, err)) {
     std::cerr << "snakesim run: " << err << "\n";
     return 1;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   RunRequest req;
   req.out_dir = a.out;
   req.detector = a.detector;
@@ -71,7 +90,14 @@ int run_command(const RunArgs& a) {
     progress = std::make_unique<ProgressObserver>(scene.options.duration, io::ProgressMode::Auto);
     req.extra_observers.push_back(progress.get());
   }
-  const RunResult r = run_to_dir(scene, req, err, &g_interrupt);
+  RunResult r;
+  try {
+    r = run_to_dir(scene, req, err, &g_interrupt);
+  } catch (const std::bad_alloc&) {  // e.g. a scene with 10^8 links; the writers clean up
+    std::cerr << "snakesim run: " << a.scene << ": out of memory for this scene (snake.links = "
+              << scene.model.n << ", " << scene.model.obstacles.size() << " obstacles)\n";
+    return 1;
+  }
   if (recorder && !recorder->finish() && err.empty()) err = recorder->error();
   if (!err.empty()) {
     std::cerr << "snakesim run: " << err << "\n";
@@ -114,9 +140,11 @@ void add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Simulate a scene and write its outputs");
   cmd->add_option("scene", a->scene, "Scene file (JSON)")->required();
   cmd->add_option("--out", a->out, "Output folder")->required();
-  cmd->add_option("--duration", a->duration, "Simulated time [s] (default: the scene's)");
-  cmd->add_option("--dt", a->dt, "Time step [s] (default: the scene's)");
-  cmd->add_option("--sample-rate", a->sample_rate, "trajectory.csv rows per second [Hz] (default: the scene's)");
+  cmd->add_option("--duration", a->duration, "Simulated time [s] (default: the scene's)")
+      ->check(kPositiveFinite);
+  cmd->add_option("--dt", a->dt, "Time step [s] (default: the scene's)")->check(kPositiveFinite);
+  cmd->add_option("--sample-rate", a->sample_rate, "trajectory.csv rows per second [Hz] (default: the scene's)")
+      ->check(kPositiveFinite);
   cmd->add_flag("--frames", a->frames, "Also write PNG frames to DIR/frames/");
   cmd->add_option("--fps", a->fps, "Frames per second")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--width", a->width, "Frame width [px]")->capture_default_str()->check(CLI::PositiveNumber);

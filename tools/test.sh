@@ -15,3 +15,9 @@ if [ "${SNAKESIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
 fi
+# Fuzz the scene parser for a bounded time (SNAKESIM_FUZZ_SECONDS, default 60; the build takes
+# ~1 min more), keeping CI under ~25 min. SNAKESIM_SKIP_FUZZ=1 skips it; tools/fuzz.sh skips
+# itself with a message when clang with libFuzzer cannot be installed.
+if [ "${SNAKESIM_SKIP_FUZZ:-0}" != "1" ]; then
+  bash tools/fuzz.sh
+fi
