@@ -1,0 +1,91 @@
+// The paper's claim (section VII, Fig. 7): with lateral undulation the snake robot moves forward
+// along e_x by pushing against the obstacles, where on open ground with the same low isotropic
+// friction (mu_T = 0.05) it makes no headway. Run on assets/scenes/paper.json and
+// assets/scenes/open_ground.json for 30 s, over perturbed starts (obstacle runs are chaotic).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "engine/kinematics.hpp"
+#include "engine/runner.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "io/scene.hpp"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SNAKESIM_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define SNAKESIM_TEST_SANITIZED 1
+#endif
+#endif
+#ifndef SNAKESIM_TEST_SANITIZED
+#define SNAKESIM_TEST_SANITIZED 0
+#endif
+
+namespace snake {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+io::Scene load(const std::string& name) {
+  const io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS "/scenes/") + name);
+  EXPECT_TRUE(l.ok) << name << ": " << (l.errors.empty() ? "" : l.errors.front());
+  return l.scene;
+}
+
+struct Progress {
+  double dx = 0.0;  // x_CG(end) - x_CG(start) [m]
+  RunResult result;
+};
+
+Progress run_scene(const io::Scene& scene, double duration, double dy, double dheading_deg) {
+  Options opt = scene.options;
+  opt.duration = duration;
+  StartParams start = scene.start;
+  start.position.y() += dy;
+  start.heading += dheading_deg * kPi / 180.0;
+  State state = initial_state(scene.model, start);
+  geometry::FclDetector detector(scene.model);
+  Progress p;
+  p.result = run(scene.model, opt, state, scene.model.obstacles.empty() ? nullptr : &detector, {});
+  p.dx = p.result.cg_end.x() - p.result.cg_start.x();
+  return p;
+}
+
+TEST(ObstaclePaperClaim, ObstaclesCarryTheSnakeAlongXOpenGroundDoesNot) {
+  const io::Scene paper = load("paper.json");
+  const io::Scene open = load("open_ground.json");
+  ASSERT_EQ(paper.model.obstacles.size(), 10u);
+  ASSERT_TRUE(open.model.obstacles.empty());
+  // Under a sanitizer (5-10x slower) the claim is checked over a shorter run and fewer starts.
+  const double T = SNAKESIM_TEST_SANITIZED ? 12.0 : 30.0;
+  const int n_starts = SNAKESIM_TEST_SANITIZED ? 1 : 3;
+  // The margin over open ground: at 30 s the obstacles give +6.08 m against -0.40 m on open
+  // ground (6.5 m more, the same to 1 cm over perturbed starts of up to 1 mm / 0.1 deg); at 12 s
+  // +2.93 m against -0.15 m. The margins leave room for half of that to be lost.
+  const double margin = SNAKESIM_TEST_SANITIZED ? 1.5 : 3.0;
+
+  const Progress o = run_scene(open, T, 0.0, 0.0);
+  ASSERT_EQ(o.result.reason, StopReason::Completed) << o.result.message;
+  std::printf("open ground, %.0f s: dx_CG %+.3f m\n", T, o.dx);
+
+  // Perturbed starts: the scene's start, 1 um sideways, 1e-4 deg of heading.
+  const double dy[3] = {0.0, 1e-6, 0.0}, dh[3] = {0.0, 0.0, 1e-4};
+  for (int k = 0; k < n_starts; ++k) {
+    const Progress p = run_scene(paper, T, dy[k], dh[k]);
+    std::printf("paper.json, %.0f s, start dy %.0e m, dheading %.0e deg: dx_CG %+.3f m "
+                "(open ground %+.3f m), y_CG end %+.3f m, max penetration %.2e m, "
+                "unconverged steps %ld\n",
+                T, dy[k], dh[k], p.dx, o.dx, p.result.cg_end.y(), p.result.max_penetration,
+                p.result.unconverged_steps);
+    ASSERT_EQ(p.result.reason, StopReason::Completed) << p.result.message;
+    EXPECT_EQ(p.result.unconverged_steps, 0);
+    EXPECT_LT(p.result.max_penetration, 1e-2);
+    EXPECT_GE(p.dx, o.dx + margin) << "start " << k;
+  }
+}
+
+}  // namespace
+}  // namespace snake

@@ -1,0 +1,278 @@
+// A straight snake (gait none) sliding at v0 into one obstacle of each shape (cylinder, box with
+// yaw, convex mesh) stops or glances off without passing through it: the deepest penetration at
+// any step end is at most one step's travel v0 dt (Moreau's scheme detects the contact at the
+// midpoint q_M, so it can overshoot by at most v0 dt / 2), and the snake stays behind the
+// obstacle. With obstacle friction, a snake pressed against a wall while sliding along it loses
+// speed at the Coulomb rate mu_H F_N / m, faster than on a frictionless wall.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "engine/kinematics.hpp"
+#include "engine/runner.hpp"
+#include "engine/stepper.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "io/mesh.hpp"
+
+namespace snake {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Model straight_snake(const Obstacle& obstacle, double mu_ground = 0.05) {
+  Model m;
+  m.gait.type = GaitParams::Type::None;
+  m.mu_T = mu_ground;
+  m.obstacles.push_back(obstacle);
+  return m;
+}
+
+// x of the head's tip of a straight snake along +x with its CG at the origin [m].
+double head_tip_x(const Model& m) { return 0.5 * (m.n - 1) * m.L + m.L_GS + m.L_SC; }
+
+Obstacle cylinder(double x, double y, double r) {
+  Obstacle o;
+  o.shape = Obstacle::Shape::Cylinder;
+  o.center = Eigen::Vector2d(x, y);
+  o.radius = r;
+  return o;
+}
+
+Obstacle box(double x, double y, const Vec3& size, double yaw_deg) {
+  Obstacle o;
+  o.shape = Obstacle::Shape::Box;
+  o.center = Eigen::Vector2d(x, y);
+  o.size = size;
+  o.yaw = yaw_deg * kPi / 180.0;
+  return o;
+}
+
+// The hexagonal prism of assets/meshes/hex_prism.obj (circumradius 0.15 m), loaded with io.
+Obstacle hex_prism(double x, double y, double yaw_deg) {
+  Obstacle o;
+  o.shape = Obstacle::Shape::Mesh;
+  o.center = Eigen::Vector2d(x, y);
+  o.yaw = yaw_deg * kPi / 180.0;
+  o.mesh = SNAKESIM_ASSETS "/meshes/hex_prism.obj";
+  io::TriMesh mesh;
+  std::string error;
+  EXPECT_TRUE(io::load_mesh(o.mesh, 1.0, mesh, error)) << error;
+  o.mesh_vertices = mesh.vertices;
+  o.mesh_triangles = mesh.triangles;
+  return o;
+}
+
+struct SlideResult {
+  double max_penetration = 0.0;  // max over steps of -StepReport.min_gap (0 if never negative) [m]
+  long obstacle_steps = 0;       // steps with an active obstacle contact
+  long unconverged = 0;
+  Vec3 cg_end = Vec3::Zero();
+  Vec3 v_cg_end = Vec3::Zero();  // mean link velocity at the end [m/s]
+  double max_link_x = -1e9, max_link_y = -1e9;  // largest link-CG x and y over the run [m]
+  // Smallest horizontal distance of a link CG (a point of the link's axis) from the obstacle's
+  // centre: independent of the detector, it must stay above r_in + L_SC - v0 dt, with r_in the
+  // obstacle's inscribed radius, or the link's axis went into the obstacle [m].
+  double min_clearance = 1e9;
+};
+
+Vec3 mean_velocity(const Model& m, const State& s) {
+  Vec3 v = Vec3::Zero();
+  for (int i = 0; i < m.n; ++i) v += s.u.segment<3>(6 * i);
+  return v / m.n;
+}
+
+// Steps the straight snake from `start` for `t` seconds with the FCL detector.
+SlideResult slide(const Model& model, const StartParams& start, double t, Options opt = {}) {
+  geometry::FclDetector detector(model);
+  Workspace ws(model);
+  StepReport rep;
+  State s = initial_state(model, start);
+  SlideResult r;
+  const long steps = std::lround(t / opt.dt);
+  for (long k = 0; k < steps; ++k) {
+    step(model, opt, opt.dt, &detector, s, ws, rep);
+    if (!rep.converged) ++r.unconverged;
+    r.max_penetration = std::max(r.max_penetration, -rep.min_gap);
+    if (rep.active_obstacle > 0) ++r.obstacle_steps;
+    const Eigen::Vector2d c = model.obstacles.front().center;
+    for (int i = 0; i < model.n; ++i) {
+      r.max_link_x = std::max(r.max_link_x, s.q(7 * i));
+      r.max_link_y = std::max(r.max_link_y, s.q(7 * i + 1));
+      r.min_clearance = std::min(r.min_clearance, (s.q.segment<2>(7 * i) - c).norm());
+    }
+  }
+  r.cg_end = center_of_gravity(model, s.q);
+  r.v_cg_end = mean_velocity(model, s);
+  return r;
+}
+
+constexpr double kV0 = 1.5;  // sliding speed [m/s]
+
+// Head on along the snake's axis into `obstacle`, whose nearest surface point on the axis is at
+// x_front: the snake stops there, and stays behind it.
+void expect_stops(const char* name, const Obstacle& obstacle, double x_front) {
+  const Model model = straight_snake(obstacle);
+  StartParams st;
+  st.velocity = Vec3(kV0, 0.0, 0.0);
+  const Options opt;
+  const SlideResult r = slide(model, st, 1.0, opt);
+  std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
+              "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
+              name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.cg_end.x(), r.cg_end.y(),
+              r.v_cg_end.x(), r.v_cg_end.y());
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_GT(r.obstacle_steps, 0) << name << ": the snake never reached the obstacle";
+  EXPECT_LE(r.max_penetration, kV0 * opt.dt) << name;
+  // The head link's centre never got past the obstacle's front, and the CG stays half a snake
+  // behind it: the inelastic impact (57) took the forward momentum.
+  EXPECT_LT(r.max_link_x, x_front) << name;
+  EXPECT_LT(r.cg_end.x(), x_front - 0.5 * (model.n - 1) * model.L) << name;
+  EXPECT_LT(std::abs(r.v_cg_end.x()), 1e-3) << name;
+}
+
+// The same with an obstacle that deflects the head towards -y: the snake glances off and goes
+// round it on the -y side (r_in: the obstacle's inscribed radius).
+void expect_glances(const char* name, const Obstacle& obstacle, double r_in) {
+  const Model model = straight_snake(obstacle);
+  StartParams st;
+  st.velocity = Vec3(kV0, 0.0, 0.0);
+  const Options opt;
+  const SlideResult r = slide(model, st, 1.0, opt);
+  const double clearance = r_in + model.L_SC - kV0 * opt.dt;
+  std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
+              "link CGs at least %.4f m from the obstacle's centre (must be > %.4f), "
+              "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
+              name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.min_clearance, clearance,
+              r.cg_end.x(), r.cg_end.y(), r.v_cg_end.x(), r.v_cg_end.y());
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_GT(r.obstacle_steps, 0) << name << ": the snake never reached the obstacle";
+  EXPECT_LE(r.max_penetration, kV0 * opt.dt) << name;
+  EXPECT_GT(r.min_clearance, clearance) << name << ": a link went into the obstacle";
+  EXPECT_LT(r.v_cg_end.y(), -1e-2) << name << ": the hit should push the snake towards -y";
+  EXPECT_LT(r.cg_end.y(), obstacle.center.y()) << name << ": the snake should pass on the -y side";
+  // Frictionless obstacle, inelastic impact: the snake lost speed but is not faster than before.
+  EXPECT_LT(r.v_cg_end.norm(), kV0) << name;
+}
+
+TEST(ObstacleSlide, HeadOnIntoCylinderStopsWithinOneStepOfPenetration) {
+  const Model probe;
+  const double r = 0.2, x_front = head_tip_x(probe) + 0.1;
+  expect_stops("cylinder r 0.2 head on", cylinder(x_front + r, 0.0, r), x_front);
+}
+
+TEST(ObstacleSlide, HeadOnIntoConvexMeshStops) {
+  const Model probe;
+  const double x_front = head_tip_x(probe) + 0.1;
+  // Hex prism with yaw 0: its vertex at angle 180 deg points at the snake.
+  expect_stops("hex prism mesh yaw 0", hex_prism(x_front + 0.15, 0.0, 0.0), x_front);
+  // Yaw 30 deg: a face (apothem 0.15 cos 30 deg) faces the snake.
+  const double apothem = 0.15 * std::cos(30.0 * kPi / 180.0);
+  expect_stops("hex prism mesh yaw 30", hex_prism(x_front + apothem, 0.0, 30.0), x_front);
+}
+
+TEST(ObstacleSlide, HeadOnIntoBoxStops) {
+  const Model probe;
+  const double x_front = head_tip_x(probe) + 0.1;
+  expect_stops("box 0.3 m yaw 0", box(x_front + 0.15, 0.0, Vec3(0.3, 0.3, 0.5), 0.0), x_front);
+}
+
+TEST(ObstacleSlide, OffCentreCylinderGlancesOff) {
+  const Model probe;
+  const double r = 0.05, x_front = head_tip_x(probe) + 0.1;
+  // Hit 5 cm off the axis: the head is pushed towards -y and the snake slides past.
+  expect_glances("cylinder r 0.05 off centre", cylinder(x_front + r, 0.05, r), r);
+}
+
+TEST(ObstacleSlide, YawedBoxGlancesOff) {
+  const Model probe;
+  // A 0.3 m x 0.3 m box turned by 30 deg: the face towards the snake is tilted, its normal
+  // (-cos 30, -sin 30) pushes the head towards -y.
+  const double half = 0.15, yaw = 30.0;
+  const double xc = head_tip_x(probe) + 0.1 + half / std::cos(yaw * kPi / 180.0);
+  expect_glances("box 0.3 m yaw 30 deg", box(xc, 0.0, Vec3(0.3, 0.3, 0.5), yaw), half);
+}
+
+TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
+  // The snake slides along +y (broadside) into a cylinder, then into the corner of a box turned
+  // by 45 deg, both in front of link 6 (index 5, CG at x = 0); the snake folds round it and
+  // must not go through it.
+  const Model probe;
+  const double y_front = probe.L_SC + 0.1;  // the obstacle's nearest point [m]
+  const double half = 0.1;
+  for (int shape = 0; shape < 2; ++shape) {
+    Obstacle o = shape == 0 ? cylinder(0.03, y_front + 0.1, 0.1)
+                            : box(0.03, y_front + half * std::sqrt(2.0), Vec3(0.2, 0.2, 0.5), 45.0);
+    const Model model = straight_snake(o);
+    StartParams st;
+    st.velocity = Vec3(0.0, kV0, 0.0);
+    const Options opt;
+    const SlideResult r = slide(model, st, 1.0, opt);
+    const double clearance = (shape == 0 ? 0.1 : half) + model.L_SC - kV0 * opt.dt;
+    std::printf("broadside into %s: max penetration %.3e m (bound %.1e m), %ld steps in "
+                "contact, link CGs at least %.4f m from its centre (must be > %.4f), "
+                "v end (%.4f, %.4f) m/s\n",
+                shape == 0 ? "cylinder r 0.1" : "box corner (yaw 45)", r.max_penetration,
+                kV0 * opt.dt, r.obstacle_steps, r.min_clearance, clearance, r.v_cg_end.x(),
+                r.v_cg_end.y());
+    EXPECT_EQ(r.unconverged, 0);
+    EXPECT_GT(r.obstacle_steps, 0);
+    EXPECT_LE(r.max_penetration, kV0 * opt.dt);
+    EXPECT_GT(r.min_clearance, clearance);
+    EXPECT_LT(r.v_cg_end.y(), 0.5 * kV0);
+  }
+}
+
+// Sliding along +x at v0 beside a wall, with a gravity component a_y pressing the snake into
+// it (a floor tilted sideways). The wall is a cylinder of radius 50 m, nearly flat over the
+// snake's length (see DISABLED_SnakePressedFlatAgainstBoxFaceDoesNotSink for a box face). The
+// wall's friction mu_H adds a deceleration of about mu_H a_y to the ground's mu_T g.
+TEST(ObstacleSlide, FrictionalWallSlowsSidewaysPushedSnake) {
+  const double a_y = 3.0, mu_T = 0.05, g = 9.81, T = 0.5, R = 50.0;
+  double vx[2] = {0.0, 0.0}, pen[2] = {0.0, 0.0};
+  const double mu_H[2] = {0.0, 0.5};
+  for (int k = 0; k < 2; ++k) {
+    Obstacle wall = cylinder(0.0, -(0.0795 + 1e-4 + R), R);
+    wall.friction = mu_H[k];
+    Model model = straight_snake(wall, mu_T);
+    model.gravity = Vec3(0.0, -a_y, -g);
+    StartParams st;
+    st.velocity = Vec3(kV0, 0.0, 0.0);
+    const SlideResult r = slide(model, st, T);
+    vx[k] = r.v_cg_end.x();
+    pen[k] = r.max_penetration;
+    EXPECT_EQ(r.unconverged, 0);
+    EXPECT_GT(r.obstacle_steps, std::lround(0.9 * T / 1e-3)) << "the snake left the wall";
+    EXPECT_LE(r.max_penetration, 1e-3);
+  }
+  const double vx_frictionless = kV0 - mu_T * g * T;
+  const double vx_friction = kV0 - (mu_T * g + mu_H[1] * a_y) * T;
+  std::printf("along the wall after %.1f s: v_x %.5f m/s frictionless (flat wall %.5f), %.5f m/s "
+              "at mu_H 0.5 (flat wall %.5f); max penetration %.2e / %.2e m\n",
+              T, vx[0], vx_frictionless, vx[1], vx_friction, pen[0], pen[1]);
+  // The wall's curvature adds ~1 cm/s (its normal leans forward past x = 0).
+  EXPECT_NEAR(vx[0], vx_frictionless, 2e-2);
+  EXPECT_NEAR(vx[0] - vx[1], mu_H[1] * a_y * T, 3e-2);
+  EXPECT_LT(vx[1], vx[0] - 0.5);
+}
+
+// Known limitation (not run by default): a link lying flat against a box face has a whole
+// segment at the minimal distance, and box_contact returns one point of it (golden section),
+// often an end of the link. With one contact point per link and obstacle, the link yaws about
+// it each step and the other end goes in: a snake pressed against a box wall by a_y = 3 m/s^2
+// sinks steadily (about 3.4 mm/s, 1 cm in 3 s, at rest or sliding; at rest the steps are also
+// slow: ~0.1 s each in Release). Cylinder obstacles (the
+// paper's) have a unique nearest point and are not affected.
+TEST(ObstacleSlide, DISABLED_SnakePressedFlatAgainstBoxFaceDoesNotSink) {
+  Obstacle wall = box(0.0, -(0.0795 + 0.1 + 1e-4), Vec3(8.0, 0.2, 0.5), 0.0);
+  Model model = straight_snake(wall, 0.05);
+  model.gravity = Vec3(0.0, -3.0, -9.81);
+  const SlideResult r = slide(model, StartParams{}, 0.2);
+  std::printf("pressed against a box face for 0.2 s: max penetration %.3e m\n", r.max_penetration);
+  EXPECT_LE(r.max_penetration, 1e-4);
+}
+
+}  // namespace
+}  // namespace snake
