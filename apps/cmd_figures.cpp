@@ -27,7 +27,7 @@ struct FiguresArgs {
   std::string scene = std::string(SNAKESIM_ASSETS) + "/scenes/paper.json";
   std::string open_scene = std::string(SNAKESIM_ASSETS) + "/scenes/open_ground.json";
   double duration = -1.0;
-  int width = 960, height = 720;
+  int width = 1600, height = 480;
   bool quiet = false;
 };
 
@@ -45,13 +45,15 @@ render::ViewRect figure_rect(const io::Scene& s) {
   const double half = 0.5 * s.model.n * s.model.L;
   render::ViewRect r{s.start.position.x() - half - 0.5, s.start.position.y() - 1.2,
                      s.start.position.x() + half + 2.0, s.start.position.y() + 1.2};
+  double x_obstacles = r.x_max;
   for (const Obstacle& o : s.model.obstacles) {
     const double rad = o.shape == Obstacle::Shape::Cylinder ? o.radius : 0.5 * o.size.head<2>().norm();
     r.x_min = std::min(r.x_min, o.center.x() - rad - 0.3);
-    r.x_max = std::max(r.x_max, o.center.x() + rad + 0.3);
+    x_obstacles = std::max(x_obstacles, o.center.x() + rad);
     r.y_min = std::min(r.y_min, o.center.y() - rad - 0.3);
     r.y_max = std::max(r.y_max, o.center.y() + rad + 0.3);
   }
+  r.x_max = std::max(r.x_max, x_obstacles + 1.5);  // room for the head beyond the last obstacle
   return r;
 }
 
