@@ -18,6 +18,11 @@ enum : int { kGroundFront = -1, kGroundRear = -2 };  // target >= 0: obstacle in
 struct ContactPoint {
   int link = 0;             // link index i, 0-based
   int target = kGroundFront;
+  // Which contact of the (link, obstacle) pair this is: 0 the nearest point of the whole link,
+  // 1 the rear end sphere (centre S_R), 2 the front end sphere (centre S_F) against the obstacle.
+  // Boxes and meshes emit the end spheres too, so a link lying flat on a face is held at both
+  // ends (like the ground's two end spheres). Always 0 for cylinders and the ground.
+  int feature = 0;
   double g = 0.0;           // gap g_N (13) or g_H (7)/(8) [m]
   Vec6 w_N = Vec6::Zero();  // normal force direction: gamma_N = w_N^T u_i (32), (20), (25)
   Vec6 w_T1 = Vec6::Zero(); // tangential force directions (35)-(36); only used when mu > 0
@@ -29,9 +34,11 @@ struct ContactPoint {
   Vec3 t2 = Vec3::UnitY();
 };
 
-/// Finds the obstacle contacts of all links: appends to `out` one ContactPoint per link and
+/// Finds the obstacle contacts of all links: appends to `out` the ContactPoints of each link and
 /// obstacle whose gap is at most `margin` (it may append farther ones too; the stepper checks
-/// g against its activation tolerance). Implementations: BruteForceDetector (geometry/,
+/// g against its activation tolerance): one per cylinder, up to three per box or mesh (features
+/// 0, 1, 2 of ContactPoint::feature), link-major, obstacle-minor, feature-minor.
+/// Implementations: BruteForceDetector (geometry/,
 /// analytic cylinders only) and FclDetector (geometry/, FCL broad phase, every shape).
 class ObstacleDetector {
  public:

@@ -2,6 +2,10 @@
 // impacts. A contact is closed when it is in the active set and not separating
 // (gamma_N <= stick_velocity); a closed frictional contact slips when |gamma_T| > stick_velocity;
 // an impact is a closing with gamma_N(u_A) < -impact_velocity.
+// Events are per contact as written in events.csv (link, target): the up to three features of a
+// link and a box or mesh obstacle (ContactPoint::feature) are one contact there. It is closed
+// when any of its features is closed, slips when any closed frictional feature slips, and
+// closes with an impact when any closing feature hits at more than impact_velocity.
 #pragma once
 
 #include <vector>
@@ -23,10 +27,14 @@ class EventTracker {
   int closed_count() const;
 
  private:
-  std::vector<char> closed_;    // by contact id
-  std::vector<char> slipping_;  // by contact id
+  // By event key: the ground contact ids 2i, 2i+1, then 2n + i nu + j for link i, obstacle j.
+  std::vector<char> closed_;
+  std::vector<char> slipping_;
   std::vector<char> seen_;      // scratch: closed in this step
-  std::vector<int> closed_ids_; // ids closed after the previous step
+  std::vector<char> slip_now_;  // scratch: some closed feature slips in this step
+  std::vector<char> friction_;  // scratch: some closed feature has friction rows
+  std::vector<char> impact_;    // scratch: some closed feature arrived faster than impact_velocity
+  std::vector<int> closed_ids_; // keys closed after the previous step
   std::vector<int> next_ids_;
 };
 

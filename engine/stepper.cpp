@@ -124,12 +124,13 @@ Workspace::Workspace(const Model& model) {
   L_sub.resize(nj);
   joint_rhs.resize(4 * nj);
   Lambda_J.resize(4 * nj);
-  candidates.reserve(4 * n + 16);
-  active.reserve(6 * n + 16);
-  active_id.reserve(6 * n + 16);
-  rows.reserve(6 * n + 16);
-  forces.reserve(6 * n + 16);
-  n_ids = 2 * n + n * nu;
+  // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
+  candidates.reserve(6 * n + 16);
+  active.reserve(8 * n + 16);
+  active_id.reserve(8 * n + 16);
+  rows.reserve(8 * n + 16);
+  forces.reserve(8 * n + 16);
+  n_ids = 2 * n + 3 * n * nu;
   Lambda_prev.setZero(3 * n_ids);
   Lambda_prev_step.assign(n_ids, -1);
   reserve_rows(3 * (2 * n + 2 * n));
@@ -151,7 +152,8 @@ void Workspace::reserve_rows(int m_rows) {
 int contact_id(const Model& model, const ContactPoint& c) {
   if (c.target == kGroundFront) return 2 * c.link;
   if (c.target == kGroundRear) return 2 * c.link + 1;
-  return 2 * model.n + c.link * static_cast<int>(model.obstacles.size()) + c.target;
+  return 2 * model.n + 3 * (c.link * static_cast<int>(model.obstacles.size()) + c.target) +
+         c.feature;
 }
 
 double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws) {

@@ -64,11 +64,12 @@ struct Workspace {
   std::vector<long> Lambda_prev_step;  // step number that wrote each id (-1: never)
   long step_count = 0;
 
-  int n_ids = 0;  // number of contact ids: 2n + n nu
+  int n_ids = 0;  // number of contact ids: 2n + 3 n nu
   void reserve_rows(int m_rows);
 };
 
-/// Contact id: ground front 2i, ground rear 2i+1, obstacle j of link i: 2n + i nu + j.
+/// Contact id: ground front 2i, ground rear 2i+1, obstacle j of link i:
+/// 2n + 3 (i nu + j) + feature (ContactPoint::feature: 0 nearest point, 1 rear, 2 front sphere).
 int contact_id(const Model& model, const ContactPoint& c);
 
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the

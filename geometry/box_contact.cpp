@@ -63,6 +63,49 @@ double deepest_t(const LinkPose& P, const LinkShape& L, const BoxShape& B) {
 
 }  // namespace
 
+ContactPoint sphere_contact(const LinkPose& P, const LinkShape& L, const Vec3& x, double phi,
+                            const Vec3& n, int link_index, int target, double mu, int feature) {
+  ContactPoint c;
+  c.link = link_index;
+  c.target = target;
+  c.feature = feature;
+  c.mu = mu;
+  c.g = phi - L.L_SC;
+  c.w_N = point_force_direction(P, x, n);
+  set_contact_frame(P, x - L.L_SC * n, n, c);
+  return c;
+}
+
+bool nearest_is_distinct(double t, double g, double g_rear, double g_front) {
+  const bool at_end = t <= kFeatureEndTol || t >= 1.0 - kFeatureEndTol;
+  return !at_end && g < std::min(g_rear, g_front) - kFeatureGapTol;
+}
+
+void append_link_features(const ContactPoint& nearest, bool keep_nearest, const ContactPoint& rear,
+                          const ContactPoint& front, double margin, std::vector<ContactPoint>& out) {
+  if (keep_nearest && nearest.g <= margin) out.push_back(nearest);
+  if (rear.g <= margin) out.push_back(rear);
+  if (front.g <= margin) out.push_back(front);
+}
+
+void box_contacts(const LinkPose& P, const LinkShape& L, const BoxShape& B, int link_index,
+                  int target, double mu, double margin, std::vector<ContactPoint>& out) {
+  const double t = deepest_t(P, L, B);
+  const Vec3 x = P.r_G + (2.0 * t - 1.0) * L.L_GS * P.e_z;
+  Vec3 n;
+  const double phi = box_signed_distance(B, x, &n);
+  if (phi - L.L_SC > margin) return;  // the ends are at least as far
+  const ContactPoint nearest = sphere_contact(P, L, x, phi, n, link_index, target, mu, 0);
+  const Vec3 S_R = P.r_G - L.L_GS * P.e_z, S_F = P.r_G + L.L_GS * P.e_z;
+  Vec3 n_R, n_F;
+  const double phi_R = box_signed_distance(B, S_R, &n_R);
+  const double phi_F = box_signed_distance(B, S_F, &n_F);
+  append_link_features(nearest, nearest_is_distinct(t, nearest.g, phi_R - L.L_SC, phi_F - L.L_SC),
+                       sphere_contact(P, L, S_R, phi_R, n_R, link_index, target, mu, 1),
+                       sphere_contact(P, L, S_F, phi_F, n_F, link_index, target, mu, 2), margin,
+                       out);
+}
+
 double box_gap(const LinkPose& P, const LinkShape& L, const BoxShape& B) {
   const double t = deepest_t(P, L, B);
   return box_signed_distance(B, P.r_G + (2.0 * t - 1.0) * L.L_GS * P.e_z, nullptr) - L.L_SC;
@@ -73,14 +116,8 @@ ContactPoint box_contact(const LinkPose& P, const LinkShape& L, const BoxShape& 
   const double t = deepest_t(P, L, B);
   const Vec3 x = P.r_G + (2.0 * t - 1.0) * L.L_GS * P.e_z;  // deepest point of the axis
   Vec3 n;
-  ContactPoint c;
-  c.link = link_index;
-  c.target = target;
-  c.mu = mu;
-  c.g = box_signed_distance(B, x, &n) - L.L_SC;
-  c.w_N = point_force_direction(P, x, n);
-  set_contact_frame(P, x - L.L_SC * n, n, c);
-  return c;
+  const double phi = box_signed_distance(B, x, &n);
+  return sphere_contact(P, L, x, phi, n, link_index, target, mu, 0);
 }
 
 }  // namespace snake::geometry

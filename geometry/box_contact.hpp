@@ -14,10 +14,14 @@
 // inside: the normal of the nearest face), obstacle -> link. w_N = [n; R^T ((x* - r_G) x n)]
 // is the gradient of g (envelope theorem), exact wherever phi is differentiable at x*.
 // When the axis is parallel to a face the minimiser is not unique; golden section returns one
-// point of the flat part (deterministic).
+// point of the flat part (deterministic), in practice an end of the link, not always the same
+// one. One contact there lets the link yaw about it and the other end sink into the face, so
+// box_contacts (what the detectors use) adds the two end spheres as contacts of their own
+// (ContactPoint::feature 1, 2), as the ground does: a link lying flat is held at both ends.
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
@@ -45,6 +49,36 @@ double box_signed_distance(const BoxShape& B, const Vec3& x, Vec3* grad);
 /// Contact of link P with box B; fills every field as cylinder_contact does (normal in 3D).
 ContactPoint box_contact(const LinkPose& P, const LinkShape& link, const BoxShape& B,
                          int link_index, int target, double mu);
+
+/// The up to three contacts of link P with box B (ContactPoint::feature): 0 the nearest point of
+/// the link (box_contact), 1 / 2 the rear / front end sphere (centre S_R / S_F, radius L_SC)
+/// against the box. Appends to `out` those with g <= margin, feature 0 only when it is not an
+/// end sphere already (see nearest_is_distinct).
+void box_contacts(const LinkPose& P, const LinkShape& link, const BoxShape& B, int link_index,
+                  int target, double mu, double margin, std::vector<ContactPoint>& out);
+
+/// The contact of the sphere of radius L_SC centred at the link's axis point x with a convex body
+/// whose signed distance at x is phi with unit gradient n (obstacle -> link): g = phi - L_SC,
+/// point x - L_SC n, w_N = [n; R^T ((x - r_G) x n)]. `feature` as in ContactPoint.
+ContactPoint sphere_contact(const LinkPose& P, const LinkShape& link, const Vec3& x, double phi,
+                            const Vec3& n, int link_index, int target, double mu, int feature);
+
+/// Feature 0 is dropped as a duplicate when its axis parameter t (0 at S_R, 1 at S_F) is within
+/// this of an end, or its gap is not below both end spheres' gaps by more than kFeatureGapTol
+/// (then an end sphere is a nearest point too: a link parallel to a face) [-], [m].
+inline constexpr double kFeatureEndTol = 1e-9;
+inline constexpr double kFeatureGapTol = 1e-9;
+
+/// Whether feature 0 (gap g at axis parameter t, 0 at S_R, 1 at S_F) is a contact of its own,
+/// not a duplicate of an end sphere (gaps g_rear, g_front): t not within kFeatureEndTol of an end
+/// and g below both end gaps by more than kFeatureGapTol. The gaps must be exact (to rounding).
+bool nearest_is_distinct(double t, double g, double g_rear, double g_front);
+
+/// Appends the features of one (link, obstacle) pair in the order 0, 1, 2: `nearest` if
+/// `keep_nearest` (see nearest_is_distinct), then the end spheres `rear`, `front`; each only if
+/// its g <= margin.
+void append_link_features(const ContactPoint& nearest, bool keep_nearest, const ContactPoint& rear,
+                          const ContactPoint& front, double margin, std::vector<ContactPoint>& out);
 
 /// The gap alone [m].
 double box_gap(const LinkPose& P, const LinkShape& link, const BoxShape& B);

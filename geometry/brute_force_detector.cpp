@@ -45,9 +45,11 @@ void BruteForceDetector::detect(const Model& model, const LinkPose* poses, doubl
       const double dx = P.r_G.x() - e.center.x(), dy = P.r_G.y() - e.center.y();
       if (dx * dx + dy * dy > reach * reach) continue;  // bounding circles apart by > margin
       const int target = static_cast<int>(j);
-      ContactPoint c = e.shape == Obstacle::Shape::Cylinder
-                           ? cylinder_contact(P, L, e.cylinder, i, target, e.mu)
-                           : box_contact(P, L, e.box, i, target, e.mu);
+      if (e.shape == Obstacle::Shape::Box) {
+        box_contacts(P, L, e.box, i, target, e.mu, margin, out);
+        continue;
+      }
+      const ContactPoint c = cylinder_contact(P, L, e.cylinder, i, target, e.mu);
       if (c.g <= margin) out.push_back(c);
     }
   }

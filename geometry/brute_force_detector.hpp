@@ -13,7 +13,8 @@ namespace snake::geometry {
 /// Loops over all n * nu pairs, link-major (link 0 with obstacles 0..nu-1, then link 1, ...),
 /// and appends a ContactPoint for each pair with g <= margin.
 ///  - Cylinders: cylinder_contact (eqs. (5)-(11), (20), (25)), exact.
-///  - Boxes: box_contact (golden section on the box's signed distance), exact to rounding.
+///  - Boxes: box_contacts (golden section on the box's signed distance, plus the two end
+///    spheres: up to 3 contacts per link), exact to rounding.
 ///  - Meshes: not supported: the constructor throws std::invalid_argument; use FclDetector.
 /// A pair is rejected before the narrow phase when the ground-plane bounding circles of the
 /// link (centre r_G,xy, radius L_GS |A_xy e_z^B| + L_SC) and of the obstacle (cylinder: L_H; box:

@@ -53,12 +53,11 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-// Closest point of segment [A, B] to p.
-Vec3 closest_on_segment(const Vec3& A, const Vec3& B, const Vec3& p) {
+// Parameter t in [0, 1] of the point A + t (B - A) of segment [A, B] closest to p.
+double segment_parameter(const Vec3& A, const Vec3& B, const Vec3& p) {
   const Vec3 D = B - A;
   const double dd = D.squaredNorm();
-  const double t = dd > 0.0 ? std::clamp((p - A).dot(D) / dd, 0.0, 1.0) : 0.0;
-  return A + t * D;
+  return dd > 0.0 ? std::clamp((p - A).dot(D) / dd, 0.0, 1.0) : 0.0;
 }
 
 }  // namespace
@@ -95,7 +94,36 @@ struct FclDetector::Impl {
 
   void mesh_contact(const LinkPose& P, int i, int j, double margin,
                     std::vector<ContactPoint>& out);
+  static double mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad);
 };
+
+// The exact signed distance of p to the convex mesh of `e` (inside: max over the face planes;
+// outside: min over the triangles of the point-triangle distance); *grad (if not null) receives
+// its unit gradient (inside: the normal of the nearest face plane).
+double FclDetector::Impl::mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad) {
+  double best = -INFINITY;
+  for (const Eigen::Vector4d& pl : e.planes) {
+    const double v = pl.head<3>().dot(p) - pl(3);
+    if (v > best) {
+      best = v;
+      if (grad) *grad = pl.head<3>();
+    }
+  }
+  if (best <= 0.0) return best;  // inside (or on the surface): the nearest face
+  double d2 = INFINITY;
+  Vec3 q = p;
+  for (std::size_t k = 0; k + 2 < e.corners.size(); k += 3) {
+    const Vec3 cq = closest_on_triangle(p, e.corners[k], e.corners[k + 1], e.corners[k + 2]);
+    const double dd = (p - cq).squaredNorm();
+    if (dd < d2) {
+      d2 = dd;
+      q = cq;
+    }
+  }
+  const double dist = std::sqrt(d2);
+  if (grad && dist > 0.0) *grad = (p - q) / dist;
+  return dist;
+}
 
 FclDetector::FclDetector(const Model& model) : FclDetector(model, Options{}) {}
 
@@ -214,7 +242,8 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
   if (g > margin) return;  // GJK distance is accurate to ~gjk_tolerance
 
   Vec3 p_obs = res.nearest_points[1];
-  Vec3 x = closest_on_segment(A, B, p_obs);
+  double t = segment_parameter(A, B, p_obs);
+  Vec3 x = A + t * (B - A);
   Vec3 dx = x - p_obs;
   double len = dx.norm();
   Vec3 n;
@@ -224,37 +253,13 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
     n = dx / len;
   } else {
     // FCL's libccd signed distance (EPA) aborts on an assert for some Convex penetrations, so the
-    // fallback is geometric: the exact signed distance sd of a point to the convex mesh (inside:
-    // max over the face planes; outside: min over the triangles of the point-triangle distance)
-    // is convex, so g = min over the link axis of sd - L_SC (golden section, as for boxes).
+    // fallback is geometric: the exact signed distance sd of a point to the convex mesh is
+    // convex, so g = min over the link axis of sd - L_SC (golden section, as for boxes).
     ++fallbacks;
-    auto phi = [&](const Vec3& p, Vec3* grad) {
-      double best = -INFINITY;
-      for (const Eigen::Vector4d& pl : e.planes) {
-        const double v = pl.head<3>().dot(p) - pl(3);
-        if (v > best) {
-          best = v;
-          if (grad) *grad = pl.head<3>();
-        }
-      }
-      if (best <= 0.0) return best;  // inside (or on the surface): the nearest face
-      double d2 = INFINITY;
-      Vec3 q = p;
-      for (std::size_t k = 0; k + 2 < e.corners.size(); k += 3) {
-        const Vec3 cq = closest_on_triangle(p, e.corners[k], e.corners[k + 1], e.corners[k + 2]);
-        const double dd = (p - cq).squaredNorm();
-        if (dd < d2) {
-          d2 = dd;
-          q = cq;
-        }
-      }
-      const double dist = std::sqrt(d2);
-      if (grad && dist > 0.0) *grad = (p - q) / dist;
-      return dist;
-    };
+    auto phi = [&](const Vec3& p, Vec3* grad) { return mesh_signed_distance(e, p, grad); };
     const Vec3 D = B - A;
-    auto f = [&](double t) { return phi(A + t * D, nullptr); };
-    const double t = minimize_convex_unit(f, kBoxIterations);
+    auto f = [&](double s) { return phi(A + s * D, nullptr); };
+    t = minimize_convex_unit(f, kBoxIterations);
     x = A + t * D;
     g = phi(x, &n) - link.L_SC;
     if (g > margin) return;
@@ -266,7 +271,15 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
   c.g = g;
   c.w_N = point_force_direction(P, x, n);
   set_contact_frame(P, x - link.L_SC * n, n, c);
-  out.push_back(c);
+  // The end spheres (features 1, 2), exact: sphere-to-convex distance = sd(centre) - L_SC.
+  // Feature 0 is told from them with exact gaps: GJK's g is accurate to ~1e-7 m only, so when it
+  // was trusted the comparison uses sd(x) - L_SC at its axis point x instead.
+  Vec3 n_R, n_F;
+  const double sd_R = mesh_signed_distance(e, A, &n_R), sd_F = mesh_signed_distance(e, B, &n_F);
+  const double g_x = ok ? mesh_signed_distance(e, x, nullptr) - link.L_SC : g;
+  append_link_features(c, nearest_is_distinct(t, g_x, sd_R - link.L_SC, sd_F - link.L_SC),
+                       sphere_contact(P, link, A, sd_R, n_R, i, j, e.mu, 1),
+                       sphere_contact(P, link, B, sd_F, n_F, i, j, e.mu, 2), margin, out);
 }
 
 void FclDetector::detect(const Model& model, const LinkPose* poses, double margin,
@@ -293,11 +306,9 @@ void FclDetector::detect(const Model& model, const LinkPose* poses, double margi
           if (c.g <= margin) out.push_back(c);
           break;
         }
-        case Obstacle::Shape::Box: {
-          const ContactPoint c = box_contact(P, m.link, e.box, i, j, e.mu);
-          if (c.g <= margin) out.push_back(c);
+        case Obstacle::Shape::Box:
+          box_contacts(P, m.link, e.box, i, j, e.mu, margin, out);
           break;
-        }
         case Obstacle::Shape::Mesh:
           m.mesh_contact(P, i, j, margin, out);
           break;

@@ -25,8 +25,9 @@ namespace snake::geometry {
 ///
 /// Narrow phase and accuracy:
 ///  - Cylinder: cylinder_contact (paper eqs. (5)-(11), (20), (25)): exact to rounding.
-///  - Box: box_contact (golden section on the box signed distance): exact to rounding, and
-///    continuous through touching and penetration (FCL's box distance is not needed).
+///  - Box: box_contacts (golden section on the box signed distance): exact to rounding, and
+///    continuous through touching and penetration (FCL's box distance is not needed). Up to
+///    3 contacts per link: the nearest point and the two end spheres (ContactPoint::feature).
 ///  - Mesh (must be convex; FCL uses the convex hull of the vertices): fcl::distance with libccd
 ///    GJK at tolerance Options::gjk_tolerance (1e-10) gives g (error ~1e-8 m; measured in
 ///    tests/geometry_fcl_detector_test.cpp) and the nearest point p_obs on the mesh. The link
@@ -42,6 +43,8 @@ namespace snake::geometry {
 ///    = grad sd at the minimiser. In penetration g is minus the depth of the axis' deepest point
 ///    (a lower bound of the penetration depth), continuous through g = 0.
 ///    fallback_count() counts these.
+///    As for boxes the two end spheres are contacts too (features 1, 2), with the exact
+///    sphere-to-convex gap sd(S_R) - L_SC, sd(S_F) - L_SC and normal grad sd (append_link_features).
 ///
 /// Not thread-safe: detect() reuses internal buffers (no heap allocation in steady state apart
 /// from `out`'s growth). Use one instance per thread. The Model passed to detect() must be the

@@ -149,6 +149,60 @@ TEST(GeometryBoxContact, SimplePoses) {
   }
 }
 
+// box_contacts: a link flat on a face gives its two end spheres (feature 0 would duplicate
+// one); a link across a vertical edge gives the nearest point (feature 0) and, within the
+// margin, the end spheres with their own gaps and normals.
+TEST(GeometryBoxContact, EndSpheresAreContactsOfTheirOwn) {
+  const double d = 1e-3;
+  const Obstacle o = make_box(0, 0, 1, 1, 1, 0);
+  std::vector<ContactPoint> out;
+  const LinkPose flat = pose_with_axis(Vec3(0.5 + kLink.L_SC + d, 0.1, 0.3), Vec3::UnitY(), 0.2);
+  box_contacts(flat, kLink, box_shape(o), 3, 7, 0.2, 0.01, out);
+  ASSERT_EQ(out.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const ContactPoint& c = out[k];
+    EXPECT_EQ(c.feature, k + 1);
+    EXPECT_EQ(c.link, 3);
+    EXPECT_EQ(c.target, 7);
+    EXPECT_EQ(c.mu, 0.2);
+    EXPECT_NEAR(c.g, d, 1e-12);
+    EXPECT_NEAR((c.normal - Vec3::UnitX()).norm(), 0.0, 1e-12);
+    // The sphere's point on the face side, at the link's end.
+    const double y_end = 0.1 + (k == 0 ? -1.0 : 1.0) * kLink.L_GS;
+    EXPECT_NEAR((c.point - Vec3(0.5 + d, y_end, 0.3)).norm(), 0.0, 1e-9);
+  }
+  // Too far for the margin: nothing.
+  out.clear();
+  box_contacts(flat, kLink, box_shape(o), 0, 0, 0.0, 0.5 * d, out);
+  EXPECT_TRUE(out.empty());
+  // Across the vertical edge of a box turned by 45 deg.
+  const Obstacle o45 = make_box(0, 0, 1, 1, 1, M_PI / 4);
+  const LinkPose across =
+      pose_with_axis(Vec3(std::sqrt(0.5) + kLink.L_SC + d, 0, 0.4), Vec3::UnitY(), 0.0);
+  out.clear();
+  box_contacts(across, kLink, box_shape(o45), 0, 0, 0.0, 1.0, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].feature, 0);
+  EXPECT_NEAR(out[0].g, d, 1e-12);
+  // Golden section finds t* to ~sqrt(eps) (phi is flat to second order there): the normal at
+  // the edge turns with it.
+  EXPECT_NEAR((out[0].normal - Vec3::UnitX()).norm(), 0.0, 1e-6);
+  // The ends face the two faces through the edge (n = (1, +-1) / sqrt 2, n.p = 0.5 on them):
+  // gap (x + L_GS) / sqrt 2 - 0.5 - L_SC.
+  const double g_end = (std::sqrt(0.5) + kLink.L_SC + d + kLink.L_GS) / std::sqrt(2.0) - 0.5 -
+                       kLink.L_SC;
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_EQ(out[k].feature, k);
+    EXPECT_NEAR(out[k].g, g_end, 1e-12);
+    EXPECT_GT(out[k].g, out[0].g);
+  }
+  // Only the nearest point within a small margin.
+  out.clear();
+  box_contacts(across, kLink, box_shape(o45), 0, 0, 0.0, 2.0 * d, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].feature, 0);
+}
+
 // Box gaps vs FCL's GJK at random separated poses; w vs finite differences.
 TEST(GeometryBoxContact, MatchesFclAndFiniteDifferences) {
   std::mt19937_64 rng(77);
@@ -210,8 +264,11 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
     const double g_ref = hex_gap(P, model.obstacles[0]);
     out.clear();
     det.detect(model, &P, 10.0, out);
-    ASSERT_EQ(out.size(), 1u);
-    const ContactPoint& c = out[0];
+    // Up to 3 contacts (nearest point, end spheres); the pair's gap is the smallest of them.
+    ASSERT_GE(out.size(), 1u);
+    ASSERT_LE(out.size(), 3u);
+    const ContactPoint& c = *std::min_element(
+        out.begin(), out.end(), [](const ContactPoint& a, const ContactPoint& b) { return a.g < b.g; });
     if (g_ref > 1e-4) {
       worst = std::max(worst, std::abs(c.g - g_ref));
       ++n;
@@ -249,9 +306,17 @@ TEST(GeometryFclDetector, MeshTouchingAndPenetrating) {
     const LinkPose P = pose_with_axis(r, Vec3::UnitZ().cross(face_n), 0.0);
     std::vector<ContactPoint> out;
     det.detect(model, &P, 0.1, out);
-    ASSERT_EQ(out.size(), 1u) << d;
+    // The link lies parallel to the face (0.15 m wide), its axis (0.2032 m) centred on it: the
+    // middle of the axis is nearest (feature 0), the end spheres beyond the face's vertical
+    // edges are farther but within the margin (features 1, 2).
+    ASSERT_EQ(out.size(), 3u) << d;
+    EXPECT_EQ(out[0].feature, 0) << d;
     EXPECT_NEAR(out[0].g, d, 1e-6) << d;
     EXPECT_NEAR((out[0].normal - face_n).norm(), 0.0, 1e-3) << d;
+    for (int k = 1; k < 3; ++k) {
+      EXPECT_EQ(out[k].feature, k) << d;
+      EXPECT_GT(out[k].g, d + 1e-3) << d;
+    }
   }
 }
 
@@ -298,6 +363,7 @@ TEST(GeometryFclDetector, AgreesWithBruteForce) {
     for (std::size_t k = 0; k < a.size(); ++k) {
       EXPECT_EQ(a[k].link, b[k].link);
       EXPECT_EQ(a[k].target, b[k].target);
+      EXPECT_EQ(a[k].feature, b[k].feature);
       EXPECT_EQ(a[k].g, b[k].g);
       EXPECT_EQ(a[k].w_N, b[k].w_N);
       EXPECT_EQ(a[k].mu, b[k].mu);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -50,8 +51,8 @@ Obstacle box(double x, double y, const Vec3& size, double yaw_deg) {
   return o;
 }
 
-// The hexagonal prism of assets/meshes/hex_prism.obj (circumradius 0.15 m), loaded with io.
-Obstacle hex_prism(double x, double y, double yaw_deg) {
+// The hexagonal prism of assets/meshes/hex_prism.obj (circumradius 0.15 m scale), loaded with io.
+Obstacle hex_prism(double x, double y, double yaw_deg, double scale = 1.0) {
   Obstacle o;
   o.shape = Obstacle::Shape::Mesh;
   o.center = Eigen::Vector2d(x, y);
@@ -59,7 +60,7 @@ Obstacle hex_prism(double x, double y, double yaw_deg) {
   o.mesh = SNAKESIM_ASSETS "/meshes/hex_prism.obj";
   io::TriMesh mesh;
   std::string error;
-  EXPECT_TRUE(io::load_mesh(o.mesh, 1.0, mesh, error)) << error;
+  EXPECT_TRUE(io::load_mesh(o.mesh, scale, mesh, error)) << error;
   o.mesh_vertices = mesh.vertices;
   o.mesh_triangles = mesh.triangles;
   return o;
@@ -76,6 +77,7 @@ struct SlideResult {
   // centre: independent of the detector, it must stay above r_in + L_SC - v0 dt, with r_in the
   // obstacle's inscribed radius, or the link's axis went into the obstacle [m].
   double min_clearance = 1e9;
+  double seconds_per_step = 0.0;  // wall time of a step [s]
 };
 
 Vec3 mean_velocity(const Model& m, const State& s) {
@@ -92,6 +94,7 @@ SlideResult slide(const Model& model, const StartParams& start, double t, Option
   State s = initial_state(model, start);
   SlideResult r;
   const long steps = std::lround(t / opt.dt);
+  const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     step(model, opt, opt.dt, &detector, s, ws, rep);
     if (!rep.converged) ++r.unconverged;
@@ -104,6 +107,8 @@ SlideResult slide(const Model& model, const StartParams& start, double t, Option
       r.min_clearance = std::min(r.min_clearance, (s.q.segment<2>(7 * i) - c).norm());
     }
   }
+  r.seconds_per_step =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
   r.cg_end = center_of_gravity(model, s.q);
   r.v_cg_end = mean_velocity(model, s);
   return r;
@@ -227,7 +232,7 @@ TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
 
 // Sliding along +x at v0 beside a wall, with a gravity component a_y pressing the snake into
 // it (a floor tilted sideways). The wall is a cylinder of radius 50 m, nearly flat over the
-// snake's length (see DISABLED_SnakePressedFlatAgainstBoxFaceDoesNotSink for a box face). The
+// snake's length (see SnakePressedFlatAgainstBoxFaceDoesNotSink for a box face). The
 // wall's friction mu_H adds a deceleration of about mu_H a_y to the ground's mu_T g.
 TEST(ObstacleSlide, FrictionalWallSlowsSidewaysPushedSnake) {
   const double a_y = 3.0, mu_T = 0.05, g = 9.81, T = 0.5, R = 50.0;
@@ -258,20 +263,52 @@ TEST(ObstacleSlide, FrictionalWallSlowsSidewaysPushedSnake) {
   EXPECT_LT(vx[1], vx[0] - 0.5);
 }
 
-// Known limitation (not run by default): a link lying flat against a box face has a whole
-// segment at the minimal distance, and box_contact returns one point of it (golden section),
-// often an end of the link. With one contact point per link and obstacle, the link yaws about
-// it each step and the other end goes in: a snake pressed against a box wall by a_y = 3 m/s^2
-// sinks steadily (about 3.4 mm/s, 1 cm in 3 s, at rest or sliding; at rest the steps are also
-// slow: ~0.1 s each in Release). Cylinder obstacles (the
-// paper's) have a unique nearest point and are not affected.
-TEST(ObstacleSlide, DISABLED_SnakePressedFlatAgainstBoxFaceDoesNotSink) {
-  Obstacle wall = box(0.0, -(0.0795 + 0.1 + 1e-4), Vec3(8.0, 0.2, 0.5), 0.0);
+// A snake lying flat against a flat face, pressed into it by a_y = 3 m/s^2 (a floor tilted
+// sideways), at rest and sliding along it at v0. The whole axis of each link is at the minimal
+// distance; a single contact per link and obstacle (one point of that stretch, in practice an
+// alternating link end) let the link yaw about it and the other end sink at ~3.4 mm/s (1.2 cm
+// in 3 s, resting steps ~70 ms each). With the end spheres as contacts of their own
+// (ContactPoint::feature 1, 2) the face holds each link at both ends, like the ground.
+void expect_flat_face_holds(const char* name, const Obstacle& wall, double t_rest,
+                            double t_slide) {
   Model model = straight_snake(wall, 0.05);
   model.gravity = Vec3(0.0, -3.0, -9.81);
-  const SlideResult r = slide(model, StartParams{}, 0.2);
-  std::printf("pressed against a box face for 0.2 s: max penetration %.3e m\n", r.max_penetration);
-  EXPECT_LE(r.max_penetration, 1e-4);
+  const double bound_rest = t_rest > 1.0 ? 2e-4 : 1e-4;
+  const SlideResult rest = slide(model, StartParams{}, t_rest);
+  StartParams st;
+  st.velocity = Vec3(kV0, 0.0, 0.0);
+  const SlideResult sliding = slide(model, st, t_slide);
+  std::printf("%s, pressed flat: max penetration %.3e m at rest (%.1f s, %.2f ms/step), "
+              "%.3e m sliding at %.1f m/s (%.1f s, %.2f ms/step), v_x end %.4f m/s\n",
+              name, rest.max_penetration, t_rest, 1e3 * rest.seconds_per_step,
+              sliding.max_penetration, kV0, t_slide, 1e3 * sliding.seconds_per_step,
+              sliding.v_cg_end.x());
+  for (const SlideResult* r : {&rest, &sliding}) {
+    EXPECT_EQ(r->unconverged, 0) << name;
+    EXPECT_GT(r->obstacle_steps, 0) << name;
+  }
+  EXPECT_LT(rest.max_penetration, bound_rest) << name << " at rest";
+  EXPECT_LT(sliding.max_penetration, 1e-4) << name << " sliding";
+  // The snake is held, not pushed away either: it stays at the wall.
+  EXPECT_LT(std::abs(rest.cg_end.y()), 1e-3) << name;
+  EXPECT_LT(std::abs(sliding.cg_end.y()), 1e-3) << name;
+  // A resting step is not slowed down by a fight between contacts (it was ~70 ms); 10 ms leaves
+  // room for a loaded machine (a step is ~0.1 ms).
+  EXPECT_LT(rest.seconds_per_step, 1e-2) << name;
+}
+
+TEST(ObstacleSlide, SnakePressedFlatAgainstBoxFaceDoesNotSink) {
+  // Box face at y = -(L_SC + 1e-4): a 0.1 mm gap at the start.
+  expect_flat_face_holds("box face", box(0.0, -(0.0795 + 0.1 + 1e-4), Vec3(8.0, 0.2, 0.5), 0.0),
+                         3.0, 0.5);
+}
+
+TEST(ObstacleSlide, SnakePressedFlatAgainstMeshFaceDoesNotSink) {
+  // The hex prism scaled by 40 (circumradius 6 m): its face with normal +y (between the
+  // vertices at 60 and 120 deg) spans x in [-3, 3] at y = apothem, 1e-4 m from the snake.
+  const double R = 40.0 * 0.15, apothem = R * std::cos(30.0 * kPi / 180.0);
+  expect_flat_face_holds("mesh face", hex_prism(0.0, -(0.0795 + 1e-4 + apothem), 0.0, 40.0), 0.5,
+                         0.5);
 }
 
 }  // namespace
