@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -96,7 +97,22 @@ struct Proc {
 
 // Starts snakesim with `args`, stdout and stderr to files in `io_dir`, stdin from /dev/null.
 pid_t spawn(const std::vector<std::string>& args, const std::string& out_file,
-            const std::string& err_file) {
+            const std::string& err_file, const std::vector<std::string>& extra_env = {}) {
+  std::vector<std::string> env_s;
+  for (char** e = environ; *e != nullptr; ++e) env_s.push_back(*e);
+  for (const std::string& x : extra_env) {
+    const std::string key = x.substr(0, x.find('=') + 1);
+    bool merged = false;
+    for (std::string& e : env_s)
+      if (e.rfind(key, 0) == 0) {  // an existing LSAN_OPTIONS etc.: append ours
+        e += ":" + x.substr(key.size());
+        merged = true;
+      }
+    if (!merged) env_s.push_back(x);
+  }
+  std::vector<char*> envp;
+  for (std::string& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
   std::vector<std::string> argv_s{kExe};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -108,7 +124,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& out_file,
   posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, kExe.c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, kExe.c_str(), &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) {
     ADD_FAILURE() << "posix_spawn(" << kExe << "): " << std::strerror(rc);
@@ -127,12 +143,12 @@ int wait_code(pid_t pid) {
 
 // Runs snakesim to completion. Its stdout/stderr go to files in a folder of their own, so
 // they never land in an output folder under test.
-Proc run(const std::vector<std::string>& args) {
+Proc run(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {}) {
   static TempDir io_dir;
   static int counter = 0;
   const std::string base = io_dir.file("p" + std::to_string(counter++));
   Proc p;
-  p.code = wait_code(spawn(args, base + ".out", base + ".err"));
+  p.code = wait_code(spawn(args, base + ".out", base + ".err", extra_env));
   p.out = read_file(base + ".out");
   p.err = read_file(base + ".err");
   return p;
@@ -613,12 +629,21 @@ PngInfo png_info(const std::string& path) {
   return info;
 }
 
+// Under LeakSanitizer (the CI's ASan build) Mesa's libOSMesa leaks ~480 bytes of its own
+// allocations (from OSMesaMakeCurrent) although render/ destroys its context; that is Mesa's,
+// so the frame runs suppress leaks whose stacks are inside libOSMesa, and nothing else.
+std::vector<std::string> osmesa_leak_env(const TempDir& dir) {
+  const std::string supp = dir.write("lsan.supp", "leak:libOSMesa.so\n");
+  return {"LSAN_OPTIONS=suppressions=" + supp + ":print_suppressions=0"};
+}
+
 TEST(CliRun, FramesAtTheRequestedSize) {
   TempDir dir;
   const fs::path out = dir.path / "out";
   const Proc p = run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration",
                       "0.3", "--frames", "--width", "64", "--height", "48", "--fps", "10",
-                      "--quiet"});
+                      "--quiet"},
+                     osmesa_leak_env(dir));
   ASSERT_EQ(p.code, 0) << describe(p);
   // Frames at t = 0, 0.1, 0.2, 0.3: four, numbered from 0 without holes.
   std::vector<std::string> frames;
@@ -653,7 +678,8 @@ TEST(CliRun, VideoWhenFfmpegIsPresent) {
   const fs::path out = dir.path / "out";
   const Proc p = run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration",
                       "0.3", "--video", "--width", "64", "--height", "48", "--fps", "10",
-                      "--quiet"});
+                      "--quiet"},
+                     osmesa_leak_env(dir));
   ASSERT_EQ(p.code, 0) << describe(p);
   const std::string mp4 = read_file((out / "video.mp4").string());
   ASSERT_GT(mp4.size(), 32u);
@@ -664,26 +690,45 @@ TEST(CliRun, VideoWhenFfmpegIsPresent) {
 
 // ---- help -----------------------------------------------------------------------------------
 
+// The help line of `opt` reads "  --opt TYPE=DEFAULT ...", TYPE in capitals (CLI11's format).
+bool shows_default(const std::string& help, const std::string& opt) {
+  const size_t at = help.find("  " + opt + " ");
+  if (at == std::string::npos) return false;
+  const size_t b = at + opt.size() + 3;
+  const size_t e = help.find_first_of(" \n", b);
+  const std::string type = help.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  const size_t eq = type.find('=');
+  return !type.empty() && std::isupper(static_cast<unsigned char>(type[0])) &&
+         eq != std::string::npos && eq + 1 < type.size();
+}
+
 TEST(CliHelp, EachSubcommandListsItsOptionsWithDefaults) {
   struct Want {
     const char* command;
     std::vector<const char*> texts;
+    std::vector<const char*> with_default;
   };
   const std::vector<Want> wants = {
       {"run",
        {"--out", "--duration", "--dt", "--sample-rate", "--frames", "--fps", "--width", "--height",
         "--video", "--quiet", "--camera", "--detector", "=30", "=1280", "=720", "=follow", "=fcl",
-        "default: the scene's"}},
-      {"validate", {"scene", "Scene file (JSON)"}},
+        "default: the scene's"},
+       {"--fps", "--width", "--height", "--camera", "--detector"}},
+      {"validate", {"scene", "Scene file (JSON)"}, {}},
       {"figures", {"--out", "--scene", "--open-scene", "--duration", "--width", "--height",
-                   "=960", "=720", "paper.json", "open_ground.json", "default: the scenes'"}},
-      {"plot", {"--out", "--scene", "default: DIR/plots"}},
+                   "paper.json", "open_ground.json", "default: the scenes'"},
+       {"--scene", "--open-scene", "--width", "--height"}},
+      {"plot", {"--out", "--scene", "default: DIR/plots"}, {}},
   };
   for (const Want& w : wants) {
     SCOPED_TRACE(w.command);
     const Proc p = run({w.command, "--help"});
     EXPECT_EQ(p.code, 0) << describe(p);
     for (const char* t : w.texts) EXPECT_NE(p.out.find(t), std::string::npos) << t << "\n" << p.out;
+    // Every option with a built-in default shows it ("--fps INT:POSITIVE=30").
+    for (const char* opt : w.with_default) {
+      EXPECT_TRUE(shows_default(p.out, opt)) << opt << " has no default\n" << p.out;
+    }
   }
   const Proc top = run({"--help"});
   EXPECT_EQ(top.code, 0) << describe(top);
