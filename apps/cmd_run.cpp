@@ -19,7 +19,11 @@ namespace snake::app {
 namespace {
 
 std::atomic<bool> g_interrupt{false};
-void on_signal(int) { g_interrupt.store(true); }
+std::atomic<int> g_signal{0};
+void on_signal(int sig) {
+  g_signal.store(sig);
+  g_interrupt.store(true);
+}
 
 // --duration, --dt, --sample-rate: a finite number > 0 (CLI::PositiveNumber lets nan and inf
 // through, and a silently ignored override is worse than an error).
@@ -128,7 +132,8 @@ int run_command(const RunArgs& a) {
   if (r.reason != StopReason::Completed) {
     std::cerr << "snakesim run: stopped: " << r.message << " (outputs up to then are in " << a.out
               << ")\n";
-    return r.reason == StopReason::Interrupted ? 130 : 3;
+    // 128 + the signal: 130 for Ctrl-C (SIGINT), 143 for SIGTERM.
+    return r.reason == StopReason::Interrupted ? 128 + (g_signal.load() ? g_signal.load() : SIGINT) : 3;
   }
   return 0;
 }

@@ -22,6 +22,13 @@
 namespace snake::io {
 namespace {
 
+// Bounds that keep a scene runnable: 10000 links is far beyond any snake robot, and 1e12 steps
+// is years of wall time; larger values only arise from typos or fuzzing (they hung or ran out of
+// memory before these bounds).
+constexpr int kMaxLinks = 10000;
+constexpr double kMaxSteps = 1e12;
+
+
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
@@ -76,7 +83,8 @@ class ObjectReader {
     return true;
   }
 
-  bool integer(const std::string& key, int& out, int min) {
+  bool integer(const std::string& key, int& out, int min,
+               int max = std::numeric_limits<int>::max()) {
     const json* v = get(key);
     if (v == nullptr) return true;
     if (!v->is_number()) return fail(key, "must be an integer");
@@ -93,8 +101,7 @@ class ObjectReader {
       if (!std::isfinite(x) || x != std::floor(x)) return fail(key, "must be an integer");
     }
     if (x < min) return fail(key, "must be >= " + std::to_string(min));
-    if (x > std::numeric_limits<int>::max())
-      return fail(key, "must be <= " + std::to_string(std::numeric_limits<int>::max()));
+    if (x > max) return fail(key, "must be <= " + std::to_string(max));
     out = static_cast<int>(x);
     return true;
   }
@@ -371,7 +378,7 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
   bool geometry_ok = true;
   {
     ObjectReader s = top.object("snake", &geometry_ok);
-    geometry_ok = s.integer("links", model.n, 1) && geometry_ok;
+    geometry_ok = s.integer("links", model.n, 1, kMaxLinks) && geometry_ok;
     geometry_ok = s.number("link_length", model.L, Bound::Positive) && geometry_ok;
     geometry_ok = s.number("radius", model.L_SC, Bound::Positive) && geometry_ok;
     geometry_ok = s.number("half_length", model.L_GS, Bound::NonNegative) && geometry_ok;
@@ -444,6 +451,8 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     const bool dt_ok = s.number("dt", opt.dt, Bound::Positive);
     if (duration_ok && dt_ok && opt.dt > opt.duration)
       s.fail("dt", "must be <= simulation.duration");
+    else if (duration_ok && dt_ok && opt.duration / opt.dt > kMaxSteps)
+      s.fail("duration", "more than 1e12 steps of dt (duration / dt too large)");
     s.number("sample_rate", opt.sample_rate, Bound::Positive);
     s.vector<3>("gravity", model.gravity);
     s.number("activation_tol", opt.activation_tol, Bound::NonNegative);

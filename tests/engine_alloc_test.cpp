@@ -11,6 +11,9 @@
 #include "geometry/fcl_detector.hpp"
 #include "io/scene.hpp"
 
+// GCC sees free() on what it takes for operator new's pointer; both come from malloc here.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
