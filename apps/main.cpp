@@ -11,6 +11,15 @@ int main(int argc, char** argv) {
   snake::app::add_validate_command(app);
   snake::app::add_figures_command(app);
   snake::app::add_plot_command(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
+    if (!known) {
+      std::cerr << "snakesim: unknown command \"" << argv[1]
+                << "\" (expected run, validate, figures or plot; see snakesim --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
