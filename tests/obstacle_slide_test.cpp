@@ -292,9 +292,8 @@ void expect_flat_face_holds(const char* name, const Obstacle& wall, double t_res
   // The snake is held, not pushed away either: it stays at the wall.
   EXPECT_LT(std::abs(rest.cg_end.y()), 1e-3) << name;
   EXPECT_LT(std::abs(sliding.cg_end.y()), 1e-3) << name;
-  // A resting step is not slowed down by a fight between contacts (it was ~70 ms); 10 ms leaves
-  // room for a loaded machine (a step is ~0.1 ms).
-  EXPECT_LT(rest.seconds_per_step, 1e-2) << name;
+  // Step times are printed, not asserted (speed belongs to bench/; under sanitizers a step is
+  // 30x slower): before the fix a resting step took ~70 ms, now ~0.1 ms in Release.
 }
 
 TEST(ObstacleSlide, SnakePressedFlatAgainstBoxFaceDoesNotSink) {

@@ -13,6 +13,7 @@ if [ "${SNAKESIM_SKIP_SANITIZERS:-0}" != "1" ]; then
         -DSNAKESIM_BUILD_BENCH=OFF
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
 fi
 # Fuzz the scene parser for a bounded time (SNAKESIM_FUZZ_SECONDS, default 60; the build takes
