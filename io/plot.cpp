@@ -132,6 +132,19 @@ std::string png_and_svg(const std::string& body, const std::string& png_tmp,
   return s;
 }
 
+// Draws `body` into the PNG and SVG temporaries and, when gnuplot succeeds, renames every file
+// of the figure into place; a failure names `png_final`.
+bool draw_and_commit(const std::string& body, const std::string& png_tmp,
+                     const std::string& svg_tmp, const std::string& png_final, OutputSet& out,
+                     std::string& error) {
+  std::string gp_error;
+  if (!run_gnuplot(png_and_svg(body, png_tmp, svg_tmp), gp_error)) {
+    error = png_final + ": " + gp_error;
+    return false;
+  }
+  return out.commit(error);
+}
+
 const char* run_colour(std::size_t k) {
   return kRunColours[k % (sizeof kRunColours / sizeof kRunColours[0])];
 }
@@ -200,12 +213,7 @@ bool plot_cg(const std::string& trajectory_csv, const std::string& out_dir,
        "' notitle\n";
   b += "unset multiplot\n";
 
-  std::string gp_error;
-  if (!run_gnuplot(png_and_svg(b, png_tmp, svg_tmp), gp_error)) {
-    error = join(out_dir, basename) + ".png: " + gp_error;
-    return false;
-  }
-  return out.commit(error);
+  return draw_and_commit(b, png_tmp, svg_tmp, join(out_dir, basename) + ".png", out, error);
 }
 
 bool plot_cg_paths(const std::vector<CgPathRun>& runs, const std::string& out_dir,
@@ -312,12 +320,7 @@ bool plot_cg_paths(const std::vector<CgPathRun>& runs, const std::string& out_di
   }
   b += "\n";
 
-  std::string gp_error;
-  if (!run_gnuplot(png_and_svg(b, png_tmp, svg_tmp), gp_error)) {
-    error = join(out_dir, basename) + ".png: " + gp_error;
-    return false;
-  }
-  return out.commit(error);
+  return draw_and_commit(b, png_tmp, svg_tmp, join(out_dir, basename) + ".png", out, error);
 }
 
 bool plot_contact_timeline(const std::string& events_csv, int n_links, int n_obstacles,
@@ -431,12 +434,7 @@ bool plot_contact_timeline(const std::string& events_csv, int n_links, int n_obs
   }
   b += "\n";
 
-  std::string gp_error;
-  if (!run_gnuplot(png_and_svg(b, png_tmp, svg_tmp), gp_error)) {
-    error = join(out_dir, basename) + ".png: " + gp_error;
-    return false;
-  }
-  return out.commit(error);
+  return draw_and_commit(b, png_tmp, svg_tmp, join(out_dir, basename) + ".png", out, error);
 }
 
 bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string& out_png,
