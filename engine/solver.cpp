@@ -7,67 +7,19 @@
 
 namespace snake {
 
-namespace {
-
 using Eigen::Index;
-
-// In-place LU with partial pivoting of the m x m top-left block of A (column-major, leading
-// dimension lda). Returns false on a zero pivot.
-bool lu_factor(double* A, int lda, int m, int* piv) {
-  for (int k = 0; k < m; ++k) {
-    int p = k;
-    double best = std::abs(A[k + k * lda]);
-    for (int i = k + 1; i < m; ++i) {
-      const double v = std::abs(A[i + k * lda]);
-      if (v > best) {
-        best = v;
-        p = i;
-      }
-    }
-    piv[k] = p;
-    if (!(best > 0.0) || !std::isfinite(best)) return false;
-    if (p != k)
-      for (int j = 0; j < m; ++j) std::swap(A[k + j * lda], A[p + j * lda]);
-    const double inv = 1.0 / A[k + k * lda];
-    for (int i = k + 1; i < m; ++i) A[i + k * lda] *= inv;
-    for (int j = k + 1; j < m; ++j) {
-      const double a_kj = A[k + j * lda];
-      if (a_kj == 0.0) continue;
-      double* col = A + j * lda;
-      const double* lk = A + k * lda;
-      for (int i = k + 1; i < m; ++i) col[i] -= lk[i] * a_kj;
-    }
-  }
-  return true;
-}
-
-void lu_solve(const double* A, int lda, int m, const int* piv, double* b) {
-  for (int k = 0; k < m; ++k) std::swap(b[k], b[piv[k]]);
-  for (int j = 0; j < m; ++j) {
-    const double bj = b[j];
-    if (bj == 0.0) continue;
-    for (int i = j + 1; i < m; ++i) b[i] -= A[i + j * lda] * bj;
-  }
-  for (int j = m - 1; j >= 0; --j) {
-    b[j] /= A[j + j * lda];
-    const double bj = b[j];
-    for (int i = 0; i < j; ++i) b[i] -= A[i + j * lda] * bj;
-  }
-}
-
-}  // namespace
 
 void ProxSolver::reserve(int m) {
   if (m <= capacity_) return;
   capacity_ = std::max(m, 2 * capacity_);
-  J_.resize(capacity_, capacity_);
   gamma_.resize(capacity_);
   Phi_.resize(capacity_);
   d_.resize(capacity_);
   Lt_.resize(capacity_);
   gt_.resize(capacity_);
   Pt_.resize(capacity_);
-  piv_.resize(capacity_);
+  D_a_.resize(capacity_);
+  D_b_.resize(capacity_);
 }
 
 double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -91,24 +43,22 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
   return worst;
 }
 
-bool ProxSolver::newton(const Eigen::Ref<const Eigen::MatrixXd>& G,
-                        const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
-                        int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt,
-                        int max_iter, SolveResult& res) {
-  const Index m = G.rows();
+bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                        Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt, int max_iter,
+                        SolveResult& res) {
+  const Index m = op.rows();
   auto gamma = gamma_.head(m);
   auto Phi = Phi_.head(m);
   auto d = d_.head(m);
   auto Lt = Lt_.head(m);
   auto gt = gt_.head(m);
   auto Pt = Pt_.head(m);
-  auto J = J_.topLeftCorner(m, m);
   // Proximal regularisation of G inside the Jacobian only: the equations stay exact, the
   // step stays finite in the null space of a singular G.
-  const double eps = 1e-9 * std::max(G.diagonal().maxCoeff(), 1e-300);
+  const double eps = 1e-9 * std::max(op.diagonal_scale(), 1e-300);
+  const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
-  gamma.noalias() = G * Lambda;
-  gamma += c;
+  op.gamma(Lambda, gamma);
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
   for (int it = 0; it < max_iter; ++it) {
@@ -116,18 +66,21 @@ bool ProxSolver::newton(const Eigen::Ref<const Eigen::MatrixXd>& G,
       res.residual = r;
       return true;
     }
-    // Jacobian dPhi/dLambda, row block by row block.
+    // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact.
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
       const int a = k.row;
+      Eigen::Matrix3d& Da = D_a_[b];
+      Eigen::Matrix3d& Db = D_b_[b];
+      Da.setZero();
+      Db.setZero();
       const double L_N = Lambda(a);
       const double xi = L_N - k.r_N * gamma(a);
       if (xi > 0.0) {  // Phi_N = r_N gamma_N
-        J.row(a) = k.r_N * G.row(a);
-        J(a, a) += k.r_N * eps;
+        Db(0, 0) = k.r_N;
+        Da(0, 0) = k.r_N * eps;
       } else {  // Phi_N = Lambda_N
-        J.row(a).setZero();
-        J(a, a) = 1.0;
+        Da(0, 0) = 1.0;
       }
       if (k.nrows != 3) continue;
       const double rho = k.mu * L_N;
@@ -135,35 +88,27 @@ bool ProxSolver::newton(const Eigen::Ref<const Eigen::MatrixXd>& G,
       const Eigen::Vector2d y = L_T - k.r_T * gamma.segment<2>(a + 1);
       const double ny = y.norm();
       if (rho <= 0.0) {  // Phi_T = Lambda_T
-        J.middleRows(a + 1, 2).setZero();
-        J(a + 1, a + 1) = 1.0;
-        J(a + 2, a + 2) = 1.0;
+        Da.bottomRightCorner<2, 2>().setIdentity();
       } else if (ny <= rho) {  // stick: Phi_T = r_T gamma_T
-        J.middleRows(a + 1, 2) = k.r_T * G.middleRows(a + 1, 2);
-        J(a + 1, a + 1) += k.r_T * eps;
-        J(a + 2, a + 2) += k.r_T * eps;
+        Db.bottomRightCorner<2, 2>() = k.r_T * Eigen::Matrix2d::Identity();
+        Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
       } else {  // slip: Phi_T = Lambda_T - rho y/|y|
         const Eigen::Vector2d yh = y / ny;
         const Eigen::Matrix2d P = (rho / ny) * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
         // dy/dLambda = E_T - r_T (G_T + eps E_T); drho/dLambda = mu e_N.
-        J.middleRows(a + 1, 2).noalias() = (k.r_T * P) * G.middleRows(a + 1, 2);
-        J.block(a + 1, a + 1, 2, 2) += (Eigen::Matrix2d::Identity() - P) +
-                                      k.r_T * eps * P;
-        J.block(a + 1, a, 2, 1) -= k.mu * yh;
+        Db.bottomRightCorner<2, 2>() = k.r_T * P;
+        Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
+        Da.block<2, 1>(1, 0) = -k.mu * yh;
       }
     }
-    d = -Phi;
-    if (!lu_factor(J.data(), static_cast<int>(J_.rows()), static_cast<int>(m), piv_.data()))
-      break;
-    lu_solve(J.data(), static_cast<int>(J_.rows()), static_cast<int>(m), piv_.data(), d.data());
-    if (!d.allFinite()) break;
+    Pt = -Phi;  // the right-hand side (Pt is free until the line search)
+    if (!op.solve_newton(J, Pt, d)) break;
     // Armijo backtracking on |Phi|^2.
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
       Lt = Lambda + alpha * d;
-      gt.noalias() = G * Lt;
-      gt += c;
+      op.gamma(Lt, gt);
       const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
       const double mt = Pt.squaredNorm();
       if (mt <= (1.0 - 1e-4 * alpha) * merit || rt <= opt.tolerance) {
@@ -208,37 +153,37 @@ void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
   }
 }
 
-SolveResult ProxSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& G,
-                              const Eigen::Ref<const Eigen::VectorXd>& c,
-                              const ContactRows* blocks, int n_blocks,
-                              Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt) {
+SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                              Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
+                              const Options& opt) {
   SolveResult res;
-  const Index m = G.rows();
+  const Index m = op.rows();
   if (m == 0) {
     res.converged = true;
     return res;
   }
-  if (newton(G, c, blocks, n_blocks, Lambda, opt, opt.max_iterations, res)) {
+  reserve(static_cast<int>(std::max<Index>(m, n_blocks)));
+  const bool ok = newton(op, blocks, n_blocks, Lambda, opt, opt.max_iterations, res);
+  if (ok) {
     res.converged = true;
-    return res;
-  }
-  // Fallback: rounds of projected Gauss-Seidel, each followed by a short Newton polish.
-  res.used_fallback = true;
-  int budget = opt.max_fallback_iterations;
-  const int round = 50;
-  while (budget > 0) {
-    const int sweeps = std::min(round, budget);
-    gauss_seidel(G, c, blocks, n_blocks, Lambda, sweeps);
-    budget -= sweeps;
-    res.iterations += sweeps;
-    if (newton(G, c, blocks, n_blocks, Lambda, opt, 10, res)) {
-      res.converged = true;
-      return res;
+  } else {
+    // Fallback: rounds of projected Gauss-Seidel on the dense G, each followed by a short
+    // Newton polish.
+    res.used_fallback = true;
+    int budget = opt.max_fallback_iterations;
+    const int round = 50;
+    while (budget > 0) {
+      const int sweeps = std::min(round, budget);
+      gauss_seidel(op.dense_G(), op.offset(), blocks, n_blocks, Lambda, sweeps);
+      budget -= sweeps;
+      res.iterations += sweeps;
+      if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) {
+        res.converged = true;
+        break;
+      }
     }
   }
-  auto gamma = gamma_.head(m);
-  gamma.noalias() = G * Lambda;
-  gamma += c;
+  op.gamma(Lambda, gamma);
   res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi_.head(m));
   res.converged = res.residual <= opt.tolerance;
   return res;

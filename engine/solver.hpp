@@ -8,23 +8,18 @@
 // (the problem is degenerate: a flat snake has more contacts than vertical freedoms, so G is
 // singular), an Armijo line search on |Phi|^2, and projected block Gauss-Seidel with per-contact
 // r = 1/G_kk as the fallback when Newton stalls.
+// The solver sees G only through a DelassusOperator (engine/delassus.hpp): the Newton matrix
+// J = D_a + D_b G is passed as its block-diagonal factors, and the operator solves with it.
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/contact_rows.hpp"
+#include "engine/delassus.hpp"
 #include "engine/options.hpp"
 
 namespace snake {
-
-/// One contact's rows in Lambda and gamma: the normal at `row`, the two tangents after it.
-struct ContactRows {
-  int row = 0;       // first row
-  int nrows = 1;     // 1 (normal only) or 3 (normal + 2 tangents)
-  double mu = 0.0;   // friction coefficient [-]
-  double r_N = 2.0;  // prox parameter of the normal law
-  double r_T = 0.5;  // prox parameter of the friction law
-};
 
 struct SolveResult {
   bool converged = false;
@@ -39,28 +34,28 @@ class ProxSolver {
   void reserve(int m);
   int capacity() const { return capacity_; }
 
-  /// Solves for Lambda (in: warm start, out: solution). G is m x m, c has m rows.
-  SolveResult solve(const Eigen::Ref<const Eigen::MatrixXd>& G,
-                    const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
-                    int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt);
+  /// Solves for Lambda (in: warm start, out: solution); `gamma` ends as G Lambda + c.
+  /// blocks[k] are the rows of contact k, in row order.
+  SolveResult solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                    Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
+                    const Options& opt);
 
-  /// Phi(Lambda) of (60) for gamma = G Lambda + c; returns max |Phi|.
+  /// Phi(Lambda) of (60) for given gamma; returns max |Phi|.
   static double residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                          const Eigen::Ref<const Eigen::VectorXd>& gamma, const ContactRows* blocks,
                          int n_blocks, Eigen::Ref<Eigen::VectorXd> Phi);
 
  private:
-  bool newton(const Eigen::Ref<const Eigen::MatrixXd>& G, const Eigen::Ref<const Eigen::VectorXd>& c,
-              const ContactRows* blocks, int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda,
-              const Options& opt, int max_iter, SolveResult& res);
+  bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+              Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt, int max_iter,
+              SolveResult& res);
   void gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
                     const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
                     int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps);
 
   int capacity_ = 0;
-  Eigen::MatrixXd J_;  // Newton Jacobian, capacity x capacity (top-left m x m used)
   Eigen::VectorXd gamma_, Phi_, d_, Lt_, gt_, Pt_;
-  std::vector<int> piv_;
+  std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
 };
 
 }  // namespace snake

@@ -18,83 +18,6 @@ using Mat4 = Eigen::Matrix4d;
 
 int n_joints(const Model& model) { return std::max(model.n - 1, 0); }
 
-// Stage 4: W_J at poses P and the block Cholesky factor of A = W_J^T M^-1 W_J.
-// Joint i touches links i (rows 0-5 of W_Ji) and i+1 (rows 6-11), so A is block tridiagonal:
-//   A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1).
-void factor_joints(const Model& model, const LinkPose* P, const Vec6& Minv, Workspace& ws) {
-  const int nj = n_joints(model);
-  for (int i = 0; i < nj; ++i) ws.W_J[i] = joint_force_directions(model, P[i], P[i + 1]);
-  Mat4 C_prev = Mat4::Zero();
-  for (int i = 0; i < nj; ++i) {
-    const auto Wa = ws.W_J[i].topRows<6>();
-    const auto Wb = ws.W_J[i].bottomRows<6>();
-    Mat4 S = Wa.transpose() * Minv.asDiagonal() * Wa + Wb.transpose() * Minv.asDiagonal() * Wb;
-    if (i > 0) S -= C_prev * C_prev.transpose();
-    Eigen::LLT<Mat4> llt(S);
-    ws.L_diag[i] = llt.matrixL();
-    if (i + 1 < nj) {
-      const Mat4 A_next = Wb.transpose() * Minv.asDiagonal() * ws.W_J[i + 1].topRows<6>();
-      // C_i = A_(i+1,i) L_i^-T  <=>  C_i^T = L_i^-1 A_(i,i+1)
-      C_prev = ws.L_diag[i].triangularView<Eigen::Lower>().solve(A_next).transpose();
-      ws.L_sub[i] = C_prev;
-    }
-  }
-}
-
-// Forward substitution L y = b on the joint blocks, in place, starting at block `first`
-// (the blocks before it are zero).
-template <class V>
-void forward_joints(const Workspace& ws, int nj, int first, V&& b) {
-  for (int i = first; i < nj; ++i) {
-    Eigen::Vector4d r = b.template segment<4>(4 * i);
-    if (i > first) r -= ws.L_sub[i - 1] * b.template segment<4>(4 * (i - 1));
-    b.template segment<4>(4 * i) = ws.L_diag[i].triangularView<Eigen::Lower>().solve(r);
-  }
-}
-
-// Backward substitution L^T x = y, in place.
-template <class V>
-void backward_joints(const Workspace& ws, int nj, V&& y) {
-  for (int i = nj - 1; i >= 0; --i) {
-    Eigen::Vector4d r = y.template segment<4>(4 * i);
-    if (i + 1 < nj) r -= ws.L_sub[i].transpose() * y.template segment<4>(4 * (i + 1));
-    y.template segment<4>(4 * i) =
-        ws.L_diag[i].transpose().triangularView<Eigen::Upper>().solve(r);
-  }
-}
-
-// b = W_J^T v (4(n-1)).
-void joint_velocities(const Workspace& ws, int nj, const Eigen::VectorXd& v, Eigen::VectorXd& b) {
-  for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) = ws.W_J[i].topRows<6>().transpose() * v.segment<6>(6 * i) +
-                          ws.W_J[i].bottomRows<6>().transpose() * v.segment<6>(6 * (i + 1));
-}
-
-// v += M^-1 W_J x.
-void add_joint_impulse(const Workspace& ws, int nj, const Vec6& Minv, const Eigen::VectorXd& x,
-                       Eigen::VectorXd& v) {
-  for (int i = 0; i < nj; ++i) {
-    const Eigen::Vector4d xi = x.segment<4>(4 * i);
-    v.segment<6>(6 * i) += Minv.cwiseProduct(ws.W_J[i].topRows<6>() * xi);
-    v.segment<6>(6 * (i + 1)) += Minv.cwiseProduct(ws.W_J[i].bottomRows<6>() * xi);
-  }
-}
-
-// v <- v - M^-1 W_J A^-1 W_J^T v: the part of v that satisfies the joints (gamma_J = 0).
-void remove_joint_violation(const Workspace& ws, int nj, const Vec6& Minv, Eigen::VectorXd& v,
-                            Eigen::VectorXd& rhs, Eigen::VectorXd& lambda) {
-  if (nj == 0) return;
-  joint_velocities(ws, nj, v, rhs);
-  forward_joints(ws, nj, 0, rhs);
-  backward_joints(ws, nj, rhs);
-  lambda = -rhs;
-  add_joint_impulse(ws, nj, Minv, lambda, v);
-}
-
-const Vec6& row_direction(const ContactPoint& c, int k) {
-  return k == 0 ? c.w_N : (k == 1 ? c.w_T1 : c.w_T2);
-}
-
 double max_point_speed(const Model& model, const Eigen::VectorXd& u) {
   double v = 0.0;
   for (int i = 0; i < model.n; ++i)
@@ -119,9 +42,7 @@ Workspace::Workspace(const Model& model) {
   u_A.resize(6 * n);
   u_E.resize(6 * n);
   delta.resize(6 * n);
-  W_J.resize(nj);
-  L_diag.resize(nj);
-  L_sub.resize(nj);
+  joints.resize(model);
   joint_rhs.resize(4 * nj);
   Lambda_J.resize(4 * nj);
   // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
@@ -133,20 +54,16 @@ Workspace::Workspace(const Model& model) {
   n_ids = 2 * n + 3 * n * nu;
   Lambda_prev.setZero(3 * n_ids);
   Lambda_prev_step.assign(n_ids, -1);
-  reserve_rows(3 * (2 * n + 2 * n));
+  delassus.reserve(model, 4 * n, 3 * 4 * n);
+  reserve_rows(4 * n, 3 * 4 * n);
 }
 
-void Workspace::reserve_rows(int m_rows) {
-  if (m_rows <= Y.cols()) return;
-  const int cap = std::max(m_rows, 2 * static_cast<int>(Y.cols()));
-  Y.resize(6, cap);
-  Qt.resize(joint_rhs.size(), cap);
-  G.resize(cap, cap);
-  c.resize(cap);
-  Lambda.resize(cap);
-  gamma.resize(cap);
-  first_joint.resize(cap);
-  solver.reserve(cap);
+void Workspace::reserve_rows(int n_contacts, int m_rows) {
+  if (m_rows <= row_capacity && n_contacts <= solver.capacity()) return;
+  row_capacity = std::max(m_rows, 2 * row_capacity);
+  Lambda.resize(row_capacity);
+  gamma.resize(row_capacity);
+  solver.reserve(std::max(row_capacity, n_contacts));
 }
 
 int contact_id(const Model& model, const ContactPoint& c) {
@@ -158,18 +75,16 @@ int contact_id(const Model& model, const ContactPoint& c) {
 
 double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws) {
   const int nj = n_joints(model);
-  const Vec6 Minv = inverse_mass_diagonal(model);
   link_poses(model, q, ws.P_E.data());
   double worst = max_joint_gap(model, ws.P_E.data());
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
-    factor_joints(model, ws.P_E.data(), Minv, ws);
+    ws.joints.factor(model, ws.P_E.data());
     for (int i = 0; i < nj; ++i)
       ws.joint_rhs.segment<4>(4 * i) = -joint_gaps(model, ws.P_E[i], ws.P_E[i + 1]);
-    forward_joints(ws, nj, 0, ws.joint_rhs);
-    backward_joints(ws, nj, ws.joint_rhs);  // lambda = A^-1 (-g_J)
+    ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)
     ws.delta.setZero();
-    add_joint_impulse(ws, nj, Minv, ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
+    ws.joints.add_impulse(ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
     displace(model, q, ws.delta);
     link_poses(model, q, ws.P_E.data());
     worst = max_joint_gap(model, ws.P_E.data());
@@ -180,7 +95,6 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Wo
 void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
           State& state, Workspace& ws, StepReport& report) {
   const int n = model.n;
-  const int nj = n_joints(model);
   const Vec6 Minv = inverse_mass_diagonal(model);
   const double t_M = state.t + 0.5 * dt;
   ws.q_A = state.q;
@@ -246,86 +160,32 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     m += r.nrows;
   }
   ws.m = m;
-  ws.reserve_rows(m);
+  ws.reserve_rows(static_cast<int>(ws.active.size()), m);
 
   // 4. joints
-  factor_joints(model, ws.P_M.data(), Minv, ws);
+  ws.joints.factor(model, ws.P_M.data());
 
-  // 5. contact problem. u_free,J: the joint-consistent free velocity.
-  remove_joint_violation(ws, nj, Minv, ws.u_free, ws.joint_rhs, ws.Lambda_J);
-  auto Y = ws.Y.leftCols(m);
-  auto Qt = ws.Qt.leftCols(m);
-  auto G = ws.G.topLeftCorner(m, m);
-  auto c = ws.c.head(m);
+  // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
+  ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
   auto Lambda = ws.Lambda.head(m);
-  Qt.setZero();
+  auto gamma = ws.gamma.head(m);
   for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const ContactPoint& cp = ws.active[k];
-    const ContactRows& r = ws.rows[k];
-    const int l = cp.link;
     const int id = ws.active_id[k];
     const bool warm = ws.Lambda_prev_step[id] == ws.step_count - 1;
-    for (int j = 0; j < r.nrows; ++j) {
-      const int col = r.row + j;
-      const Vec6& w = row_direction(cp, j);
-      Y.col(col) = Minv.cwiseProduct(w);
-      c(col) = w.dot(ws.u_free.segment<6>(6 * l));
-      Lambda(col) = warm ? ws.Lambda_prev(3 * id + j) : 0.0;
-      ws.first_joint[col] = nj;
-      if (nj == 0) continue;
-      // Q = W_J^T M^-1 w: link l is the rear side of joint l-1 and the front side of joint l.
-      int first = nj;
-      if (l >= 1) {
-        Qt.col(col).segment<4>(4 * (l - 1)) = ws.W_J[l - 1].bottomRows<6>().transpose() * Y.col(col);
-        first = l - 1;
-      }
-      if (l < nj) {
-        Qt.col(col).segment<4>(4 * l) = ws.W_J[l].topRows<6>().transpose() * Y.col(col);
-        first = std::min(first, l);
-      }
-      forward_joints(ws, nj, first, Qt.col(col));
-      ws.first_joint[col] = first;
-    }
+    for (int j = 0; j < ws.rows[k].nrows; ++j)
+      Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * id + j) : 0.0;
   }
-  // -W^T M^-1 W_J A^-1 W_J^T M^-1 W = -Qt^T Qt. Column k of Qt is zero above the first joint
-  // of its link (the forward substitution starts there), so each entry is a dot product of the
-  // columns' common tails; G is symmetric.
-  for (int a = 0; a < m; ++a)
-    for (int b = a; b < m; ++b) {
-      const int start = 4 * std::max(ws.first_joint[a], ws.first_joint[b]);
-      const int len = 4 * nj - start;
-      const double v = len > 0 ? -Qt.col(a).segment(start, len).dot(Qt.col(b).segment(start, len)) : 0.0;
-      G(a, b) = v;
-      G(b, a) = v;
-    }
-  for (std::size_t a = 0; a < ws.active.size(); ++a)
-    for (std::size_t b = 0; b < ws.active.size(); ++b) {
-      if (ws.active[a].link != ws.active[b].link) continue;
-      const ContactRows& ra = ws.rows[a];
-      const ContactRows& rb = ws.rows[b];
-      for (int i = 0; i < ra.nrows; ++i)
-        for (int j = 0; j < rb.nrows; ++j)
-          G(ra.row + i, rb.row + j) += row_direction(ws.active[a], i).dot(Y.col(rb.row + j));
-    }
-
-  const SolveResult sr = ws.solver.solve(G, c, ws.rows.data(), static_cast<int>(ws.rows.size()),
-                                         Lambda, opt);
+  ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
+                    ws.u_free);
+  const SolveResult sr = ws.solver.solve(ws.delassus, ws.rows.data(),
+                                         static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
   report.converged = sr.converged;
   report.used_fallback = sr.used_fallback;
   report.iterations = sr.iterations;
   report.residual = sr.residual;
 
   // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
-  ws.u_E = ws.u_free;
-  for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const int l = ws.active[k].link;
-    for (int j = 0; j < ws.rows[k].nrows; ++j)
-      ws.u_E.segment<6>(6 * l) += Y.col(ws.rows[k].row + j) * Lambda(ws.rows[k].row + j);
-  }
-  remove_joint_violation(ws, nj, Minv, ws.u_E, ws.joint_rhs, ws.Lambda_J);
-  auto gamma = ws.gamma.head(m);
-  gamma.noalias() = G * Lambda;
-  gamma += c;
+  ws.delassus.velocity(Lambda, ws.u_E);
 
   // Warm start store and the contact forces for display.
   ws.forces.clear();

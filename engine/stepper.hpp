@@ -4,8 +4,9 @@
 //   3. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol,
 //                       their force directions W_N, W_T, W_H
 //   4. joints           W_J at q_M, A = W_J^T M^-1 W_J (block tridiagonal), factored in O(n)
-//   5. contact problem  G = W^T M_J^-1 W, c = W^T u_free,J with M_J^-1 the inverse mass on the
-//                       joint-consistent velocities; solve the prox equations (60) for Lambda
+//   5. contact problem  gamma = G Lambda + c with G = W^T M_J^-1 W, c = W^T u_free,J, M_J^-1 the
+//                       inverse mass on the joint-consistent velocities; solve the prox
+//                       equations (60) for Lambda, in O(n) on the chain (ChainDelassus)
 //   6. velocities       u_E = u_free + M^-1 (W Lambda + W_J Lambda_J), W_J^T u_E = 0
 //   7. end point        q_E = q_M + dt/2 F(q_M) u_E, p normalised, joints projected onto g_J = 0
 // Impacts need no special code: the inelastic impact law (57) is the same equation on gamma^+.
@@ -15,7 +16,8 @@
 #include <vector>
 
 #include "engine/contact.hpp"
-#include "engine/joints.hpp"
+#include "engine/chain_delassus.hpp"
+#include "engine/joint_system.hpp"
 #include "engine/model.hpp"
 #include "engine/options.hpp"
 #include "engine/run.hpp"
@@ -42,16 +44,11 @@ struct Workspace {
   std::vector<ContactRows> rows;         // their rows in Lambda
   int m = 0;                             // rows of the contact problem
   // 4. joints
-  std::vector<Mat12x4> W_J;              // n-1 blocks (40), (42)
-  std::vector<Eigen::Matrix4d> L_diag;   // Cholesky factor of A: diagonal blocks
-  std::vector<Eigen::Matrix4d> L_sub;    // sub-diagonal blocks
+  JointSystem joints;                    // W_J (40), (42) and the factor of W_J^T M^-1 W_J
   Eigen::VectorXd joint_rhs;             // 4(n-1)
   // 5. contact problem
-  Eigen::MatrixXd Y;        // 6 x m: M^-1 w of each contact row (on its link)
-  Eigen::MatrixXd Qt;       // 4(n-1) x m: L^-1 W_J^T M^-1 W
-  std::vector<int> first_joint;  // m: first joint block where a column of Qt is non-zero
-  Eigen::MatrixXd G;        // m x m Delassus matrix
-  Eigen::VectorXd c, Lambda, gamma;  // m
+  ChainDelassus delassus;                // gamma = G Lambda + c on the chain
+  Eigen::VectorXd Lambda, gamma;         // m: contact impulses [N s] and velocities [m/s]
   ProxSolver solver;
   // 6./7. end of step
   Eigen::VectorXd u_A, u_E, q_A;  // 6n, 6n, 7n: the step's start and end
@@ -65,7 +62,8 @@ struct Workspace {
   long step_count = 0;
 
   int n_ids = 0;  // number of contact ids: 2n + 3 n nu
-  void reserve_rows(int m_rows);
+  int row_capacity = 0;
+  void reserve_rows(int n_contacts, int m_rows);
 };
 
 /// Contact id: ground front 2i, ground rear 2i+1, obstacle j of link i:

@@ -1,0 +1,93 @@
+// The contact problem of one step on the snake's chain, in O(n) (section VI):
+//   gamma = W^T u,  M u = M u_free + W Lambda + W_J Lambda_J,  W_J^T u = 0.
+// Every contact row acts on one link, and the joints couple neighbouring links only, so:
+//   * gamma(Lambda) is one pass over the contacts plus one block-tridiagonal joint solve;
+//   * a Newton system (D_a + D_b G) d = rhs of the prox equations (60) is solved by eliminating
+//     each link's contact rows locally (a small LU of K_i = D_a + D_b W_i^T M^-1 W_i), which
+//     leaves the link's response to joint forces, u_i = S_i f_i + s_i with S_i 6x6; the joint
+//     impulses then solve a block-tridiagonal 4x4 system (W_J^T S W_J) x = -W_J^T s, and the
+//     contact steps follow link by link. This is the same direction a dense LU of the m x m
+//     Newton matrix gives, without ever forming G (which is dense: a push on the tail moves
+//     the head).
+// The dense G is built only on request, for the projected Gauss-Seidel fallback.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/contact.hpp"
+#include "engine/delassus.hpp"
+#include "engine/joint_system.hpp"
+
+namespace snake {
+
+class ChainDelassus final : public DelassusOperator {
+ public:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+  /// Sizes the buffers for n links and up to `max_rows` contact rows (outside the time step;
+  /// setup grows them if a step ever needs more).
+  void reserve(const Model& model, int max_contacts, int max_rows);
+
+  /// The problem of one step: `joints` factored at the step's configuration, the active
+  /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
+  /// pointers to all of them until the next setup.
+  void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
+             int n_contacts, const Eigen::VectorXd& u_free);
+
+  int rows() const override { return m_; }
+  void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+             Eigen::Ref<Eigen::VectorXd> gamma) override;
+  bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                    Eigen::Ref<Eigen::VectorXd> d) override;
+  double diagonal_scale() const override { return diag_scale_; }
+  Eigen::Ref<const Eigen::MatrixXd> dense_G() override;
+  Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_.head(m_); }
+
+  /// u = u_free + M_J^-1 W Lambda: the end velocities the impulses give (6n).
+  void velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u);
+
+ private:
+  void grow_link_buffers(int max_local_rows, int local_entries);
+  // v_ = M_J^-1 W Lambda.
+  void mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda);
+
+  const JointSystem* joints_ = nullptr;
+  const ContactRows* rows_ = nullptr;
+  const Eigen::VectorXd* u_free_ = nullptr;
+  int n_ = 0, nc_ = 0, m_ = 0;
+  double diag_scale_ = 0.0;
+  Vec6 Minv_ = Vec6::Zero();
+
+  // The contacts of each link: link_contacts_[link_start_[i] .. link_start_[i+1]).
+  std::vector<int> link_start_, link_contacts_, cursor_;
+  std::vector<int> contact_link_;   // link of each contact
+  std::vector<int> local_;          // first local row of each contact in its link's system
+  std::vector<int> link_m_;         // rows of each link's local system
+  std::vector<int> link_row0_;      // where each link's local rows start in Z_ and z_
+  Eigen::Matrix<double, 6, Eigen::Dynamic> W_, Y_;  // w and M^-1 w of every row
+  Eigen::VectorXd c_;                               // c = W^T u_free
+  std::vector<int> G_off_;          // offset of link i's W_i^T M^-1 W_i in G_loc_
+  Eigen::VectorXd G_loc_;           // the local Delassus matrices, column-major, local rows
+
+  // Newton scratch
+  Eigen::VectorXd K_;                              // local Newton matrix, lda = K_lda_
+  int K_lda_ = 0;
+  std::vector<int> piv_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> Z_;     // K_i^-1 D_b Y_i^T, link-major rows
+  Eigen::VectorXd z_;                              // K_i^-1 rhs_i
+  std::vector<Mat6> S_;                            // u_i = S_i f_i + s_i
+  std::vector<Vec6> s_;
+  std::vector<Eigen::Matrix4d> X_;                 // block Thomas: D'_j^-1 U_j
+  std::vector<Eigen::Vector4d> y_;                 // D'_j^-1 b'_j, then the joint impulses
+
+  // gamma scratch
+  Eigen::VectorXd v_, rhs_, lam_;
+
+  // dense fallback
+  bool dense_valid_ = false;
+  Eigen::MatrixXd G_, Qt_;
+  std::vector<int> first_joint_;
+};
+
+}  // namespace snake

@@ -1,0 +1,15 @@
+// Where one contact sits in the impulse vector Lambda of the prox problem (60).
+#pragma once
+
+namespace snake {
+
+/// One contact's rows in Lambda and gamma: the normal at `row`, the two tangents after it.
+struct ContactRows {
+  int row = 0;       // first row
+  int nrows = 1;     // 1 (normal only) or 3 (normal + 2 tangents)
+  double mu = 0.0;   // friction coefficient [-]
+  double r_N = 2.0;  // prox parameter of the normal law
+  double r_T = 0.5;  // prox parameter of the friction law
+};
+
+}  // namespace snake
