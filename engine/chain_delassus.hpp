@@ -39,7 +39,7 @@ class ChainDelassus final : public DelassusOperator {
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
              Eigen::Ref<Eigen::VectorXd> gamma) override;
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                    Eigen::Ref<Eigen::VectorXd> d) override;
+                    Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override;
   double diagonal_scale() const override { return diag_scale_; }
   Eigen::Ref<const Eigen::MatrixXd> dense_G() override;
   Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_.head(m_); }
@@ -48,7 +48,9 @@ class ChainDelassus final : public DelassusOperator {
   void velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u);
 
  private:
-  void grow_link_buffers(int max_local_rows, int local_entries);
+  using Mat63 = Eigen::Matrix<double, 6, 3>;
+  using Mat37 = Eigen::Matrix<double, 3, 7>;
+  void grow(int n_contacts, int m_rows, int local_blocks);
   // v_ = M_J^-1 W Lambda.
   void mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda);
 
@@ -59,27 +61,23 @@ class ChainDelassus final : public DelassusOperator {
   double diag_scale_ = 0.0;
   Vec6 Minv_ = Vec6::Zero();
 
-  // The contacts of each link: link_contacts_[link_start_[i] .. link_start_[i+1]).
+  // The contacts of each link: link_contacts_[link_start_[i] .. link_start_[i+1]). Every
+  // contact is handled as a 3-row block; a frictionless contact's two tangent rows are
+  // padding (zero directions, identity Newton rows).
   std::vector<int> link_start_, link_contacts_, cursor_;
   std::vector<int> contact_link_;   // link of each contact
-  std::vector<int> local_;          // first local row of each contact in its link's system
-  std::vector<int> link_m_;         // rows of each link's local system
-  std::vector<int> link_row0_;      // where each link's local rows start in Z_ and z_
-  Eigen::Matrix<double, 6, Eigen::Dynamic> W_, Y_;  // w and M^-1 w of every row
-  Eigen::VectorXd c_;                               // c = W^T u_free
-  std::vector<int> G_off_;          // offset of link i's W_i^T M^-1 W_i in G_loc_
-  Eigen::VectorXd G_loc_;           // the local Delassus matrices, column-major, local rows
+  std::vector<Mat63> W3_, Y3_;      // w and M^-1 w of each contact's rows
+  Eigen::VectorXd c_;               // c = W^T u_free, by row
+  std::vector<int> G_off_;          // first block of link i's W_i^T M^-1 W_i in G_loc_
+  std::vector<Eigen::Matrix3d> G_loc_;  // the local Delassus matrices, k_i x k_i blocks, row-major
 
   // Newton scratch
-  Eigen::VectorXd K_;                              // local Newton matrix, lda = K_lda_
-  int K_lda_ = 0;
-  std::vector<int> piv_;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> Z_;     // K_i^-1 D_b Y_i^T, link-major rows
-  Eigen::VectorXd z_;                              // K_i^-1 rhs_i
-  std::vector<Mat6> S_;                            // u_i = S_i f_i + s_i
+  std::vector<Eigen::Matrix3d> K_;  // the local Newton matrix of one link, k x k blocks
+  std::vector<Mat37> R_;            // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
+  std::vector<Mat6> S_;             // u_i = S_i f_i + s_i
   std::vector<Vec6> s_;
-  std::vector<Eigen::Matrix4d> X_;                 // block Thomas: D'_j^-1 U_j
-  std::vector<Eigen::Vector4d> y_;                 // D'_j^-1 b'_j, then the joint impulses
+  std::vector<Eigen::Matrix4d> X_;  // block Thomas: D'_j^-1 U_j
+  std::vector<Eigen::Vector4d> y_;  // D'_j^-1 b'_j, then the joint impulses
 
   // gamma scratch
   Eigen::VectorXd v_, rhs_, lam_;

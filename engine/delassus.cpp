@@ -21,7 +21,7 @@ double DenseDelassus::diagonal_scale() const {
 }
 
 bool DenseDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                 Eigen::Ref<Eigen::VectorXd> d) {
+                                 Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int m = rows();
   J_.setZero();
   for (int k = 0; k < J.n_blocks; ++k) {
@@ -33,6 +33,7 @@ bool DenseDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   if (!lu_factor(J_.data(), m, m, piv_.data())) return false;
   d = rhs;
   lu_solve(J_.data(), m, m, piv_.data(), d.data());
+  dgamma.noalias() = G_ * d;
   return d.allFinite();
 }
 

@@ -33,9 +33,10 @@ class DelassusOperator {
   /// gamma = G Lambda + c.
   virtual void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                      Eigen::Ref<Eigen::VectorXd> gamma) = 0;
-  /// Solves (D_a + D_b G) d = rhs. Returns false when the matrix is singular.
+  /// Solves (D_a + D_b G) d = rhs, and gives dgamma = G d with it (gamma is affine in
+  /// Lambda, so a line search needs no further products). Returns false when singular.
   virtual bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                            Eigen::Ref<Eigen::VectorXd> d) = 0;
+                            Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) = 0;
   /// A scale of G's diagonal (for the solver's proximal regularisation) [m/(N s)].
   virtual double diagonal_scale() const = 0;
   /// G and c densely (G may be built on the first call after a change of problem).
@@ -53,7 +54,7 @@ class DenseDelassus final : public DelassusOperator {
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
              Eigen::Ref<Eigen::VectorXd> gamma) override;
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                    Eigen::Ref<Eigen::VectorXd> d) override;
+                    Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override;
   double diagonal_scale() const override;
   Eigen::Ref<const Eigen::MatrixXd> dense_G() override { return G_; }
   Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_; }

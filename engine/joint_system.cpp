@@ -15,23 +15,55 @@ void JointSystem::resize(const Model& model) {
   W_J.resize(nj);
   L_diag.resize(nj);
   L_sub.resize(nj);
+  L_inv.resize(nj);
 }
 
-// A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1).
+namespace {
+
+// L^-1 for a lower-triangular 4x4 L, by forward substitution on the identity.
+Mat4 lower_inverse(const Mat4& L) {
+  Mat4 X = Mat4::Zero();
+  for (int c = 0; c < 4; ++c) {
+    X(c, c) = 1.0 / L(c, c);
+    for (int r = c + 1; r < 4; ++r) {
+      double s = 0.0;
+      for (int k = c; k < r; ++k) s += L(r, k) * X(k, c);
+      X(r, c) = -s / L(r, r);
+    }
+  }
+  return X;
+}
+
+// B_a^T Theta^-1 B_b for the rotational rows of two joint sides.
+Mat4 rot_product(const Eigen::Matrix<double, 3, 4>& Ba, const Vec3& Theta_inv,
+                 const Eigen::Matrix<double, 3, 4>& Bb) {
+  return Ba.transpose() * Theta_inv.asDiagonal() * Bb;
+}
+
+}  // namespace
+
+// A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1). With the
+// translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
+// (twice on the diagonal, negated off it) and only the rotational rows need products.
 void JointSystem::factor(const Model& model, const LinkPose* P) {
   for (int i = 0; i < nj; ++i) W_J[i] = joint_force_directions(model, P[i], P[i + 1]);
+  const double m_inv = Minv(0);
+  const Vec3 Theta_inv = Minv.tail<3>();
   Mat4 C_prev = Mat4::Zero();
   for (int i = 0; i < nj; ++i) {
-    const auto Wa = W_J[i].topRows<6>();
-    const auto Wb = W_J[i].bottomRows<6>();
-    Mat4 S = Wa.transpose() * Minv.asDiagonal() * Wa + Wb.transpose() * Minv.asDiagonal() * Wb;
-    if (i > 0) S -= C_prev * C_prev.transpose();
+    const auto Ba = W_J[i].block<3, 4>(3, 0);
+    const auto Bb = W_J[i].block<3, 4>(9, 0);
+    Mat4 S = rot_product(Ba, Theta_inv, Ba) + rot_product(Bb, Theta_inv, Bb);
+    S.topLeftCorner<3, 3>().diagonal().array() += 2.0 * m_inv;
+    if (i > 0) S.noalias() -= C_prev * C_prev.transpose();
     Eigen::LLT<Mat4> llt(S);
     L_diag[i] = llt.matrixL();
+    L_inv[i] = lower_inverse(L_diag[i]);
     if (i + 1 < nj) {
-      const Mat4 A_next = Wb.transpose() * Minv.asDiagonal() * W_J[i + 1].topRows<6>();
+      Mat4 A_next = rot_product(Bb, Theta_inv, W_J[i + 1].block<3, 4>(3, 0));
+      A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv;
       // C_i = A_(i+1,i) L_i^-T  <=>  C_i^T = L_i^-1 A_(i,i+1)
-      C_prev = L_diag[i].triangularView<Eigen::Lower>().solve(A_next).transpose();
+      C_prev = (L_inv[i] * A_next).transpose();
       L_sub[i] = C_prev;
     }
   }
@@ -39,15 +71,15 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
 
 void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const {
   for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) = W_J[i].topRows<6>().transpose() * v.segment<6>(6 * i) +
-                          W_J[i].bottomRows<6>().transpose() * v.segment<6>(6 * (i + 1));
+    b.segment<4>(4 * i) = JointSide::front(W_J[i]).tr_times(Vec6(v.segment<6>(6 * i))) +
+                          JointSide::rear(W_J[i]).tr_times(Vec6(v.segment<6>(6 * (i + 1))));
 }
 
 void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const {
   for (int i = 0; i < nj; ++i) {
     const Eigen::Vector4d xi = x.segment<4>(4 * i);
-    v.segment<6>(6 * i) += Minv.cwiseProduct(W_J[i].topRows<6>() * xi);
-    v.segment<6>(6 * (i + 1)) += Minv.cwiseProduct(W_J[i].bottomRows<6>() * xi);
+    v.segment<6>(6 * i) += Minv.cwiseProduct(JointSide::front(W_J[i]).times(xi));
+    v.segment<6>(6 * (i + 1)) += Minv.cwiseProduct(JointSide::rear(W_J[i]).times(xi));
   }
 }
 
@@ -55,7 +87,7 @@ void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
   for (int i = first; i < nj; ++i) {
     Eigen::Vector4d r = b.segment<4>(4 * i);
     if (i > first) r -= L_sub[i - 1] * b.segment<4>(4 * (i - 1));
-    b.segment<4>(4 * i) = L_diag[i].triangularView<Eigen::Lower>().solve(r);
+    b.segment<4>(4 * i).noalias() = L_inv[i] * r;
   }
 }
 

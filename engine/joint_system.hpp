@@ -15,12 +15,52 @@
 
 namespace snake {
 
+/// The structure of one side of a joint's W_J (eq. 40, 42): its translational rows are
+/// +-[I3 0] (+ for the link in front of the joint, rows 0-2, - for the one behind, rows 6-8),
+/// its rotational rows B (3x4) are dense. These helpers use it to halve the products.
+struct JointSide {
+  double sign;                             // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
+  Eigen::Matrix<double, 3, 4> B;           // rotational rows
+
+  static JointSide front(const Mat12x4& W) { return {1.0, W.block<3, 4>(3, 0)}; }
+  static JointSide rear(const Mat12x4& W) { return {-1.0, W.block<3, 4>(9, 0)}; }
+
+  /// W^T v for a link velocity v (6).
+  Eigen::Vector4d tr_times(const Vec6& v) const {
+    Eigen::Vector4d r = B.transpose() * v.tail<3>();
+    r.head<3>() += sign * v.head<3>();
+    return r;
+  }
+  /// W x (6) for a joint impulse x (4).
+  Vec6 times(const Eigen::Vector4d& x) const {
+    Vec6 r;
+    r.head<3>() = sign * x.head<3>();
+    r.tail<3>().noalias() = B * x;
+    return r;
+  }
+  /// W^T S (4x6) for a 6x6 S.
+  Eigen::Matrix<double, 4, 6> tr_times(const Eigen::Matrix<double, 6, 6>& S) const {
+    Eigen::Matrix<double, 4, 6> r;
+    r.noalias() = B.transpose() * S.bottomRows<3>();
+    r.topRows<3>() += sign * S.topRows<3>();
+    return r;
+  }
+  /// X W (4x4) for a 4x6 X.
+  Eigen::Matrix4d right_times(const Eigen::Matrix<double, 4, 6>& X) const {
+    Eigen::Matrix4d r;
+    r.noalias() = X.rightCols<3>() * B;
+    r.leftCols<3>() += sign * X.leftCols<3>();
+    return r;
+  }
+};
+
 struct JointSystem {
   int nj = 0;                            // number of joints n - 1
   Vec6 Minv = Vec6::Zero();              // diagonal of M_i^-1 (47)
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
   std::vector<Eigen::Matrix4d> L_diag;   // Cholesky factor of A: diagonal blocks
   std::vector<Eigen::Matrix4d> L_sub;    // sub-diagonal blocks
+  std::vector<Eigen::Matrix4d> L_inv;    // inverses of the diagonal blocks (solves are products)
 
   /// Sizes the blocks for a model (outside the time step).
   void resize(const Model& model);

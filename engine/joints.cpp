@@ -14,23 +14,22 @@ Vec4 joint_gaps(const Model& model, const LinkPose& P_i, const LinkPose& P_next)
 
 Mat12x4 joint_force_directions(const Model& model, const LinkPose& P_i, const LinkPose& P_next) {
   const double h = 0.5 * model.L;
-  const Mat3 ez_skew = skew(Vec3::UnitZ());
-  // d/dt (R a_B) = -R a~ omega_B: the rotational rows of (40) are -(e_chi^T L/2 R e_z~)^T.
-  const Mat3 A_i = -h * P_i.R * ez_skew;        // d(L/2 e_z^Bi)/d omega_i
-  const Mat3 A_next = -h * P_next.R * ez_skew;  // d(L/2 e_z^B(i+1))/d omega_(i+1)
+  // d/dt (R a_B) = -R a~ omega_B, so the rotational rows of (40) are
+  //   (-h R_i e_z~)^T e_chi = h e_z x (R_i^T e_chi) = h (-R_i(chi,1), R_i(chi,0), 0),
+  // and +h (..) for link i+1 (its end point is r_G - h e_z, with the opposite sign of g_J).
   Mat12x4 W = Mat12x4::Zero();
-  for (int chi = 0; chi < 3; ++chi) {
-    const Vec3 e = Vec3::Unit(chi);
-    W.block<3, 1>(0, chi) = e;
-    W.block<3, 1>(3, chi) = A_i.transpose() * e;
-    W.block<3, 1>(6, chi) = -e;
-    W.block<3, 1>(9, chi) = A_next.transpose() * e;
-  }
-  // (42): d/dt (e_y^Bi . e_x^B(i+1)) = -(R_i e_y~ w_i).e_x^(i+1) - (R_(i+1) e_x~ w_(i+1)).e_y^i
-  const Vec3 ey_i = P_i.R.col(1);
-  const Vec3 ex_next = P_next.R.col(0);
-  W.block<3, 1>(3, 3) = -(P_i.R * skew(Vec3::UnitY())).transpose() * ex_next;
-  W.block<3, 1>(9, 3) = -(P_next.R * skew(Vec3::UnitX())).transpose() * ey_i;
+  W.block<3, 3>(0, 0).setIdentity();
+  W.block<3, 3>(6, 0) = -Mat3::Identity();
+  W.block<1, 3>(3, 0) = -h * P_i.R.col(1).transpose();
+  W.block<1, 3>(4, 0) = h * P_i.R.col(0).transpose();
+  W.block<1, 3>(9, 0) = -h * P_next.R.col(1).transpose();
+  W.block<1, 3>(10, 0) = h * P_next.R.col(0).transpose();
+  // (42): d/dt (e_y^Bi . e_x^B(i+1)) = -(R_i e_y~ w_i).e_x^(i+1) - (R_(i+1) e_x~ w_(i+1)).e_y^i,
+  // so the rows are e_y x (R_i^T e_x^(i+1)) and e_x x (R_(i+1)^T e_y^i).
+  const Vec3 a = P_i.R.transpose() * P_next.R.col(0);
+  const Vec3 b = P_next.R.transpose() * P_i.R.col(1);
+  W.block<3, 1>(3, 3) = Vec3(a.z(), 0.0, -a.x());
+  W.block<3, 1>(9, 3) = Vec3(0.0, -b.z(), b.y());
   return W;
 }
 

@@ -15,6 +15,7 @@ void ProxSolver::reserve(int m) {
   gamma_.resize(capacity_);
   Phi_.resize(capacity_);
   d_.resize(capacity_);
+  dg_.resize(capacity_);
   Lt_.resize(capacity_);
   gt_.resize(capacity_);
   Pt_.resize(capacity_);
@@ -50,6 +51,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   auto gamma = gamma_.head(m);
   auto Phi = Phi_.head(m);
   auto d = d_.head(m);
+  auto dg = dg_.head(m);
   auto Lt = Lt_.head(m);
   auto gt = gt_.head(m);
   auto Pt = Pt_.head(m);
@@ -61,11 +63,24 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   op.gamma(Lambda, gamma);
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
-  for (int it = 0; it < max_iter; ++it) {
+  bool exact = true;  // gamma from op.gamma, not from the affine updates of the line search
+  for (int it = 0; it <= max_iter; ++it) {
     if (r <= opt.tolerance) {
-      res.residual = r;
-      return true;
+      if (exact) {
+        res.residual = r;
+        return true;
+      }
+      // Converged on the updated gamma: confirm on the exact one (rounding in the updates).
+      op.gamma(Lambda, gamma);
+      exact = true;
+      r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+      merit = Phi.squaredNorm();
+      if (r <= opt.tolerance) {
+        res.residual = r;
+        return true;
+      }
     }
+    if (it == max_iter) break;
     // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact.
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
@@ -102,13 +117,13 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       }
     }
     Pt = -Phi;  // the right-hand side (Pt is free until the line search)
-    if (!op.solve_newton(J, Pt, d)) break;
+    if (!op.solve_newton(J, Pt, d, dg)) break;
     // Armijo backtracking on |Phi|^2.
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
       Lt = Lambda + alpha * d;
-      op.gamma(Lt, gt);
+      gt = gamma + alpha * dg;
       const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
       const double mt = Pt.squaredNorm();
       if (mt <= (1.0 - 1e-4 * alpha) * merit || rt <= opt.tolerance) {
@@ -117,6 +132,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Phi = Pt;
         merit = mt;
         r = rt;
+        exact = false;
         accepted = true;
         break;
       }
@@ -124,6 +140,10 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     }
     ++res.iterations;
     if (!accepted) break;
+  }
+  if (!exact) {
+    op.gamma(Lambda, gamma);
+    r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   }
   res.residual = r;
   return r <= opt.tolerance;
@@ -183,7 +203,8 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
       }
     }
   }
-  op.gamma(Lambda, gamma);
+  // gamma_ is exact after newton(); after the last Gauss-Seidel round newton() ran too.
+  gamma = gamma_.head(m);
   res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi_.head(m));
   res.converged = res.residual <= opt.tolerance;
   return res;

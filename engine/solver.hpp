@@ -46,6 +46,7 @@ class ProxSolver {
                          int n_blocks, Eigen::Ref<Eigen::VectorXd> Phi);
 
  private:
+  // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly.
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
               Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt, int max_iter,
               SolveResult& res);
@@ -54,7 +55,7 @@ class ProxSolver {
                     int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps);
 
   int capacity_ = 0;
-  Eigen::VectorXd gamma_, Phi_, d_, Lt_, gt_, Pt_;
+  Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
 };
 
