@@ -1,10 +1,13 @@
 // OSMesa back end. Per frame: a depth-only pass into the sun's shadow map, then the colour
-// pass (sky, ground, objects) into a single-sampled texture followed by an FXAA pass into
-// OSMesa's buffer (default), or into a multisampled FBO blitted to it (msaa_samples 4), and a
-// copy that flips GL's bottom-up rows into RGB8 top row first. Unit meshes (capsule, sphere,
-// cylinder, box, cone) are built once; objects differ only by uniforms.
+// pass (objects, ground, sky) into a single-sampled texture, copied to OSMesa's framebuffer
+// with FXAA applied only in screen rectangles around the objects (default), or into a
+// multisampled FBO blitted to it (msaa_samples 4); glFinish then copies the framebuffer into
+// OSMesa's RGBA buffer top row first (OSMESA_Y_UP 0), and one pass packs it to RGB8. Unit
+// meshes (capsule, sphere, cylinder, box, cone) are built once; objects differ only by uniforms.
 #define GL_GLEXT_PROTOTYPES 1
 #include "render/osmesa_renderer.hpp"
+
+#include "render/screen_rects.hpp"
 
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -14,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -182,10 +186,11 @@ const char* kDepthFS = R"(#version 330 core
 void main() {}
 )";
 
-// Post-process anti-aliasing (FXAA, Lottes' "console" variant) for the no-MSAA path: a full
-// screen pass that finds luma edges from the 4 diagonal neighbours and blends along them with
-// 4 bilinear taps. Flat pixels (most of sky and ground) leave after 5 unfiltered fetches.
-// Costs a few ms at 1280x720 on llvmpipe, against ~25 ms for 4x MSAA.
+// Post-process anti-aliasing (FXAA, Lottes' "console" variant) for the no-MSAA path: finds luma
+// edges from the 4 diagonal neighbours and blends along them with 4 bilinear taps. llvmpipe
+// runs both sides of a branch, so every pixel pays for all 9 fetches (~25 ms CPU a full
+// 1280x720 frame): it is drawn only in rectangles around the objects, whose silhouettes are the
+// only aliased edges (the grid is anti-aliased in the ground shader; sky and shadows are smooth).
 const char* kPostVS = R"(#version 330 core
 void main() {
   vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
@@ -369,6 +374,7 @@ MeshBuilder make_from_data(const MeshData& d) {
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei count = 0;  // indices
+  Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();  // bounding box of the positions (object space)
 };
 
 GpuMesh upload(const MeshBuilder& m) {
@@ -391,6 +397,14 @@ GpuMesh upload(const MeshBuilder& m) {
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
   glBindVertexArray(0);
   g.count = GLsizei(m.i.size());
+  if (!m.v.empty()) {
+    g.lo = g.hi = Vec3f(m.v[0], m.v[1], m.v[2]);
+    for (std::size_t k = 0; k + 6 < m.v.size(); k += 7) {
+      const Vec3f p(m.v[k], m.v[k + 1], m.v[k + 2]);
+      g.lo = g.lo.cwiseMin(p);
+      g.hi = g.hi.cwiseMax(p);
+    }
+  }
   return g;
 }
 
@@ -487,12 +501,13 @@ std::once_flag g_malloc_once;
 struct OsmesaRenderer::Impl {
   int width = 0, height = 0, samples = 0;
   OSMesaContext ctx = nullptr;
-  std::vector<std::uint8_t> buffer;  // OSMesa's RGBA colour buffer, bottom row first
+  std::vector<std::uint8_t> buffer;  // OSMesa's RGBA colour buffer, top row first
+  std::vector<PixelRect> rects;      // FXAA rectangles, reused every frame
   Program object, ground, sky, depth, fxaa;
   GpuMesh capsule, sphere, cylinder, cone, cube, quad;
   GLuint sky_vao = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
-  GLuint post_fbo = 0, post_tex = 0, post_depth = 0;  // no-MSAA path: scene -> texture -> FXAA
+  GLuint post_tex = 0;  // no-MSAA path: the FXAA rectangles' source, copied from the framebuffer
   GLuint shadow_fbo = 0, shadow_tex = 0;
   struct CachedMesh {
     std::weak_ptr<const MeshData> owner;
@@ -686,6 +701,43 @@ struct OsmesaRenderer::Impl {
     glUniformMatrix4fv(p.light_vp, 1, GL_FALSE, light_vp.data());
   }
 
+  // FXAA in place in the default framebuffer, in the merged screen rectangles of the objects
+  // (3 pixels wider than their bounding boxes: FXAA changes pixels next to an edge). Each
+  // rectangle, 5 pixels wider again (FXAA's reach), is first copied into post_tex, the source.
+  void fxaa_rects(const Mat4f& view_proj) {
+    rects.clear();
+    for (const Draw& d : draws) {
+      PixelRect r;
+      if (screen_rect(view_proj, d.model, d.mesh->lo, d.mesh->hi, d.stretch, width, height, 3, r))
+        rects.push_back(r);
+    }
+    if (rects.empty()) return;
+    merge_rects(rects, 64 * 64);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, post_tex);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    for (const PixelRect& r : rects) {
+      const int x0 = std::max(r.x0 - 5, 0), y0 = std::max(r.y0 - 5, 0);
+      const int x1 = std::min(r.x1 + 5, width), y1 = std::min(r.y1 + 5, height);
+      glCopyTexSubImage2D(GL_TEXTURE_2D, 0, x0, y0, x0, y0, x1 - x0, y1 - y0);
+    }
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_SCISSOR_TEST);
+    glUseProgram(fxaa.id);
+    glUniform1i(fxaa.src, 1);
+    glUniform2f(fxaa.rcp, 1.0f / float(width), 1.0f / float(height));
+    glBindVertexArray(sky_vao);
+    for (const PixelRect& r : rects) {
+      glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    glBindVertexArray(0);
+    glActiveTexture(GL_TEXTURE0);
+    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_DEPTH_TEST);
+  }
+
   void render(const RenderScene& s, std::vector<std::uint8_t>& rgb) {
     make_current();
     purge_cache();
@@ -717,7 +769,7 @@ struct OsmesaRenderer::Impl {
     // 2. Colour pass into the multisampled FBO (or straight into OSMesa's buffer), front to
     // back so that the early depth test skips hidden fragments: objects, ground, then the sky
     // on the far plane where nothing else was drawn. Every pixel is written: no colour clear.
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo != 0 ? msaa_fbo : post_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);  // 0 (OSMesa's) without MSAA
     glViewport(0, 0, width, height);
     glClear(GL_DEPTH_BUFFER_BIT);
     glActiveTexture(GL_TEXTURE0);
@@ -761,37 +813,18 @@ struct OsmesaRenderer::Impl {
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    } else if (post_fbo != 0) {
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glDisable(GL_DEPTH_TEST);
-      glDisable(GL_CULL_FACE);
-      glUseProgram(fxaa.id);
-      glUniform1i(fxaa.src, 1);
-      glUniform2f(fxaa.rcp, 1.0f / float(width), 1.0f / float(height));
-      glActiveTexture(GL_TEXTURE1);
-      glBindTexture(GL_TEXTURE_2D, post_tex);
-      glBindVertexArray(sky_vao);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-      glBindVertexArray(0);
-      glActiveTexture(GL_TEXTURE0);
-      glEnable(GL_DEPTH_TEST);
+    } else if (post_tex != 0) {
+      fxaa_rects(view_proj);
     }
-    glFinish();
+    glFinish();  // OSMesa copies the framebuffer into `buffer`, top row first
 
-    // 3. OSMesa's RGBA bottom-up buffer -> RGB top-down.
-    const std::size_t W = std::size_t(width), Hh = std::size_t(height);
-    rgb.resize(W * Hh * 3u);
-    for (std::size_t y = 0; y < Hh; ++y) {
-      const std::uint8_t* src = buffer.data() + (Hh - 1 - y) * W * 4u;
-      std::uint8_t* dst = rgb.data() + y * W * 3u;
-      for (std::size_t x = 0; x < W; ++x) {
-        dst[0] = src[0];
-        dst[1] = src[1];
-        dst[2] = src[2];
-        src += 4;
-        dst += 3;
-      }
-    }
+    // 3. RGBA -> RGB: 4-byte stores 3 bytes apart (each overlap is rewritten by the next pixel).
+    const std::size_t n = std::size_t(width) * std::size_t(height);
+    rgb.resize(n * 3u);
+    const std::uint8_t* src = buffer.data();
+    std::uint8_t* dst = rgb.data();
+    for (std::size_t i = 0; i + 1 < n; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
+    std::memcpy(dst + 3 * (n - 1), src + 4 * (n - 1), 3);
     if (s.text) draw_text(rgb, width, height, *s.text);
   }
 
@@ -863,7 +896,7 @@ struct OsmesaRenderer::Impl {
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("OsmesaRenderer: multisampled framebuffer incomplete");
     } else {
-      // No MSAA: render into a texture, then FXAA into OSMesa's buffer.
+      // No MSAA: render into OSMesa's framebuffer; FXAA reads its rectangles from this texture.
       glGenTextures(1, &post_tex);
       glBindTexture(GL_TEXTURE_2D, post_tex);
       glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
@@ -872,15 +905,6 @@ struct OsmesaRenderer::Impl {
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
       glBindTexture(GL_TEXTURE_2D, 0);
-      glGenRenderbuffers(1, &post_depth);
-      glBindRenderbuffer(GL_RENDERBUFFER, post_depth);
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-      glGenFramebuffers(1, &post_fbo);
-      glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, post_tex, 0);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, post_depth);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        throw std::runtime_error("OsmesaRenderer: post-process framebuffer incomplete");
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
@@ -894,9 +918,7 @@ struct OsmesaRenderer::Impl {
     for (GpuMesh* g : {&capsule, &sphere, &cylinder, &cone, &cube, &quad}) release(*g);
     for (Program* p : {&object, &ground, &sky, &depth, &fxaa})
       if (p->id) glDeleteProgram(p->id);
-    if (post_fbo) glDeleteFramebuffers(1, &post_fbo);
     if (post_tex) glDeleteTextures(1, &post_tex);
-    if (post_depth) glDeleteRenderbuffers(1, &post_depth);
     if (sky_vao) glDeleteVertexArrays(1, &sky_vao);
     if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
     if (msaa_color) glDeleteRenderbuffers(1, &msaa_color);
@@ -936,6 +958,7 @@ OsmesaRenderer::OsmesaRenderer(int width, int height, int msaa_samples) : impl_(
     throw std::runtime_error("OsmesaRenderer: OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
                              std::to_string(height) + " buffer (larger than OSMesa's maximum?)");
   }
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows top first, as images want them: no flip on the CPU
   try {
     I.init();
   } catch (...) {

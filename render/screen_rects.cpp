@@ -1,0 +1,66 @@
+#include "render/screen_rects.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace snake::render {
+
+bool screen_rect(const Eigen::Matrix4f& view_proj, const Eigen::Matrix4f& model, const Eigen::Vector3f& lo,
+                 const Eigen::Vector3f& hi, const Eigen::Vector3f& stretch, int width, int height, int margin,
+                 PixelRect& out) {
+  float xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  bool behind = false;
+  const bool stretched = stretch.squaredNorm() > 0.0f;
+  for (int c = 0; c < 8 && !behind; ++c) {
+    const Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector4f w = model * p.homogeneous();
+    for (int s = stretched ? -1 : 0; s <= (stretched ? 1 : 0); s += 2) {
+      const Eigen::Vector4f clip = view_proj * (w + float(s) * Eigen::Vector4f(stretch.x(), stretch.y(), stretch.z(), 0.0f));
+      if (!(clip.w() > 1e-6f)) {
+        behind = true;
+        break;
+      }
+      const float x = clip.x() / clip.w(), y = clip.y() / clip.w();
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+  }
+  if (behind) {
+    out = PixelRect{0, 0, width, height};
+    return true;
+  }
+  auto to_px = [](float ndc, int size) { return 0.5f * (ndc + 1.0f) * float(size); };
+  const float fx0 = std::max(to_px(xmin, width) - float(margin), 0.0f);
+  const float fy0 = std::max(to_px(ymin, height) - float(margin), 0.0f);
+  const float fx1 = std::min(to_px(xmax, width) + float(margin), float(width));
+  const float fy1 = std::min(to_px(ymax, height) + float(margin), float(height));
+  if (!(fx0 < fx1 && fy0 < fy1)) return false;  // off screen (or NaN)
+  out = PixelRect{int(std::floor(fx0)), int(std::floor(fy0)), int(std::ceil(fx1)), int(std::ceil(fy1))};
+  return true;
+}
+
+void merge_rects(std::vector<PixelRect>& rects, long slack) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < rects.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < rects.size(); ++j) {
+        const PixelRect& a = rects[i];
+        const PixelRect& b = rects[j];
+        const PixelRect u{std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+        if (u.area() <= a.area() + b.area() + slack) {
+          rects[i] = u;
+          rects[j] = rects.back();
+          rects.pop_back();
+          merged = true;
+          break;
+        }
+      }
+  }
+}
+
+}  // namespace snake::render
