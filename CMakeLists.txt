@@ -21,6 +21,7 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -88,7 +89,7 @@ snakesim_target(snake_io)
 # render/: plain render scene, OSMesa back end, PNG, video.
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
 snakesim_library(snake_render ${SNAKE_RENDER_SRC})
-snakesim_link(snake_render PUBLIC snake_core snake_io PRIVATE PkgConfig::OSMESA PNG::PNG
+snakesim_link(snake_render PUBLIC snake_core snake_io PRIVATE PkgConfig::OSMESA PNG::PNG PkgConfig::LIBDEFLATE
                       assimp::assimp Threads::Threads)
 snakesim_target(snake_render)
 

@@ -1,5 +1,5 @@
-// PNG files of RGB8 images (top row first) with libpng: compression level 1 and the SUB filter,
-// the fastest settings measured here (about 7 ms for 1280x720).
+// PNG files of RGB8 images (top row first): written with libdeflate (level 1, no row filter;
+// about 7 ms for a 1280x720 frame), read with libpng.
 #pragma once
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 # Installs what snakesim needs from Debian 12's packages, only what is missing.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev libosmesa6-dev
-      libassimp-dev libgtest-dev libpng-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
+      libassimp-dev libgtest-dev libpng-dev libdeflate-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
       ffmpeg gnuplot-nox)
 missing=()
 for p in "${pkgs[@]}"; do
