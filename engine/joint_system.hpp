@@ -20,7 +20,7 @@ namespace snake {
 /// its rotational rows B (3x4) are dense. These helpers use it to halve the products.
 struct JointSide {
   double sign;                             // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
-  Eigen::Matrix<double, 3, 4> B;           // rotational rows
+  Eigen::Block<const Mat12x4, 3, 4> B;     // rotational rows (a view into W_J)
 
   static JointSide front(const Mat12x4& W) { return {1.0, W.block<3, 4>(3, 0)}; }
   static JointSide rear(const Mat12x4& W) { return {-1.0, W.block<3, 4>(9, 0)}; }

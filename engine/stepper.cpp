@@ -77,9 +77,12 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Wo
   const int nj = n_joints(model);
   link_poses(model, q, ws.P_E.data());
   double worst = max_joint_gap(model, ws.P_E.data());
+  // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
+  // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
+  // order without refactoring.
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
-    ws.joints.factor(model, ws.P_E.data());
+    if (it == 0) ws.joints.factor(model, ws.P_E.data());
     for (int i = 0; i < nj; ++i)
       ws.joint_rhs.segment<4>(4 * i) = -joint_gaps(model, ws.P_E[i], ws.P_E[i + 1]);
     ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)

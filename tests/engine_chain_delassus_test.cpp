@@ -1,0 +1,182 @@
+// The O(n) chain operator against brute-force dense linear algebra: gamma = G Lambda + c,
+// the dense G of the fallback, the end velocities, and the Newton direction of
+// (D_a + D_b G) d = rhs, on random chains with random contacts (frictionless ones too, and
+// links with none, several, and contacts listed out of link order).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "engine/chain_delassus.hpp"
+#include "engine/dynamics.hpp"
+#include "engine/joint_system.hpp"
+#include "engine_test_util.hpp"
+
+namespace snake {
+namespace {
+
+struct Problem {
+  Model model;
+  std::vector<LinkPose> P;
+  JointSystem joints;
+  std::vector<ContactPoint> contacts;
+  std::vector<ContactRows> rows;
+  Eigen::VectorXd u_free;
+  int m = 0;
+  // brute force
+  Eigen::MatrixXd W, MJinv, G;
+  Eigen::VectorXd c;
+};
+
+double max_abs(const Eigen::MatrixXd& v) { return v.size() > 0 ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+Vec6 random_vec6(std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Vec6 v;
+  for (int k = 0; k < 6; ++k) v(k) = U(rng);
+  return v;
+}
+
+Problem make_problem(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  Problem p;
+  p.model.n = n;
+  const State s = test::random_state(p.model, rng);
+  p.P.resize(n);
+  link_poses(p.model, s.q, p.P.data());
+  p.joints.resize(p.model);
+  p.joints.factor(p.model, p.P.data());
+  // Contacts: 0..3 per link, two passes (like ground first, then obstacles), random mu.
+  std::uniform_int_distribution<int> count(0, 1);
+  std::bernoulli_distribution frictionless(0.25);
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 0; i < n; ++i)
+      for (int k = count(rng); k > 0; --k) {
+        ContactPoint cp;
+        cp.link = i;
+        cp.w_N = random_vec6(rng);
+        cp.w_T1 = random_vec6(rng);
+        cp.w_T2 = random_vec6(rng);
+        cp.mu = frictionless(rng) ? 0.0 : 0.4;
+        ContactRows r;
+        r.row = p.m;
+        r.mu = cp.mu;
+        r.nrows = cp.mu > 0.0 ? 3 : 1;
+        p.m += r.nrows;
+        p.contacts.push_back(cp);
+        p.rows.push_back(r);
+      }
+  p.u_free = Eigen::VectorXd::Zero(6 * n);
+  for (int i = 0; i < n; ++i) p.u_free.segment<6>(6 * i) = random_vec6(rng);
+  Eigen::VectorXd rhs(4 * (n - 1)), lam(4 * (n - 1));
+  p.joints.remove_violation(p.u_free, rhs, lam);
+
+  // Brute force: M_J^-1 = M^-1 - M^-1 W_J (W_J^T M^-1 W_J)^-1 W_J^T M^-1 with dense matrices.
+  const Vec6 Minv6 = inverse_mass_diagonal(p.model);
+  Eigen::MatrixXd Minv = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) Minv.block<6, 6>(6 * i, 6 * i) = Minv6.asDiagonal();
+  Eigen::MatrixXd WJ = Eigen::MatrixXd::Zero(6 * n, 4 * (n - 1));
+  for (int j = 0; j < n - 1; ++j) WJ.block<12, 4>(6 * j, 4 * j) = p.joints.W_J[j];
+  const Eigen::MatrixXd A = WJ.transpose() * Minv * WJ;
+  p.MJinv = Minv - Minv * WJ * A.ldlt().solve(WJ.transpose() * Minv);
+  p.W = Eigen::MatrixXd::Zero(6 * n, p.m);
+  for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+    const ContactPoint& cp = p.contacts[k];
+    const Vec6* w[3] = {&cp.w_N, &cp.w_T1, &cp.w_T2};
+    for (int j = 0; j < p.rows[k].nrows; ++j) p.W.block<6, 1>(6 * cp.link, p.rows[k].row + j) = *w[j];
+  }
+  p.G = p.W.transpose() * p.MJinv * p.W;
+  p.c = p.W.transpose() * p.u_free;
+  return p;
+}
+
+class ChainDelassusTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ChainDelassusTest, GammaVelocityAndDenseGMatchBruteForce) {
+  const int n = GetParam();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    Problem p = make_problem(n, seed);
+    ChainDelassus chain;
+    chain.reserve(p.model, 4, 4);  // deliberately small: setup must grow the buffers
+    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
+                p.u_free);
+    ASSERT_EQ(chain.rows(), p.m);
+    std::mt19937 rng(100 + seed);
+    std::normal_distribution<double> N(0.0, 1.0);
+    Eigen::VectorXd Lambda(p.m);
+    for (int k = 0; k < p.m; ++k) Lambda(k) = N(rng);
+
+    Eigen::VectorXd gamma(p.m);
+    chain.gamma(Lambda, gamma);
+    const Eigen::VectorXd gamma_ref = p.G * Lambda + p.c;
+    EXPECT_LT(max_abs(gamma - gamma_ref), 1e-11 * (1.0 + max_abs(gamma_ref)))
+        << "n " << n << " seed " << seed;
+
+    Eigen::VectorXd u;
+    chain.velocity(Lambda, u);
+    EXPECT_LT(max_abs(u - (p.u_free + p.MJinv * p.W * Lambda)), 1e-11);
+    Eigen::VectorXd gJ(4 * (n - 1));
+    p.joints.velocities(u, gJ);
+    EXPECT_LT(max_abs(gJ), 1e-11);  // gamma_J = W_J^T u_E = 0
+
+    const Eigen::MatrixXd G = chain.dense_G();
+    EXPECT_LT(max_abs(G - p.G), 1e-12) << "n " << n << " seed " << seed;
+    EXPECT_LT(max_abs(chain.offset() - p.c), 1e-12);
+  }
+}
+
+TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
+  const int n = GetParam();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    Problem p = make_problem(n, seed);
+    ChainDelassus chain;
+    chain.reserve(p.model, 64, 256);
+    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
+                p.u_free);
+    DenseDelassus dense(p.G, p.c);
+    // Newton blocks like the solver's: normal rows either Lambda_N (D_a = 1) or r gamma_N
+    // (D_b = r, D_a = r eps), tangent rows stick, slip (coupled to the normal) or zero.
+    std::mt19937 rng(200 + seed);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    std::uniform_int_distribution<int> mode(0, 2);
+    const int nb = static_cast<int>(p.rows.size());
+    std::vector<Eigen::Matrix3d> D_a(nb, Eigen::Matrix3d::Zero()), D_b(nb, Eigen::Matrix3d::Zero());
+    const double eps = 1e-6;
+    for (int k = 0; k < nb; ++k) {
+      if (mode(rng) == 0) {
+        D_a[k](0, 0) = 1.0;
+      } else {
+        D_b[k](0, 0) = 2.0;
+        D_a[k](0, 0) = 2.0 * eps;
+      }
+      if (p.rows[k].nrows == 1) continue;
+      const int t = mode(rng);
+      if (t == 0) {
+        D_a[k].bottomRightCorner<2, 2>().setIdentity();
+      } else if (t == 1) {
+        D_b[k].bottomRightCorner<2, 2>() = 0.5 * Eigen::Matrix2d::Identity();
+        D_a[k].bottomRightCorner<2, 2>() = 0.5 * eps * Eigen::Matrix2d::Identity();
+      } else {
+        const Eigen::Vector2d yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
+        const Eigen::Matrix2d P = 0.7 * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
+        D_b[k].bottomRightCorner<2, 2>() = 0.5 * P;
+        D_a[k].bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - P + 0.5 * eps * P;
+        D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
+      }
+    }
+    const NewtonBlocks J{p.rows.data(), nb, D_a.data(), D_b.data()};
+    Eigen::VectorXd rhs(p.m);
+    for (int k = 0; k < p.m; ++k) rhs(k) = U(rng);
+    Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+    ASSERT_TRUE(chain.solve_newton(J, rhs, d, dg));
+    ASSERT_TRUE(dense.solve_newton(J, rhs, d_ref, dg_ref));
+    const double scale = 1.0 + max_abs(d_ref);
+    EXPECT_LT(max_abs(d - d_ref), 1e-8 * scale) << "n " << n << " seed " << seed;
+    EXPECT_LT(max_abs(dg - p.G * d), 1e-9 * (1.0 + max_abs(dg)));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Links, ChainDelassusTest, ::testing::Values(1, 2, 5, 11));
+
+}  // namespace
+}  // namespace snake
