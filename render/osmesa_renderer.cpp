@@ -108,7 +108,10 @@ void main() {
 }
 )";
 
+// Drawn twice (with and without shadow lookups): `invariant` keeps the depth identical, so the
+// second draw fails the depth test exactly where the first one wrote.
 const char* kGroundVS = R"(#version 330 core
+invariant gl_Position;
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_model;
 uniform mat4 u_view_proj;
@@ -142,7 +145,11 @@ void main() {
   line *= 1.0 - smoothstep(0.08, 0.35, max(fw.x, fw.y));  // fade where lines would alias
   vec3 albedo = to_linear(mix(u_color, u_line_color, line));
   float ndl = max(u_sun_dir.z, 0.0);
+#if GROUND_SHADOWS
   float sh = shadow_factor(v_light, 0.0004);
+#else
+  float sh = 1.0;  // llvmpipe would pay for the lookups even behind a uniform branch
+#endif
   vec3 c = albedo * (u_ambient + u_sun_color * ndl * sh);
   vec3 col = to_srgb(c);
   if (u_ortho == 0) {
@@ -502,8 +509,8 @@ struct OsmesaRenderer::Impl {
   int width = 0, height = 0, samples = 0;
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;  // OSMesa's RGBA colour buffer, top row first
-  std::vector<PixelRect> rects;      // FXAA rectangles, reused every frame
-  Program object, ground, sky, depth, fxaa;
+  std::vector<PixelRect> rects;      // FXAA and shadowed-ground rectangles, reused every frame
+  Program object, ground, ground_lit, sky, depth, fxaa;  // ground_lit: without shadow lookups
   GpuMesh capsule, sphere, cylinder, cone, cube, quad;
   GLuint sky_vao = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
@@ -738,6 +745,49 @@ struct OsmesaRenderer::Impl {
     glEnable(GL_DEPTH_TEST);
   }
 
+  // Shadow lookups cost the ground shader more than all else: the shadowed program runs only
+  // in the screen rectangles of the objects' shadows on the ground, the plain one elsewhere.
+  void draw_ground(const RenderScene& s, const Mat4f& view_proj, const Mat4f& light_vp) {
+    const double he = s.ground.half_extent;
+    const Mat4f m = affine(Eigen::Vector3d(he, he, 1.0).asDiagonal(),
+                           Eigen::Vector3d(s.ground.center.x(), s.ground.center.y(), s.ground.z));
+    auto draw = [&](const Program& p) {
+      glUseProgram(p.id);
+      set_lighting(p, s, light_vp);
+      glUniformMatrix4fv(p.model, 1, GL_FALSE, m.data());
+      glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, view_proj.data());
+      set3(p.color, s.ground.color);
+      set3(p.line_color, s.ground.line_color);
+      glUniform1f(p.spacing, float(s.ground.grid_spacing > 0 ? s.ground.grid_spacing : 1e9));
+      set3(p.fog, s.background_bottom);
+      glBindVertexArray(quad.vao);
+      glDrawElements(GL_TRIANGLES, quad.count, GL_UNSIGNED_INT, nullptr);
+    };
+    const Vec3f L = s.lights.sun_direction.normalized().cast<float>();
+    rects.clear();
+    if (s.lights.shadows && L.z() > 0.05f) {
+      for (const Draw& d : draws) {
+        Vec3f lo, hi;
+        ground_shadow_box(d.model, d.mesh->lo, d.mesh->hi, d.stretch, L, float(s.ground.z), 0.1f, lo, hi);
+        PixelRect r;
+        if (screen_rect(view_proj, Mat4f::Identity(), lo, hi, Vec3f::Zero(), width, height, 2, r)) rects.push_back(r);
+      }
+      merge_rects(rects, 64 * 64);
+    } else if (s.lights.shadows) {
+      rects.push_back(PixelRect{0, 0, width, height});  // low sun: long shadows everywhere
+    }
+    if (!rects.empty()) {
+      glEnable(GL_SCISSOR_TEST);
+      for (const PixelRect& r : rects) {
+        glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+        draw(ground);
+      }
+      glDisable(GL_SCISSOR_TEST);
+    }
+    draw(ground_lit);  // the rest: fails the depth test where the shadowed ground was drawn
+    triangles += 2;
+  }
+
   void render(const RenderScene& s, std::vector<std::uint8_t>& rgb) {
     make_current();
     purge_cache();
@@ -780,22 +830,7 @@ struct OsmesaRenderer::Impl {
     glUniformMatrix4fv(object.view_proj, 1, GL_FALSE, view_proj.data());
     draw_list(object, true);
 
-    if (s.ground.enabled) {
-      glUseProgram(ground.id);
-      set_lighting(ground, s, light_vp);
-      const double he = s.ground.half_extent;
-      const Mat4f m = affine(Eigen::Vector3d(he, he, 1.0).asDiagonal(),
-                             Eigen::Vector3d(s.ground.center.x(), s.ground.center.y(), s.ground.z));
-      glUniformMatrix4fv(ground.model, 1, GL_FALSE, m.data());
-      glUniformMatrix4fv(ground.view_proj, 1, GL_FALSE, view_proj.data());
-      set3(ground.color, s.ground.color);
-      set3(ground.line_color, s.ground.line_color);
-      glUniform1f(ground.spacing, float(s.ground.grid_spacing > 0 ? s.ground.grid_spacing : 1e9));
-      set3(ground.fog, s.background_bottom);
-      glBindVertexArray(quad.vao);
-      glDrawElements(GL_TRIANGLES, quad.count, GL_UNSIGNED_INT, nullptr);
-      triangles += 2;
-    }
+    if (s.ground.enabled) draw_ground(s, view_proj, light_vp);
 
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
@@ -834,11 +869,13 @@ struct OsmesaRenderer::Impl {
                                        "(is the program linked against libGL as well as libOSMesa?)");
     const std::string header = "#version 330 core\n";
     object.id = link_program(kObjectVS, header + kLightingGLSL + kObjectFS, "object");
-    ground.id = link_program(kGroundVS, header + kLightingGLSL + kGroundFS, "ground");
+    ground.id = link_program(kGroundVS, header + "#define GROUND_SHADOWS 1\n" + kLightingGLSL + kGroundFS, "ground");
+    ground_lit.id =
+        link_program(kGroundVS, header + "#define GROUND_SHADOWS 0\n" + kLightingGLSL + kGroundFS, "ground_lit");
     sky.id = link_program(kSkyVS, kSkyFS, "sky");
     depth.id = link_program(kDepthVS, kDepthFS, "depth");
     fxaa.id = link_program(kPostVS, kFxaaFS, "fxaa");
-    for (Program* p : {&object, &ground, &sky, &depth, &fxaa}) p->locate();
+    for (Program* p : {&object, &ground, &ground_lit, &sky, &depth, &fxaa}) p->locate();
 
     capsule = upload(make_sphere(20, 5, true));
     sphere = upload(make_sphere(20, 5, false));
@@ -916,7 +953,7 @@ struct OsmesaRenderer::Impl {
     for (auto& [k, c] : mesh_cache) release(c.gpu);
     mesh_cache.clear();
     for (GpuMesh* g : {&capsule, &sphere, &cylinder, &cone, &cube, &quad}) release(*g);
-    for (Program* p : {&object, &ground, &sky, &depth, &fxaa})
+    for (Program* p : {&object, &ground, &ground_lit, &sky, &depth, &fxaa})
       if (p->id) glDeleteProgram(p->id);
     if (post_tex) glDeleteTextures(1, &post_tex);
     if (sky_vao) glDeleteVertexArrays(1, &sky_vao);

@@ -43,6 +43,25 @@ bool screen_rect(const Eigen::Matrix4f& view_proj, const Eigen::Matrix4f& model,
   return true;
 }
 
+void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                       const Eigen::Vector3f& stretch, const Eigen::Vector3f& to_sun, float ground_z, float margin,
+                       Eigen::Vector3f& out_lo, Eigen::Vector3f& out_hi) {
+  Eigen::Vector2f bmin(INFINITY, INFINITY), bmax(-INFINITY, -INFINITY);
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3f w = (model * p.homogeneous()).head<3>();
+    for (int s = -1; s <= 1; s += 2) {
+      Eigen::Vector3f q = w + float(s) * stretch;
+      q.z() = std::max(q.z(), ground_z);  // the clipped box's corners
+      const Eigen::Vector2f g = q.head<2>() - ((q.z() - ground_z) / to_sun.z()) * to_sun.head<2>();
+      bmin = bmin.cwiseMin(g);
+      bmax = bmax.cwiseMax(g);
+    }
+  }
+  out_lo = Eigen::Vector3f(bmin.x() - margin, bmin.y() - margin, ground_z);
+  out_hi = Eigen::Vector3f(bmax.x() + margin, bmax.y() + margin, ground_z);
+}
+
 void merge_rects(std::vector<PixelRect>& rects, long slack) {
   bool merged = true;
   while (merged) {

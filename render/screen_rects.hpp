@@ -22,6 +22,13 @@ bool screen_rect(const Eigen::Matrix4f& view_proj, const Eigen::Matrix4f& model,
                  const Eigen::Vector3f& hi, const Eigen::Vector3f& stretch, int width, int height, int margin,
                  PixelRect& out);
 
+/// Box on the ground plane z = `ground_z` (flat: lo.z = hi.z = ground_z) that holds the shadow,
+/// cast along -`to_sun` (unit, to_sun.z > 0), of the box [lo, hi] placed by `model` and
+/// shifted by +-`stretch`, grown by `margin` metres. Parts below the ground cast nothing.
+void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                       const Eigen::Vector3f& stretch, const Eigen::Vector3f& to_sun, float ground_z, float margin,
+                       Eigen::Vector3f& out_lo, Eigen::Vector3f& out_hi);
+
 /// Merges rectangles in place while the union of two costs no more pixels than the two apart
 /// plus `slack` (the fixed cost of one more draw, in pixels). Overlaps may remain.
 void merge_rects(std::vector<PixelRect>& rects, long slack);
