@@ -48,7 +48,8 @@ std::vector<Obstacle> field(int count) {
   return v;
 }
 
-void run_steps(benchmark::State& st, Model model, Options opt, double warmup) {
+void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
+               bool stage_shares = false) {
   std::unique_ptr<ObstacleDetector> det;
   if (!model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(model);
   State s = initial_state(model, StartParams{});
@@ -57,6 +58,8 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup) {
   for (long k = 0; k < std::lround(warmup / opt.dt); ++k) step(model, opt, opt.dt, det.get(), s, ws, rep);
   double worst = 0.0, iters = 0.0, contacts = 0.0;
   long n = 0;
+  StageTimes times;
+  if (stage_shares) ws.stage_times = &times;
   for (auto _ : st) {
     step(model, opt, opt.dt, det.get(), s, ws, rep);
     worst = std::max(worst, rep.residual);
@@ -67,6 +70,14 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup) {
   st.counters["residual"] = worst;
   st.counters["iterations"] = iters / std::max<long>(n, 1);
   st.counters["contacts"] = contacts / std::max<long>(n, 1);
+  if (stage_shares) {
+    // Share of the step per stage [%], from the stepper's own stage clock.
+    double total = 0.0;
+    for (double t : times.seconds) total += t;
+    const char* names[] = {"smooth%", "detect%", "joints%", "assembly%", "solve%", "endpoint%", "diag%"};
+    for (int k = 0; k < static_cast<int>(Stage::Count); ++k)
+      st.counters[names[k]] = 100.0 * times.seconds[k] / std::max(total, 1e-300);
+  }
 }
 
 void BM_PaperStep(benchmark::State& st) {
@@ -90,7 +101,14 @@ void BM_StepObstacles(benchmark::State& st) {
 }
 BENCHMARK(BM_StepObstacles)->Arg(0)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
-// Share of a paper-scene step by stage: detection alone (both calls of a step), and the rest.
+// Share of a paper-scene step by stage, timed inside the step (the clock adds ~5 % to the step).
+void BM_PaperStepStages(benchmark::State& st) {
+  const io::Scene sc = paper_scene();
+  run_steps(st, sc.model, sc.options, 2.0, true);
+}
+BENCHMARK(BM_PaperStepStages)->Unit(benchmark::kMicrosecond);
+
+// Detection alone (both calls of a step), and a step without obstacle detection.
 void BM_PaperDetectionOnly(benchmark::State& st) {
   const io::Scene sc = paper_scene();
   geometry::FclDetector det(sc.model);

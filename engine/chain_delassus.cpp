@@ -42,6 +42,7 @@ void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
   if (m_rows > c_.size()) {
     const int cap = std::max<int>(m_rows, 2 * static_cast<int>(c_.size()));
     c_.resize(cap);
+    Lambda_v_.resize(cap);
     G_.resize(cap, cap);
     Qt_.resize(4 * nj, cap);
     first_joint_.resize(cap);
@@ -59,6 +60,7 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   nc_ = n_contacts;
   m_ = n_contacts > 0 ? rows[n_contacts - 1].row + rows[n_contacts - 1].nrows : 0;
   dense_valid_ = false;
+  v_valid_ = false;
 
   // The contacts of each link, in their order (a counting sort).
   std::fill(link_start_.begin(), link_start_.end(), 0);
@@ -117,6 +119,8 @@ void ChainDelassus::mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda) {
       v_.segment<6>(6 * contact_link_[k]) += Y3_[k].col(0) * Lambda(b.row);
   }
   joints_->remove_violation(v_, rhs_, lam_);
+  Lambda_v_.head(m_) = Lambda.head(m_);
+  v_valid_ = true;
 }
 
 void ChainDelassus::gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -133,7 +137,7 @@ void ChainDelassus::gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 }
 
 void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u) {
-  mobility(Lambda);
+  if (!v_valid_ || Lambda.head(m_) != Lambda_v_.head(m_)) mobility(Lambda);
   u = *u_free_ + v_;
 }
 

@@ -44,7 +44,8 @@ class ChainDelassus final : public DelassusOperator {
   Eigen::Ref<const Eigen::MatrixXd> dense_G() override;
   Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_.head(m_); }
 
-  /// u = u_free + M_J^-1 W Lambda: the end velocities the impulses give (6n).
+  /// u = u_free + M_J^-1 W Lambda: the end velocities the impulses give (6n). Reuses the
+  /// last gamma() evaluation when it was at the same Lambda (the solver's last call is).
   void velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u);
 
  private:
@@ -79,8 +80,9 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<Eigen::Matrix4d> X_;  // block Thomas: D'_j^-1 U_j
   std::vector<Eigen::Vector4d> y_;  // D'_j^-1 b'_j, then the joint impulses
 
-  // gamma scratch
-  Eigen::VectorXd v_, rhs_, lam_;
+  // gamma scratch; v_ = M_J^-1 W Lambda_v_ of the last evaluation
+  Eigen::VectorXd v_, rhs_, lam_, Lambda_v_;
+  bool v_valid_ = false;
 
   // dense fallback
   bool dense_valid_ = false;

@@ -102,6 +102,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   const double t_M = state.t + 0.5 * dt;
   ws.q_A = state.q;
   ws.u_A = state.u;
+  StageClock clock(ws.stage_times);
 
   // 1. midpoint
   advance(model, state.q, state.u, 0.5 * dt, ws.q_M);
@@ -126,6 +127,8 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     ws.u_free.segment<6>(6 * i) =
         state.u.segment<6>(6 * i) +
         Minv.cwiseProduct(ws.h_M.segment<6>(6 * i) + ws.tau_C.segment<6>(6 * i)) * dt;
+
+  clock.lap(Stage::Smooth);
 
   // 3. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49)
   ws.active.clear();
@@ -165,8 +168,12 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   ws.m = m;
   ws.reserve_rows(static_cast<int>(ws.active.size()), m);
 
+  clock.lap(Stage::Detection);
+
   // 4. joints
   ws.joints.factor(model, ws.P_M.data());
+
+  clock.lap(Stage::Joints);
 
   // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
   ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
@@ -180,12 +187,15 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   }
   ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
                     ws.u_free);
+  clock.lap(Stage::Assembly);
   const SolveResult sr = ws.solver.solve(ws.delassus, ws.rows.data(),
                                          static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
   report.converged = sr.converged;
   report.used_fallback = sr.used_fallback;
   report.iterations = sr.iterations;
   report.residual = sr.residual;
+
+  clock.lap(Stage::Solve);
 
   // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
   ws.delassus.velocity(Lambda, ws.u_E);
@@ -221,6 +231,8 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     report.joint_gap = max_joint_gap(model, ws.P_E.data());
   }
 
+  clock.lap(Stage::EndPoint);
+
   // Diagnostics at q_E: the smallest gap of any contact.
   double g_min = std::numeric_limits<double>::infinity();
   if (model.has_ground)
@@ -232,6 +244,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     for (const ContactPoint& cp : ws.candidates) g_min = std::min(g_min, cp.g);
   }
   report.min_gap = g_min;
+  clock.lap(Stage::Diagnostics);
   report.t = state.t;
   ++ws.step_count;
 }

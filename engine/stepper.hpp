@@ -22,6 +22,7 @@
 #include "engine/options.hpp"
 #include "engine/run.hpp"
 #include "engine/solver.hpp"
+#include "engine/stage_clock.hpp"
 #include "engine/state.hpp"
 
 namespace snake {
@@ -60,6 +61,7 @@ struct Workspace {
   Eigen::VectorXd Lambda_prev;
   std::vector<long> Lambda_prev_step;  // step number that wrote each id (-1: never)
   long step_count = 0;
+  StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks); not owned
 
   int n_ids = 0;  // number of contact ids: 2n + 3 n nu
   int row_capacity = 0;
