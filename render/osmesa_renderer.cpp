@@ -133,6 +133,8 @@ uniform vec3 u_color;
 uniform vec3 u_line_color;
 uniform float u_spacing;
 uniform vec3 u_fog_color;
+uniform vec3 u_lit;       // without shadows: u_color and u_line_color lit, in sRGB (see below)
+uniform vec3 u_lit_line;
 out vec4 frag;
 void main() {
   vec2 uv = v_world.xy / u_spacing;
@@ -143,15 +145,18 @@ void main() {
   vec2 cov = clamp((half_w - d) / fw + 0.5, 0.0, 1.0) * clamp(0.006 / u_spacing / half_w + 0.35, 0.0, 1.0);
   float line = max(cov.x, cov.y);
   line *= 1.0 - smoothstep(0.08, 0.35, max(fw.x, fw.y));  // fade where lines would alias
+#if GROUND_SHADOWS
   vec3 albedo = to_linear(mix(u_color, u_line_color, line));
   float ndl = max(u_sun_dir.z, 0.0);
-#if GROUND_SHADOWS
   float sh = shadow_factor(v_light, 0.0004);
-#else
-  float sh = 1.0;  // llvmpipe would pay for the lookups even behind a uniform branch
-#endif
   vec3 c = albedo * (u_ambient + u_sun_color * ndl * sh);
   vec3 col = to_srgb(c);
+#else
+  // The flat ground's light is one constant k: sqrt(mix(a, b, t)^2 k) = mix(a sqrt(k), b sqrt(k), t)
+  // (exact while no channel saturates), so no per-pixel lighting, and no lookups, which
+  // llvmpipe would pay for even behind a uniform branch.
+  vec3 col = mix(u_lit, u_lit_line, line);
+#endif
   if (u_ortho == 0) {
     float dist = length(u_eye - v_world);
     col = mix(col, u_fog_color, smoothstep(10.0, 36.0, dist));
@@ -464,7 +469,7 @@ struct Program {
   GLint model = -1, normal_mat = -1, stretch = -1, view_proj = -1, light_vp = -1, color = -1;
   GLint sun_dir = -1, sun_color = -1, ambient = -1, eye = -1, view_dir = -1, ortho = -1;
   GLint shadows = -1, shadow_map = -1, texel = -1, line_color = -1, spacing = -1, fog = -1;
-  GLint top = -1, bottom = -1, src = -1, rcp = -1;
+  GLint top = -1, bottom = -1, src = -1, rcp = -1, lit = -1, lit_line = -1;
   void locate() {
     auto L = [&](const char* n) { return glGetUniformLocation(id, n); };
     model = L("u_model"); normal_mat = L("u_normal_mat"); stretch = L("u_stretch");
@@ -473,7 +478,7 @@ struct Program {
     eye = L("u_eye"); view_dir = L("u_view_dir"); ortho = L("u_ortho"); shadows = L("u_shadows");
     shadow_map = L("u_shadow_map"); texel = L("u_texel"); line_color = L("u_line_color");
     spacing = L("u_spacing"); fog = L("u_fog_color"); top = L("u_top"); bottom = L("u_bottom");
-    src = L("u_src"); rcp = L("u_rcp");
+    src = L("u_src"); rcp = L("u_rcp"); lit = L("u_lit"); lit_line = L("u_lit_line");
   }
 };
 
@@ -764,6 +769,12 @@ struct OsmesaRenderer::Impl {
       glDrawElements(GL_TRIANGLES, quad.count, GL_UNSIGNED_INT, nullptr);
     };
     const Vec3f L = s.lights.sun_direction.normalized().cast<float>();
+    // ground_lit's colours: to_srgb(to_linear(c) * k) = min(c sqrt(k), 1) for the constant light k.
+    const Vec3f k = s.lights.ambient + s.lights.sun_color * std::max(L.z(), 0.0f);
+    const Vec3f sk = k.cwiseMax(0.0f).cwiseSqrt();
+    glUseProgram(ground_lit.id);
+    set3(ground_lit.lit, s.ground.color.cwiseProduct(sk).cwiseMin(1.0f).eval());
+    set3(ground_lit.lit_line, s.ground.line_color.cwiseProduct(sk).cwiseMin(1.0f).eval());
     rects.clear();
     if (s.lights.shadows && L.z() > 0.05f) {
       for (const Draw& d : draws) {
