@@ -806,7 +806,11 @@ struct OsmesaRenderer::Impl {
     triangles = 0;
     const Mat4f light_vp = light_matrix(s);
     const double aspect = double(width) / double(height);
-    const Mat4f view_proj = (projection_matrix(s.camera, aspect) * view_matrix(s.camera)).cast<float>();
+    const Eigen::Matrix4d view_proj_d = projection_matrix(s.camera, aspect) * view_matrix(s.camera);
+    const Mat4f view_proj = view_proj_d.cast<float>();
+    // Even rejected by the depth test, a full-screen sky costs ~2 ms: skip it when hidden.
+    const bool draw_sky = !s.ground.enabled || !ground_covers_view(view_proj_d, s.ground.center.head<2>(),
+                                                              s.ground.half_extent, s.ground.z);
 
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -843,16 +847,18 @@ struct OsmesaRenderer::Impl {
 
     if (s.ground.enabled) draw_ground(s, view_proj, light_vp);
 
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_FALSE);
-    glUseProgram(sky.id);
-    set3(sky.top, s.background_top);
-    set3(sky.bottom, s.background_bottom);
-    glBindVertexArray(sky_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
-    glBindVertexArray(0);
+    if (draw_sky) {
+      glDepthFunc(GL_LEQUAL);
+      glDepthMask(GL_FALSE);
+      glUseProgram(sky.id);
+      set3(sky.top, s.background_top);
+      set3(sky.bottom, s.background_bottom);
+      glBindVertexArray(sky_vao);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glDepthMask(GL_TRUE);
+      glDepthFunc(GL_LESS);
+      glBindVertexArray(0);
+    }
 
     if (msaa_fbo != 0) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);

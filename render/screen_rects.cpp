@@ -1,6 +1,7 @@
 #include "render/screen_rects.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +61,24 @@ void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo, 
   }
   out_lo = Eigen::Vector3f(bmin.x() - margin, bmin.y() - margin, ground_z);
   out_hi = Eigen::Vector3f(bmax.x() + margin, bmax.y() + margin, ground_z);
+}
+
+bool ground_covers_view(const Eigen::Matrix4d& view_proj, const Eigen::Vector2d& centre, double half_extent,
+                        double ground_z) {
+  const Eigen::Matrix4d inv = view_proj.inverse();
+  if (!inv.allFinite()) return false;
+  for (int c = 0; c < 4; ++c) {
+    const double x = (c & 1) ? 1.0 : -1.0, y = (c & 2) ? 1.0 : -1.0;
+    const Eigen::Vector4d n = inv * Eigen::Vector4d(x, y, -1.0, 1.0), f = inv * Eigen::Vector4d(x, y, 1.0, 1.0);
+    const Eigen::Vector3d a = n.head<3>() / n.w(), b = f.head<3>() / f.w();
+    const double dz = b.z() - a.z();
+    if (!(std::abs(dz) > 1e-12)) return false;
+    const double t = (ground_z - a.z()) / dz;
+    if (!(t >= 0.0 && t <= 1.0)) return false;
+    const Eigen::Vector3d p = a + t * (b - a);
+    if (!(std::abs(p.x() - centre.x()) <= half_extent && std::abs(p.y() - centre.y()) <= half_extent)) return false;
+  }
+  return true;
 }
 
 void merge_rects(std::vector<PixelRect>& rects, long slack) {

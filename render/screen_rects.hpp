@@ -29,6 +29,12 @@ void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo, 
                        const Eigen::Vector3f& stretch, const Eigen::Vector3f& to_sun, float ground_z, float margin,
                        Eigen::Vector3f& out_lo, Eigen::Vector3f& out_hi);
 
+/// True if the square |x - cx|, |y - cy| <= half_extent of the plane z = `ground_z` covers the
+/// whole viewport of `view_proj` between its near and far planes (then no sky can show): the
+/// rays through the four corners all hit it, and the covered part of the screen is convex.
+bool ground_covers_view(const Eigen::Matrix4d& view_proj, const Eigen::Vector2d& centre, double half_extent,
+                        double ground_z);
+
 /// Merges rectangles in place while the union of two costs no more pixels than the two apart
 /// plus `slack` (the fixed cost of one more draw, in pixels). Overlaps may remain.
 void merge_rects(std::vector<PixelRect>& rects, long slack);

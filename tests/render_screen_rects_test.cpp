@@ -76,3 +76,29 @@ TEST(RenderScreenRects, MergeOnlyWhenItSavesPixels) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RenderScreenRects, GroundCoversViewOnlyWhenNoSkyCanShow) {
+  using namespace snake::render;
+  Camera down;  // steep view of the ground: covered
+  down.eye = Eigen::Vector3d(0, -2, 4);
+  const double aspect = double(W) / H;
+  auto vp = [&](const Camera& c) { return Eigen::Matrix4d(projection_matrix(c, aspect) * view_matrix(c)); };
+  EXPECT_TRUE(ground_covers_view(vp(down), Eigen::Vector2d::Zero(), 40.0, 0.0));
+  EXPECT_FALSE(ground_covers_view(vp(down), Eigen::Vector2d::Zero(), 1.0, 0.0));  // a small square
+  EXPECT_FALSE(ground_covers_view(vp(down), Eigen::Vector2d(100, 0), 40.0, 0.0));  // elsewhere
+  Camera side;  // level view: the horizon is in the picture
+  side.eye = Eigen::Vector3d(0, -5, 0.3);
+  side.target = Eigen::Vector3d(0, 0, 0.3);
+  EXPECT_FALSE(ground_covers_view(vp(side), Eigen::Vector2d::Zero(), 40.0, 0.0));
+  Camera top;  // orthographic, straight down
+  top.orthographic = true;
+  top.eye = Eigen::Vector3d(0, 0, 10);
+  top.up = Eigen::Vector3d::UnitY();
+  EXPECT_TRUE(ground_covers_view(vp(top), Eigen::Vector2d::Zero(), 40.0, 0.0));
+  top.ortho_half_height = 50.0;  // wider than the ground
+  EXPECT_FALSE(ground_covers_view(vp(top), Eigen::Vector2d::Zero(), 40.0, 0.0));
+}
+
+}  // namespace
