@@ -1,5 +1,6 @@
 #include "io/run_writers.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -8,10 +9,12 @@
 namespace snake::io {
 
 namespace {
+// 17 significant digits, the bytes of printf's %.17g (to_chars with a precision is specified
+// as printf), several times faster than snprintf.
 void append_number(std::string& s, double v) {
-  char buf[32];
-  const int k = std::snprintf(buf, sizeof buf, "%.17g", v);
-  s.append(buf, static_cast<std::size_t>(k));
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  s.append(buf, r.ptr);
 }
 }  // namespace
 
