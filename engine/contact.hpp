@@ -45,6 +45,15 @@ class ObstacleDetector {
   virtual ~ObstacleDetector() = default;
   virtual void detect(const Model& model, const LinkPose* poses, double margin,
                       std::vector<ContactPoint>& out) = 0;
+  /// The same for the (link, obstacle) pairs of `pairs` only (their features are ignored;
+  /// each pair at most once, in the order given): the narrow phase without the broad phase,
+  /// for re-evaluating known candidates at new poses. The default runs detect().
+  virtual void detect_pairs(const Model& model, const LinkPose* poses, const ContactPoint* pairs,
+                            int n_pairs, double margin, std::vector<ContactPoint>& out) {
+    (void)pairs;
+    (void)n_pairs;
+    detect(model, poses, margin, out);
+  }
 };
 
 /// The contact force of one active contact after a step, for display and analysis.

@@ -47,6 +47,7 @@ Workspace::Workspace(const Model& model) {
   Lambda_J.resize(4 * nj);
   // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
   candidates.reserve(6 * n + 16);
+  candidates_E.reserve(6 * n + 16);
   active.reserve(8 * n + 16);
   active_id.reserve(8 * n + 16);
   rows.reserve(8 * n + 16);
@@ -239,9 +240,11 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     for (int i = 0; i < n; ++i)
       g_min = std::min({g_min, ground_gap(model, ws.P_E[i], true), ground_gap(model, ws.P_E[i], false)});
   if (detector && !model.obstacles.empty()) {
-    ws.candidates.clear();
-    detector->detect(model, ws.P_E.data(), 0.0, ws.candidates);
-    for (const ContactPoint& cp : ws.candidates) g_min = std::min(g_min, cp.g);
+    // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step.
+    ws.candidates_E.clear();
+    detector->detect_pairs(model, ws.P_E.data(), ws.candidates.data(),
+                           static_cast<int>(ws.candidates.size()), 0.0, ws.candidates_E);
+    for (const ContactPoint& cp : ws.candidates_E) g_min = std::min(g_min, cp.g);
   }
   report.min_gap = g_min;
   clock.lap(Stage::Diagnostics);

@@ -40,6 +40,7 @@ struct Workspace {
   Eigen::VectorXd u_free;          // 6n, u_A + M^-1 (h_M + tau_C) dt
   // 3. contacts
   std::vector<ContactPoint> candidates;  // obstacle contacts within the margin at q_M
+  std::vector<ContactPoint> candidates_E;  // the same pairs' contacts at q_E (diagnostics)
   std::vector<ContactPoint> active;      // the active set I and H, ground first
   std::vector<int> active_id;            // contact id of each active contact (see contact_id)
   std::vector<ContactRows> rows;         // their rows in Lambda

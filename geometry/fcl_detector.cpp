@@ -94,6 +94,8 @@ struct FclDetector::Impl {
 
   void mesh_contact(const LinkPose& P, int i, int j, double margin,
                     std::vector<ContactPoint>& out);
+  // The narrow phase of link i against obstacle j.
+  void narrow(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
   static double mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad);
 };
 
@@ -298,22 +300,36 @@ void FclDetector::detect(const Model& model, const LinkPose* poses, double margi
     m.manager.collide(m.query.get(), &m, &Impl::collect);
     std::sort(m.candidates.begin(), m.candidates.end());
     m.last_candidates += static_cast<int>(m.candidates.size());
-    for (const int j : m.candidates) {
-      const Impl::Entry& e = m.obstacles[j];
-      switch (e.shape) {
-        case Obstacle::Shape::Cylinder: {
-          const ContactPoint c = cylinder_contact(P, m.link, e.cylinder, i, j, e.mu);
-          if (c.g <= margin) out.push_back(c);
-          break;
-        }
-        case Obstacle::Shape::Box:
-          box_contacts(P, m.link, e.box, i, j, e.mu, margin, out);
-          break;
-        case Obstacle::Shape::Mesh:
-          m.mesh_contact(P, i, j, margin, out);
-          break;
-      }
+    for (const int j : m.candidates) m.narrow(P, i, j, margin, out);
+  }
+}
+
+void FclDetector::Impl::narrow(const LinkPose& P, int i, int j, double margin,
+                               std::vector<ContactPoint>& out) {
+  const Entry& e = obstacles[j];
+  switch (e.shape) {
+    case Obstacle::Shape::Cylinder: {
+      const ContactPoint c = cylinder_contact(P, link, e.cylinder, i, j, e.mu);
+      if (c.g <= margin) out.push_back(c);
+      break;
     }
+    case Obstacle::Shape::Box:
+      box_contacts(P, link, e.box, i, j, e.mu, margin, out);
+      break;
+    case Obstacle::Shape::Mesh:
+      mesh_contact(P, i, j, margin, out);
+      break;
+  }
+}
+
+void FclDetector::detect_pairs(const Model&, const LinkPose* poses, const ContactPoint* pairs,
+                               int n_pairs, double margin, std::vector<ContactPoint>& out) {
+  Impl& m = *impl_;
+  for (int k = 0; k < n_pairs; ++k) {
+    const ContactPoint& c = pairs[k];
+    if (c.target < 0) continue;  // ground: not an obstacle pair
+    if (k > 0 && pairs[k - 1].link == c.link && pairs[k - 1].target == c.target) continue;
+    m.narrow(poses[c.link], c.link, c.target, margin, out);
   }
 }
 

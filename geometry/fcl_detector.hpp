@@ -63,6 +63,8 @@ class FclDetector : public ObstacleDetector {
 
   void detect(const Model& model, const LinkPose* poses, double margin,
               std::vector<ContactPoint>& out) override;
+  void detect_pairs(const Model& model, const LinkPose* poses, const ContactPoint* pairs,
+                    int n_pairs, double margin, std::vector<ContactPoint>& out) override;
 
   /// Candidate pairs the broad phase returned in the last detect() call.
   int last_candidate_count() const;
