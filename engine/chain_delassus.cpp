@@ -26,6 +26,7 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
+  if (K_.size() < 16) K_.resize(16);  // up to 4 contacts on one link without growing
   grow(max_contacts, max_rows, 4 * max_contacts);
 }
 
