@@ -86,6 +86,14 @@ void BM_PaperStep(benchmark::State& st) {
 }
 BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond);
 
+// The paper's own activation, g(q_M) <= tol with the law on gamma_N (predictive_contacts off).
+void BM_PaperStepPaperActivation(benchmark::State& st) {
+  io::Scene sc = paper_scene();
+  sc.options.predictive_contacts = false;
+  run_steps(st, sc.model, sc.options, 2.0);
+}
+BENCHMARK(BM_PaperStepPaperActivation)->Unit(benchmark::kMicrosecond);
+
 void BM_OpenGroundStepLinks(benchmark::State& st) {
   io::Scene sc = paper_scene();
   sc.model.obstacles.clear();

@@ -53,7 +53,8 @@ void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
 }
 
 void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contacts,
-                          const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free) {
+                          const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
+                          const double* normal_offset) {
   joints_ = &joints;
   rows_ = rows;
   u_free_ = &u_free;
@@ -98,6 +99,7 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     Y3_[k] = Minv_.asDiagonal() * W;
     const Eigen::Vector3d ck = W.transpose() * u_free.segment<6>(6 * cp.link);
     c_.segment(rows[k].row, rows[k].nrows) = ck.head(rows[k].nrows);
+    if (normal_offset) c_(rows[k].row) += normal_offset[k];
     diag_scale_ = std::max(diag_scale_, (W.transpose() * Y3_[k]).diagonal().maxCoeff());
   }
   // The local Delassus matrices W_i^T M^-1 W_i, block (a, b) for the link's contacts a, b.

@@ -31,9 +31,10 @@ class ChainDelassus final : public DelassusOperator {
 
   /// The problem of one step: `joints` factored at the step's configuration, the active
   /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
-  /// pointers to all of them until the next setup.
+  /// pointers to all of them until the next setup. `normal_offset` (may be null) adds a
+  /// constant to each contact's gamma_N (the predictive contacts' 2 g / dt).
   void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
-             int n_contacts, const Eigen::VectorXd& u_free);
+             int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr);
 
   int rows() const override { return m_; }
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,

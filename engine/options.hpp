@@ -22,6 +22,15 @@ struct Options {
   // A contact is in the active set when g(q_M) <= activation_tol. A small positive value keeps
   // resting contacts from flickering (a gap that rounds to +1e-17 would be inactive) [m].
   double activation_tol = 1e-9;
+  // Predictive contacts (beyond the paper; on by default): a contact is also active when its
+  // free approach would close the gap before the next step's midpoint,
+  // g(q_M) + dt min(0, w_N^T u_free) <= activation_tol (and, after the solve, when u_E would),
+  // and its normal law (56)/(57) acts on gamma_N + g(q_M) / dt: an approach may close the gap
+  // by the next midpoint q_M + dt u_E but not beyond, and a penetration (from the curvature of
+  // the surfaces over a step) is removed within a step instead of persisting. Impacts end
+  // touching instead of up to v dt/2 deep. Off: the paper's activation g(q_M) <= activation_tol
+  // with the law on gamma_N.
+  bool predictive_contacts = true;
   // Candidate margin for obstacle contacts: pairs farther apart than this are skipped. It
   // must exceed the largest relative speed times dt; the stepper widens it when needed [m].
   double obstacle_margin = 0.05;

@@ -52,9 +52,11 @@ Workspace::Workspace(const Model& model) {
   active_id.reserve(8 * n + 16);
   rows.reserve(8 * n + 16);
   forces.reserve(8 * n + 16);
+  gap_offset.reserve(8 * n + 16);
   n_ids = 2 * n + 3 * n * nu;
   Lambda_prev.setZero(3 * n_ids);
   Lambda_prev_step.assign(n_ids, -1);
+  is_active.assign(n_ids, 0);
   delassus.reserve(model, 4 * n, 3 * 4 * n);
   reserve_rows(4 * n, 3 * 4 * n);
 }
@@ -134,12 +136,23 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   // 3. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49)
   ws.active.clear();
   ws.active_id.clear();
+  // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
+  // velocity, whichever closes faster (predictive_contacts only).
+  auto predicted = [&](const ContactPoint& cp) {
+    return cp.g + dt * std::min({0.0, cp.w_N.dot(ws.u_free.segment<6>(6 * cp.link)),
+                                 cp.w_N.dot(state.u.segment<6>(6 * cp.link))});
+  };
   if (model.has_ground) {
     for (int i = 0; i < n; ++i)
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
-        if (ground_gap(model, ws.P_M[i], front) <= opt.activation_tol)
+        const double g = ground_gap(model, ws.P_M[i], front);
+        if (g <= opt.activation_tol) {
           ws.active.push_back(ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
+        } else if (opt.predictive_contacts) {
+          const ContactPoint cp = ground_contact(model, opt.friction_point, ws.P_M[i], i, front);
+          if (predicted(cp) <= opt.activation_tol) ws.active.push_back(cp);
+        }
       }
   }
   report.active_ground = static_cast<int>(ws.active.size());
@@ -148,26 +161,33 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
     detector->detect(model, ws.P_M.data(), margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
-      if (cp.g <= opt.activation_tol) ws.active.push_back(cp);
+      if (cp.g <= opt.activation_tol || (opt.predictive_contacts && predicted(cp) <= opt.activation_tol))
+        ws.active.push_back(cp);
   }
   report.active_obstacle = static_cast<int>(ws.active.size()) - report.active_ground;
 
+  // Rows of the active contacts in Lambda (those not numbered yet).
+  auto number_rows = [&]() {
+    for (std::size_t k = ws.rows.size(); k < ws.active.size(); ++k) {
+      const ContactPoint& cp = ws.active[k];
+      ContactRows r;
+      r.row = ws.m;
+      r.mu = cp.mu;
+      r.nrows = cp.mu > 0.0 ? 3 : 1;
+      const bool ground = cp.target < 0;
+      r.r_N = ground ? opt.r_N : opt.r_H;
+      r.r_T = opt.r_T;
+      ws.rows.push_back(r);
+      const int id = contact_id(model, cp);
+      ws.active_id.push_back(id);
+      ws.is_active[id] = 1;
+      ws.m += r.nrows;
+    }
+    ws.reserve_rows(static_cast<int>(ws.active.size()), ws.m);
+  };
   ws.rows.clear();
-  int m = 0;
-  for (const ContactPoint& cp : ws.active) {
-    ContactRows r;
-    r.row = m;
-    r.mu = cp.mu;
-    r.nrows = cp.mu > 0.0 ? 3 : 1;
-    const bool ground = cp.target < 0;
-    r.r_N = ground ? opt.r_N : opt.r_H;
-    r.r_T = opt.r_T;
-    ws.rows.push_back(r);
-    ws.active_id.push_back(contact_id(model, cp));
-    m += r.nrows;
-  }
-  ws.m = m;
-  ws.reserve_rows(static_cast<int>(ws.active.size()), m);
+  ws.m = 0;
+  number_rows();
 
   clock.lap(Stage::Detection);
 
@@ -178,28 +198,66 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
 
   // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
   ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
-  auto Lambda = ws.Lambda.head(m);
-  auto gamma = ws.gamma.head(m);
-  for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const int id = ws.active_id[k];
-    const bool warm = ws.Lambda_prev_step[id] == ws.step_count - 1;
-    for (int j = 0; j < ws.rows[k].nrows; ++j)
-      Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * id + j) : 0.0;
+  SolveResult sr;
+  for (int round = 0;; ++round) {
+    const int m = ws.m;
+    auto Lambda = ws.Lambda.head(m);
+    auto gamma = ws.gamma.head(m);
+    for (std::size_t k = 0; k < ws.active.size(); ++k) {
+      const int id = ws.active_id[k];
+      const bool warm = ws.Lambda_prev_step[id] == ws.step_count - 1;
+      for (int j = 0; j < ws.rows[k].nrows; ++j)
+        Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * id + j) : 0.0;
+    }
+    ws.gap_offset.clear();
+    if (opt.predictive_contacts)
+      for (const ContactPoint& cp : ws.active)  // resting contacts (|g| <= tol) get none
+        ws.gap_offset.push_back(std::abs(cp.g) > opt.activation_tol ? cp.g / dt : 0.0);
+    ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
+                      ws.u_free, opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
+    clock.lap(Stage::Assembly);
+    const SolveResult r = ws.solver.solve(ws.delassus, ws.rows.data(),
+                                          static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
+    sr.converged = r.converged;
+    sr.used_fallback = sr.used_fallback || r.used_fallback;
+    sr.iterations += r.iterations;
+    sr.residual = r.residual;
+
+    // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
+    ws.delassus.velocity(Lambda, ws.u_E);
+    clock.lap(Stage::Solve);
+
+    // Predictive contacts: an inactive contact that u_E (not only the free motion) drives
+    // through its surface by the next midpoint joins the active set, and the problem is solved
+    // again (rarely: a link pushed down by its neighbours; at most twice more).
+    if (!opt.predictive_contacts || round == 2) break;
+    const std::size_t before = ws.active.size();
+    auto violated = [&](const ContactPoint& cp) {
+      return !ws.is_active[contact_id(model, cp)] &&
+             cp.g + dt * cp.w_N.dot(ws.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
+    };
+    if (model.has_ground)
+      for (int i = 0; i < n; ++i)
+        for (int f = 0; f < 2; ++f) {
+          if (ws.is_active[2 * i + f]) continue;
+          const ContactPoint cp = ground_contact(model, opt.friction_point, ws.P_M[i], i, f == 0);
+          if (violated(cp)) ws.active.push_back(cp);
+        }
+    for (const ContactPoint& cp : ws.candidates)
+      if (violated(cp)) ws.active.push_back(cp);
+    if (ws.active.size() == before) break;
+    number_rows();
   }
-  ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
-                    ws.u_free);
-  clock.lap(Stage::Assembly);
-  const SolveResult sr = ws.solver.solve(ws.delassus, ws.rows.data(),
-                                         static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
   report.converged = sr.converged;
   report.used_fallback = sr.used_fallback;
   report.iterations = sr.iterations;
   report.residual = sr.residual;
-
-  clock.lap(Stage::Solve);
-
-  // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
-  ws.delassus.velocity(Lambda, ws.u_E);
+  int n_ground = 0;
+  for (const ContactPoint& cp : ws.active) n_ground += cp.target < 0 ? 1 : 0;
+  report.active_ground = n_ground;
+  report.active_obstacle = static_cast<int>(ws.active.size()) - n_ground;
+  const int m = ws.m;
+  auto Lambda = ws.Lambda.head(m);
 
   // Warm start store and the contact forces for display.
   ws.forces.clear();
@@ -210,6 +268,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     ws.Lambda_prev.segment<3>(3 * id).setZero();
     for (int j = 0; j < r.nrows; ++j) ws.Lambda_prev(3 * id + j) = Lambda(r.row + j);
     ws.Lambda_prev_step[id] = ws.step_count;
+    ws.is_active[id] = 0;
     ContactForce f;
     f.link = cp.link;
     f.target = cp.target;

@@ -44,6 +44,7 @@ struct Workspace {
   std::vector<ContactPoint> active;      // the active set I and H, ground first
   std::vector<int> active_id;            // contact id of each active contact (see contact_id)
   std::vector<ContactRows> rows;         // their rows in Lambda
+  std::vector<double> gap_offset;        // max(g, 0) / dt per active contact (predictive only)
   int m = 0;                             // rows of the contact problem
   // 4. joints
   JointSystem joints;                    // W_J (40), (42) and the factor of W_J^T M^-1 W_J
@@ -61,6 +62,7 @@ struct Workspace {
   // Warm start: the impulses of the previous step by contact id, 3 per id.
   Eigen::VectorXd Lambda_prev;
   std::vector<long> Lambda_prev_step;  // step number that wrote each id (-1: never)
+  std::vector<char> is_active;         // by contact id: in this step's active set
   long step_count = 0;
   StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks); not owned
 

@@ -456,6 +456,7 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     s.number("sample_rate", opt.sample_rate, Bound::Positive);
     s.vector<3>("gravity", model.gravity);
     s.number("activation_tol", opt.activation_tol, Bound::NonNegative);
+    s.boolean("predictive_contacts", opt.predictive_contacts);
     s.boolean("joint_projection", opt.joint_projection);
     s.integer("joint_projection_iterations", opt.joint_projection_iterations, 0);
     s.number("obstacle_margin", opt.obstacle_margin, Bound::NonNegative);

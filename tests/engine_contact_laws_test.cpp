@@ -100,6 +100,7 @@ TEST(ContactLaws, SlidingOnSlopeAboveFrictionAngle) {
 TEST(ContactLaws, DropLandsWithoutBounce) {
   const Model model = straight_snake(0.05);
   Options opt;
+  opt.predictive_contacts = false;  // the paper's midpoint activation
   StartParams st;
   st.height = 0.1;
   const State s0 = initial_state(model, st);
@@ -110,6 +111,24 @@ TEST(ContactLaws, DropLandsWithoutBounce) {
   EXPECT_LT(z_max, model.L_SC + 1e-9) << "bounced to " << z_max;
   EXPECT_LT(std::abs(s1.u(2)), 1e-12);
   EXPECT_LT(pen, 9.81 * t_land * opt.dt) << "penetration " << pen << " m";
+}
+
+TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
+  // Beyond the paper: the approach is stopped exactly at g = 0 instead of up to v dt/2 deep.
+  const Model model = straight_snake(0.05);
+  Options opt;
+  opt.predictive_contacts = true;
+  StartParams st;
+  st.height = 0.1;
+  const State s0 = initial_state(model, st);
+  const double t_land = std::sqrt(2.0 * 0.1 / 9.81);
+  double pen = 0.0, z_max = -1.0;
+  const State s1 = simulate(model, opt, s0, 1.0, &pen, &z_max, t_land + 2 * opt.dt);
+  EXPECT_LT(z_max, model.L_SC + 1e-9) << "bounced to " << z_max;
+  EXPECT_LT(std::abs(s1.u(2)), 1e-12);
+  EXPECT_LT(pen, 1e-9) << "penetration " << pen << " m (paper activation: up to "
+                       << 0.5 * 9.81 * t_land * opt.dt << " m)";
+  EXPECT_NEAR(center_of_gravity(model, s1.q).z(), model.L_SC, 1e-9);
 }
 
 TEST(Control, OneJointStepResponseSettlesOnReference) {

@@ -118,11 +118,11 @@ constexpr double kV0 = 1.5;  // sliding speed [m/s]
 
 // Head on along the snake's axis into `obstacle`, whose nearest surface point on the axis is at
 // x_front: the snake stops there, and stays behind it.
-void expect_stops(const char* name, const Obstacle& obstacle, double x_front) {
+SlideResult expect_stops(const char* name, const Obstacle& obstacle, double x_front,
+                         const Options& opt = {}) {
   const Model model = straight_snake(obstacle);
   StartParams st;
   st.velocity = Vec3(kV0, 0.0, 0.0);
-  const Options opt;
   const SlideResult r = slide(model, st, 1.0, opt);
   std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
               "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
@@ -136,6 +136,7 @@ void expect_stops(const char* name, const Obstacle& obstacle, double x_front) {
   EXPECT_LT(r.max_link_x, x_front) << name;
   EXPECT_LT(r.cg_end.x(), x_front - 0.5 * (model.n - 1) * model.L) << name;
   EXPECT_LT(std::abs(r.v_cg_end.x()), 1e-3) << name;
+  return r;
 }
 
 // The same with an obstacle that deflects the head towards -y: the snake glances off and goes
@@ -166,6 +167,24 @@ TEST(ObstacleSlide, HeadOnIntoCylinderStopsWithinOneStepOfPenetration) {
   const Model probe;
   const double r = 0.2, x_front = head_tip_x(probe) + 0.1;
   expect_stops("cylinder r 0.2 head on", cylinder(x_front + r, 0.0, r), x_front);
+}
+
+TEST(ObstacleSlide, PredictiveContactsEndTheImpactTouching) {
+  // Beyond the paper (and the default): with predictive contacts the head stops at the
+  // surface, not up to v0 dt / 2 inside it as with the paper's midpoint activation.
+  const Model probe;
+  const double x_front = head_tip_x(probe) + 0.1;
+  Options opt;
+  opt.predictive_contacts = false;
+  const double r = 0.2;
+  const SlideResult paper = expect_stops("cylinder r 0.2, paper activation", cylinder(x_front + r, 0.0, r), x_front, opt);
+  opt.predictive_contacts = true;
+  const SlideResult pred = expect_stops("cylinder r 0.2, predictive", cylinder(x_front + r, 0.0, r), x_front, opt);
+  EXPECT_LT(pred.max_penetration, 1e-9);
+  EXPECT_LT(pred.max_penetration, 0.1 * paper.max_penetration);
+  const SlideResult box_pred =
+      expect_stops("box 0.3 m, predictive", box(x_front + 0.15, 0.0, Vec3(0.3, 0.3, 0.5), 0.0), x_front, opt);
+  EXPECT_LT(box_pred.max_penetration, 1e-9);
 }
 
 TEST(ObstacleSlide, HeadOnIntoConvexMeshStops) {
