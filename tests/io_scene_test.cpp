@@ -100,6 +100,7 @@ TEST(SceneLoad, EmptyObjectGivesThePapersValues) {
   EXPECT_EQ(o.activation_tol, defaults.activation_tol);
   EXPECT_EQ(o.obstacle_margin, defaults.obstacle_margin);
   EXPECT_EQ(o.joint_projection, defaults.joint_projection);
+  EXPECT_TRUE(o.predictive_contacts);
   EXPECT_EQ(o.friction_point, snake::FrictionPoint::SphereCentre);
   const snake::StartParams& s = r.scene.start;
   EXPECT_EQ(s.position, Eigen::Vector2d::Zero());
@@ -167,6 +168,7 @@ TEST(SceneLoad, ExtraOptions) {
   const SceneLoad r = parse(R"({
     "description": "extras beyond the contract",
     "simulation": {"activation_tol": 1e-8, "joint_projection": false, "obstacle_margin": 0.1,
+                   "predictive_contacts": false,
                    "joint_projection_iterations": 2, "stick_velocity": 1e-5,
                    "impact_velocity": 0.05, "gravity": [0, 1, -9]},
     "solver": {"max_fallback_iterations": 50, "friction_point": "contact_point"},
@@ -176,6 +178,7 @@ TEST(SceneLoad, ExtraOptions) {
   const snake::Options& o = r.scene.options;
   EXPECT_DOUBLE_EQ(o.activation_tol, 1e-8);
   EXPECT_FALSE(o.joint_projection);
+  EXPECT_FALSE(o.predictive_contacts);
   EXPECT_DOUBLE_EQ(o.obstacle_margin, 0.1);
   EXPECT_EQ(o.joint_projection_iterations, 2);
   EXPECT_DOUBLE_EQ(o.stick_velocity, 1e-5);
@@ -413,6 +416,8 @@ const BadScene kBadScenes[] = {
      "scene.json: gait.amplitude_deg: must be a number"},
     {"JointProjectionString", R"({"simulation": {"joint_projection": "yes"}})",
      "scene.json: simulation.joint_projection: must be true or false"},
+    {"PredictiveContactsNumber", R"({"simulation": {"predictive_contacts": 1}})",
+     "scene.json: simulation.predictive_contacts: must be true or false"},
     {"GroundNumber", R"({"ground": 0.05})", "scene.json: ground: must be an object or null"},
     {"ObstaclesObject", R"({"obstacles": {"center": [1, 1]}})",
      "scene.json: obstacles: must be an array"},
