@@ -199,11 +199,12 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
   ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
   SolveResult sr;
+  std::size_t solved = 0;  // contacts whose Lambda comes from the previous round
   for (int round = 0;; ++round) {
     const int m = ws.m;
     auto Lambda = ws.Lambda.head(m);
     auto gamma = ws.gamma.head(m);
-    for (std::size_t k = 0; k < ws.active.size(); ++k) {
+    for (std::size_t k = solved; k < ws.active.size(); ++k) {
       const int id = ws.active_id[k];
       const bool warm = ws.Lambda_prev_step[id] == ws.step_count - 1;
       for (int j = 0; j < ws.rows[k].nrows; ++j)
@@ -232,6 +233,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     // again (rarely: a link pushed down by its neighbours; at most twice more).
     if (!opt.predictive_contacts || round == 2) break;
     const std::size_t before = ws.active.size();
+    solved = before;
     auto violated = [&](const ContactPoint& cp) {
       return !ws.is_active[contact_id(model, cp)] &&
              cp.g + dt * cp.w_N.dot(ws.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
