@@ -84,7 +84,8 @@ void BM_PaperStep(benchmark::State& st) {
   const io::Scene sc = paper_scene();
   run_steps(st, sc.model, sc.options, 2.0);
 }
-BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond);
+// A fixed 20 s of simulated time (t = 2 s to 22 s), so every run times the same steps.
+BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repetitions(3);
 
 // The paper's own activation, g(q_M) <= tol with the law on gamma_N (predictive_contacts off).
 void BM_PaperStepPaperActivation(benchmark::State& st) {
@@ -92,7 +93,7 @@ void BM_PaperStepPaperActivation(benchmark::State& st) {
   sc.options.predictive_contacts = false;
   run_steps(st, sc.model, sc.options, 2.0);
 }
-BENCHMARK(BM_PaperStepPaperActivation)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperStepPaperActivation)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repetitions(3);
 
 void BM_OpenGroundStepLinks(benchmark::State& st) {
   io::Scene sc = paper_scene();
@@ -114,7 +115,7 @@ void BM_PaperStepStages(benchmark::State& st) {
   const io::Scene sc = paper_scene();
   run_steps(st, sc.model, sc.options, 2.0, true);
 }
-BENCHMARK(BM_PaperStepStages)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperStepStages)->Unit(benchmark::kMicrosecond)->Iterations(20000);
 
 // Detection alone (both calls of a step), and a step without obstacle detection.
 void BM_PaperDetectionOnly(benchmark::State& st) {
