@@ -48,6 +48,7 @@ Workspace::Workspace(const Model& model) {
   // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
   candidates.reserve(6 * n + 16);
   candidates_E.reserve(6 * n + 16);
+  ground_candidates.reserve(2 * n);
   active.reserve(8 * n + 16);
   active_id.reserve(8 * n + 16);
   rows.reserve(8 * n + 16);
@@ -142,27 +143,29 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     return cp.g + dt * std::min({0.0, cp.w_N.dot(ws.u_free.segment<6>(6 * cp.link)),
                                  cp.w_N.dot(state.u.segment<6>(6 * cp.link))});
   };
-  if (model.has_ground) {
+  auto activates = [&](const ContactPoint& cp) {
+    return cp.g <= opt.activation_tol ||
+           (opt.predictive_contacts && predicted(cp) <= opt.activation_tol);
+  };
+  // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
+  // activate (and, after the solve, re-check) the others.
+  ws.ground_candidates.clear();
+  if (model.has_ground)
     for (int i = 0; i < n; ++i)
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
-        const double g = ground_gap(model, ws.P_M[i], front);
-        if (g <= opt.activation_tol) {
-          ws.active.push_back(ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
-        } else if (opt.predictive_contacts) {
-          const ContactPoint cp = ground_contact(model, opt.friction_point, ws.P_M[i], i, front);
-          if (predicted(cp) <= opt.activation_tol) ws.active.push_back(cp);
-        }
+        if (opt.predictive_contacts || ground_gap(model, ws.P_M[i], front) <= opt.activation_tol)
+          ws.ground_candidates.push_back(ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
       }
-  }
+  for (const ContactPoint& cp : ws.ground_candidates)
+    if (activates(cp)) ws.active.push_back(cp);
   report.active_ground = static_cast<int>(ws.active.size());
   if (detector && !model.obstacles.empty()) {
     ws.candidates.clear();
     const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
     detector->detect(model, ws.P_M.data(), margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
-      if (cp.g <= opt.activation_tol || (opt.predictive_contacts && predicted(cp) <= opt.activation_tol))
-        ws.active.push_back(cp);
+      if (activates(cp)) ws.active.push_back(cp);
   }
   report.active_obstacle = static_cast<int>(ws.active.size()) - report.active_ground;
 
@@ -238,13 +241,8 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       return !ws.is_active[contact_id(model, cp)] &&
              cp.g + dt * cp.w_N.dot(ws.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
     };
-    if (model.has_ground)
-      for (int i = 0; i < n; ++i)
-        for (int f = 0; f < 2; ++f) {
-          if (ws.is_active[2 * i + f]) continue;
-          const ContactPoint cp = ground_contact(model, opt.friction_point, ws.P_M[i], i, f == 0);
-          if (violated(cp)) ws.active.push_back(cp);
-        }
+    for (const ContactPoint& cp : ws.ground_candidates)
+      if (violated(cp)) ws.active.push_back(cp);
     for (const ContactPoint& cp : ws.candidates)
       if (violated(cp)) ws.active.push_back(cp);
     if (ws.active.size() == before) break;

@@ -39,6 +39,7 @@ struct Workspace {
   Eigen::VectorXd h_M, tau_C;      // 6n [N, N m]
   Eigen::VectorXd u_free;          // 6n, u_A + M^-1 (h_M + tau_C) dt
   // 3. contacts
+  std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;  // obstacle contacts within the margin at q_M
   std::vector<ContactPoint> candidates_E;  // the same pairs' contacts at q_E (diagnostics)
   std::vector<ContactPoint> active;      // the active set I and H, ground first
