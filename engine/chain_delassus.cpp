@@ -291,13 +291,17 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
       G(a, b) = v;
       G(b, a) = v;
     }
-  for (int k = 0; k < nc_; ++k)
-    for (int l = 0; l < nc_; ++l) {
-      if (contact_link_[k] != contact_link_[l]) continue;
-      const Mat3 Gkl = W3_[k].transpose() * Y3_[l];
-      G.block(rows_[k].row, rows_[l].row, rows_[k].nrows, rows_[l].nrows) +=
-          Gkl.topLeftCorner(rows_[k].nrows, rows_[l].nrows);
-    }
+  // Plus the local blocks W_k^T M^-1 W_l of contacts on one link, from setup().
+  for (int i = 0; i < n_; ++i) {
+    const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
+    for (int a = 0; a < k_i; ++a)
+      for (int b = 0; b < k_i; ++b) {
+        const ContactRows& ra = rows_[link_contacts_[k0 + a]];
+        const ContactRows& rb = rows_[link_contacts_[k0 + b]];
+        G.block(ra.row, rb.row, ra.nrows, rb.nrows) +=
+            G_loc_[G_off_[i] + a * k_i + b].topLeftCorner(ra.nrows, rb.nrows);
+      }
+  }
   dense_valid_ = true;
   return G;
 }
