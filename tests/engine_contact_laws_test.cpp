@@ -97,20 +97,31 @@ TEST(ContactLaws, SlidingOnSlopeAboveFrictionAngle) {
   EXPECT_NEAR(-s1.u(0), a * T, 1e-3 * a * T);
 }
 
+// A straight snake dropped flat from 0.1 m and run for 1 s.
+struct Drop {
+  State end;
+  double t_land = std::sqrt(2.0 * 0.1 / 9.81);  // time of the landing [s]
+  double penetration = 0.0;                     // deepest over the run [m]
+  double z_max_after = -1.0;                    // highest CG two steps after the landing [m]
+};
+Drop drop(const Model& model, const Options& opt) {
+  StartParams st;
+  st.height = 0.1;
+  Drop d;
+  d.end = simulate(model, opt, initial_state(model, st), 1.0, &d.penetration, &d.z_max_after,
+                   d.t_land + 2 * opt.dt);
+  return d;
+}
+
 TEST(ContactLaws, DropLandsWithoutBounce) {
   const Model model = straight_snake(0.05);
   Options opt;
   opt.predictive_contacts = false;  // the paper's midpoint activation
-  StartParams st;
-  st.height = 0.1;
-  const State s0 = initial_state(model, st);
-  const double t_land = std::sqrt(2.0 * 0.1 / 9.81);
-  double pen = 0.0, z_max = -1.0;
-  const State s1 = simulate(model, opt, s0, 1.0, &pen, &z_max, t_land + 2 * opt.dt);
+  const Drop d = drop(model, opt);
   // Completely inelastic (57): after the impact the snake stays on the ground.
-  EXPECT_LT(z_max, model.L_SC + 1e-9) << "bounced to " << z_max;
-  EXPECT_LT(std::abs(s1.u(2)), 1e-12);
-  EXPECT_LT(pen, 9.81 * t_land * opt.dt) << "penetration " << pen << " m";
+  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
+  EXPECT_LT(d.penetration, 9.81 * d.t_land * opt.dt) << "penetration " << d.penetration << " m";
 }
 
 TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
@@ -118,17 +129,12 @@ TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
   const Model model = straight_snake(0.05);
   Options opt;
   opt.predictive_contacts = true;
-  StartParams st;
-  st.height = 0.1;
-  const State s0 = initial_state(model, st);
-  const double t_land = std::sqrt(2.0 * 0.1 / 9.81);
-  double pen = 0.0, z_max = -1.0;
-  const State s1 = simulate(model, opt, s0, 1.0, &pen, &z_max, t_land + 2 * opt.dt);
-  EXPECT_LT(z_max, model.L_SC + 1e-9) << "bounced to " << z_max;
-  EXPECT_LT(std::abs(s1.u(2)), 1e-12);
-  EXPECT_LT(pen, 1e-9) << "penetration " << pen << " m (paper activation: up to "
-                       << 0.5 * 9.81 * t_land * opt.dt << " m)";
-  EXPECT_NEAR(center_of_gravity(model, s1.q).z(), model.L_SC, 1e-9);
+  const Drop d = drop(model, opt);
+  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
+  EXPECT_LT(d.penetration, 1e-9) << "penetration " << d.penetration << " m (paper activation: up to "
+                                 << 0.5 * 9.81 * d.t_land * opt.dt << " m)";
+  EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.L_SC, 1e-9);
 }
 
 TEST(Control, OneJointStepResponseSettlesOnReference) {
