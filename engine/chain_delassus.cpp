@@ -2,6 +2,8 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 namespace snake {
 
@@ -26,7 +28,6 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
-  if (K_.size() < 16) K_.resize(16);  // up to 4 contacts on one link without growing
   grow(max_contacts, max_rows, 4 * max_contacts);
 }
 
@@ -76,7 +77,8 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     link_start_[i + 1] += link_start_[i];
   }
   grow(nc_, m_, blocks);
-  if (max_k * max_k > static_cast<int>(K_.size())) K_.resize(max_k * max_k);
+  if (max_k > kMaxFixedContacts && 3 * max_k * (3 * max_k + 7) > static_cast<int>(aug_.size()))
+    aug_.resize(3 * max_k * (3 * max_k + 7));
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {
     const int i = contacts[k].link;
@@ -144,6 +146,87 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
   u = *u_free_ + v_;
 }
 
+// One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
+// the augmented system [K | D_b Y^T | rhs] (nl x (nl + 7), row-major) is reduced by Gaussian
+// elimination with partial pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact,
+// then S = M^-1 - Y R_(:,0:6) and s = Y R_(:,6). NL = nl at compile time (0: from k, in `buf`).
+template <int NL>
+void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                                   int i, double* buf) {
+  const int k0 = link_start_[i];
+  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
+  const int nl = 3 * k;
+  const int w = nl + 7;  // row length
+  double stack[NL > 0 ? NL * (NL + 7) : 1];
+  double* A = NL > 0 ? stack : buf;
+  const int* ks = link_contacts_.data() + k0;
+  const Mat3* Gi = G_loc_.data() + G_off_[i];
+  for (int a = 0; a < k; ++a) {
+    const int kc = ks[a];
+    const ContactRows& b = rows_[kc];
+    Mat3 Da = J.D_a[kc];
+    const Mat3& Db = J.D_b[kc];
+    if (b.nrows == 1) {  // padding rows: identity
+      Da.bottomRows<2>().setZero();
+      Da(1, 1) = Da(2, 2) = 1.0;
+    }
+    const Mat63& Y = Y3_[kc];
+    for (int r = 0; r < 3; ++r) {
+      double* row = A + (3 * a + r) * w;
+      const double d0 = Db(r, 0), d1 = Db(r, 1), d2 = Db(r, 2);
+      for (int c = 0; c < k; ++c) {
+        const Mat3& G = Gi[a * k + c];
+        for (int t = 0; t < 3; ++t) row[3 * c + t] = d0 * G(0, t) + d1 * G(1, t) + d2 * G(2, t);
+      }
+      for (int t = 0; t < 3; ++t) row[3 * a + t] += Da(r, t);
+      for (int q = 0; q < 6; ++q) row[nl + q] = d0 * Y(q, 0) + d1 * Y(q, 1) + d2 * Y(q, 2);
+      row[nl + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
+    }
+  }
+  // Forward elimination with partial pivoting (rows swapped in place).
+  for (int c = 0; c < nl; ++c) {
+    int p = c;
+    double best = std::abs(A[c * w + c]);
+    for (int r = c + 1; r < nl; ++r)
+      if (std::abs(A[r * w + c]) > best) {
+        best = std::abs(A[r * w + c]);
+        p = r;
+      }
+    if (p != c)
+      for (int t = c; t < w; ++t) std::swap(A[c * w + t], A[p * w + t]);
+    const double inv = 1.0 / A[c * w + c];
+    for (int t = c + 1; t < w; ++t) A[c * w + t] *= inv;
+    for (int r = c + 1; r < nl; ++r) {
+      const double f = A[r * w + c];
+      if (f == 0.0) continue;
+      for (int t = c + 1; t < w; ++t) A[r * w + t] -= f * A[c * w + t];
+    }
+  }
+  // Back substitution on the 7 right-hand columns (the pivot rows are scaled to 1).
+  for (int c = nl - 1; c >= 0; --c)
+    for (int r = 0; r < c; ++r) {
+      const double f = A[r * w + c];
+      for (int t = nl; t < w; ++t) A[r * w + t] -= f * A[c * w + t];
+    }
+  // R per contact; S = M^-1 - Y R_(:,0:6), s = Y R_(:,6).
+  Mat6 S = Minv_.asDiagonal();
+  Vec6 sv = Vec6::Zero();
+  for (int a = 0; a < k; ++a) {
+    const int kc = ks[a];
+    Mat37& R = R_[kc];
+    const Mat63& Y = Y3_[kc];
+    for (int r = 0; r < 3; ++r) {
+      const double* x = A + (3 * a + r) * w + nl;
+      for (int q = 0; q < 7; ++q) R(r, q) = x[q];
+      for (int q = 0; q < 6; ++q)
+        for (int p = 0; p < 6; ++p) S(p, q) -= Y(p, r) * x[q];
+      for (int p = 0; p < 6; ++p) sv[p] += Y(p, r) * x[6];
+    }
+  }
+  S_[i] = S;
+  s_[i] = sv;
+}
+
 bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                  Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int nj = joints_->nj;
@@ -154,52 +237,17 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   //    K_i is factored by block Gaussian elimination on its 3x3 contact blocks.
   for (int i = 0; i < n_; ++i) {
     const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
-    if (k_i == 0) {
-      S_[i] = Minv;
-      s_[i].setZero();
-      continue;
+    switch (k_i) {
+      case 0:
+        S_[i] = Minv;
+        s_[i].setZero();
+        break;
+      case 1: eliminate_link<3>(J, rhs, i, nullptr); break;
+      case 2: eliminate_link<6>(J, rhs, i, nullptr); break;
+      case 3: eliminate_link<9>(J, rhs, i, nullptr); break;
+      case 4: eliminate_link<12>(J, rhs, i, nullptr); break;
+      default: eliminate_link<0>(J, rhs, i, aug_.data()); break;
     }
-    const int* ks = link_contacts_.data() + k0;
-    const Mat3* Gi = G_loc_.data() + G_off_[i];
-    for (int a = 0; a < k_i; ++a) {
-      const int k = ks[a];
-      const ContactRows& b = rows_[k];
-      Mat3 Da = J.D_a[k];
-      const Mat3& Db = J.D_b[k];
-      if (b.nrows == 1) {  // padding rows: identity
-        Da.bottomRows<2>().setZero();
-        Da(1, 1) = Da(2, 2) = 1.0;
-      }
-      for (int c = 0; c < k_i; ++c) K_[a * k_i + c].noalias() = Db * Gi[a * k_i + c];
-      K_[a * k_i + a] += Da;
-      R_[k].leftCols<6>().noalias() = Db * Y3_[k].transpose();
-      if (b.nrows == 3)
-        R_[k].col(6) = rhs.segment<3>(b.row);
-      else
-        R_[k].col(6) = Eigen::Vector3d(rhs(b.row), 0.0, 0.0);
-    }
-    for (int a = 0; a < k_i; ++a) {
-      // The pivot block's explicit inverse: a 3x3 cofactor inverse is several times cheaper
-      // than an LU solve with 7 + 3 (k_i - a - 1) right-hand sides.
-      const Mat3 inv = K_[a * k_i + a].inverse();
-      for (int c = a + 1; c < k_i; ++c) K_[a * k_i + c] = inv * K_[a * k_i + c];
-      R_[ks[a]] = inv * R_[ks[a]];
-      for (int r = a + 1; r < k_i; ++r) {
-        const Mat3 K_ra = K_[r * k_i + a];
-        for (int c = a + 1; c < k_i; ++c) K_[r * k_i + c].noalias() -= K_ra * K_[a * k_i + c];
-        R_[ks[r]].noalias() -= K_ra * R_[ks[a]];
-      }
-    }
-    for (int a = k_i - 2; a >= 0; --a)
-      for (int c = a + 1; c < k_i; ++c) R_[ks[a]].noalias() -= K_[a * k_i + c] * R_[ks[c]];
-    Mat6 S = Minv;
-    Vec6 s = Vec6::Zero();
-    for (int a = 0; a < k_i; ++a) {
-      S.noalias() -= Y3_[ks[a]] * R_[ks[a]].leftCols<6>();
-      s.noalias() += Y3_[ks[a]] * R_[ks[a]].col(6);
-    }
-    S_[i] = S;
-    s_[i] = s;
   }
 
   // 2. The joint impulses x: W_J^T u = 0 with u_i = S_i f_i + s_i, f = W_J x, is block

@@ -3,7 +3,8 @@
 // Every contact row acts on one link, and the joints couple neighbouring links only, so:
 //   * gamma(Lambda) is one pass over the contacts plus one block-tridiagonal joint solve;
 //   * a Newton system (D_a + D_b G) d = rhs of the prox equations (60) is solved by eliminating
-//     each link's contact rows locally (a small LU of K_i = D_a + D_b W_i^T M^-1 W_i), which
+//     each link's contact rows locally (a small LU, with partial pivoting, of
+//     K_i = D_a + D_b W_i^T M^-1 W_i), which
 //     leaves the link's response to joint forces, u_i = S_i f_i + s_i with S_i 6x6; the joint
 //     impulses then solve a block-tridiagonal 4x4 system (W_J^T S W_J) x = -W_J^T s, and the
 //     contact steps follow link by link. This is the same direction a dense LU of the m x m
@@ -53,6 +54,9 @@ class ChainDelassus final : public DelassusOperator {
   using Mat63 = Eigen::Matrix<double, 6, 3>;
   using Mat37 = Eigen::Matrix<double, 3, 7>;
   void grow(int n_contacts, int m_rows, int local_blocks);
+  template <int NL>
+  void eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs, int i,
+                      double* buf);
   // v_ = M_J^-1 W Lambda.
   void mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda);
 
@@ -74,7 +78,8 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<Eigen::Matrix3d> G_loc_;  // the local Delassus matrices, k_i x k_i blocks, row-major
 
   // Newton scratch
-  std::vector<Eigen::Matrix3d> K_;  // the local Newton matrix of one link, k x k blocks
+  static constexpr int kMaxFixedContacts = 4;  // per link, eliminated on the stack
+  std::vector<double> aug_;  // a link's augmented local system when it has more
   std::vector<Mat37> R_;            // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
   std::vector<Mat6> S_;             // u_i = S_i f_i + s_i
   std::vector<Vec6> s_;

@@ -1,7 +1,7 @@
 #include "engine/joint_system.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 
 #include "engine/dynamics.hpp"
 
@@ -20,18 +20,33 @@ void JointSystem::resize(const Model& model) {
 
 namespace {
 
-// L^-1 for a lower-triangular 4x4 L, by forward substitution on the identity.
-Mat4 lower_inverse(const Mat4& L) {
-  Mat4 X = Mat4::Zero();
-  for (int c = 0; c < 4; ++c) {
-    X(c, c) = 1.0 / L(c, c);
-    for (int r = c + 1; r < 4; ++r) {
-      double s = 0.0;
-      for (int k = c; k < r; ++k) s += L(r, k) * X(k, c);
-      X(r, c) = -s / L(r, r);
+// The Cholesky factor L of an SPD 4x4 S and its inverse, with one square root and one
+// division per column (the factor is a chain of dependent operations; products beat
+// divisions there). A non-positive pivot gives NaN, which the step reports.
+void cholesky4(const Mat4& S, Mat4& L, Mat4& L_inv) {
+  double inv_d[4];
+  L.setZero();
+  for (int j = 0; j < 4; ++j) {
+    double d = S(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    const double l = std::sqrt(d);
+    L(j, j) = l;
+    inv_d[j] = 1.0 / l;
+    for (int i = j + 1; i < 4; ++i) {
+      double v = S(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v * inv_d[j];
     }
   }
-  return X;
+  L_inv.setZero();
+  for (int c = 0; c < 4; ++c) {
+    L_inv(c, c) = inv_d[c];
+    for (int r = c + 1; r < 4; ++r) {
+      double v = 0.0;
+      for (int k = c; k < r; ++k) v += L(r, k) * L_inv(k, c);
+      L_inv(r, c) = -v * inv_d[r];
+    }
+  }
 }
 
 // B_a^T Theta^-1 B_b for the rotational rows of two joint sides.
@@ -56,9 +71,7 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     Mat4 S = rot_product(Ba, Theta_inv, Ba) + rot_product(Bb, Theta_inv, Bb);
     S.topLeftCorner<3, 3>().diagonal().array() += 2.0 * m_inv;
     if (i > 0) S.noalias() -= C_prev * C_prev.transpose();
-    Eigen::LLT<Mat4> llt(S);
-    L_diag[i] = llt.matrixL();
-    L_inv[i] = lower_inverse(L_diag[i]);
+    cholesky4(S, L_diag[i], L_inv[i]);
     if (i + 1 < nj) {
       Mat4 A_next = rot_product(Bb, Theta_inv, W_J[i + 1].block<3, 4>(3, 0));
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv;
@@ -71,8 +84,8 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
 
 void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const {
   for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) = JointSide::front(W_J[i]).tr_times(Vec6(v.segment<6>(6 * i))) +
-                          JointSide::rear(W_J[i]).tr_times(Vec6(v.segment<6>(6 * (i + 1))));
+    b.segment<4>(4 * i) = JointSide::front(W_J[i]).tr_times(v.data() + 6 * i) +
+                          JointSide::rear(W_J[i]).tr_times(v.data() + 6 * (i + 1));
 }
 
 void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const {
@@ -94,8 +107,8 @@ void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
 void JointSystem::backward(Eigen::Ref<Eigen::VectorXd> y) const {
   for (int i = nj - 1; i >= 0; --i) {
     Eigen::Vector4d r = y.segment<4>(4 * i);
-    if (i + 1 < nj) r -= L_sub[i].transpose() * y.segment<4>(4 * (i + 1));
-    y.segment<4>(4 * i) = L_diag[i].transpose().triangularView<Eigen::Upper>().solve(r);
+    if (i + 1 < nj) r.noalias() -= L_sub[i].transpose() * y.segment<4>(4 * (i + 1));
+    y.segment<4>(4 * i).noalias() = L_inv[i].transpose() * r;  // L_i^-T r: products, no divisions
   }
 }
 

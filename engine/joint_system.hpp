@@ -17,39 +17,50 @@ namespace snake {
 
 /// The structure of one side of a joint's W_J (eq. 40, 42): its translational rows are
 /// +-[I3 0] (+ for the link in front of the joint, rows 0-2, - for the one behind, rows 6-8),
-/// its rotational rows B (3x4) are dense. These helpers use it to halve the products.
+/// its rotational rows B (3x4) are dense. These helpers use it to halve the products. They
+/// are written out in scalars: Eigen's 3-row blocks inside 4-vectors compile to partial
+/// stores read back whole, which stall on store forwarding in these latency-bound chains.
 struct JointSide {
-  double sign;                             // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
-  Eigen::Block<const Mat12x4, 3, 4> B;     // rotational rows (a view into W_J)
+  double sign;      // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
+  const double* W;  // W_J (12x4, column-major); B(k, c) = W[12 c + 3 + k] (front) or + 9 (rear)
 
-  static JointSide front(const Mat12x4& W) { return {1.0, W.block<3, 4>(3, 0)}; }
-  static JointSide rear(const Mat12x4& W) { return {-1.0, W.block<3, 4>(9, 0)}; }
+  static JointSide front(const Mat12x4& J) { return {1.0, J.data() + 3}; }
+  static JointSide rear(const Mat12x4& J) { return {-1.0, J.data() + 9}; }
+  double B(int k, int c) const { return W[12 * c + k]; }
 
   /// W^T v for a link velocity v (6).
-  Eigen::Vector4d tr_times(const Vec6& v) const {
-    Eigen::Vector4d r = B.transpose() * v.tail<3>();
-    r.head<3>() += sign * v.head<3>();
+  Eigen::Vector4d tr_times(const Vec6& v) const { return tr_times(v.data()); }
+  Eigen::Vector4d tr_times(const double* v) const {
+    Eigen::Vector4d r;
+    for (int c = 0; c < 4; ++c) r[c] = B(0, c) * v[3] + B(1, c) * v[4] + B(2, c) * v[5];
+    for (int c = 0; c < 3; ++c) r[c] += sign * v[c];
     return r;
   }
   /// W x (6) for a joint impulse x (4).
   Vec6 times(const Eigen::Vector4d& x) const {
     Vec6 r;
-    r.head<3>() = sign * x.head<3>();
-    r.tail<3>().noalias() = B * x;
+    for (int c = 0; c < 3; ++c) r[c] = sign * x[c];
+    for (int k = 0; k < 3; ++k)
+      r[3 + k] = B(k, 0) * x[0] + B(k, 1) * x[1] + B(k, 2) * x[2] + B(k, 3) * x[3];
     return r;
   }
   /// W^T S (4x6) for a 6x6 S.
   Eigen::Matrix<double, 4, 6> tr_times(const Eigen::Matrix<double, 6, 6>& S) const {
     Eigen::Matrix<double, 4, 6> r;
-    r.noalias() = B.transpose() * S.bottomRows<3>();
-    r.topRows<3>() += sign * S.topRows<3>();
+    for (int j = 0; j < 6; ++j) {
+      const double* s = S.data() + 6 * j;
+      for (int c = 0; c < 4; ++c) r(c, j) = B(0, c) * s[3] + B(1, c) * s[4] + B(2, c) * s[5];
+      for (int c = 0; c < 3; ++c) r(c, j) += sign * s[c];
+    }
     return r;
   }
   /// X W (4x4) for a 4x6 X.
   Eigen::Matrix4d right_times(const Eigen::Matrix<double, 4, 6>& X) const {
     Eigen::Matrix4d r;
-    r.noalias() = X.rightCols<3>() * B;
-    r.leftCols<3>() += sign * X.leftCols<3>();
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 4; ++i)
+        r(i, c) = X(i, 3) * B(0, c) + X(i, 4) * B(1, c) + X(i, 5) * B(2, c) +
+                  (c < 3 ? sign * X(i, c) : 0.0);
     return r;
   }
 };
