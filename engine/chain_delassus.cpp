@@ -47,6 +47,7 @@ void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
     Lambda_v_.resize(cap);
     G_.resize(cap, cap);
     Qt_.resize(4 * nj, cap);
+    Qd_.resize(4 * nj, cap);
     first_joint_.resize(cap);
   }
   if (local_blocks > static_cast<int>(G_loc_.size()))
@@ -308,7 +309,8 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
   const int nj = joints_->nj;
   auto Qt = Qt_.leftCols(m_);
   Qt.setZero();
-  // Q = L^-1 W_J^T M^-1 w per row: link l is the rear side of joint l-1, the front of joint l.
+  // z = L^-1 W_J^T M^-1 w per row (A = L D L^T): link l is the rear side of joint l-1, the
+  // front of joint l.
   for (int k = 0; k < nc_; ++k) {
     const int l = contact_link_[k];
     for (int j = 0; j < rows_[k].nrows; ++j) {
@@ -326,16 +328,20 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
         first = std::min(first, l);
       }
       joints_->forward(first, Qt_.col(col));
+      for (int i = first; i < nj; ++i)
+        Qd_.col(col).segment<4>(4 * i).noalias() =
+            joints_->D_inv[i] * Qt_.col(col).segment<4>(4 * i);
       first_joint_[col] = first;
     }
   }
-  // G = W^T M^-1 W - Qt^T Qt. A column of Qt is zero above its first joint, so each entry is
-  // the dot product of two columns' common tails.
+  // G = W^T M^-1 W - z^T D^-1 z. A column of z is zero above its first joint, so each entry
+  // is the dot product of two columns' common tails.
   for (int a = 0; a < m_; ++a)
     for (int b = a; b < m_; ++b) {
       const int start = 4 * std::max(first_joint_[a], first_joint_[b]);
       const int len = 4 * nj - start;
-      const double v = len > 0 ? -Qt.col(a).segment(start, len).dot(Qt.col(b).segment(start, len)) : 0.0;
+      const double v =
+          len > 0 ? -Qt.col(a).segment(start, len).dot(Qd_.col(b).segment(start, len)) : 0.0;
       G(a, b) = v;
       G(b, a) = v;
     }

@@ -1,8 +1,9 @@
 // The joints of the chain as one linear system (sections III-C and VI): the force directions
-// W_J of all n-1 joints at one configuration and the Cholesky factor of
+// W_J of all n-1 joints at one configuration and the block LDL^T factor of
 //   A = W_J^T M^-1 W_J,
 // which is block tridiagonal with 4x4 blocks (joint i touches links i and i+1 only), so it is
-// factored and solved in O(n). Used to make velocities joint-consistent (gamma_J = 0), to
+// factored and solved in O(n) (block Thomas: one 4x4 inverse per joint, and products; no
+// square roots, whose latency dominated a scalar Cholesky along the chain). Used to make velocities joint-consistent (gamma_J = 0), to
 // apply M_J^-1 (the inverse mass on joint-consistent velocities), and by the joint projection.
 #pragma once
 
@@ -69,28 +70,25 @@ struct JointSystem {
   int nj = 0;                            // number of joints n - 1
   Vec6 Minv = Vec6::Zero();              // diagonal of M_i^-1 (47)
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
-  std::vector<Eigen::Matrix4d> L_diag;   // Cholesky factor of A: diagonal blocks
-  std::vector<Eigen::Matrix4d> L_sub;    // sub-diagonal blocks
-  std::vector<Eigen::Matrix4d> L_inv;    // inverses of the diagonal blocks (solves are products)
+  // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = U_i^T:
+  std::vector<Eigen::Matrix4d> A_up;     // A_(i,i+1), the super-diagonal blocks of A
+  std::vector<Eigen::Matrix4d> D_inv;    // D_i^-1, D_i = A_ii - A_(i-1,i)^T D_(i-1)^-1 A_(i-1,i)
+  std::vector<Eigen::Matrix4d> U;        // D_i^-1 A_(i,i+1)
 
   /// Sizes the blocks for a model (outside the time step).
   void resize(const Model& model);
-  /// W_J at poses P (n of them) and the block Cholesky factor of A.
+  /// W_J at poses P (n of them) and the block LDL^T factor of A.
   void factor(const Model& model, const LinkPose* P);
 
   /// b = W_J^T v (4 nj rows).
   void velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const;
   /// v += M^-1 W_J x.
   void add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const;
-  /// L y = b in place, starting at joint block `first` (the blocks of b before it are zero).
+  /// L z = b in place (L unit lower), starting at joint block `first` (the blocks of b
+  /// before it are zero). Then b^T A^-1 c = z_b^T D^-1 z_c.
   void forward(int first, Eigen::Ref<Eigen::VectorXd> b) const;
-  /// L^T x = y in place.
-  void backward(Eigen::Ref<Eigen::VectorXd> y) const;
   /// x = A^-1 b in place.
-  void solve(Eigen::Ref<Eigen::VectorXd> b) const {
-    forward(0, b);
-    backward(b);
-  }
+  void solve(Eigen::Ref<Eigen::VectorXd> b) const;
   /// v <- v - M^-1 W_J A^-1 W_J^T v: the joint-consistent part of v (W_J^T v = 0 after).
   /// `rhs` and `lambda` (4 nj) are scratch; lambda ends as the joint impulse applied.
   void remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& rhs, Eigen::VectorXd& lambda) const;
