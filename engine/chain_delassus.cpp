@@ -25,6 +25,10 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   s_.resize(n_);
   X_.resize(nj);
   y_.resize(nj);
+  D_inv_.resize(nj);
+  L_.resize(nj);
+  lu_off_.resize(n_ + 1);
+  lu_.resize(12 * 19 * n_);  // up to 4 contacts on every link without growing
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
@@ -40,6 +44,7 @@ void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
     W3_.resize(cap);
     Y3_.resize(cap);
     R_.resize(cap);
+    piv_.resize(3 * cap);
   }
   if (m_rows > c_.size()) {
     const int cap = std::max<int>(m_rows, 2 * static_cast<int>(c_.size()));
@@ -78,8 +83,15 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     link_start_[i + 1] += link_start_[i];
   }
   grow(nc_, m_, blocks);
-  if (max_k > kMaxFixedContacts && 3 * max_k * (3 * max_k + 7) > static_cast<int>(aug_.size()))
-    aug_.resize(3 * max_k * (3 * max_k + 7));
+  factored_ = false;
+  int lu_size = 0;
+  for (int i = 0; i < n_; ++i) {
+    const int nl = 3 * (link_start_[i + 1] - link_start_[i]);
+    lu_off_[i] = lu_size;
+    lu_size += nl * (nl + 7);
+  }
+  if (lu_size > static_cast<int>(lu_.size())) lu_.resize(lu_size);
+  if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {
     const int i = contacts[k].link;
@@ -150,16 +162,18 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
 // the augmented system [K | D_b Y^T | rhs] (nl x (nl + 7), row-major) is reduced by Gaussian
 // elimination with partial pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact,
-// then S = M^-1 - Y R_(:,0:6) and s = Y R_(:,6). NL = nl at compile time (0: from k, in `buf`).
+// then S = M^-1 - Y R_(:,0:6) and s = Y R_(:,6). NL = nl at compile time (0: from k). The LU
+// factors (multipliers below the diagonal, inverse pivots on it, the scaled U above) and the
+// row swaps stay in lu_ and piv_ for resolve_newton.
 template <int NL>
 void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                   int i, double* buf) {
+                                   int i) {
   const int k0 = link_start_[i];
   const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
   const int nl = 3 * k;
   const int w = nl + 7;  // row length
-  double stack[NL > 0 ? NL * (NL + 7) : 1];
-  double* A = NL > 0 ? stack : buf;
+  double* A = lu_.data() + lu_off_[i];
+  int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   const Mat3* Gi = G_loc_.data() + G_off_[i];
   for (int a = 0; a < k; ++a) {
@@ -193,9 +207,11 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
         best = std::abs(A[r * w + c]);
         p = r;
       }
+    piv[c] = p;
     if (p != c)
-      for (int t = c; t < w; ++t) std::swap(A[c * w + t], A[p * w + t]);
+      for (int t = 0; t < w; ++t) std::swap(A[c * w + t], A[p * w + t]);
     const double inv = 1.0 / A[c * w + c];
+    A[c * w + c] = inv;
     for (int t = c + 1; t < w; ++t) A[c * w + t] *= inv;
     for (int r = c + 1; r < nl; ++r) {
       const double f = A[r * w + c];
@@ -243,11 +259,11 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
         S_[i] = Minv;
         s_[i].setZero();
         break;
-      case 1: eliminate_link<3>(J, rhs, i, nullptr); break;
-      case 2: eliminate_link<6>(J, rhs, i, nullptr); break;
-      case 3: eliminate_link<9>(J, rhs, i, nullptr); break;
-      case 4: eliminate_link<12>(J, rhs, i, nullptr); break;
-      default: eliminate_link<0>(J, rhs, i, aug_.data()); break;
+      case 1: eliminate_link<3>(J, rhs, i); break;
+      case 2: eliminate_link<6>(J, rhs, i); break;
+      case 3: eliminate_link<9>(J, rhs, i); break;
+      case 4: eliminate_link<12>(J, rhs, i); break;
+      default: eliminate_link<0>(J, rhs, i); break;
     }
   }
 
@@ -267,11 +283,79 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
       b.noalias() -= L * y_[j - 1];
     }
     const Mat4 inv = D.inverse();
+    D_inv_[j] = inv;
+    if (j > 0) L_[j] = JointSide::rear(joints_->W_J[j - 1]).right_times(WaS);
     if (j + 1 < nj) X_[j].noalias() = inv * JointSide::front(joints_->W_J[j + 1]).right_times(WbS);
     y_[j].noalias() = inv * b;
   }
   for (int j = nj - 2; j >= 0; --j) y_[j].noalias() -= X_[j] * y_[j + 1];
+  factored_ = true;
+  return contact_steps(d, dgamma);
+}
 
+// K_i^-1 rhs_i for link i with the LU that eliminate_link<NL> left, into R_'s last column,
+// and s_i = Y R_(:,6). Fixed sizes (NL > 0) let the short loops unroll.
+template <int NL>
+void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
+  const int k0 = link_start_[i];
+  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
+  const int nl = 3 * k, w = nl + 7;
+  const double* __restrict A = lu_.data() + lu_off_[i];
+  const int* piv = piv_.data() + 3 * k0;
+  const int* ks = link_contacts_.data() + k0;
+  double x[NL > 0 ? NL : 1];
+  double* __restrict b = NL > 0 ? x : rhs_local_.data();
+  for (int a = 0; a < k; ++a) {
+    const ContactRows& r = rows_[ks[a]];
+    for (int j = 0; j < 3; ++j) b[3 * a + j] = j < r.nrows ? rhs(r.row + j) : 0.0;
+  }
+  for (int c = 0; c < nl; ++c) {
+    std::swap(b[c], b[piv[c]]);
+    const double bc = b[c] * A[c * w + c];
+    b[c] = bc;
+    for (int r = c + 1; r < nl; ++r) b[r] -= A[r * w + c] * bc;
+  }
+  for (int c = nl - 1; c >= 0; --c) {
+    const double bc = b[c];
+    for (int r = 0; r < c; ++r) b[r] -= A[r * w + c] * bc;
+  }
+  Vec6 sv = Vec6::Zero();
+  for (int a = 0; a < k; ++a) {
+    const Eigen::Map<const Eigen::Vector3d> z(b + 3 * a);
+    R_[ks[a]].col(6) = z;
+    sv.noalias() += Y3_[ks[a]] * z;
+  }
+  s_[i] = sv;
+}
+
+bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                                   Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+  if (!factored_) return false;
+  const int nj = joints_->nj;
+  // 1. K_i^-1 rhs_i with the stored LU of each link, and s_i.
+  for (int i = 0; i < n_; ++i) {
+    switch (link_start_[i + 1] - link_start_[i]) {
+      case 0: break;
+      case 1: solve_link<3>(rhs, i); break;
+      case 2: solve_link<6>(rhs, i); break;
+      case 3: solve_link<9>(rhs, i); break;
+      case 4: solve_link<12>(rhs, i); break;
+      default: solve_link<0>(rhs, i); break;
+    }
+  }
+  // 2. The joint impulses with the stored block Thomas factors.
+  for (int j = 0; j < nj; ++j) {
+    Eigen::Vector4d b = -(JointSide::front(joints_->W_J[j]).tr_times(s_[j]) +
+                          JointSide::rear(joints_->W_J[j]).tr_times(s_[j + 1]));
+    if (j > 0) b.noalias() -= L_[j] * y_[j - 1];
+    y_[j].noalias() = D_inv_[j] * b;
+  }
+  for (int j = nj - 2; j >= 0; --j) y_[j].noalias() -= X_[j] * y_[j + 1];
+  return contact_steps(d, dgamma);
+}
+
+bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+  const int nj = joints_->nj;
   // 3. The contact steps, link by link, and dgamma = W_i^T du_i with du_i = M^-1 (f_i + W_i d_i).
   for (int i = 0; i < n_; ++i) {
     if (link_start_[i + 1] == link_start_[i]) continue;

@@ -42,6 +42,10 @@ class ChainDelassus final : public DelassusOperator {
              Eigen::Ref<Eigen::VectorXd> gamma) override;
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                     Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override;
+  /// A new right-hand side on the last factored Newton matrix: the per-link LU solves and the
+  /// block Thomas sweeps only, about a sixth of solve_newton.
+  bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
+                      Eigen::Ref<Eigen::VectorXd> dgamma) override;
   double diagonal_scale() const override { return diag_scale_; }
   Eigen::Ref<const Eigen::MatrixXd> dense_G() override;
   Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_.head(m_); }
@@ -55,8 +59,11 @@ class ChainDelassus final : public DelassusOperator {
   using Mat37 = Eigen::Matrix<double, 3, 7>;
   void grow(int n_contacts, int m_rows, int local_blocks);
   template <int NL>
-  void eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs, int i,
-                      double* buf);
+  void eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
+  template <int NL>
+  void solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
+  // Step 3 of a Newton solve: the contact steps d and dgamma = G d from the joint impulses.
+  bool contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma);
   // v_ = M_J^-1 W Lambda.
   void mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda);
 
@@ -78,8 +85,13 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<Eigen::Matrix3d> G_loc_;  // the local Delassus matrices, k_i x k_i blocks, row-major
 
   // Newton scratch
-  static constexpr int kMaxFixedContacts = 4;  // per link, eliminated on the stack
-  std::vector<double> aug_;  // a link's augmented local system when it has more
+  static constexpr int kMaxLocalContacts = 4;  // per link, with fixed-size loops
+  std::vector<double> lu_;        // per link: the LU of its augmented system, nl x (nl + 7)
+  std::vector<int> lu_off_;       // where link i's starts in lu_
+  std::vector<int> piv_;          // row swaps, 3 per contact (in link order)
+  std::vector<double> rhs_local_;  // a link's right-hand side when it has more contacts
+  std::vector<Eigen::Matrix4d> D_inv_, L_;  // block Thomas: D'_j^-1 and L_j
+  bool factored_ = false;         // a Newton matrix of this problem is factored
   std::vector<Mat37> R_;            // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
   std::vector<Mat6> S_;             // u_i = S_i f_i + s_i
   std::vector<Vec6> s_;

@@ -30,7 +30,19 @@ bool DenseDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
     J_.middleRows(b.row, nr).noalias() = J.D_b[k].topLeftCorner(nr, nr) * G_.middleRows(b.row, nr);
     J_.block(b.row, b.row, nr, nr) += J.D_a[k].topLeftCorner(nr, nr);
   }
+  factored_ = false;
   if (!lu_factor(J_.data(), m, m, piv_.data())) return false;
+  factored_ = true;
+  d = rhs;
+  lu_solve(J_.data(), m, m, piv_.data(), d.data());
+  dgamma.noalias() = G_ * d;
+  return d.allFinite();
+}
+
+bool DenseDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                                   Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+  if (!factored_) return false;
+  const int m = rows();
   d = rhs;
   lu_solve(J_.data(), m, m, piv_.data(), d.data());
   dgamma.noalias() = G_ * d;

@@ -37,6 +37,12 @@ class DelassusOperator {
   /// Lambda, so a line search needs no further products). Returns false when singular.
   virtual bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                             Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) = 0;
+  /// Solves the last solve_newton's matrix for a new right-hand side (a chord step of the
+  /// Newton method). Returns false when there is no such factor (nothing solved).
+  virtual bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& /*rhs*/,
+                              Eigen::Ref<Eigen::VectorXd> /*d*/, Eigen::Ref<Eigen::VectorXd> /*dgamma*/) {
+    return false;
+  }
   /// A scale of G's diagonal (for the solver's proximal regularisation) [m/(N s)].
   virtual double diagonal_scale() const = 0;
   /// G and c densely (G may be built on the first call after a change of problem).
@@ -55,6 +61,8 @@ class DenseDelassus final : public DelassusOperator {
              Eigen::Ref<Eigen::VectorXd> gamma) override;
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                     Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override;
+  bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
+                      Eigen::Ref<Eigen::VectorXd> dgamma) override;
   double diagonal_scale() const override;
   Eigen::Ref<const Eigen::MatrixXd> dense_G() override { return G_; }
   Eigen::Ref<const Eigen::VectorXd> offset() const override { return c_; }
@@ -64,6 +72,7 @@ class DenseDelassus final : public DelassusOperator {
   Eigen::Ref<const Eigen::VectorXd> c_;
   Eigen::MatrixXd J_;
   std::vector<int> piv_;
+  bool factored_ = false;
 };
 
 }  // namespace snake

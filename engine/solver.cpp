@@ -21,7 +21,26 @@ void ProxSolver::reserve(int m) {
   Pt_.resize(capacity_);
   D_a_.resize(capacity_);
   D_b_.resize(capacity_);
+  mode_.resize(capacity_);
 }
+
+namespace {
+
+// The branch of (60) that contact k is on: bit 0 the normal law's (Lambda_N - r_N gamma_N > 0:
+// compressive), bits 1-2 the friction law's (0 none, 1 stick, 2 slip). The Newton matrix is
+// constant on a branch for the normal law and for stick.
+unsigned char contact_mode(const ContactRows& k, const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+                           const Eigen::Ref<const Eigen::VectorXd>& gamma) {
+  const int a = k.row;
+  unsigned char mode = Lambda(a) - k.r_N * gamma(a) > 0.0 ? 1 : 0;
+  if (k.nrows != 3) return mode;
+  const double rho = k.mu * Lambda(a);
+  if (rho <= 0.0) return mode;
+  const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
+  return mode | (y.norm() <= rho ? 2 : 4);
+}
+
+}  // namespace
 
 double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                             const Eigen::Ref<const Eigen::VectorXd>& gamma,
@@ -64,6 +83,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
   bool exact = true;  // gamma from op.gamma, not from the affine updates of the line search
+  bool chord_ok = false;  // a chord step may be tried next
   for (int it = 0; it <= max_iter; ++it) {
     if (r <= opt.tolerance) {
       if (exact) {
@@ -81,9 +101,36 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       }
     }
     if (it == max_iter) break;
+    // A chord step: the factored Newton matrix again, when the last full step converged fast
+    // and no contact has changed mode since (the matrices then differ only through the slip
+    // directions, by about that step). Taken only if it reduces the residual tenfold.
+    if (chord_ok) {
+      chord_ok = false;
+      bool same = true;
+      for (int b = 0; b < n_blocks && same; ++b)
+        same = contact_mode(blocks[b], Lambda, gamma) == mode_[b];
+      Pt = -Phi;
+      if (same && op.resolve_newton(Pt, d, dg)) {
+        Lt = Lambda + d;
+        gt = gamma + dg;
+        const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
+        if (rt <= 0.1 * r) {
+          Lambda = Lt;
+          gamma = gt;
+          Phi = Pt;
+          merit = Pt.squaredNorm();
+          r = rt;
+          exact = false;
+          chord_ok = true;
+          ++res.iterations;
+          continue;
+        }
+      }
+    }
     // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact.
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
+      mode_[b] = contact_mode(k, Lambda, gamma);
       const int a = k.row;
       Eigen::Matrix3d& Da = D_a_[b];
       Eigen::Matrix3d& Db = D_b_[b];
@@ -127,6 +174,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
       const double mt = Pt.squaredNorm();
       if (mt <= (1.0 - 1e-4 * alpha) * merit || rt <= opt.tolerance) {
+        chord_ok = ls == 0 && rt <= 1e-3 * r;  // a full step, converging quadratically
         Lambda = Lt;
         gamma = gt;
         Phi = Pt;

@@ -6,7 +6,8 @@
 // Solved by a semismooth Newton method on these equations (the family of Alart and Curnier's
 // modified Newton method [18]), with a tiny proximal regularisation of G in the Jacobian
 // (the problem is degenerate: a flat snake has more contacts than vertical freedoms, so G is
-// singular), an Armijo line search on |Phi|^2, and projected block Gauss-Seidel with per-contact
+// singular), an Armijo line search on |Phi|^2, chord steps (the factored Newton matrix again)
+// once no contact changes mode and a full step converged, and projected block Gauss-Seidel with per-contact
 // r = 1/G_kk as the fallback when Newton stalls.
 // The solver sees G only through a DelassusOperator (engine/delassus.hpp): the Newton matrix
 // J = D_a + D_b G is passed as its block-diagonal factors, and the operator solves with it.
@@ -57,6 +58,7 @@ class ProxSolver {
   int capacity_ = 0;
   Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
+  std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
 };
 
 }  // namespace snake
