@@ -28,7 +28,9 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   D_inv_.resize(nj);
   L_.resize(nj);
   lu_off_.resize(n_ + 1);
-  lu_.resize(12 * 19 * n_);  // up to 4 contacts on every link without growing
+  lm_off_.resize(n_ + 1);
+  lu_.resize(12 * (padded(12) + 8) * n_);  // up to 4 contacts on every link without growing
+  lm_.resize(12 * 12 * n_);
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
@@ -84,13 +86,16 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   }
   grow(nc_, m_, blocks);
   factored_ = false;
-  int lu_size = 0;
+  int lu_size = 0, lm_size = 0;
   for (int i = 0; i < n_; ++i) {
     const int nl = 3 * (link_start_[i + 1] - link_start_[i]);
     lu_off_[i] = lu_size;
-    lu_size += nl * (nl + 7);
+    lm_off_[i] = lm_size;
+    lu_size += nl * (padded(nl) + 8);
+    lm_size += nl * nl;
   }
   if (lu_size > static_cast<int>(lu_.size())) lu_.resize(lu_size);
+  if (lm_size > static_cast<int>(lm_.size())) lm_.resize(lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {
@@ -160,19 +165,25 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
 }
 
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
-// the augmented system [K | D_b Y^T | rhs] (nl x (nl + 7), row-major) is reduced by Gaussian
-// elimination with partial pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact,
-// then S = M^-1 - Y R_(:,0:6) and s = Y R_(:,6). NL = nl at compile time (0: from k). The LU
-// factors (multipliers below the diagonal, inverse pivots on it, the scaled U above) and the
-// row swaps stay in lu_ and piv_ for resolve_newton.
+// the augmented system [K | D_b Y^T | rhs] is reduced by Gaussian elimination with partial
+// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact, then S = M^-1 - Y R_(:,0:6)
+// and s = Y R_(:,6). NL = nl at compile time (0: from k). Each row of A holds K in columns
+// [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on, so a
+// row operation is a few whole SIMD vectors (its entries left of the pivot are exact zeros).
+// The multipliers and inverse pivots (lm_), the scaled U (in A) and the row swaps (piv_) stay
+// for resolve_newton.
 template <int NL>
 void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                    int i) {
+  constexpr int WF = NL > 0 ? padded(NL) + 8 : Eigen::Dynamic;
+  using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
+  using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
   const int k0 = link_start_[i];
   const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
   const int nl = 3 * k;
-  const int w = nl + 7;  // row length
+  const int P = padded(nl), w = P + 8;  // row length
   double* A = lu_.data() + lu_off_[i];
+  double* Lm = lm_.data() + lm_off_[i];  // nl x nl: multipliers below, inverse pivots on the diagonal
   int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   const Mat3* Gi = G_loc_.data() + G_off_[i];
@@ -194,51 +205,56 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
         for (int t = 0; t < 3; ++t) row[3 * c + t] = d0 * G(0, t) + d1 * G(1, t) + d2 * G(2, t);
       }
       for (int t = 0; t < 3; ++t) row[3 * a + t] += Da(r, t);
-      for (int q = 0; q < 6; ++q) row[nl + q] = d0 * Y(q, 0) + d1 * Y(q, 1) + d2 * Y(q, 2);
-      row[nl + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
+      for (int t = nl; t < P; ++t) row[t] = 0.0;
+      for (int q = 0; q < 6; ++q) row[P + q] = d0 * Y(q, 0) + d1 * Y(q, 1) + d2 * Y(q, 2);
+      row[P + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
+      row[P + 7] = 0.0;
     }
   }
-  // Forward elimination with partial pivoting (rows swapped in place).
+  // Forward elimination with partial pivoting (whole rows swapped, LAPACK style).
   for (int c = 0; c < nl; ++c) {
     int p = c;
     double best = std::abs(A[c * w + c]);
-    for (int r = c + 1; r < nl; ++r)
-      if (std::abs(A[r * w + c]) > best) {
-        best = std::abs(A[r * w + c]);
-        p = r;
-      }
+    for (int r = c + 1; r < nl; ++r) {
+      const double v = std::abs(A[r * w + c]);
+      p = v > best ? r : p;
+      best = v > best ? v : best;
+    }
     piv[c] = p;
-    if (p != c)
-      for (int t = 0; t < w; ++t) std::swap(A[c * w + t], A[p * w + t]);
+    if (p != c) {
+      Row(A + c * w, w).swap(Row(A + p * w, w));
+      for (int t = 0; t < c; ++t) std::swap(Lm[c * nl + t], Lm[p * nl + t]);
+    }
     const double inv = 1.0 / A[c * w + c];
-    A[c * w + c] = inv;
-    for (int t = c + 1; t < w; ++t) A[c * w + t] *= inv;
+    Lm[c * nl + c] = inv;
+    Row rc(A + c * w, w);
+    rc *= inv;
+    A[c * w + c] = 1.0;
     for (int r = c + 1; r < nl; ++r) {
       const double f = A[r * w + c];
+      Lm[r * nl + c] = f;
       if (f == 0.0) continue;
-      for (int t = c + 1; t < w; ++t) A[r * w + t] -= f * A[c * w + t];
+      Row(A + r * w, w).noalias() -= f * rc;
+      A[r * w + c] = 0.0;
     }
   }
-  // Back substitution on the 7 right-hand columns (the pivot rows are scaled to 1).
-  for (int c = nl - 1; c >= 0; --c)
+  // Back substitution on the right-hand columns (the pivot rows are scaled to 1).
+  for (int c = nl - 1; c >= 0; --c) {
+    const Rhs xc(A + c * w + P);
     for (int r = 0; r < c; ++r) {
       const double f = A[r * w + c];
-      for (int t = nl; t < w; ++t) A[r * w + t] -= f * A[c * w + t];
+      if (f != 0.0) Rhs(A + r * w + P).noalias() -= f * xc;
     }
+  }
   // R per contact; S = M^-1 - Y R_(:,0:6), s = Y R_(:,6).
   Mat6 S = Minv_.asDiagonal();
   Vec6 sv = Vec6::Zero();
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     Mat37& R = R_[kc];
-    const Mat63& Y = Y3_[kc];
-    for (int r = 0; r < 3; ++r) {
-      const double* x = A + (3 * a + r) * w + nl;
-      for (int q = 0; q < 7; ++q) R(r, q) = x[q];
-      for (int q = 0; q < 6; ++q)
-        for (int p = 0; p < 6; ++p) S(p, q) -= Y(p, r) * x[q];
-      for (int p = 0; p < 6; ++p) sv[p] += Y(p, r) * x[6];
-    }
+    for (int r = 0; r < 3; ++r) R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
+    S.noalias() -= Y3_[kc] * R.leftCols<6>();
+    sv.noalias() += Y3_[kc] * R.col(6);
   }
   S_[i] = S;
   s_[i] = sv;
@@ -299,8 +315,9 @@ template <int NL>
 void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
   const int k0 = link_start_[i];
   const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
-  const int nl = 3 * k, w = nl + 7;
+  const int nl = 3 * k, w = padded(nl) + 8;
   const double* __restrict A = lu_.data() + lu_off_[i];
+  const double* __restrict Lm = lm_.data() + lm_off_[i];
   const int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   double x[NL > 0 ? NL : 1];
@@ -311,9 +328,9 @@ void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int
   }
   for (int c = 0; c < nl; ++c) {
     std::swap(b[c], b[piv[c]]);
-    const double bc = b[c] * A[c * w + c];
+    const double bc = b[c] * Lm[c * nl + c];
     b[c] = bc;
-    for (int r = c + 1; r < nl; ++r) b[r] -= A[r * w + c] * bc;
+    for (int r = c + 1; r < nl; ++r) b[r] -= Lm[r * nl + c] * bc;
   }
   for (int c = nl - 1; c >= 0; --c) {
     const double bc = b[c];

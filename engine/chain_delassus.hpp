@@ -86,8 +86,10 @@ class ChainDelassus final : public DelassusOperator {
 
   // Newton scratch
   static constexpr int kMaxLocalContacts = 4;  // per link, with fixed-size loops
-  std::vector<double> lu_;        // per link: the LU of its augmented system, nl x (nl + 7)
-  std::vector<int> lu_off_;       // where link i's starts in lu_
+  static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
+  std::vector<double> lu_;        // per link: its augmented system, nl x (padded(nl) + 8)
+  std::vector<double> lm_;        // per link: the multipliers and inverse pivots, nl x nl
+  std::vector<int> lu_off_, lm_off_;  // where link i's start in lu_ and lm_
   std::vector<int> piv_;          // row swaps, 3 per contact (in link order)
   std::vector<double> rhs_local_;  // a link's right-hand side when it has more contacts
   std::vector<Eigen::Matrix4d> D_inv_, L_;  // block Thomas: D'_j^-1 and L_j
