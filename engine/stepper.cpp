@@ -134,7 +134,14 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
 
   clock.lap(Stage::Smooth);
 
-  // 3. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49)
+  // 3. joints, and the joint-consistent free velocity u_free,J (which the predictive
+  // activation below uses: the joints pass a push on one link to its neighbours)
+  ws.joints.factor(model, ws.P_M.data());
+  ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
+
+  clock.lap(Stage::Joints);
+
+  // 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49)
   ws.active.clear();
   ws.active_id.clear();
   // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
@@ -194,13 +201,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
 
   clock.lap(Stage::Detection);
 
-  // 4. joints
-  ws.joints.factor(model, ws.P_M.data());
-
-  clock.lap(Stage::Joints);
-
   // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
-  ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
   SolveResult sr;
   std::size_t solved = 0;  // contacts whose Lambda comes from the previous round
   for (int round = 0;; ++round) {
