@@ -13,18 +13,17 @@ void JointSystem::resize(const Model& model) {
   nj = std::max(model.n - 1, 0);
   Minv = inverse_mass_diagonal(model);
   W_J.resize(nj);
-  A_up.resize(nj);
+  A_lo.resize(nj);
   D_inv.resize(nj);
   U.resize(nj);
 }
 
 namespace {
 
-// B_a^T Theta^-1 B_b for the rotational rows of two joint sides.
-Mat4 rot_product(const Eigen::Matrix<double, 3, 4>& Ba, const Vec3& Theta_inv,
-                 const Eigen::Matrix<double, 3, 4>& Bb) {
-  return Ba.transpose() * Theta_inv.asDiagonal() * Bb;
-}
+using Mat43 = Eigen::Matrix<double, 4, 3>;
+
+// B^T of a joint side's rotational rows (rows 3-5 or 9-11 of W_J), with contiguous columns.
+Mat43 side_T(const Mat12x4& W, int row) { return W.block<3, 4>(row, 0).transpose(); }
 
 }  // namespace
 
@@ -33,20 +32,27 @@ Mat4 rot_product(const Eigen::Matrix<double, 3, 4>& Ba, const Vec3& Theta_inv,
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
 void JointSystem::factor(const Model& model, const LinkPose* P) {
   for (int i = 0; i < nj; ++i) W_J[i] = joint_force_directions(model, P[i], P[i + 1]);
+  if (nj == 0) return;
   const double m_inv = Minv(0);
   const Vec3 Theta_inv = Minv.tail<3>();
+  // B_a^T Theta^-1 B_b = (Ba^T Theta^-1) (Bb^T)^T: 4x3 times 3x4, column by column.
+  Mat43 BaT = side_T(W_J[0], 3);
   for (int i = 0; i < nj; ++i) {
-    const auto Ba = W_J[i].block<3, 4>(3, 0);
-    const auto Bb = W_J[i].block<3, 4>(9, 0);
-    Mat4 D = rot_product(Ba, Theta_inv, Ba) + rot_product(Bb, Theta_inv, Bb);
+    const Mat43 BbT = side_T(W_J[i], 9);
+    const Mat43 BbTs = BbT * Theta_inv.asDiagonal();
+    Mat4 D;
+    D.noalias() = (BaT * Theta_inv.asDiagonal()) * BaT.transpose();
+    D.noalias() += BbTs * BbT.transpose();
     D.topLeftCorner<3, 3>().diagonal().array() += 2.0 * m_inv;
-    if (i > 0) D.noalias() -= A_up[i - 1].transpose() * U[i - 1];
+    if (i > 0) D.noalias() -= A_lo[i - 1] * U[i - 1];
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
     D_inv[i] = D.inverse();
     if (i + 1 < nj) {
-      Mat4 A_next = rot_product(Bb, Theta_inv, W_J[i + 1].block<3, 4>(3, 0));
+      BaT = side_T(W_J[i + 1], 3);
+      Mat4 A_next;
+      A_next.noalias() = BbTs * BaT.transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv;
-      A_up[i] = A_next;
+      A_lo[i] = A_next.transpose();
       U[i].noalias() = D_inv[i] * A_next;
     }
   }
@@ -71,11 +77,11 @@ void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
     b.segment<4>(4 * i).noalias() -= U[i - 1].transpose() * b.segment<4>(4 * (i - 1));
 }
 
-// Block Thomas: y_i = D_i^-1 (b_i - A_(i-1,i)^T y_(i-1)), then x_i = y_i - U_i x_(i+1).
+// Block Thomas: y_i = D_i^-1 (b_i - A_(i,i-1) y_(i-1)), then x_i = y_i - U_i x_(i+1).
 void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
   for (int i = 0; i < nj; ++i) {
     Eigen::Vector4d r = b.segment<4>(4 * i);
-    if (i > 0) r.noalias() -= A_up[i - 1].transpose() * b.segment<4>(4 * (i - 1));
+    if (i > 0) r.noalias() -= A_lo[i - 1] * b.segment<4>(4 * (i - 1));
     b.segment<4>(4 * i).noalias() = D_inv[i] * r;
   }
   for (int i = nj - 2; i >= 0; --i)

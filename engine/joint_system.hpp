@@ -71,8 +71,8 @@ struct JointSystem {
   Vec6 Minv = Vec6::Zero();              // diagonal of M_i^-1 (47)
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
   // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = U_i^T:
-  std::vector<Eigen::Matrix4d> A_up;     // A_(i,i+1), the super-diagonal blocks of A
-  std::vector<Eigen::Matrix4d> D_inv;    // D_i^-1, D_i = A_ii - A_(i-1,i)^T D_(i-1)^-1 A_(i-1,i)
+  std::vector<Eigen::Matrix4d> A_lo;     // A_(i+1,i), the sub-diagonal blocks of A
+  std::vector<Eigen::Matrix4d> D_inv;    // D_i^-1, D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i)
   std::vector<Eigen::Matrix4d> U;        // D_i^-1 A_(i,i+1)
 
   /// Sizes the blocks for a model (outside the time step).
