@@ -287,21 +287,20 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   //    tridiagonal, D_j = Wa_j^T S_j Wa_j + Wb_j^T S_j+1 Wb_j, L_j = Wa_j^T S_j Wb_j-1,
   //    U_j = Wb_j^T S_j+1 Wa_j+1, b_j = -(Wa_j^T s_j + Wb_j^T s_j+1). Block Thomas.
   for (int j = 0; j < nj; ++j) {
-    const JointSide Wa = JointSide::front(joints_->W_J[j]);
-    const JointSide Wb = JointSide::rear(joints_->W_J[j]);
+    const JointSide Wa = joints_->front(j);
+    const JointSide Wb = joints_->rear(j);
     const Eigen::Matrix<double, 4, 6> WaS = Wa.tr_times(S_[j]);
     const Eigen::Matrix<double, 4, 6> WbS = Wb.tr_times(S_[j + 1]);
     Mat4 D = Wa.right_times(WaS) + Wb.right_times(WbS);
     Eigen::Vector4d b = -(Wa.tr_times(s_[j]) + Wb.tr_times(s_[j + 1]));
     if (j > 0) {
-      const Mat4 L = JointSide::rear(joints_->W_J[j - 1]).right_times(WaS);
-      D.noalias() -= L * X_[j - 1];
-      b.noalias() -= L * y_[j - 1];
+      L_[j] = joints_->rear(j - 1).right_times(WaS);
+      D.noalias() -= L_[j] * X_[j - 1];
+      b.noalias() -= L_[j] * y_[j - 1];
     }
     const Mat4 inv = D.inverse();
     D_inv_[j] = inv;
-    if (j > 0) L_[j] = JointSide::rear(joints_->W_J[j - 1]).right_times(WaS);
-    if (j + 1 < nj) X_[j].noalias() = inv * JointSide::front(joints_->W_J[j + 1]).right_times(WbS);
+    if (j + 1 < nj) X_[j].noalias() = inv * joints_->front(j + 1).right_times(WbS);
     y_[j].noalias() = inv * b;
   }
   for (int j = nj - 2; j >= 0; --j) y_[j].noalias() -= X_[j] * y_[j + 1];
@@ -362,8 +361,8 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   }
   // 2. The joint impulses with the stored block Thomas factors.
   for (int j = 0; j < nj; ++j) {
-    Eigen::Vector4d b = -(JointSide::front(joints_->W_J[j]).tr_times(s_[j]) +
-                          JointSide::rear(joints_->W_J[j]).tr_times(s_[j + 1]));
+    Eigen::Vector4d b = -(joints_->front(j).tr_times(s_[j]) +
+                          joints_->rear(j).tr_times(s_[j + 1]));
     if (j > 0) b.noalias() -= L_[j] * y_[j - 1];
     y_[j].noalias() = D_inv_[j] * b;
   }
@@ -377,8 +376,8 @@ bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eige
   for (int i = 0; i < n_; ++i) {
     if (link_start_[i + 1] == link_start_[i]) continue;
     Vec6 f = Vec6::Zero();
-    if (i > 0) f += JointSide::rear(joints_->W_J[i - 1]).times(y_[i - 1]);
-    if (i < nj) f += JointSide::front(joints_->W_J[i]).times(y_[i]);
+    if (i > 0) f += joints_->rear(i - 1).times(y_[i - 1]);
+    if (i < nj) f += joints_->front(i).times(y_[i]);
     Vec6 du = Minv_.cwiseProduct(f);
     for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
       const int k = link_contacts_[a];

@@ -14,13 +14,13 @@ void JointSystem::resize(const Model& model) {
   Minv = inverse_mass_diagonal(model);
   W_J.resize(nj);
   A_lo.resize(nj);
+  BT_front.resize(nj);
+  BT_rear.resize(nj);
   D_inv.resize(nj);
   U.resize(nj);
 }
 
 namespace {
-
-using Mat43 = Eigen::Matrix<double, 4, 3>;
 
 // B^T of a joint side's rotational rows (rows 3-5 or 9-11 of W_J), with contiguous columns.
 Mat43 side_T(const Mat12x4& W, int row) { return W.block<3, 4>(row, 0).transpose(); }
@@ -31,14 +31,18 @@ Mat43 side_T(const Mat12x4& W, int row) { return W.block<3, 4>(row, 0).transpose
 // translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
 void JointSystem::factor(const Model& model, const LinkPose* P) {
-  for (int i = 0; i < nj; ++i) W_J[i] = joint_force_directions(model, P[i], P[i + 1]);
+  for (int i = 0; i < nj; ++i) {
+    W_J[i] = joint_force_directions(model, P[i], P[i + 1]);
+    BT_front[i] = side_T(W_J[i], 3);
+    BT_rear[i] = side_T(W_J[i], 9);
+  }
   if (nj == 0) return;
   const double m_inv = Minv(0);
   const Vec3 Theta_inv = Minv.tail<3>();
   // B_a^T Theta^-1 B_b = (Ba^T Theta^-1) (Bb^T)^T: 4x3 times 3x4, column by column.
-  Mat43 BaT = side_T(W_J[0], 3);
   for (int i = 0; i < nj; ++i) {
-    const Mat43 BbT = side_T(W_J[i], 9);
+    const Mat43& BaT = BT_front[i];
+    const Mat43& BbT = BT_rear[i];
     const Mat43 BbTs = BbT * Theta_inv.asDiagonal();
     Mat4 D;
     D.noalias() = (BaT * Theta_inv.asDiagonal()) * BaT.transpose();
@@ -48,9 +52,8 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
     D_inv[i] = D.inverse();
     if (i + 1 < nj) {
-      BaT = side_T(W_J[i + 1], 3);
       Mat4 A_next;
-      A_next.noalias() = BbTs * BaT.transpose();  // A_(i,i+1)
+      A_next.noalias() = BbTs * BT_front[i + 1].transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv;
       A_lo[i] = A_next.transpose();
       U[i].noalias() = D_inv[i] * A_next;
@@ -60,15 +63,15 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
 
 void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const {
   for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) = JointSide::front(W_J[i]).tr_times(v.data() + 6 * i) +
-                          JointSide::rear(W_J[i]).tr_times(v.data() + 6 * (i + 1));
+    b.segment<4>(4 * i) = front(i).tr_times(v.data() + 6 * i) +
+                          rear(i).tr_times(v.data() + 6 * (i + 1));
 }
 
 void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const {
   for (int i = 0; i < nj; ++i) {
     const Eigen::Vector4d xi = x.segment<4>(4 * i);
-    v.segment<6>(6 * i) += Minv.cwiseProduct(JointSide::front(W_J[i]).times(xi));
-    v.segment<6>(6 * (i + 1)) += Minv.cwiseProduct(JointSide::rear(W_J[i]).times(xi));
+    v.segment<6>(6 * i) += Minv.cwiseProduct(front(i).times(xi));
+    v.segment<6>(6 * (i + 1)) += Minv.cwiseProduct(rear(i).times(xi));
   }
 }
 

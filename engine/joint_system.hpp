@@ -16,25 +16,25 @@
 
 namespace snake {
 
+using Mat43 = Eigen::Matrix<double, 4, 3>;
+
 /// The structure of one side of a joint's W_J (eq. 40, 42): its translational rows are
 /// +-[I3 0] (+ for the link in front of the joint, rows 0-2, - for the one behind, rows 6-8),
-/// its rotational rows B (3x4) are dense. These helpers use it to halve the products. They
-/// are written out in scalars: Eigen's 3-row blocks inside 4-vectors compile to partial
-/// stores read back whole, which stall on store forwarding in these latency-bound chains.
+/// its rotational rows B (3x4) are dense. These helpers use it to halve the products, on
+/// B^T (4x3, contiguous columns: the products are whole 4-vectors) and on whole columns
+/// (partial stores read back whole stall on store forwarding in these latency-bound chains).
 struct JointSide {
   double sign;      // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
-  const double* W;  // W_J (12x4, column-major); B(k, c) = W[12 c + 3 + k] (front) or + 9 (rear)
+  const double* W;  // W_J (12x4, column-major); B(k, c) = W[12 c + k]
+  const Mat43* BT;  // B^T
 
-  static JointSide front(const Mat12x4& J) { return {1.0, J.data() + 3}; }
-  static JointSide rear(const Mat12x4& J) { return {-1.0, J.data() + 9}; }
   double B(int k, int c) const { return W[12 * c + k]; }
 
   /// W^T v for a link velocity v (6).
   Eigen::Vector4d tr_times(const Vec6& v) const { return tr_times(v.data()); }
   Eigen::Vector4d tr_times(const double* v) const {
-    Eigen::Vector4d r;
-    for (int c = 0; c < 4; ++c) r[c] = B(0, c) * v[3] + B(1, c) * v[4] + B(2, c) * v[5];
-    for (int c = 0; c < 3; ++c) r[c] += sign * v[c];
+    Eigen::Vector4d r(sign * v[0], sign * v[1], sign * v[2], 0.0);
+    r.noalias() += *BT * Eigen::Map<const Eigen::Vector3d>(v + 3);
     return r;
   }
   /// W x (6) for a joint impulse x (4).
@@ -47,21 +47,17 @@ struct JointSide {
   }
   /// W^T S (4x6) for a 6x6 S.
   Eigen::Matrix<double, 4, 6> tr_times(const Eigen::Matrix<double, 6, 6>& S) const {
-    Eigen::Matrix<double, 4, 6> r;
-    for (int j = 0; j < 6; ++j) {
-      const double* s = S.data() + 6 * j;
-      for (int c = 0; c < 4; ++c) r(c, j) = B(0, c) * s[3] + B(1, c) * s[4] + B(2, c) * s[5];
-      for (int c = 0; c < 3; ++c) r(c, j) += sign * s[c];
-    }
+    Eigen::Matrix<double, 4, 6> r = sign * S.topRows<4>();
+    r.row(3).setZero();
+    r.noalias() += *BT * S.bottomRows<3>();
     return r;
   }
   /// X W (4x4) for a 4x6 X.
   Eigen::Matrix4d right_times(const Eigen::Matrix<double, 4, 6>& X) const {
     Eigen::Matrix4d r;
-    for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 4; ++i)
-        r(i, c) = X(i, 3) * B(0, c) + X(i, 4) * B(1, c) + X(i, 5) * B(2, c) +
-                  (c < 3 ? sign * X(i, c) : 0.0);
+    r.leftCols<3>() = sign * X.leftCols<3>();
+    r.col(3).setZero();
+    r.noalias() += X.rightCols<3>() * BT->transpose();
     return r;
   }
 };
@@ -70,10 +66,14 @@ struct JointSystem {
   int nj = 0;                            // number of joints n - 1
   Vec6 Minv = Vec6::Zero();              // diagonal of M_i^-1 (47)
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
+  std::vector<Mat43> BT_front, BT_rear;  // B^T of each joint's two sides (rows 3-5, 9-11)
   // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = U_i^T:
   std::vector<Eigen::Matrix4d> A_lo;     // A_(i+1,i), the sub-diagonal blocks of A
   std::vector<Eigen::Matrix4d> D_inv;    // D_i^-1, D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i)
   std::vector<Eigen::Matrix4d> U;        // D_i^-1 A_(i,i+1)
+
+  JointSide front(int j) const { return {1.0, W_J[j].data() + 3, &BT_front[j]}; }
+  JointSide rear(int j) const { return {-1.0, W_J[j].data() + 9, &BT_rear[j]}; }
 
   /// Sizes the blocks for a model (outside the time step).
   void resize(const Model& model);
