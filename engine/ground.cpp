@@ -12,20 +12,24 @@ ContactPoint ground_contact(const Model& model, FrictionPoint fp, const LinkPose
   ContactPoint c;
   c.link = link;
   c.target = front ? kGroundFront : kGroundRear;
-  const Vec3 r_GS_B(0.0, 0.0, front ? model.L_GS : -model.L_GS);  // r_GiSQi in B_i
+  const double s = front ? model.L_GS : -model.L_GS;  // r_GiSQi = s e_z in B_i
   c.g = ground_gap(model, P, front);
   c.mu = model.mu_T;
-  // -R r_GS~ maps omega_B to the velocity of S relative to G, in I.
-  const Mat3 J_S = -P.R * skew(r_GS_B);
-  Mat3 J_T = J_S;  // velocity map of the point whose slip the friction opposes
+  // The velocity of S is v_G - R r_GS~ omega_B, so a force direction v in I has the
+  // rotational part (-R r_GS~)^T v = r_GS x (R^T v) = s (-(R^T v)_y, (R^T v)_x, 0)   (32), (35).
+  const Mat3& R = P.R;
+  auto lever = [&](int row) { return Vec3(-s * R(row, 1), s * R(row, 0), 0.0); };  // v = e_row
+  c.w_N << Vec3::UnitZ(), lever(2);  // (32)
+  Vec3 rot_x = lever(0), rot_y = lever(1);
   if (fp == FrictionPoint::ContactPoint) {
-    // Touching point C = S - L_SC e_z^I: v_C = v_S + omega_I x (-L_SC e_z^I), omega_I = R omega_B.
-    J_T += -model.L_SC * (-skew(Vec3::UnitZ())) * P.R;  // omega x a = -a~ omega
+    // Touching point C = S - L_SC e_z^I: v_C = v_S + omega_I x (-L_SC e_z^I), omega_I = R omega_B,
+    // which adds -L_SC R^T (e_z x v): -L_SC R^T e_y for v = e_x, +L_SC R^T e_x for v = e_y.
+    rot_x -= model.L_SC * R.row(1).transpose();
+    rot_y += model.L_SC * R.row(0).transpose();
   }
-  c.w_N << Vec3::UnitZ(), J_S.transpose() * Vec3::UnitZ();   // (32)
-  c.w_T1 << Vec3::UnitX(), J_T.transpose() * Vec3::UnitX();  // (35)/(36), zeta = x
-  c.w_T2 << Vec3::UnitY(), J_T.transpose() * Vec3::UnitY();  // zeta = y
-  c.point = P.r_G + P.R * r_GS_B - model.L_SC * Vec3::UnitZ();
+  c.w_T1 << Vec3::UnitX(), rot_x;  // (35)/(36), zeta = x
+  c.w_T2 << Vec3::UnitY(), rot_y;  // zeta = y
+  c.point = P.r_G + s * P.e_z - model.L_SC * Vec3::UnitZ();
   c.normal = Vec3::UnitZ();
   c.t1 = Vec3::UnitX();
   c.t2 = Vec3::UnitY();

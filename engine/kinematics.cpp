@@ -103,8 +103,11 @@ void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& del
     const Vec3 w = delta.segment<3>(6 * i + 3);  // rotation vector in B_i
     const double a = w.norm();
     Vec4 dq;  // quaternion of the body-frame rotation exp(w~)
-    if (a < 1e-12) {
-      dq << 1.0, 0.5 * w;
+    if (a < 1e-3) {
+      // Taylor series of cos(a/2) and sin(a/2)/a, exact to rounding below 1e-3 rad (the next
+      // terms are below 1e-22): the projection's displacements are about 1e-7.
+      const double a2 = a * a;
+      dq << 1.0 - a2 / 8.0 + a2 * a2 / 384.0, (0.5 - a2 / 48.0 + a2 * a2 / 3840.0) * w;
     } else {
       dq << std::cos(0.5 * a), std::sin(0.5 * a) / a * w;
     }
