@@ -20,7 +20,6 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   const int nj = std::max(n_ - 1, 0);
   link_start_.resize(n_ + 1);
   cursor_.resize(n_);
-  G_off_.resize(n_ + 1);
   S_.resize(n_);
   s_.resize(n_);
   X_.resize(nj);
@@ -30,14 +29,16 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   lu_off_.resize(n_ + 1);
   lm_off_.resize(n_ + 1);
   lu_.resize(12 * (padded(12) + 8) * n_);  // up to 4 contacts on every link without growing
+  t_.resize(lu_.size());
+  wp_.resize(18 * 4);
   lm_.resize(12 * 12 * n_);
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
-  grow(max_contacts, max_rows, 4 * max_contacts);
+  grow(max_contacts, max_rows);
 }
 
-void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
+void ChainDelassus::grow(int n_contacts, int m_rows) {
   const int nj = std::max(n_ - 1, 0);
   if (n_contacts > static_cast<int>(W3_.size())) {
     const int cap = std::max(n_contacts, 2 * static_cast<int>(W3_.size()));
@@ -57,8 +58,6 @@ void ChainDelassus::grow(int n_contacts, int m_rows, int local_blocks) {
     Qd_.resize(4 * nj, cap);
     first_joint_.resize(cap);
   }
-  if (local_blocks > static_cast<int>(G_loc_.size()))
-    G_loc_.resize(std::max(local_blocks, 2 * static_cast<int>(G_loc_.size())));
 }
 
 void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contacts,
@@ -76,15 +75,12 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   // The contacts of each link, in their order (a counting sort).
   std::fill(link_start_.begin(), link_start_.end(), 0);
   for (int k = 0; k < nc_; ++k) ++link_start_[contacts[k].link + 1];
-  int max_k = 0, blocks = 0;
+  int max_k = 0;
   for (int i = 0; i < n_; ++i) {
-    const int k_i = link_start_[i + 1];
-    max_k = std::max(max_k, k_i);
-    G_off_[i] = blocks;
-    blocks += k_i * k_i;
+    max_k = std::max(max_k, link_start_[i + 1]);
     link_start_[i + 1] += link_start_[i];
   }
-  grow(nc_, m_, blocks);
+  grow(nc_, m_);
   factored_ = false;
   int lu_size = 0, lm_size = 0;
   for (int i = 0; i < n_; ++i) {
@@ -95,6 +91,8 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     lm_size += nl * nl;
   }
   if (lu_size > static_cast<int>(lu_.size())) lu_.resize(lu_size);
+  if (lu_size > static_cast<int>(t_.size())) t_.resize(lu_size);
+  if (18 * max_k > static_cast<int>(wp_.size())) wp_.resize(18 * max_k);
   if (lm_size > static_cast<int>(lm_.size())) lm_.resize(lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
@@ -120,15 +118,47 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     const Eigen::Vector3d ck = W.transpose() * u_free.segment<6>(6 * cp.link);
     c_.segment(rows[k].row, rows[k].nrows) = ck.head(rows[k].nrows);
     if (normal_offset) c_(rows[k].row) += normal_offset[k];
-    diag_scale_ = std::max(diag_scale_, (W.transpose() * Y3_[k]).diagonal().maxCoeff());
   }
-  // The local Delassus matrices W_i^T M^-1 W_i, block (a, b) for the link's contacts a, b.
+  // The local rows of each link, T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0 0] (nl x w, the
+  // layout of eliminate_link's system): with w_p the row p of W_i (nl entries, p = 0..5), the
+  // local Delassus matrix is sum_p m_p^-1 w_p^T w_p, row by row a few whole-vector updates.
   for (int i = 0; i < n_; ++i) {
-    const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
-    for (int a = 0; a < k_i; ++a)
-      for (int b = 0; b < k_i; ++b)
-        G_loc_[G_off_[i] + a * k_i + b].noalias() =
-            W3_[link_contacts_[k0 + a]].transpose() * Y3_[link_contacts_[k0 + b]];
+    switch (link_start_[i + 1] - link_start_[i]) {
+      case 0: break;
+      case 1: local_rows<3>(i); break;
+      case 2: local_rows<6>(i); break;
+      case 3: local_rows<9>(i); break;
+      case 4: local_rows<12>(i); break;
+      default: local_rows<0>(i); break;
+    }
+  }
+}
+
+template <int NL>
+void ChainDelassus::local_rows(int i) {
+  constexpr int NF = NL > 0 ? NL : Eigen::Dynamic;
+  const int k0 = link_start_[i];
+  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
+  const int nl = 3 * k, P = padded(nl), w = P + 8;
+  double* wp = wp_.data();  // 6 x nl, row-major: wp[p nl + j] = W_i(p, j)
+  for (int a = 0; a < k; ++a) {
+    const Mat63& W = W3_[link_contacts_[k0 + a]];
+    for (int r = 0; r < 3; ++r)
+      for (int p = 0; p < 6; ++p) wp[p * nl + 3 * a + r] = W(p, r);
+  }
+  double* T = t_.data() + lu_off_[i];
+  for (int j = 0; j < nl; ++j) {
+    double* row = T + j * w;
+    Eigen::Map<Eigen::Matrix<double, 1, NF>> G(row, nl);
+    G.setZero();
+    for (int p = 0; p < 6; ++p) {
+      const double y = Minv_[p] * wp[p * nl + j];  // (M^-1 W_i)(p, j)
+      G.noalias() += y * Eigen::Map<const Eigen::Matrix<double, 1, NF>>(wp + p * nl, nl);
+      row[P + p] = y;
+    }
+    for (int t = nl; t < P; ++t) row[t] = 0.0;
+    row[P + 6] = row[P + 7] = 0.0;
+    diag_scale_ = std::max(diag_scale_, row[j]);
   }
 }
 
@@ -177,6 +207,7 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
                                    int i) {
   constexpr int WF = NL > 0 ? padded(NL) + 8 : Eigen::Dynamic;
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
+  using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
   using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
   const int k0 = link_start_[i];
   const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
@@ -186,7 +217,7 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
   double* Lm = lm_.data() + lm_off_[i];  // nl x nl: multipliers below, inverse pivots on the diagonal
   int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
-  const Mat3* Gi = G_loc_.data() + G_off_[i];
+  const double* T = t_.data() + lu_off_[i];
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     const ContactRows& b = rows_[kc];
@@ -196,19 +227,12 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
       Da.bottomRows<2>().setZero();
       Da(1, 1) = Da(2, 2) = 1.0;
     }
-    const Mat63& Y = Y3_[kc];
+    const ConstRow T0(T + 3 * a * w, w), T1(T + (3 * a + 1) * w, w), T2(T + (3 * a + 2) * w, w);
     for (int r = 0; r < 3; ++r) {
-      double* row = A + (3 * a + r) * w;
-      const double d0 = Db(r, 0), d1 = Db(r, 1), d2 = Db(r, 2);
-      for (int c = 0; c < k; ++c) {
-        const Mat3& G = Gi[a * k + c];
-        for (int t = 0; t < 3; ++t) row[3 * c + t] = d0 * G(0, t) + d1 * G(1, t) + d2 * G(2, t);
-      }
+      Row row(A + (3 * a + r) * w, w);
+      row.noalias() = Db(r, 0) * T0 + Db(r, 1) * T1 + Db(r, 2) * T2;  // [D_b G | 0 | D_b Y^T | 0]
       for (int t = 0; t < 3; ++t) row[3 * a + t] += Da(r, t);
-      for (int t = nl; t < P; ++t) row[t] = 0.0;
-      for (int q = 0; q < 6; ++q) row[P + q] = d0 * Y(q, 0) + d1 * Y(q, 1) + d2 * Y(q, 2);
       row[P + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
-      row[P + 7] = 0.0;
     }
   }
   // Forward elimination with partial pivoting (whole rows swapped, LAPACK style).
@@ -445,15 +469,17 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
       G(a, b) = v;
       G(b, a) = v;
     }
-  // Plus the local blocks W_k^T M^-1 W_l of contacts on one link, from setup().
+  // Plus the local blocks W_k^T M^-1 W_l of contacts on one link, from setup()'s rows T_i.
   for (int i = 0; i < n_; ++i) {
     const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
+    const int w = padded(3 * k_i) + 8;
+    const double* T = t_.data() + lu_off_[i];
     for (int a = 0; a < k_i; ++a)
       for (int b = 0; b < k_i; ++b) {
         const ContactRows& ra = rows_[link_contacts_[k0 + a]];
         const ContactRows& rb = rows_[link_contacts_[k0 + b]];
-        G.block(ra.row, rb.row, ra.nrows, rb.nrows) +=
-            G_loc_[G_off_[i] + a * k_i + b].topLeftCorner(ra.nrows, rb.nrows);
+        for (int r = 0; r < ra.nrows; ++r)
+          for (int c = 0; c < rb.nrows; ++c) G(ra.row + r, rb.row + c) += T[(3 * a + r) * w + 3 * b + c];
       }
   }
   dense_valid_ = true;

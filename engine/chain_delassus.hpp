@@ -57,9 +57,12 @@ class ChainDelassus final : public DelassusOperator {
  private:
   using Mat63 = Eigen::Matrix<double, 6, 3>;
   using Mat37 = Eigen::Matrix<double, 3, 7>;
-  void grow(int n_contacts, int m_rows, int local_blocks);
+  void grow(int n_contacts, int m_rows);
   template <int NL>
   void eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
+  // setup: link i's rows T_i.
+  template <int NL>
+  void local_rows(int i);
   template <int NL>
   void solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
   // Step 3 of a Newton solve: the contact steps d and dgamma = G d from the joint impulses.
@@ -81,8 +84,8 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<int> contact_link_;   // link of each contact
   std::vector<Mat63> W3_, Y3_;      // w and M^-1 w of each contact's rows
   Eigen::VectorXd c_;               // c = W^T u_free, by row
-  std::vector<int> G_off_;          // first block of link i's W_i^T M^-1 W_i in G_loc_
-  std::vector<Eigen::Matrix3d> G_loc_;  // the local Delassus matrices, k_i x k_i blocks, row-major
+  std::vector<double> t_;           // per link: [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0], as lu_
+  std::vector<double> wp_;          // scratch: W_i by rows
 
   // Newton scratch
   static constexpr int kMaxLocalContacts = 4;  // per link, with fixed-size loops
