@@ -13,6 +13,39 @@ using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
 using Mat6 = ChainDelassus::Mat6;
 
+// D^-1 for a 4x4 D by Gauss-Jordan elimination with partial pivoting (scalar, fixed size: a
+// few hundred instructions, several times fewer than Eigen's PartialPivLU and inverse).
+Mat4 pivoted_inverse(const Mat4& D) {
+  double a[4][8];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      a[r][c] = D(r, c);
+      a[r][4 + c] = r == c ? 1.0 : 0.0;
+    }
+  for (int c = 0; c < 4; ++c) {
+    int p = c;
+    double best = std::abs(a[c][c]);
+    for (int r = c + 1; r < 4; ++r) {
+      const double v = std::abs(a[r][c]);
+      p = v > best ? r : p;
+      best = v > best ? v : best;
+    }
+    if (p != c)
+      for (int t = 0; t < 8; ++t) std::swap(a[c][t], a[p][t]);
+    const double inv = 1.0 / a[c][c];
+    for (int t = 0; t < 8; ++t) a[c][t] *= inv;
+    for (int r = 0; r < 4; ++r) {
+      if (r == c) continue;
+      const double f = a[r][c];
+      for (int t = 0; t < 8; ++t) a[r][t] -= f * a[c][t];
+    }
+  }
+  Mat4 X;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) X(r, c) = a[r][4 + c];
+  return X;
+}
+
 }  // namespace
 
 void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) {
@@ -322,7 +355,9 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
       D.noalias() -= L_[j] * X_[j - 1];
       b.noalias() -= L_[j] * y_[j - 1];
     }
-    const Mat4 inv = D.inverse();
+    // A pivoted LU: with over-constrained links S_j is near-singular and D_j ill-conditioned,
+    // where the cofactor inverse loses up to 1e-11 of backward error (tested).
+    const Mat4 inv = pivoted_inverse(D);
     D_inv_[j] = inv;
     if (j + 1 < nj) X_[j].noalias() = inv * joints_->front(j + 1).right_times(WbS);
     y_[j].noalias() = inv * b;
@@ -349,8 +384,10 @@ void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int
     const ContactRows& r = rows_[ks[a]];
     for (int j = 0; j < 3; ++j) b[3 * a + j] = j < r.nrows ? rhs(r.row + j) : 0.0;
   }
+  // P A = L U with L's rows swapped by the later pivots too (LAPACK style): all the row
+  // swaps first, then L y = P b (L's diagonal holds the inverse pivots), then U x = y.
+  for (int c = 0; c < nl; ++c) std::swap(b[c], b[piv[c]]);
   for (int c = 0; c < nl; ++c) {
-    std::swap(b[c], b[piv[c]]);
     const double bc = b[c] * Lm[c * nl + c];
     b[c] = bc;
     for (int r = c + 1; r < nl; ++r) b[r] -= Lm[r * nl + c] * bc;

@@ -37,7 +37,7 @@ Vec6 random_vec6(std::mt19937& rng) {
   return v;
 }
 
-Problem make_problem(int n, unsigned seed) {
+Problem make_problem(int n, unsigned seed, int per_pass = 1) {
   std::mt19937 rng(seed);
   Problem p;
   p.model.n = n;
@@ -46,8 +46,8 @@ Problem make_problem(int n, unsigned seed) {
   link_poses(p.model, s.q, p.P.data());
   p.joints.resize(p.model);
   p.joints.factor(p.model, p.P.data());
-  // Contacts: 0..3 per link, two passes (like ground first, then obstacles), random mu.
-  std::uniform_int_distribution<int> count(0, 1);
+  // Contacts: 0..2 per_pass per link, two passes (like ground first, then obstacles), random mu.
+  std::uniform_int_distribution<int> count(0, per_pass);
   std::bernoulli_distribution frictionless(0.25);
   for (int pass = 0; pass < 2; ++pass)
     for (int i = 0; i < n; ++i)
@@ -125,6 +125,57 @@ TEST_P(ChainDelassusTest, GammaVelocityAndDenseGMatchBruteForce) {
   }
 }
 
+// Newton blocks like the solver's: normal rows either Lambda_N (D_a = 1) or r gamma_N
+// (D_b = r, D_a = r eps), tangent rows stick, slip (coupled to the normal) or zero.
+struct Blocks {
+  std::vector<Eigen::Matrix3d> D_a, D_b;
+  Eigen::MatrixXd Jm;  // D_a + D_b G, dense
+};
+
+Blocks random_blocks(const Problem& p, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::uniform_int_distribution<int> mode(0, 2);
+  const int nb = static_cast<int>(p.rows.size());
+  Blocks B{std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
+           std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()), Eigen::MatrixXd::Zero(p.m, p.m)};
+  const double eps = 1e-6;
+  for (int k = 0; k < nb; ++k) {
+    if (mode(rng) == 0) {
+      B.D_a[k](0, 0) = 1.0;
+    } else {
+      B.D_b[k](0, 0) = 2.0;
+      B.D_a[k](0, 0) = 2.0 * eps;
+    }
+    if (p.rows[k].nrows == 1) continue;
+    const int t = mode(rng);
+    if (t == 0) {
+      B.D_a[k].bottomRightCorner<2, 2>().setIdentity();
+    } else if (t == 1) {
+      B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * Eigen::Matrix2d::Identity();
+      B.D_a[k].bottomRightCorner<2, 2>() = 0.5 * eps * Eigen::Matrix2d::Identity();
+    } else {
+      const Eigen::Vector2d yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
+      const Eigen::Matrix2d P = 0.7 * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
+      B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * P;
+      B.D_a[k].bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - P + 0.5 * eps * P;
+      B.D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
+    }
+  }
+  for (int k = 0; k < nb; ++k) {
+    const int a = p.rows[k].row, nr = p.rows[k].nrows;
+    B.Jm.middleRows(a, nr) = B.D_b[k].topLeftCorner(nr, nr) * p.G.middleRows(a, nr);
+    B.Jm.block(a, a, nr, nr) += B.D_a[k].topLeftCorner(nr, nr);
+  }
+  return B;
+}
+
+Eigen::VectorXd random_rhs(int m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::VectorXd rhs(m);
+  for (int k = 0; k < m; ++k) rhs(k) = U(rng);
+  return rhs;
+}
+
 TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
   const int n = GetParam();
   for (unsigned seed = 1; seed <= 5; ++seed) {
@@ -134,46 +185,70 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
     chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
                 p.u_free);
     DenseDelassus dense(p.G, p.c);
-    // Newton blocks like the solver's: normal rows either Lambda_N (D_a = 1) or r gamma_N
-    // (D_b = r, D_a = r eps), tangent rows stick, slip (coupled to the normal) or zero.
     std::mt19937 rng(200 + seed);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    std::uniform_int_distribution<int> mode(0, 2);
-    const int nb = static_cast<int>(p.rows.size());
-    std::vector<Eigen::Matrix3d> D_a(nb, Eigen::Matrix3d::Zero()), D_b(nb, Eigen::Matrix3d::Zero());
-    const double eps = 1e-6;
-    for (int k = 0; k < nb; ++k) {
-      if (mode(rng) == 0) {
-        D_a[k](0, 0) = 1.0;
-      } else {
-        D_b[k](0, 0) = 2.0;
-        D_a[k](0, 0) = 2.0 * eps;
-      }
-      if (p.rows[k].nrows == 1) continue;
-      const int t = mode(rng);
-      if (t == 0) {
-        D_a[k].bottomRightCorner<2, 2>().setIdentity();
-      } else if (t == 1) {
-        D_b[k].bottomRightCorner<2, 2>() = 0.5 * Eigen::Matrix2d::Identity();
-        D_a[k].bottomRightCorner<2, 2>() = 0.5 * eps * Eigen::Matrix2d::Identity();
-      } else {
-        const Eigen::Vector2d yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
-        const Eigen::Matrix2d P = 0.7 * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
-        D_b[k].bottomRightCorner<2, 2>() = 0.5 * P;
-        D_a[k].bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - P + 0.5 * eps * P;
-        D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
-      }
-    }
-    const NewtonBlocks J{p.rows.data(), nb, D_a.data(), D_b.data()};
-    Eigen::VectorXd rhs(p.m);
-    for (int k = 0; k < p.m; ++k) rhs(k) = U(rng);
+    const Blocks B = random_blocks(p, rng);
+    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(), B.D_b.data()};
+    Eigen::VectorXd rhs = random_rhs(p.m, rng);
     Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
     ASSERT_TRUE(chain.solve_newton(J, rhs, d, dg));
     ASSERT_TRUE(dense.solve_newton(J, rhs, d_ref, dg_ref));
     const double scale = 1.0 + max_abs(d_ref);
     EXPECT_LT(max_abs(d - d_ref), 1e-8 * scale) << "n " << n << " seed " << seed;
     EXPECT_LT(max_abs(dg - p.G * d), 1e-9 * (1.0 + max_abs(dg)));
+    // A chord step: the same matrix from the stored factors, for the same right-hand side
+    // (the same direction) and for a new one (the dense LU's, and J d = rhs to rounding).
+    Eigen::VectorXd d2(p.m), dg2(p.m);
+    ASSERT_TRUE(chain.resolve_newton(rhs, d2, dg2));
+    EXPECT_LT(max_abs(d2 - d), 1e-12 * scale) << "same rhs, n " << n << " seed " << seed;
+    rhs = random_rhs(p.m, rng);
+    ASSERT_TRUE(chain.resolve_newton(rhs, d, dg));
+    ASSERT_TRUE(dense.resolve_newton(rhs, d_ref, dg_ref));
+    EXPECT_LT(max_abs(d - d_ref), 1e-8 * (1.0 + max_abs(d_ref))) << "chord, n " << n << " seed " << seed;
+    EXPECT_LT(max_abs(dg - p.G * d), 1e-9 * (1.0 + max_abs(dg)));
+    EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-9) << "chord residual, n " << n << " seed " << seed;
   }
+}
+
+// Up to 4 contacts (12 rows) on a link of 6 freedoms: the Newton matrix is near-singular by
+// design (only the eps regularisation keeps it regular), the directions are large, and forward
+// errors follow the conditioning. What must hold is a backward error near rounding level:
+// |J d - rhs| <= 1e-13 (1 + |J| |d|), for the solve and for a chord solve. Measured: up to
+// 9e-15 with the pivoted 4x4 LU in the joint sweep, 3e-11 with a cofactor inverse there
+// (the dense LU of the whole matrix: 5e-17).
+TEST_P(ChainDelassusTest, OverConstrainedLinksSolveToRounding) {
+  const int n = GetParam();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    Problem p = make_problem(n, 40 + seed, 2);
+    if (p.m == 0) continue;
+    ChainDelassus chain;
+    chain.reserve(p.model, 64, 256);
+    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
+                p.u_free);
+    std::mt19937 rng(300 + seed);
+    const Blocks B = random_blocks(p, rng);
+    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(), B.D_b.data()};
+    const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd rhs = random_rhs(p.m, rng);
+      Eigen::VectorXd d(p.m), dg(p.m);
+      ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg) : chain.resolve_newton(rhs, d, dg));
+      EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
+          << "pass " << pass << ", n " << n << " seed " << seed << ", |d| " << max_abs(d);
+      EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)));
+    }
+  }
+}
+
+TEST(ChainDelassus, ResolveBeforeAnyFactorSolvesNothing) {
+  Problem p = make_problem(5, 3);
+  ChainDelassus chain;
+  chain.reserve(p.model, 64, 256);
+  chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
+              p.u_free);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Ones(p.m), d(p.m), dg(p.m);
+  EXPECT_FALSE(chain.resolve_newton(rhs, d, dg));
+  DenseDelassus dense(p.G, p.c);
+  EXPECT_FALSE(dense.resolve_newton(rhs, d, dg));
 }
 
 INSTANTIATE_TEST_SUITE_P(Links, ChainDelassusTest, ::testing::Values(1, 2, 5, 11));
