@@ -56,7 +56,7 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
   Workspace ws(model);
   StepReport rep;
   for (long k = 0; k < std::lround(warmup / opt.dt); ++k) step(model, opt, opt.dt, det.get(), s, ws, rep);
-  double worst = 0.0, iters = 0.0, contacts = 0.0;
+  double worst = 0.0, iters = 0.0, chords = 0.0, contacts = 0.0;
   long n = 0;
   StageTimes times;
   if (stage_shares) ws.stage_times = &times;
@@ -64,11 +64,13 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
     step(model, opt, opt.dt, det.get(), s, ws, rep);
     worst = std::max(worst, rep.residual);
     iters += rep.iterations;
+    chords += rep.chord_steps;
     contacts += rep.active_ground + rep.active_obstacle;
     ++n;
   }
   st.counters["residual"] = worst;
   st.counters["iterations"] = iters / std::max<long>(n, 1);
+  st.counters["chords"] = chords / std::max<long>(n, 1);
   st.counters["contacts"] = contacts / std::max<long>(n, 1);
   if (stage_shares) {
     // Share of the step per stage [%], from the stepper's own stage clock.

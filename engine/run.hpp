@@ -18,6 +18,7 @@ struct StepReport {
   bool converged = true;    // residual of (60) below Options::tolerance
   bool used_fallback = false;  // Newton stalled; projected Gauss-Seidel finished the job
   int iterations = 0;       // Newton iterations (+ fallback sweeps)
+  int chord_steps = 0;      // of them, chord steps (engine/solver.hpp)
   double residual = 0.0;    // max-norm residual of (60) at the returned impulses [N s]
   int active_ground = 0;    // ground contacts in the active set I
   int active_obstacle = 0;  // obstacle contacts in the active set H

@@ -104,7 +104,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     // A chord step: the factored Newton matrix again, when the last full step converged fast
     // and no contact has changed mode since (the matrices then differ only through the slip
     // directions, by about that step). Taken only if it reduces the residual tenfold.
-    if (chord_ok) {
+    if (chord_ok && opt.chord_steps) {
       chord_ok = false;
       bool same = true;
       for (int b = 0; b < n_blocks && same; ++b)
@@ -123,6 +123,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
           exact = false;
           chord_ok = true;
           ++res.iterations;
+          ++res.chord_steps;
           continue;
         }
       }

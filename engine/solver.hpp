@@ -25,7 +25,8 @@ namespace snake {
 struct SolveResult {
   bool converged = false;
   bool used_fallback = false;
-  int iterations = 0;     // Newton iterations + Gauss-Seidel sweeps
+  int iterations = 0;     // Newton iterations (chord steps included) + Gauss-Seidel sweeps
+  int chord_steps = 0;    // of the Newton iterations, those on the last factored matrix
   double residual = 0.0;  // max |Phi| of (60) [N s]
 };
 

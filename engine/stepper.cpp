@@ -226,6 +226,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     sr.converged = r.converged;
     sr.used_fallback = sr.used_fallback || r.used_fallback;
     sr.iterations += r.iterations;
+    sr.chord_steps += r.chord_steps;
     sr.residual = r.residual;
 
     // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
@@ -252,6 +253,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   report.converged = sr.converged;
   report.used_fallback = sr.used_fallback;
   report.iterations = sr.iterations;
+  report.chord_steps = sr.chord_steps;
   report.residual = sr.residual;
   int n_ground = 0;
   for (const ContactPoint& cp : ws.active) n_ground += cp.target < 0 ? 1 : 0;

@@ -9,6 +9,7 @@
 
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
+#include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "io/scene.hpp"
 
@@ -85,6 +86,47 @@ TEST(ObstaclePaperClaim, ObstaclesCarryTheSnakeAlongXOpenGroundDoesNot) {
     EXPECT_LT(p.result.max_penetration, 1e-2);
     EXPECT_GE(p.dx, o.dx + margin) << "start " << k;
   }
+}
+
+// Chord steps (engine/solver.hpp) change the work of the contact solve, not its answer: over
+// the first 3 s of the paper scene (the snake reaches the first obstacle), with and without
+// them, every step meets the tolerance, the CG paths agree to far below a millimetre, and the
+// chord steps replace full Newton steps (each of which factors the Newton matrix anew).
+TEST(ObstaclePaperClaim, ChordStepsChangeTheWorkNotTheAnswer) {
+  const io::Scene paper = load("paper.json");
+  struct Totals {
+    long full = 0, chords = 0;
+    double worst = 0.0;
+    Eigen::Vector3d cg;
+  };
+  auto simulate = [&](bool chords) {
+    Options opt = paper.options;
+    opt.chord_steps = chords;
+    State s = initial_state(paper.model, paper.start);
+    geometry::FclDetector det(paper.model);
+    Workspace ws(paper.model);
+    StepReport rep;
+    Totals t;
+    for (int k = 0; k < 3000; ++k) {
+      step(paper.model, opt, opt.dt, &det, s, ws, rep);
+      EXPECT_TRUE(rep.converged) << "step " << k;
+      t.full += rep.iterations - rep.chord_steps;
+      t.chords += rep.chord_steps;
+      t.worst = std::max(t.worst, rep.residual);
+    }
+    t.cg = center_of_gravity(paper.model, s.q);
+    return t;
+  };
+  const Totals with = simulate(true), without = simulate(false);
+  EXPECT_EQ(without.chords, 0);
+  EXPECT_GT(with.chords, 300) << "chord steps in 3000 steps";
+  EXPECT_LT(with.full, without.full - with.chords / 2) << "full Newton steps saved";
+  EXPECT_LE(with.worst, paper.options.tolerance);
+  EXPECT_LE(without.worst, paper.options.tolerance);
+  EXPECT_LT((with.cg - without.cg).norm(), 1e-6) << with.cg.transpose() << " / " << without.cg.transpose();
+  std::printf("3 s of paper.json: %ld full Newton steps and %ld chord steps (without chords: %ld full), "
+              "CG difference %.2e m\n",
+              with.full, with.chords, without.full, (with.cg - without.cg).norm());
 }
 
 }  // namespace
