@@ -232,9 +232,11 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
 // pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact, then S = M^-1 - Y R_(:,0:6)
 // and s = Y R_(:,6). NL = nl at compile time (0: from k). Each row of A holds K in columns
 // [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on, so a
-// row operation is a few whole SIMD vectors (its entries left of the pivot are exact zeros).
-// The multipliers and inverse pivots (lm_), the scaled U (in A) and the row swaps (piv_) stay
-// for resolve_newton.
+// row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
+// keep rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
+// that is read back whole next stalls on store forwarding, on the critical path). The
+// multipliers and inverse pivots (lm_), the scaled U above the diagonal (in A; its diagonal is
+// taken as 1) and the row swaps (piv_) stay for resolve_newton.
 template <int NL>
 void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                    int i) {
@@ -286,13 +288,10 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
     Lm[c * nl + c] = inv;
     Row rc(A + c * w, w);
     rc *= inv;
-    A[c * w + c] = 1.0;
     for (int r = c + 1; r < nl; ++r) {
       const double f = A[r * w + c];
       Lm[r * nl + c] = f;
-      if (f == 0.0) continue;
       Row(A + r * w, w).noalias() -= f * rc;
-      A[r * w + c] = 0.0;
     }
   }
   // Back substitution on the right-hand columns (the pivot rows are scaled to 1).
