@@ -79,22 +79,30 @@ int contact_id(const Model& model, const ContactPoint& c) {
 
 double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws) {
   const int nj = n_joints(model);
+  // g_J at P_E, negated into joint_rhs; returns the largest translational gap (max_joint_gap).
+  auto gaps = [&]() {
+    double worst = 0.0;
+    for (int i = 0; i < nj; ++i) {
+      const Vec4 g = joint_gaps(model, ws.P_E[i], ws.P_E[i + 1]);
+      ws.joint_rhs.segment<4>(4 * i) = -g;
+      worst = std::max(worst, g.head<3>().norm());
+    }
+    return worst;
+  };
   link_poses(model, q, ws.P_E.data());
-  double worst = max_joint_gap(model, ws.P_E.data());
+  double worst = gaps();
   // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
   // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
   // order without refactoring.
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
     if (it == 0) ws.joints.factor(model, ws.P_E.data());
-    for (int i = 0; i < nj; ++i)
-      ws.joint_rhs.segment<4>(4 * i) = -joint_gaps(model, ws.P_E[i], ws.P_E[i + 1]);
     ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)
     ws.delta.setZero();
     ws.joints.add_impulse(ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
     displace(model, q, ws.delta);
     link_poses(model, q, ws.P_E.data());
-    worst = max_joint_gap(model, ws.P_E.data());
+    worst = gaps();
   }
   return worst;
 }
