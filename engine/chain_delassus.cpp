@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 namespace snake {
@@ -14,7 +15,9 @@ using Mat4 = Eigen::Matrix4d;
 using Mat6 = ChainDelassus::Mat6;
 
 // D^-1 for a 4x4 D by Gauss-Jordan elimination with partial pivoting (scalar, fixed size: a
-// few hundred instructions, several times fewer than Eigen's PartialPivLU and inverse).
+// few hundred instructions). Eigen's PartialPivLU and inverse cost 11 % more instructions a
+// paper step, engine/dense_lu's lu_factor and 4 lu_solve 12 % (runtime sizes, a division per
+// pivot in every solve).
 Mat4 pivoted_inverse(const Mat4& D) {
   double a[4][8];
   for (int r = 0; r < 4; ++r)
@@ -44,6 +47,19 @@ Mat4 pivoted_inverse(const Mat4& D) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) X(r, c) = a[r][4 + c];
   return X;
+}
+
+// Calls f(std::integral_constant<int, 3 k>{}) for a link with k = 1..4 contacts (the local
+// kernels' fixed sizes, so their short loops unroll), f(<0>) for more (sizes at run time).
+template <class F>
+void by_link_rows(int k, F&& f) {
+  switch (k) {
+    case 1: f(std::integral_constant<int, 3>{}); break;
+    case 2: f(std::integral_constant<int, 6>{}); break;
+    case 3: f(std::integral_constant<int, 9>{}); break;
+    case 4: f(std::integral_constant<int, 12>{}); break;
+    default: f(std::integral_constant<int, 0>{}); break;
+  }
 }
 
 }  // namespace
@@ -155,16 +171,9 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   // The local rows of each link, T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0 0] (nl x w, the
   // layout of eliminate_link's system): with w_p the row p of W_i (nl entries, p = 0..5), the
   // local Delassus matrix is sum_p m_p^-1 w_p^T w_p, row by row a few whole-vector updates.
-  for (int i = 0; i < n_; ++i) {
-    switch (link_start_[i + 1] - link_start_[i]) {
-      case 0: break;
-      case 1: local_rows<3>(i); break;
-      case 2: local_rows<6>(i); break;
-      case 3: local_rows<9>(i); break;
-      case 4: local_rows<12>(i); break;
-      default: local_rows<0>(i); break;
-    }
-  }
+  for (int i = 0; i < n_; ++i)
+    if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
+      by_link_rows(k, [&](auto NL) { local_rows<decltype(NL)::value>(i); });
 }
 
 template <int NL>
@@ -323,20 +332,15 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   // 1. Each link's contacts eliminated locally: K_i dLambda_i = rhs_i - D_b Y_i^T f_i with
   //    K_i = D_a + D_b W_i^T M^-1 W_i, so dLambda_i = z_i - Z_i f_i and
   //    du_i = M^-1 (f_i + W_i dLambda_i) = S_i f_i + s_i.
-  //    K_i is factored by block Gaussian elimination on its 3x3 contact blocks.
+  //    K_i is factored by Gaussian elimination with partial pivoting (eliminate_link).
   for (int i = 0; i < n_; ++i) {
-    const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
-    switch (k_i) {
-      case 0:
-        S_[i] = Minv;
-        s_[i].setZero();
-        break;
-      case 1: eliminate_link<3>(J, rhs, i); break;
-      case 2: eliminate_link<6>(J, rhs, i); break;
-      case 3: eliminate_link<9>(J, rhs, i); break;
-      case 4: eliminate_link<12>(J, rhs, i); break;
-      default: eliminate_link<0>(J, rhs, i); break;
+    const int k_i = link_start_[i + 1] - link_start_[i];
+    if (k_i == 0) {
+      S_[i] = Minv;
+      s_[i].setZero();
+      continue;
     }
+    by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
   }
 
   // 2. The joint impulses x: W_J^T u = 0 with u_i = S_i f_i + s_i, f = W_J x, is block
@@ -409,16 +413,9 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   if (!factored_) return false;
   const int nj = joints_->nj;
   // 1. K_i^-1 rhs_i with the stored LU of each link, and s_i.
-  for (int i = 0; i < n_; ++i) {
-    switch (link_start_[i + 1] - link_start_[i]) {
-      case 0: break;
-      case 1: solve_link<3>(rhs, i); break;
-      case 2: solve_link<6>(rhs, i); break;
-      case 3: solve_link<9>(rhs, i); break;
-      case 4: solve_link<12>(rhs, i); break;
-      default: solve_link<0>(rhs, i); break;
-    }
-  }
+  for (int i = 0; i < n_; ++i)
+    if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
+      by_link_rows(k, [&](auto NL) { solve_link<decltype(NL)::value>(rhs, i); });
   // 2. The joint impulses with the stored block Thomas factors.
   for (int j = 0; j < nj; ++j) {
     Eigen::Vector4d b = -(joints_->front(j).tr_times(s_[j]) +

@@ -4,8 +4,7 @@
 //   * gamma(Lambda) is one pass over the contacts plus one block-tridiagonal joint solve;
 //   * a Newton system (D_a + D_b G) d = rhs of the prox equations (60) is solved by eliminating
 //     each link's contact rows locally (a small LU, with partial pivoting, of
-//     K_i = D_a + D_b W_i^T M^-1 W_i), which
-//     leaves the link's response to joint forces, u_i = S_i f_i + s_i with S_i 6x6; the joint
+//     K_i = D_a + D_b W_i^T M^-1 W_i), which leaves the link's response to joint forces, u_i = S_i f_i + s_i with S_i 6x6; the joint
 //     impulses then solve a block-tridiagonal 4x4 system (W_J^T S W_J) x = -W_J^T s, and the
 //     contact steps follow link by link. This is the same direction a dense LU of the m x m
 //     Newton matrix gives, without ever forming G (which is dense: a push on the tail moves
@@ -33,7 +32,7 @@ class ChainDelassus final : public DelassusOperator {
   /// The problem of one step: `joints` factored at the step's configuration, the active
   /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
   /// pointers to all of them until the next setup. `normal_offset` (may be null) adds a
-  /// constant to each contact's gamma_N (the predictive contacts' 2 g / dt).
+  /// constant to each contact's gamma_N (the predictive contacts' g / dt).
   void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
              int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr);
 
@@ -43,7 +42,7 @@ class ChainDelassus final : public DelassusOperator {
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                     Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override;
   /// A new right-hand side on the last factored Newton matrix: the per-link LU solves and the
-  /// block Thomas sweeps only, about a sixth of solve_newton.
+  /// block Thomas sweeps only, about a third of solve_newton's instructions.
   bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
                       Eigen::Ref<Eigen::VectorXd> dgamma) override;
   double diagonal_scale() const override { return diag_scale_; }
@@ -88,7 +87,6 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<double> wp_;          // scratch: W_i by rows
 
   // Newton scratch
-  static constexpr int kMaxLocalContacts = 4;  // per link, with fixed-size loops
   static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
   std::vector<double> lu_;        // per link: its augmented system, nl x (padded(nl) + 8)
   std::vector<double> lm_;        // per link: the multipliers and inverse pivots, nl x nl

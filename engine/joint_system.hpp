@@ -3,8 +3,9 @@
 //   A = W_J^T M^-1 W_J,
 // which is block tridiagonal with 4x4 blocks (joint i touches links i and i+1 only), so it is
 // factored and solved in O(n) (block Thomas: one 4x4 inverse per joint, and products; no
-// square roots, whose latency dominated a scalar Cholesky along the chain). Used to make velocities joint-consistent (gamma_J = 0), to
-// apply M_J^-1 (the inverse mass on joint-consistent velocities), and by the joint projection.
+// square roots, whose latency dominated a scalar Cholesky along the chain). Used to make
+// velocities joint-consistent (gamma_J = 0), to apply M_J^-1 (the inverse mass on
+// joint-consistent velocities), and by the joint projection.
 #pragma once
 
 #include <Eigen/Core>

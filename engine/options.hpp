@@ -20,7 +20,7 @@ struct Options {
   int max_iterations = 100;    // Newton iterations before the fallback takes over [-]
   int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
   // Chord steps: once a full Newton step converged quadratically and no contact changed mode,
-  // the next step solves with the same factored Newton matrix (about a fifth of the cost); it
+  // the next step solves with the same factored Newton matrix (about a third of the cost); it
   // is taken only if it cuts the residual tenfold. The answer meets the same tolerance.
   bool chord_steps = true;
   // A contact is in the active set when g(q_M) <= activation_tol. A small positive value keeps

@@ -26,18 +26,21 @@ void ProxSolver::reserve(int m) {
 
 namespace {
 
-// The branch of (60) that contact k is on: bit 0 the normal law's (Lambda_N - r_N gamma_N > 0:
-// compressive), bits 1-2 the friction law's (0 none, 1 stick, 2 slip). The Newton matrix is
-// constant on a branch for the normal law and for stick.
+// The branch of (60) that contact k is on: kNormalActive when Lambda_N - r_N gamma_N > 0
+// (compressive), and kStick or kSlip for the friction law (neither: no friction force, rho <= 0
+// or no friction rows). The Newton matrix is constant on a branch for the normal law and for
+// stick; the Jacobian and the chord steps' test both read it from here.
+constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4;
+
 unsigned char contact_mode(const ContactRows& k, const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                            const Eigen::Ref<const Eigen::VectorXd>& gamma) {
   const int a = k.row;
-  unsigned char mode = Lambda(a) - k.r_N * gamma(a) > 0.0 ? 1 : 0;
+  unsigned char mode = Lambda(a) - k.r_N * gamma(a) > 0.0 ? kNormalActive : 0;
   if (k.nrows != 3) return mode;
   const double rho = k.mu * Lambda(a);
   if (rho <= 0.0) return mode;
   const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
-  return mode | (y.norm() <= rho ? 2 : 4);
+  return mode | (y.norm() <= rho ? kStick : kSlip);
 }
 
 }  // namespace
@@ -128,40 +131,38 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         }
       }
     }
-    // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact.
+    // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact, on its branch of (60).
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
-      mode_[b] = contact_mode(k, Lambda, gamma);
+      const unsigned char mode = contact_mode(k, Lambda, gamma);
+      mode_[b] = mode;
       const int a = k.row;
       Eigen::Matrix3d& Da = D_a_[b];
       Eigen::Matrix3d& Db = D_b_[b];
       Da.setZero();
       Db.setZero();
-      const double L_N = Lambda(a);
-      const double xi = L_N - k.r_N * gamma(a);
-      if (xi > 0.0) {  // Phi_N = r_N gamma_N
+      if (mode & kNormalActive) {  // Phi_N = r_N gamma_N
         Db(0, 0) = k.r_N;
         Da(0, 0) = k.r_N * eps;
       } else {  // Phi_N = Lambda_N
         Da(0, 0) = 1.0;
       }
       if (k.nrows != 3) continue;
-      const double rho = k.mu * L_N;
-      const Eigen::Vector2d L_T = Lambda.segment<2>(a + 1);
-      const Eigen::Vector2d y = L_T - k.r_T * gamma.segment<2>(a + 1);
-      const double ny = y.norm();
-      if (rho <= 0.0) {  // Phi_T = Lambda_T
-        Da.bottomRightCorner<2, 2>().setIdentity();
-      } else if (ny <= rho) {  // stick: Phi_T = r_T gamma_T
+      if (mode & kStick) {  // Phi_T = r_T gamma_T
         Db.bottomRightCorner<2, 2>() = k.r_T * Eigen::Matrix2d::Identity();
         Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
-      } else {  // slip: Phi_T = Lambda_T - rho y/|y|
+      } else if (mode & kSlip) {  // Phi_T = Lambda_T - rho y/|y|
+        const double rho = k.mu * Lambda(a);
+        const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
+        const double ny = y.norm();
         const Eigen::Vector2d yh = y / ny;
         const Eigen::Matrix2d P = (rho / ny) * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
         // dy/dLambda = E_T - r_T (G_T + eps E_T); drho/dLambda = mu e_N.
         Db.bottomRightCorner<2, 2>() = k.r_T * P;
         Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
         Da.block<2, 1>(1, 0) = -k.mu * yh;
+      } else {  // no friction force possible (rho <= 0): Phi_T = Lambda_T
+        Da.bottomRightCorner<2, 2>().setIdentity();
       }
     }
     Pt = -Phi;  // the right-hand side (Pt is free until the line search)

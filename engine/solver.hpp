@@ -7,8 +7,8 @@
 // modified Newton method [18]), with a tiny proximal regularisation of G in the Jacobian
 // (the problem is degenerate: a flat snake has more contacts than vertical freedoms, so G is
 // singular), an Armijo line search on |Phi|^2, chord steps (the factored Newton matrix again)
-// once no contact changes mode and a full step converged, and projected block Gauss-Seidel with per-contact
-// r = 1/G_kk as the fallback when Newton stalls.
+// once no contact changes mode and a full step converged, and projected block Gauss-Seidel
+// with per-contact r = 1/G_kk as the fallback when Newton stalls.
 // The solver sees G only through a DelassusOperator (engine/delassus.hpp): the Newton matrix
 // J = D_a + D_b G is passed as its block-diagonal factors, and the operator solves with it.
 #pragma once

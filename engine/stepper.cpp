@@ -174,7 +174,6 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       }
   for (const ContactPoint& cp : ws.ground_candidates)
     if (activates(cp)) ws.active.push_back(cp);
-  report.active_ground = static_cast<int>(ws.active.size());
   if (detector && !model.obstacles.empty()) {
     ws.candidates.clear();
     const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
@@ -182,7 +181,6 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }
-  report.active_obstacle = static_cast<int>(ws.active.size()) - report.active_ground;
 
   // Rows of the active contacts in Lambda (those not numbered yet).
   auto number_rows = [&]() {

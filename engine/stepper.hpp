@@ -38,16 +38,17 @@ struct Workspace {
   // 2. smooth forces
   Eigen::VectorXd h_M, tau_C;      // 6n [N, N m]
   Eigen::VectorXd u_free;          // 6n, u_A + M^-1 (h_M + tau_C) dt
-  // 3. contacts
+  // 4. contacts
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;  // obstacle contacts within the margin at q_M
   std::vector<ContactPoint> candidates_E;  // the same pairs' contacts at q_E (diagnostics)
   std::vector<ContactPoint> active;      // the active set I and H, ground first
   std::vector<int> active_id;            // contact id of each active contact (see contact_id)
   std::vector<ContactRows> rows;         // their rows in Lambda
-  std::vector<double> gap_offset;        // max(g, 0) / dt per active contact (predictive only)
+  // g / dt per active contact, 0 where |g| <= activation_tol (predictive contacts only)
+  std::vector<double> gap_offset;
   int m = 0;                             // rows of the contact problem
-  // 4. joints
+  // 3. joints
   JointSystem joints;                    // W_J (40), (42) and the factor of W_J^T M^-1 W_J
   Eigen::VectorXd joint_rhs;             // 4(n-1)
   // 5. contact problem
