@@ -43,6 +43,15 @@ struct Options {
   // small: 0.1 m/s gives a 7 kg link at most 0.035 J and a hop of 0.5 mm; the paper scene's
   // penetrations (~1e-6 m, 1e-3 m/s to remove) are far below it and unchanged [m/s].
   double max_correction_speed = 0.1;
+  // Resting band (predictive contacts): a contact whose gap is within this of 0, either side,
+  // counts as touching and gets no gap correction: its law acts on gamma_N, as the paper's.
+  // Without it, the tiny gaps of resting contacts (~1e-7 m, from the curvature of the motion
+  // over a step) ask redundant contacts (a flat snake: 2n ground contacts, n + 1 vertical
+  // freedoms; a link on two terrain triangles) for normal velocities no rigid motion has; the
+  // prox equations then have no solution with all of them active, and Newton stalls. Like
+  // Box2D's linear slop (5 mm there, for metre-sized bodies), scaled to this model: a resting
+  // contact may sit up to 5e-6 m deep or above its surface [m].
+  double contact_slop = 5e-6;
   // Candidate margin for obstacle contacts: pairs farther apart than this are skipped. It
   // must exceed the largest relative speed times dt; the stepper widens it when needed [m].
   double obstacle_margin = 0.05;

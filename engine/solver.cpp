@@ -128,8 +128,15 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   auto gt = gt_.head(m);
   auto Pt = Pt_.head(m);
   // Proximal regularisation of G inside the Jacobian only: the equations stay exact, the
-  // step stays finite in the null space of a singular G.
-  const double eps = 1e-9 * std::max(op.diagonal_scale(), 1e-300);
+  // step stays finite in the null space of a singular G. Adapted as in Levenberg-Marquardt:
+  // eps_min while full steps are taken (the easy steps keep their quadratic convergence);
+  // tenfold more after a step the line search had to shorten or could not take (then retried),
+  // up to eps_max, since near a singular Jacobian (redundant contacts sliding close to the stick
+  // boundary, rolling contacts) the barely regularised Newton direction is too long for the
+  // line search and the iteration crawls; tenfold less after each full step.
+  const double scale = std::max(op.diagonal_scale(), 1e-300);
+  const double eps_min = 1e-9 * scale, eps_max = 1e-4 * scale;
+  double eps = eps_min;
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
   op.gamma(Lambda, gamma);
@@ -243,6 +250,13 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       alpha *= 0.5;
     }
     ++res.iterations;
+    if (accepted && alpha == 1.0) {
+      eps = std::max(eps_min, 0.1 * eps);
+    } else if (eps < eps_max) {
+      eps = std::min(eps_max, 10.0 * eps);
+      chord_ok = false;
+      continue;
+    }
     if (!accepted) break;
   }
   if (!exact) {

@@ -17,6 +17,18 @@ namespace snake {
 
 namespace {
 
+// A contact within contact_slop of touching (either side) rests: its law acts on gamma_N, with
+// no gap correction. Redundant resting contacts (a flat snake has 2n ground contacts for n + 1
+// vertical freedoms) then ask for consistent normal velocities; their tiny gaps (the curvature
+// of the motion over a step, ~1e-7 m) would otherwise ask for different ones.
+bool resting(const Options& opt, double g) {
+  return std::abs(g) <= std::max(opt.activation_tol, opt.contact_slop);
+}
+
+}  // namespace
+
+namespace {
+
 using Mat4 = Eigen::Matrix4d;
 
 int n_joints(const Model& model) { return std::max(model.n - 1, 0); }
@@ -264,9 +276,8 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     ws.gap_offset.clear();
     if (opt.predictive_contacts)
       for (const ContactPoint& cp : ws.active)  // resting contacts (|g| <= tol) get none
-        ws.gap_offset.push_back(std::abs(cp.g) > opt.activation_tol
-                                    ? std::max(cp.g / dt, -opt.max_correction_speed)
-                                    : 0.0);
+        ws.gap_offset.push_back(resting(opt, cp.g) ? 0.0
+                                    : std::max(cp.g / dt, -opt.max_correction_speed));
     ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
                       ws.u_free, opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
     clock.lap(Stage::Assembly);

@@ -653,6 +653,7 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     s.number("activation_tol", opt.activation_tol, Bound::NonNegative);
     s.boolean("predictive_contacts", opt.predictive_contacts);
     s.number("max_correction_speed", opt.max_correction_speed, Bound::Positive);
+    s.number("contact_slop", opt.contact_slop, Bound::NonNegative);
     s.boolean("joint_projection", opt.joint_projection);
     s.integer("joint_projection_iterations", opt.joint_projection_iterations, 0);
     s.number("obstacle_margin", opt.obstacle_margin, Bound::NonNegative);

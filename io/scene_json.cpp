@@ -95,6 +95,8 @@ json scene_to_json(const Scene& scene) {
                      {"gravity", array_of(m.gravity)},
                      {"activation_tol", o.activation_tol},
                      {"predictive_contacts", o.predictive_contacts},
+                     {"max_correction_speed", o.max_correction_speed},
+                     {"contact_slop", o.contact_slop},
                      {"joint_projection", o.joint_projection},
                      {"joint_projection_iterations", o.joint_projection_iterations},
                      {"obstacle_margin", o.obstacle_margin},

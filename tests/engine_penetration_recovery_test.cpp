@@ -98,15 +98,19 @@ TEST(PenetrationRecovery, LinkInsideACylinderLeavesSlowly) {
   }
 }
 
-// Known open problem (issue 12, item 4): at dt = 1e-2 and 3 m/s the state blows up to inf/NaN
-// before the energy comparison. Disabled until fixed; run with --gtest_also_run_disabled_tests.
-TEST(PenetrationRecovery, DISABLED_CoarseStepImpactAddsNoEnergy) {
+// The snake is passive (no PD torques): the PD law (61)-(62) is explicit in the step
+// (tau_C at q_M, u_A), and at dt = 1e-2 its derivative gain is far beyond the explicit limit
+// (K_hd dt / Theta_1 = 4.4 for one link, more for the chain's fastest mode), so with the paper's
+// gains the joints themselves blow up within 20 steps, contact or none: that, not the impact,
+// made this test fail (inf kinetic energy) until the cause was found. README: time step limits.
+TEST(PenetrationRecovery, CoarseStepImpactAddsNoEnergy) {
   // dt = 1e-2 at 3 m/s: 3 cm a step. Broadside (+y) into a cylinder and into the corner of a
   // box turned by 45 deg in front of link 6; frictionless ground, so nothing but the impact
   // changes the kinetic energy.
   for (int shape = 0; shape < 2; ++shape) {
     Model model = straight();
     model.mu_T = 0.0;
+    model.control = ControlParams{0.0, 0.0, 0.0, 0.0};
     Obstacle o;
     const double y0 = model.L_SC + 0.1;
     if (shape == 0) {

@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "a3ac815962b39f68ccd50bc38a7f81ed5cb987829253dc20a5c852d81a33e4dc";
+constexpr const char* kPinned = "bd5970f57cbad69b8245d569e665478e398376a120c17523cdb337a089d2e1a3";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
