@@ -239,7 +239,12 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       r.nrows = cp.mu > 0.0 ? 3 : 1;
       const bool ground = cp.target < 0;
       r.r_N = ground ? opt.r_N : opt.r_H;
-      r.r_T = opt.r_T;
+      // On the friction ellipse the law is the disk's in the scaled variables Lambda' = S^-1
+      // Lambda_T, gamma' = S gamma_T (engine/solver.cpp), which change the ratio of impulse to
+      // velocity by 1 / (s1 s2) on average: the prox parameter follows, so that Newton weighs
+      // impulses against velocities as on the disk (paper scene along 0.05, across 0.5: 2.29 ->
+      // ~2.0 iterations a step). The solution does not depend on r.
+      r.r_T = opt.r_T / (r.s1 * r.s2);
       ws.rows.push_back(r);
       const ContactKey key = contact_key(model, cp);
       ws.active_key.push_back(key);

@@ -78,16 +78,17 @@ TEST_P(EveryLawConverges, ContactPointFriction) {
 }
 
 // Anisotropic friction (the ellipse): 0 unconverged steps, at most 1.5 times the iterations of
-// the isotropic law at the sphere centre (issue 12's floor); measured 1.50 times on the paper
-// scene (more contacts stick across the links), 1.03 on open ground; at the contact point too.
+// the isotropic law at the sphere centre (issue 12's floor); measured 1.31 times on the paper
+// scene (more contacts stick across the links), 0.71 on open ground; at the contact point 1.55
+// and 1.01. (With r_T unscaled on the ellipse: 1.50 and 1.03.)
 TEST_P(EveryLawConverges, AnisotropicFriction) {
   const Convergence iso = run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
   const Convergence an = run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Anisotropic, 20.0);
   const Convergence an_cp = run_scene(GetParam(), FrictionPoint::ContactPoint, Friction::Anisotropic, 20.0);
   EXPECT_EQ(an.unconverged, 0);
   EXPECT_EQ(an_cp.unconverged, 0);
-  EXPECT_LE(an.mean_iterations, 1.55 * iso.mean_iterations);
-  EXPECT_LE(an_cp.mean_iterations, 1.9 * iso.mean_iterations);
+  EXPECT_LE(an.mean_iterations, 1.4 * iso.mean_iterations);
+  EXPECT_LE(an_cp.mean_iterations, 1.7 * iso.mean_iterations);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, EveryLawConverges,
