@@ -101,19 +101,29 @@ macro(snakesim_link t)
   endif()
 endmacro()
 
-# engine/ and the analytic part of geometry/: Eigen only, no FCL, no GL, no files.
-file(GLOB SNAKE_ENGINE_SRC CONFIGURE_DEPENDS engine/*.cpp)
+# The libraries are layered (docs/architecture.md): each links only the layers below it, and
+# tests/include_layers_test.sh fails when a source file includes a layer above its own.
+#   snake_geometry  geometry/ (analytic): shapes, poses, contact points, gaps. Eigen only.
+#   snake_fcl       geometry/fcl_*.cpp: FCL's broad and narrow phase behind ObstacleDetector.
+#   snake_engine    engine/: model, kinematics, dynamics, the stepper, the run loop. Eigen only.
+#   snake_io        io/: scene files, output writers.
+#   snake_render    render/: render scene, OSMesa, PNG, video.
+#   snake_sim       sim/: the Simulation facade.
 file(GLOB SNAKE_GEOM_SRC CONFIGURE_DEPENDS geometry/*.cpp)
 list(FILTER SNAKE_GEOM_SRC EXCLUDE REGEX ".*/fcl_[^/]*\\.cpp$")
-snakesim_library(snake_core ${SNAKE_ENGINE_SRC} ${SNAKE_GEOM_SRC})
-snakesim_link(snake_core PUBLIC Eigen3::Eigen)
-snakesim_target(snake_core)
+snakesim_library(snake_geometry ${SNAKE_GEOM_SRC})
+snakesim_link(snake_geometry PUBLIC Eigen3::Eigen)
+snakesim_target(snake_geometry)
 
-# geometry/fcl_*.cpp: FCL's broad and narrow phase behind the ObstacleDetector seam.
 file(GLOB SNAKE_FCL_SRC CONFIGURE_DEPENDS geometry/fcl_*.cpp)
 snakesim_library(snake_fcl ${SNAKE_FCL_SRC})
-snakesim_link(snake_fcl PUBLIC snake_core PRIVATE fcl ccd)
+snakesim_link(snake_fcl PUBLIC snake_geometry PRIVATE fcl ccd)
 snakesim_target(snake_fcl)
+
+file(GLOB SNAKE_ENGINE_SRC CONFIGURE_DEPENDS engine/*.cpp)
+snakesim_library(snake_engine ${SNAKE_ENGINE_SRC})
+snakesim_link(snake_engine PUBLIC snake_geometry Eigen3::Eigen)
+snakesim_target(snake_engine)
 
 # io/: scene files, output writers (CSV, JSON), mesh loading.
 file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
@@ -131,26 +141,27 @@ if(GIT_FOUND)
 endif()
 set_source_files_properties(io/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_VERSION=\"${SNAKESIM_VERSION_STRING}\"")
-snakesim_link(snake_io PUBLIC snake_core PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+snakesim_link(snake_io PUBLIC snake_engine snake_geometry PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
 snakesim_target(snake_io)
 
 # render/: plain render scene, OSMesa back end, PNG, video.
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
 snakesim_library(snake_render ${SNAKE_RENDER_SRC})
-snakesim_link(snake_render PUBLIC snake_core snake_io PRIVATE PkgConfig::OSMESA PNG::PNG PkgConfig::LIBDEFLATE
+snakesim_link(snake_render PUBLIC snake_engine snake_io PRIVATE PkgConfig::OSMESA PNG::PNG PkgConfig::LIBDEFLATE
                       assimp::assimp Threads::Threads)
 snakesim_target(snake_render)
 
 # sim/: the Simulation facade (a scene, its state, detector and workspace, stepped as run() does).
 file(GLOB SNAKE_SIM_SRC CONFIGURE_DEPENDS sim/*.cpp)
 snakesim_library(snake_sim ${SNAKE_SIM_SRC})
-snakesim_link(snake_sim PUBLIC snake_core snake_fcl snake_io)
+snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_fcl snake_io)
 snakesim_target(snake_sim)
 
 # snakesim::snakesim: every library, with the layout-affecting options as usage requirements.
 add_library(snakesim_sdk INTERFACE)
 set_target_properties(snakesim_sdk PROPERTIES EXPORT_NAME snakesim)
-target_link_libraries(snakesim_sdk INTERFACE snake_sim snake_render snake_io snake_fcl snake_core)
+target_link_libraries(snakesim_sdk INTERFACE snake_sim snake_render snake_io snake_engine snake_fcl
+                      snake_geometry)
 target_compile_options(snakesim_sdk INTERFACE ${SNAKESIM_ABI_OPTIONS})
 target_compile_definitions(snakesim_sdk INTERFACE ${SNAKESIM_ABI_DEFINITIONS})
 target_compile_features(snakesim_sdk INTERFACE cxx_std_20)
@@ -161,7 +172,7 @@ add_library(snakesim::snakesim ALIAS snakesim_sdk)
 # apps/: the thin command line front end.
 file(GLOB SNAKESIM_APP_SRC CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(snakesim ${SNAKESIM_APP_SRC})
-target_link_libraries(snakesim PRIVATE snake_core snake_fcl snake_io snake_render snake_sim
+target_link_libraries(snakesim PRIVATE snake_engine snake_geometry snake_fcl snake_io snake_render snake_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 snakesim_target(snakesim)
 target_compile_definitions(snakesim PRIVATE SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
@@ -197,8 +208,8 @@ if(SNAKESIM_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB SNAKESIM_TEST_SRC CONFIGURE_DEPENDS tests/*_test.cpp)
   add_executable(snakesim_tests ${SNAKESIM_TEST_SRC})
-  target_link_libraries(snakesim_tests PRIVATE snake_core snake_fcl snake_io snake_render snake_sim
-                        GTest::gtest_main nlohmann_json::nlohmann_json fcl ccd)
+  target_link_libraries(snakesim_tests PRIVATE snake_engine snake_geometry snake_fcl snake_io
+                        snake_render snake_sim GTest::gtest_main nlohmann_json::nlohmann_json fcl ccd)
   snakesim_target(snakesim_tests)
   target_compile_definitions(snakesim_tests PRIVATE
     SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets"
@@ -228,6 +239,9 @@ if(SNAKESIM_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/sweep_mpi_test.sh $<TARGET_FILE:snakesim>
                    ${PROJECT_SOURCE_DIR}/tests/data/sweep_small.json ${SNAKESIM_HAVE_MPI})
   set_tests_properties(SweepMpi.SameBytesAsThreads PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # The layers (docs/architecture.md): no source file includes a layer above its own.
+  add_test(NAME Layers.IncludesPointDown
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/include_layers_test.sh ${PROJECT_SOURCE_DIR})
 endif()
 
 if(SNAKESIM_BUILD_BENCH)
@@ -235,7 +249,8 @@ if(SNAKESIM_BUILD_BENCH)
   file(GLOB SNAKESIM_BENCH_SRC CONFIGURE_DEPENDS bench/*.cpp)
   if(benchmark_FOUND AND SNAKESIM_BENCH_SRC)
     add_executable(snakesim_bench ${SNAKESIM_BENCH_SRC})
-    target_link_libraries(snakesim_bench PRIVATE snake_core snake_fcl snake_io snake_render snake_sim
+    target_link_libraries(snakesim_bench PRIVATE snake_engine snake_geometry snake_fcl snake_io
+                          snake_render snake_sim
                           benchmark::benchmark)
     snakesim_target(snakesim_bench)
     target_compile_definitions(snakesim_bench PRIVATE

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/model.hpp"
 #include "engine/state.hpp"
@@ -42,12 +43,12 @@ Scene make_scene(int N) {
 template <class Detector>
 void BM_Detect(benchmark::State& state) {
   const Scene s = make_scene(static_cast<int>(state.range(0)));
-  Detector det(s.model);
+  Detector det(snake::contact_world(s.model));
   std::vector<snake::ContactPoint> out;
   out.reserve(256);
   for (auto _ : state) {
     out.clear();
-    det.detect(s.model, s.poses.data(), 0.01, out);
+    det.detect(s.poses.data(), 0.01, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["contacts"] = static_cast<double>(out.size());

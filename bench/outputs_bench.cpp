@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
@@ -51,7 +52,7 @@ void BM_PaperRunOutputs(benchmark::State& st) {
     if (which <= 2) obs.push_back(&totals);
     if (which == 1 || which == 2) obs.insert(obs.end(), {&events, &joints, &energy});
     if (which == 2) obs.push_back(&contacts);
-    geometry::FclDetector det(s.model);
+    geometry::FclDetector det(contact_world(s.model));
     State state = initial_state(s.model, s.start);
     const RunResult r = run(s.model, opt, state, &det, obs);
     benchmark::DoNotOptimize(r.cg_end);

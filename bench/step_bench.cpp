@@ -9,6 +9,7 @@
 #include <memory>
 #include <random>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
@@ -53,7 +54,8 @@ std::vector<Obstacle> field(int count) {
 void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
                bool stage_shares = false, StartParams start = StartParams{}) {
   std::unique_ptr<ObstacleDetector> det;
-  if (!model.obstacles.empty() || !model.terrain.empty()) det = std::make_unique<geometry::FclDetector>(model);
+  if (!model.obstacles.empty() || !model.terrain.empty())
+    det = std::make_unique<geometry::FclDetector>(contact_world(model));
   State s = initial_state(model, start);
   Workspace ws(model);
   StepReport rep;
@@ -158,7 +160,7 @@ BENCHMARK(BM_PaperStepStages)->Unit(benchmark::kMicrosecond)->Iterations(20000);
 // Detection alone (both calls of a step), and a step without obstacle detection.
 void BM_PaperDetectionOnly(benchmark::State& st) {
   const io::Scene sc = paper_scene();
-  geometry::FclDetector det(sc.model);
+  geometry::FclDetector det(contact_world(sc.model));
   State s = initial_state(sc.model, StartParams{});
   std::vector<LinkPose> P(sc.model.n);
   link_poses(sc.model, s.q, P.data());
@@ -166,8 +168,8 @@ void BM_PaperDetectionOnly(benchmark::State& st) {
   out.reserve(256);
   for (auto _ : st) {
     out.clear();
-    det.detect(sc.model, P.data(), 0.05, out);
-    det.detect(sc.model, P.data(), 0.0, out);
+    det.detect(P.data(), 0.05, out);
+    det.detect(P.data(), 0.0, out);
     benchmark::DoNotOptimize(out.data());
   }
 }

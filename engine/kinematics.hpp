@@ -7,13 +7,9 @@
 #include <vector>
 
 #include "engine/model.hpp"
+#include "geometry/pose.hpp"
 
 namespace snake {
-
-using Vec3 = Eigen::Vector3d;
-using Vec4 = Eigen::Vector4d;
-using Mat3 = Eigen::Matrix3d;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 /// Skew-symmetric matrix a~ with a~ b = a x b.
 Mat3 skew(const Vec3& a);
@@ -29,21 +25,10 @@ Vec4 p_dot(const Vec4& p, const Vec3& omega_B);
 /// Euler parameters of a rotation matrix (e0 >= 0).
 Vec4 euler_parameters(const Mat3& R);
 
-/// Pose of link i as read from q (p normalised).
-struct LinkPose {
-  Vec3 r_G;  // centre of gravity in I [m]
-  Vec4 p;    // Euler parameters [-]
-  Mat3 R;    // R_IB_i [-]
-  Vec3 e_z;  // e_z^B_i in I: the link axis, rear to front [-]
-};
-
+/// Pose of link i as read from q (p normalised); LinkPose is geometry/pose.hpp's.
 LinkPose link_pose(const Eigen::VectorXd& q, int i);
 /// All link poses at once; out must have size n.
 void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out);
-
-/// Sphere centres S_F = r_G + L_GS e_z^B, S_R = r_G - L_GS e_z^B (eq. 13).
-inline Vec3 S_F(const LinkPose& P, double L_GS) { return P.r_G + L_GS * P.e_z; }
-inline Vec3 S_R(const LinkPose& P, double L_GS) { return P.r_G - L_GS * P.e_z; }
 
 /// qdot = F(q) u for every link: rdot = v, pdot = 1/2 Hbar^T omega_B.
 void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u,

@@ -210,7 +210,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   if (detector && (!model.obstacles.empty() || !model.terrain.empty())) {
     ws.candidates.clear();
     const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
-    detector->detect(model, ws.P_M.data(), margin, ws.candidates);
+    detector->detect(ws.P_M.data(), margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }
@@ -373,7 +373,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   if (detector && (!model.obstacles.empty() || !model.terrain.empty())) {
     // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step.
     ws.candidates_E.clear();
-    detector->detect_pairs(model, ws.P_E.data(), ws.candidates.data(),
+    detector->detect_pairs(ws.P_E.data(), ws.candidates.data(),
                            static_cast<int>(ws.candidates.size()), 0.0, ws.candidates_E);
     for (const ContactPoint& cp : ws.candidates_E) g_min = std::min(g_min, cp.g);
   }

@@ -23,9 +23,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/contact.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/model.hpp"
+#include "geometry/contact_point.hpp"
+#include "geometry/pose.hpp"
+#include "geometry/shapes.hpp"
 #include "geometry/cylinder_contact.hpp"
 
 namespace snake::geometry {

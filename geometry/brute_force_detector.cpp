@@ -8,10 +8,12 @@
 
 namespace snake::geometry {
 
-BruteForceDetector::BruteForceDetector(const Model& model) {
-  obstacles_.reserve(model.obstacles.size());
-  for (std::size_t j = 0; j < model.obstacles.size(); ++j) {
-    const Obstacle& o = model.obstacles[j];
+BruteForceDetector::BruteForceDetector(const ContactWorld& world) : links_(world.links) {
+  if (!world.terrain.empty())
+    throw std::invalid_argument("BruteForceDetector: terrain needs FclDetector");
+  obstacles_.reserve(world.obstacles.size());
+  for (std::size_t j = 0; j < world.obstacles.size(); ++j) {
+    const Obstacle& o = world.obstacles[j];
     Entry e{};
     e.shape = o.shape;
     e.center = o.center;
@@ -33,27 +35,43 @@ BruteForceDetector::BruteForceDetector(const Model& model) {
   }
 }
 
-void BruteForceDetector::detect(const Model& model, const LinkPose* poses, double margin,
-                                std::vector<ContactPoint>& out) {
-  for (int i = 0; i < model.n; ++i) {
-    const LinkBody body = model.body(i);
-    const LinkShape L{body.L_GS, body.L_SC};
-    const LinkPose& P = poses[i];
-    const double link_radius = L.L_GS * std::hypot(P.e_z.x(), P.e_z.y()) + L.L_SC;
-    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
-      const Entry& e = obstacles_[j];
-      const double reach = link_radius + e.radius + margin;
-      const double dx = P.r_G.x() - e.center.x(), dy = P.r_G.y() - e.center.y();
-      if (dx * dx + dy * dy > reach * reach) continue;  // bounding circles apart by > margin
-      const int target = static_cast<int>(j);
-      if (e.shape == Obstacle::Shape::Box) {
-        box_contacts(P, L, e.box, i, target, e.mu, margin, out);
-        continue;
-      }
-      const ContactPoint c = cylinder_contact(P, L, e.cylinder, i, target, e.mu);
-      if (c.g <= margin) out.push_back(c);
-    }
+void BruteForceDetector::narrow(const LinkPose& P, int i, double link_radius, std::size_t j,
+                                double margin, std::vector<ContactPoint>& out) const {
+  const Entry& e = obstacles_[j];
+  const double reach = link_radius + e.radius + margin;
+  const double dx = P.r_G.x() - e.center.x(), dy = P.r_G.y() - e.center.y();
+  if (dx * dx + dy * dy > reach * reach) return;  // bounding circles apart by > margin
+  const LinkShape& L = links_[static_cast<std::size_t>(i)];
+  const int target = static_cast<int>(j);
+  if (e.shape == Obstacle::Shape::Box) {
+    box_contacts(P, L, e.box, i, target, e.mu, margin, out);
+    return;
   }
+  const ContactPoint c = cylinder_contact(P, L, e.cylinder, i, target, e.mu);
+  if (c.g <= margin) out.push_back(c);
+}
+
+// The ground-plane bounding circle radius of link i: L_GS |A_xy e_z^B| + L_SC.
+static double bounding_radius(const LinkShape& L, const LinkPose& P) {
+  return L.L_GS * std::hypot(P.e_z.x(), P.e_z.y()) + L.L_SC;
+}
+
+void BruteForceDetector::detect(const LinkPose* poses, double margin,
+                                std::vector<ContactPoint>& out) {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const LinkPose& P = poses[i];
+    const double link_radius = bounding_radius(links_[i], P);
+    for (std::size_t j = 0; j < obstacles_.size(); ++j)
+      narrow(P, static_cast<int>(i), link_radius, j, margin, out);
+  }
+}
+
+void BruteForceDetector::detect_pair(const LinkPose& P, int link, int target, double margin,
+                                     std::vector<ContactPoint>& out) {
+  if (!is_obstacle_target(target) || static_cast<std::size_t>(target) >= obstacles_.size())
+    return;  // no terrain here (the constructor refuses it)
+  narrow(P, link, bounding_radius(links_[static_cast<std::size_t>(link)], P),
+         static_cast<std::size_t>(target), margin, out);
 }
 
 }  // namespace snake::geometry

@@ -3,8 +3,7 @@
 
 #include <vector>
 
-#include "engine/contact.hpp"
-#include "engine/model.hpp"
+#include "geometry/detector.hpp"
 #include "geometry/box_contact.hpp"
 #include "geometry/cylinder_contact.hpp"
 
@@ -15,7 +14,8 @@ namespace snake::geometry {
 ///  - Cylinders: cylinder_contact (eqs. (5)-(11), (20), (25)), exact.
 ///  - Boxes: box_contacts (golden section on the box's signed distance, plus the two end
 ///    spheres: up to 3 contacts per link), exact to rounding.
-///  - Meshes: not supported: the constructor throws std::invalid_argument; use FclDetector.
+///  - Meshes and terrain: not supported: the constructor throws std::invalid_argument; use
+///    FclDetector.
 /// A pair is rejected before the narrow phase when the ground-plane bounding circles of the
 /// link (centre r_G,xy, radius L_GS |A_xy e_z^B| + L_SC) and of the obstacle (cylinder: L_H; box:
 /// its half diagonal in xy) are farther apart than margin. Cost: O(n nu).
@@ -23,9 +23,10 @@ namespace snake::geometry {
 /// so one instance may serve several threads.
 class BruteForceDetector : public ObstacleDetector {
  public:
-  explicit BruteForceDetector(const Model& model);
-  void detect(const Model& model, const LinkPose* poses, double margin,
-              std::vector<ContactPoint>& out) override;
+  explicit BruteForceDetector(const ContactWorld& world);
+  void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) override;
+  void detect_pair(const LinkPose& P, int link, int target, double margin,
+                   std::vector<ContactPoint>& out) override;
 
  private:
   struct Entry {
@@ -36,6 +37,10 @@ class BruteForceDetector : public ObstacleDetector {
     double radius;              // bounding circle radius [m]
     double mu;
   };
+  // The narrow phase of link i (bounding circle radius link_radius) against obstacle j.
+  void narrow(const LinkPose& P, int i, double link_radius, std::size_t j, double margin,
+              std::vector<ContactPoint>& out) const;
+  std::vector<LinkShape> links_;
   std::vector<Entry> obstacles_;
 };
 

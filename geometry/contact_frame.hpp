@@ -3,8 +3,8 @@
 // directions of the material contact point's velocity.
 #pragma once
 
-#include "engine/contact.hpp"
-#include "engine/kinematics.hpp"
+#include "geometry/contact_point.hpp"
+#include "geometry/pose.hpp"
 
 namespace snake::geometry {
 

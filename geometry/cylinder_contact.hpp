@@ -25,8 +25,9 @@
 
 #include <Eigen/Core>
 
-#include "engine/contact.hpp"
-#include "engine/kinematics.hpp"
+#include "geometry/contact_point.hpp"
+#include "geometry/pose.hpp"
+#include "geometry/shapes.hpp"
 
 namespace snake::geometry {
 
@@ -35,12 +36,6 @@ inline constexpr double kVerticalTol = 1e-12;
 
 /// Which part of the link is nearest to the obstacle.
 enum class CylinderFeature { Cylinder, SphereFront, SphereRear };
-
-/// The link's geometry: what the contact needs from the Model.
-struct LinkShape {
-  double L_GS = 0.1016;  // distance from G_i to the sphere centres [m]
-  double L_SC = 0.0795;  // capsule radius [m]
-};
 
 /// A vertical cylinder obstacle.
 struct VerticalCylinder {

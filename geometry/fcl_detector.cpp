@@ -65,16 +65,14 @@ struct FclDetector::Impl {
   // inflated AABB descends to find the triangles near it.
   struct TerrainEntry {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
-    std::vector<Vec3> vertices;                // copies: the detector outlives no Model
+    std::vector<Vec3> vertices;                // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
     TriangleSurface surface;
     double mu = 0.0;
   };
   Options opt;
-  std::vector<LinkShape> links;  // one per link, or one for a uniform snake
-  const LinkShape& shape(int i) const {
-    return links[links.size() == 1 ? 0 : static_cast<std::size_t>(i)];
-  }
+  std::vector<LinkShape> links;  // one per link
+  const LinkShape& shape(int i) const { return links[static_cast<std::size_t>(i)]; }
   std::vector<TerrainEntry> terrain;
   std::vector<std::unique_ptr<Object>> terrain_objects;
   fcl::DynamicAABBTreeCollisionManagerd terrain_manager;  // 3D AABBs, static, built once
@@ -83,12 +81,12 @@ struct FclDetector::Impl {
   std::vector<int> stack;               // BVH descent
   TerrainScratch scratch;
   int last_triangles = 0;
-  bool has_ground = false;  // Model::has_ground: the plane's rows are not repeated
-  Vec3 ground_normal = Vec3::UnitZ();  // the plane's unit normal, Model::ground_frame.col(2)
+  bool has_ground = false;  // ContactWorld::has_ground: the plane's rows are not repeated
+  Vec3 ground_normal = Vec3::UnitZ();  // the plane's unit normal
   std::vector<Entry> obstacles;
   std::vector<std::unique_ptr<Object>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  std::vector<std::shared_ptr<fcl::Capsuled>> capsules;  // as `links`
+  std::vector<std::shared_ptr<fcl::Capsuled>> capsules;  // one per link
   std::unique_ptr<Object> query;  // the link being tested
   std::vector<int> candidates;    // obstacle indices of the current link
   int last_candidates = 0;
@@ -149,26 +147,22 @@ double FclDetector::Impl::mesh_signed_distance(const Entry& e, const Vec3& p, Ve
   return dist;
 }
 
-FclDetector::FclDetector(const Model& model) : FclDetector(model, Options{}) {}
+FclDetector::FclDetector(const ContactWorld& world) : FclDetector(world, Options{}) {}
 
-FclDetector::FclDetector(const Model& model, const Options& options)
+FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.opt = options;
-  for (int i = 0; i < (model.uniform() ? std::min(model.n, 1) : model.n); ++i) {
-    const LinkBody b = model.body(i);
-    m.links.push_back(LinkShape{b.L_GS, b.L_SC});
-  }
-  if (m.links.empty()) m.links.push_back(LinkShape{model.L_GS, model.L_SC});
-  m.has_ground = model.has_ground;
-  m.ground_normal = model.ground_frame.col(2);
-  const std::size_t nu = model.obstacles.size();
+  m.links = world.links;
+  m.has_ground = world.has_ground;
+  m.ground_normal = world.ground_normal;
+  const std::size_t nu = world.obstacles.size();
   m.obstacles.resize(nu);
   m.objects.reserve(nu);
   std::vector<fcl::CollisionObjectd*> raw;
   raw.reserve(nu);
   for (std::size_t j = 0; j < nu; ++j) {
-    const Obstacle& o = model.obstacles[j];
+    const Obstacle& o = world.obstacles[j];
     Impl::Entry& e = m.obstacles[j];
     e.shape = o.shape;
     e.mu = o.friction;
@@ -251,9 +245,9 @@ FclDetector::FclDetector(const Model& model, const Options& options)
   m.manager.setup();
   // Terrain: one BVHModel per piece, registered once in its own manager (3D AABBs).
   std::vector<fcl::CollisionObjectd*> raw_terrain;
-  m.terrain.resize(model.terrain.size());
-  for (std::size_t k = 0; k < model.terrain.size(); ++k) {
-    const TerrainPiece& piece = model.terrain[k];
+  m.terrain.resize(world.terrain.size());
+  for (std::size_t k = 0; k < world.terrain.size(); ++k) {
+    const TerrainPiece& piece = world.terrain[k];
     Impl::TerrainEntry& e = m.terrain[k];
     e.mu = piece.friction;
     e.vertices = piece.vertices;
@@ -285,7 +279,7 @@ FclDetector::FclDetector(const Model& model, const Options& options)
   }
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
-  m.terrain_candidates.reserve(model.terrain.size());
+  m.terrain_candidates.reserve(world.terrain.size());
   m.triangles.reserve(256);
   m.stack.reserve(128);
   for (auto& v : m.scratch.feature) v.reserve(256);
@@ -293,7 +287,10 @@ FclDetector::FclDetector(const Model& model, const Options& options)
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();
   }
-  m.query = std::make_unique<Object>(m.capsules.front());
+  // The query object's geometry is never used (its AABB is set by hand each call).
+  m.query = std::make_unique<Object>(
+      m.capsules.empty() ? std::make_shared<fcl::Capsuled>(LinkShape{}.L_SC, 2.0 * LinkShape{}.L_GS)
+                         : m.capsules.front());
   m.candidates.reserve(nu);
 }
 
@@ -355,8 +352,7 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
                                      std::vector<ContactPoint>& out) {
   const Entry& e = obstacles[j];
   const LinkShape& link = shape(i);
-  const fcl::Capsuled* capsule =
-      capsules[capsules.size() == 1 ? 0 : static_cast<std::size_t>(i)].get();
+  const fcl::Capsuled* capsule = capsules[static_cast<std::size_t>(i)].get();
   fcl::Transform3d tf_link = fcl::Transform3d::Identity();
   tf_link.linear() = P.R;
   tf_link.translation() = P.r_G;
@@ -409,12 +405,12 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
                        sphere_contact(P, link, B, sd_F, n_F, i, j, e.mu, 2), margin, out);
 }
 
-void FclDetector::detect(const Model& model, const LinkPose* poses, double margin,
-                         std::vector<ContactPoint>& out) {
+void FclDetector::detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) {
   Impl& m = *impl_;
   m.last_candidates = 0;
   m.last_triangles = 0;
-  for (int i = 0; i < model.n; ++i) {
+  const int n = static_cast<int>(m.links.size());
+  for (int i = 0; i < n; ++i) {
     const LinkShape& link = m.shape(i);
     const double r = link.L_SC + std::max(margin, 0.0);
     const LinkPose& P = poses[i];
@@ -452,22 +448,14 @@ void FclDetector::Impl::narrow(const LinkPose& P, int i, int j, double margin,
   }
 }
 
-void FclDetector::detect_pairs(const Model&, const LinkPose* poses, const ContactPoint* pairs,
-                               int n_pairs, double margin, std::vector<ContactPoint>& out) {
+void FclDetector::detect_pair(const LinkPose& P, int link, int target, double margin,
+                              std::vector<ContactPoint>& out) {
   Impl& m = *impl_;
-  for (int k = 0; k < n_pairs; ++k) {
-    const ContactPoint& c = pairs[k];
-    if (is_ground_target(c.target)) continue;  // the ground plane: not a detector pair
-    bool seen = false;  // each pair once (a link's terrain contacts need not be adjacent)
-    for (int b = k - 1; b >= 0 && pairs[b].link == c.link && !seen; --b)
-      seen = pairs[b].target == c.target;
-    if (seen) continue;
-    if (is_terrain_target(c.target)) {
-      const int piece = terrain_index(c.target);
-      m.terrain_link(poses[c.link], c.link, margin, &piece, 1, out);
-    } else {
-      m.narrow(poses[c.link], c.link, c.target, margin, out);
-    }
+  if (is_terrain_target(target)) {
+    const int piece = terrain_index(target);
+    if (piece < static_cast<int>(m.terrain.size())) m.terrain_link(P, link, margin, &piece, 1, out);
+  } else if (is_obstacle_target(target) && target < static_cast<int>(m.obstacles.size())) {
+    m.narrow(P, link, target, margin, out);
   }
 }
 

@@ -6,8 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "engine/contact.hpp"
-#include "engine/model.hpp"
+#include "geometry/detector.hpp"
 
 namespace snake::geometry {
 
@@ -46,7 +45,7 @@ namespace snake::geometry {
 ///    As for boxes the two end spheres are contacts too (features 1, 2), with the exact
 ///    sphere-to-convex gap sd(S_R) - L_SC, sd(S_F) - L_SC and normal grad sd (append_link_features).
 ///
-/// Terrain (Model::terrain): each piece is an fcl::BVHModel<AABB> of its triangles in a second
+/// Terrain (ContactWorld::terrain): each piece is an fcl::BVHModel<AABB> of its triangles in a second
 /// DynamicAABBTreeCollisionManager (3D AABBs), built once. Each call, every link queries it with
 /// the same inflated capsule AABB, then descends each candidate piece's BVH to the triangles
 /// whose AABB meets it; terrain_contacts (geometry/terrain_contact.hpp) gives the analytic
@@ -55,24 +54,22 @@ namespace snake::geometry {
 /// descent.
 ///
 /// Not thread-safe: detect() reuses internal buffers (no heap allocation in steady state apart
-/// from `out`'s growth). Use one instance per thread. The Model passed to detect() must be the
-/// one given to the constructor (same obstacles, same link shape).
+/// from `out`'s growth). Use one instance per thread.
 class FclDetector : public ObstacleDetector {
  public:
   struct Options {
     double gjk_tolerance = 1e-10;   // libccd GJK distance tolerance for meshes [m]
     double touch_tolerance = 1e-6;  // unsigned mesh distance below this -> signed query [m]
   };
-  explicit FclDetector(const Model& model);
-  FclDetector(const Model& model, const Options& options);
+  explicit FclDetector(const ContactWorld& world);
+  FclDetector(const ContactWorld& world, const Options& options);
   ~FclDetector() override;
   FclDetector(const FclDetector&) = delete;
   FclDetector& operator=(const FclDetector&) = delete;
 
-  void detect(const Model& model, const LinkPose* poses, double margin,
-              std::vector<ContactPoint>& out) override;
-  void detect_pairs(const Model& model, const LinkPose* poses, const ContactPoint* pairs,
-                    int n_pairs, double margin, std::vector<ContactPoint>& out) override;
+  void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) override;
+  void detect_pair(const LinkPose& P, int link, int target, double margin,
+                   std::vector<ContactPoint>& out) override;
 
   /// Candidate pairs the broad phase returned in the last detect() call.
   int last_candidate_count() const;

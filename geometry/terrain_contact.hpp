@@ -32,8 +32,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/contact.hpp"
-#include "engine/kinematics.hpp"
+#include "geometry/contact_point.hpp"
+#include "geometry/pose.hpp"
 #include "geometry/cylinder_contact.hpp"
 
 namespace snake::geometry {

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/model.hpp"
+#include "geometry/shapes.hpp"
 
 namespace snake::geometry {
 

@@ -1,5 +1,6 @@
 #include "sim/detector.hpp"
 
+#include "engine/contact.hpp"
 #include "geometry/brute_force_detector.hpp"
 #include "geometry/fcl_detector.hpp"
 
@@ -7,8 +8,10 @@ namespace snake {
 
 std::unique_ptr<ObstacleDetector> make_detector(const Model& model, const std::string& kind) {
   if (model.obstacles.empty() && model.terrain.empty()) return nullptr;
-  if (kind == "brute" && model.terrain.empty()) return std::make_unique<geometry::BruteForceDetector>(model);
-  return std::make_unique<geometry::FclDetector>(model);
+  const geometry::ContactWorld world = contact_world(model);
+  if (kind == "brute" && model.terrain.empty())
+    return std::make_unique<geometry::BruteForceDetector>(world);
+  return std::make_unique<geometry::FclDetector>(world);
 }
 
 }  // namespace snake

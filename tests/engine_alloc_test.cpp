@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <new>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
@@ -149,7 +150,7 @@ TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
   const Options& opt = l.scene.options;
-  geometry::FclDetector det(model);
+  geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;
@@ -213,7 +214,7 @@ TEST(NoAllocation, PaperRunWithAllOutputsAllocatesNothingAfterWarmUp) {
   io::JointWriter joints(d + "/joints.csv", rate);
   io::ContactWriter contacts(d + "/contacts.csv", rate);
   io::EnergyWriter energy(d + "/energy.csv", rate);
-  geometry::FclDetector det(model);
+  geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   const RunResult r =
       run(model, opt, s, &det, {&counter, &totals, &traj, &events, &joints, &contacts, &energy});

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact.hpp"
 #include "engine/dynamics.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
@@ -62,7 +63,8 @@ State run_with_ledger(const io::Scene& s, const std::string& dir, LedgerTotals& 
   io::ContactWriter contacts(dir + "/contacts.csv", s.options.sample_rate);
   io::EnergyWriter energy(dir + "/energy.csv", s.options.sample_rate);
   std::unique_ptr<geometry::FclDetector> det;
-  if (!s.model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(s.model);
+  if (!s.model.obstacles.empty())
+    det = std::make_unique<geometry::FclDetector>(contact_world(s.model));
   State state = initial_state(s.model, s.start);
   const RunResult r = run(s.model, s.options, state, det.get(), {&totals, &contacts, &energy});
   EXPECT_EQ(r.reason, StopReason::Completed) << r.message;

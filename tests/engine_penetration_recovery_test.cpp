@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/contact.hpp"
 #include "engine/dynamics.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
@@ -39,7 +40,8 @@ struct Recovery {
 
 Recovery run(const Model& model, const Options& opt, State s, double t) {
   std::unique_ptr<geometry::FclDetector> det;
-  if (!model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(model);
+  if (!model.obstacles.empty())
+    det = std::make_unique<geometry::FclDetector>(contact_world(model));
   Workspace ws(model);
   StepReport rep;
   Recovery r;

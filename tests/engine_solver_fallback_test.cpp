@@ -7,6 +7,7 @@
 
 #include <cstdio>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
@@ -23,7 +24,7 @@ TEST(SolverFallback, DISABLED_GaussSeidelReachesNewtonsAnswer) {
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
   const Options& opt = l.scene.options;
-  geometry::FclDetector det(model);
+  geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;

@@ -12,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "engine/contact.hpp"
 #include "geometry/box_contact.hpp"
 #include "geometry/brute_force_detector.hpp"
 #include "geometry/cylinder_contact.hpp"
@@ -251,7 +252,7 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
   Model model;
   model.n = 1;
   model.obstacles = {make_mesh(0.0, 0.0, 0.4)};
-  FclDetector det(model);
+  FclDetector det(contact_world(model));
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   double worst = 0.0, worst_pen = 0.0, worst_w = 0.0;
@@ -263,7 +264,7 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
                                random_quaternion(rng));
     const double g_ref = hex_gap(P, model.obstacles[0]);
     out.clear();
-    det.detect(model, &P, 10.0, out);
+    det.detect(&P, 10.0, out);
     // Up to 3 contacts (nearest point, end spheres); the pair's gap is the smallest of them.
     ASSERT_GE(out.size(), 1u);
     ASSERT_LE(out.size(), 3u);
@@ -298,14 +299,14 @@ TEST(GeometryFclDetector, MeshTouchingAndPenetrating) {
   Model model;
   model.n = 1;
   model.obstacles = {make_mesh(0.0, 0.0, 0.0)};
-  FclDetector det(model);
+  FclDetector det(contact_world(model));
   const double apothem = kHexR * std::cos(M_PI / 6.0);
   const Vec3 face_n(std::cos(M_PI / 6), std::sin(M_PI / 6), 0.0);
   for (const double d : {1e-3, 1e-7, 0.0, -1e-4, -5e-3}) {
     const Vec3 r = (apothem + kLink.L_SC + d) * face_n + Vec3(0, 0, 0.1);
     const LinkPose P = pose_with_axis(r, Vec3::UnitZ().cross(face_n), 0.0);
     std::vector<ContactPoint> out;
-    det.detect(model, &P, 0.1, out);
+    det.detect(&P, 0.1, out);
     // The link lies parallel to the face (0.15 m wide), its axis (0.2032 m) centred on it: the
     // middle of the axis is nearest (feature 0), the end spheres beyond the face's vertical
     // edges are farther but within the margin (features 1, 2).
@@ -354,11 +355,11 @@ TEST(GeometryFclDetector, AgreesWithBruteForce) {
   for (int trial = 0; trial < 200; ++trial) {
     Model model = random_scene(rng, 30, false);
     const std::vector<LinkPose> poses = random_snake(rng, model.n);
-    BruteForceDetector bf(model);
-    FclDetector fd(model);
+    BruteForceDetector bf(contact_world(model));
+    FclDetector fd(contact_world(model));
     std::vector<ContactPoint> a, b;
-    bf.detect(model, poses.data(), 0.05, a);
-    fd.detect(model, poses.data(), 0.05, b);
+    bf.detect(poses.data(), 0.05, a);
+    fd.detect(poses.data(), 0.05, b);
     ASSERT_EQ(a.size(), b.size()) << "trial " << trial;
     for (std::size_t k = 0; k < a.size(); ++k) {
       EXPECT_EQ(a[k].link, b[k].link);
@@ -383,9 +384,9 @@ TEST(GeometryFclDetector, NoPairWithinMarginIsMissed) {
     Model model = random_scene(rng, 40, true);
     const std::vector<LinkPose> poses = random_snake(rng, model.n);
     const double margin = trial % 2 ? 0.02 : 0.2;
-    FclDetector det(model);
+    FclDetector det(contact_world(model));
     std::vector<ContactPoint> out;
-    det.detect(model, poses.data(), margin, out);
+    det.detect(poses.data(), margin, out);
     for (int i = 0; i < model.n; ++i)
       for (int j = 0; j < static_cast<int>(model.obstacles.size()); ++j) {
         const Obstacle& o = model.obstacles[j];
@@ -408,10 +409,49 @@ TEST(GeometryFclDetector, NoPairWithinMarginIsMissed) {
   EXPECT_GT(within, 300);
 }
 
+// detect_pairs re-evaluates exactly the pairs it is given: for every other candidate pair of a
+// detect() call (both detectors), it returns that pair's contacts as detect() does, and
+// nothing of the pairs left out.
+TEST(GeometryDetector, DetectPairsEvaluatesOnlyTheGivenPairs) {
+  std::mt19937_64 rng(77);
+  int kept = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    Model model = random_scene(rng, 30, false);
+    const std::vector<LinkPose> poses = random_snake(rng, model.n);
+    BruteForceDetector bf(contact_world(model));
+    FclDetector fd(contact_world(model));
+    for (ObstacleDetector* det : {static_cast<ObstacleDetector*>(&bf),
+                                  static_cast<ObstacleDetector*>(&fd)}) {
+      std::vector<ContactPoint> all, pairs, expected, got;
+      det->detect(poses.data(), 0.05, all);
+      // Every other (link, target) pair, in detect()'s order.
+      int pair_index = -1;
+      for (std::size_t k = 0; k < all.size(); ++k) {
+        const bool new_pair =
+            k == 0 || all[k].link != all[k - 1].link || all[k].target != all[k - 1].target;
+        if (new_pair) ++pair_index;
+        if (pair_index % 2 != 0) continue;
+        if (new_pair) pairs.push_back(all[k]);
+        expected.push_back(all[k]);
+      }
+      det->detect_pairs(poses.data(), pairs.data(), static_cast<int>(pairs.size()), 0.05, got);
+      ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(got[k].link, expected[k].link);
+        EXPECT_EQ(got[k].target, expected[k].target);
+        EXPECT_EQ(got[k].feature, expected[k].feature);
+        EXPECT_EQ(got[k].g, expected[k].g);
+      }
+      kept += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_GT(kept, 50);
+}
+
 TEST(GeometryBruteForceDetector, RejectsMeshes) {
   Model model;
   model.obstacles = {make_mesh(0, 0, 0)};
-  EXPECT_THROW(BruteForceDetector{model}, std::invalid_argument);
+  EXPECT_THROW(BruteForceDetector{contact_world(model)}, std::invalid_argument);
 }
 
 }  // namespace

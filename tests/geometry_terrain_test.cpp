@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "engine/contact.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_contact.hpp"
 #include "geometry/terrain_mesh.hpp"
@@ -178,7 +179,7 @@ TEST(GeometryTerrain, DetectorMatchesAllTriangles) {
   model.terrain.push_back(rough_field(7));
   model.terrain.push_back(rough_field(8));
   for (Vec3& v : model.terrain[1].vertices) v.x() += 1.0;
-  FclDetector det(model);
+  FclDetector det(contact_world(model));
   const TriangleSurface S0 = surface_of(model.terrain[0]), S1 = surface_of(model.terrain[1]);
   std::vector<int> all0, all1;
   for (int t = 0; t < S0.n_triangles; ++t) all0.push_back(t);
@@ -191,7 +192,7 @@ TEST(GeometryTerrain, DetectorMatchesAllTriangles) {
     const LinkPose P = pose_of(Vec3(0.5 + 0.8 * U(rng), 0.4 * U(rng), 0.1 + 0.1 * (U(rng) + 1.0)),
                                random_quaternion(rng));
     std::vector<ContactPoint> a, b;
-    det.detect(model, &P, 0.02, a);
+    det.detect(&P, 0.02, a);
     terrain_contacts(P, kLink, S0, all0.data(), static_cast<int>(all0.size()), 0, terrain_target(0),
                      model.terrain[0].friction, 0.02, scratch, b);
     terrain_contacts(P, kLink, S1, all1.data(), static_cast<int>(all1.size()), 0, terrain_target(1),

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
@@ -48,7 +49,7 @@ Progress run_scene(const io::Scene& scene, double duration, double dy, double dh
   start.position.y() += dy;
   start.heading += dheading_deg * kPi / 180.0;
   State state = initial_state(scene.model, start);
-  geometry::FclDetector detector(scene.model);
+  geometry::FclDetector detector(contact_world(scene.model));
   Progress p;
   p.result = run(scene.model, opt, state, scene.model.obstacles.empty() ? nullptr : &detector, {});
   p.dx = p.result.cg_end.x() - p.result.cg_start.x();
@@ -103,7 +104,7 @@ TEST(ObstaclePaperClaim, ChordStepsChangeTheWorkNotTheAnswer) {
     Options opt = paper.options;
     opt.chord_steps = chords;
     State s = initial_state(paper.model, paper.start);
-    geometry::FclDetector det(paper.model);
+    geometry::FclDetector det(contact_world(paper.model));
     Workspace ws(paper.model);
     StepReport rep;
     Totals t;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
@@ -89,7 +90,7 @@ Vec3 mean_velocity(const Model& m, const State& s) {
 
 // Steps the straight snake from `start` for `t` seconds with the FCL detector.
 SlideResult slide(const Model& model, const StartParams& start, double t, Options opt = {}) {
-  geometry::FclDetector detector(model);
+  geometry::FclDetector detector(contact_world(model));
   Workspace ws(model);
   StepReport rep;
   State s = initial_state(model, start);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "engine/checked_size.hpp"
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
@@ -71,18 +72,18 @@ TEST(FclDetectorLimits, NonFiniteAndHugeBoxesStayOutOfTheTree) {
     model.obstacles.push_back(o);
   }
   model.obstacles.back().center = Eigen::Vector2d(0.0, 0.0);  // one under the snake
-  geometry::FclDetector det(model);
+  geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   std::vector<LinkPose> poses(static_cast<std::size_t>(model.n));
   for (int i = 0; i < model.n; ++i) poses[static_cast<std::size_t>(i)] = link_pose(s.q, i);
   std::vector<ContactPoint> out;
-  det.detect(model, poses.data(), 0.01, out);
+  det.detect(poses.data(), 0.01, out);
   ASSERT_FALSE(out.empty()) << "the finite obstacle under the snake must still be found";
   for (const ContactPoint& c : out) EXPECT_EQ(c.target, 3) << "only the finite obstacle";
   // A non-finite link pose asks FCL nothing.
   poses[0].r_G = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   out.clear();
-  det.detect(model, poses.data(), 0.01, out);
+  det.detect(poses.data(), 0.01, out);
   for (const ContactPoint& c : out) EXPECT_NE(c.link, 0);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact.hpp"
 #include "engine/gait.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
@@ -28,7 +29,7 @@ TEST(Simulation, StepsExactlyAsRun) {
   io::Scene scene = load_scene_or_throw(kPaper);
   scene.options.duration = 0.5;
   State ref = initial_state(scene.model, scene.start);
-  geometry::FclDetector det(scene.model);
+  geometry::FclDetector det(contact_world(scene.model));
   LastState last;
   const RunResult r = run(scene.model, scene.options, ref, &det, {&last});
 
@@ -53,7 +54,7 @@ TEST(Simulation, RunCutsTheLastStepAsRunDoes) {
   io::Scene scene = load_scene_or_throw(kPaper);
   scene.options.duration = 0.2505;
   State ref = initial_state(scene.model, scene.start);
-  geometry::FclDetector det(scene.model);
+  geometry::FclDetector det(contact_world(scene.model));
   LastState last;
   const RunResult r = run(scene.model, scene.options, ref, &det, {&last});
   Simulation sim(scene);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
@@ -27,7 +28,7 @@ struct Sim {
   long unconverged = 0;
   void init() {
     if (!model.terrain.empty() || !model.obstacles.empty())
-      det = std::make_unique<geometry::FclDetector>(model);
+      det = std::make_unique<geometry::FclDetector>(contact_world(model));
     ws = std::make_unique<Workspace>(model);
   }
   void run(double T) {
