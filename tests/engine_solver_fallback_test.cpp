@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
@@ -28,7 +29,7 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
   const Options& opt = l.scene.options;
-  geometry::FclDetector det(model);
+  geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;
