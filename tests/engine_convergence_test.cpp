@@ -40,7 +40,7 @@ Convergence run_scene(const std::string& name, FrictionPoint fp, Friction fr, do
   }
   std::unique_ptr<geometry::FclDetector> det;
   if (!model.obstacles.empty() || !model.terrain.empty())
-    det = std::make_unique<geometry::FclDetector>(model);
+    det = std::make_unique<geometry::FclDetector>(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;
