@@ -1,8 +1,9 @@
 #include "engine/chain_delassus.hpp"
 
+#include "engine/dense_lu.hpp"
+
 #include <new>
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -15,41 +16,6 @@ namespace {
 using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
 using Mat6 = ChainDelassus::Mat6;
-
-// D^-1 for a 4x4 D by Gauss-Jordan elimination with partial pivoting (scalar, fixed size: a
-// few hundred instructions). Eigen's PartialPivLU and inverse cost 11 % more instructions a
-// paper step, engine/dense_lu's lu_factor and 4 lu_solve 12 % (runtime sizes, a division per
-// pivot in every solve).
-Mat4 pivoted_inverse(const Mat4& D) {
-  double a[4][8];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      a[r][c] = D(r, c);
-      a[r][4 + c] = r == c ? 1.0 : 0.0;
-    }
-  for (int c = 0; c < 4; ++c) {
-    int p = c;
-    double best = std::abs(a[c][c]);
-    for (int r = c + 1; r < 4; ++r) {
-      const double v = std::abs(a[r][c]);
-      p = v > best ? r : p;
-      best = v > best ? v : best;
-    }
-    if (p != c)
-      for (int t = 0; t < 8; ++t) std::swap(a[c][t], a[p][t]);
-    const double inv = 1.0 / a[c][c];
-    for (int t = 0; t < 8; ++t) a[c][t] *= inv;
-    for (int r = 0; r < 4; ++r) {
-      if (r == c) continue;
-      const double f = a[r][c];
-      for (int t = 0; t < 8; ++t) a[r][t] -= f * a[c][t];
-    }
-  }
-  Mat4 X;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) X(r, c) = a[r][4 + c];
-  return X;
-}
 
 // Calls f(std::integral_constant<int, 3 k>{}) for a link with k = 1..4 contacts (the local
 // kernels' fixed sizes, so their short loops unroll), f(<0>) for more (sizes at run time).
@@ -71,18 +37,16 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   const int nj = std::max(n_ - 1, 0);
   link_start_.resize(n_ + 1);
   cursor_.resize(n_);
-  S_.resize(n_);
-  s_.resize(n_);
-  X_.resize(nj);
-  y_.resize(nj);
-  D_inv_.resize(nj);
-  L_.resize(nj);
-  lu_off_.resize(n_ + 1);
-  lm_off_.resize(n_ + 1);
-  lu_.resize(12 * (padded(12) + 8) * n_);  // up to 4 contacts on every link without growing
-  t_.resize(lu_.size());
-  wp_.resize(18 * 4);
-  lm_.resize(12 * 12 * n_);
+  response_S_.resize(n_);
+  response_s_.resize(n_);
+  joint_thomas_.resize(nj);
+  joint_impulse_.resize(nj);
+  row_offset_.resize(n_ + 1);
+  mult_offset_.resize(n_ + 1);
+  augmented_.resize(12 * (padded(12) + 8) * n_);  // up to 4 contacts on every link without growing
+  local_delassus_.resize(augmented_.size());
+  W_rows_.resize(18 * 4);
+  multipliers_.resize(12 * 12 * n_);
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
@@ -96,7 +60,7 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
     contact_link_.resize(cap);
     W3_.resize(cap);
     Y3_.resize(cap);
-    R_.resize(cap);
+    contact_solve_.resize(cap);
     piv_.resize(3 * cap);
   }
   if (m_rows > c_.size()) {
@@ -131,15 +95,15 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   int lu_size = 0, lm_size = 0;
   for (int i = 0; i < n_; ++i) {
     const int nl = 3 * (link_start_[i + 1] - link_start_[i]);
-    lu_off_[i] = lu_size;
-    lm_off_[i] = lm_size;
+    row_offset_[i] = lu_size;
+    mult_offset_[i] = lm_size;
     lu_size += nl * (padded(nl) + 8);
     lm_size += nl * nl;
   }
-  if (lu_size > static_cast<int>(lu_.size())) lu_.resize(lu_size);
-  if (lu_size > static_cast<int>(t_.size())) t_.resize(lu_size);
-  if (18 * max_k > static_cast<int>(wp_.size())) wp_.resize(18 * max_k);
-  if (lm_size > static_cast<int>(lm_.size())) lm_.resize(lm_size);
+  if (lu_size > static_cast<int>(augmented_.size())) augmented_.resize(lu_size);
+  if (lu_size > static_cast<int>(local_delassus_.size())) local_delassus_.resize(lu_size);
+  if (18 * max_k > static_cast<int>(W_rows_.size())) W_rows_.resize(18 * max_k);
+  if (lm_size > static_cast<int>(multipliers_.size())) multipliers_.resize(lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {
@@ -176,17 +140,16 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
 template <int NL>
 void ChainDelassus::local_rows(int i) {
   constexpr int NF = NL > 0 ? NL : Eigen::Dynamic;
-  const int k0 = link_start_[i];
-  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
-  const int nl = 3 * k, P = padded(nl), w = P + 8;
-  double* wp = wp_.data();  // 6 x nl, row-major: wp[p nl + j] = W_i(p, j)
+  const LinkRows lr = link_rows<NL>(i);
+  const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
+  double* wp = W_rows_.data();  // 6 x nl, row-major: wp[p nl + j] = W_i(p, j)
   const Vec6& Minv_i = Minv(i);
   for (int a = 0; a < k; ++a) {
     const Mat63& W = W3_[link_contacts_[k0 + a]];
     for (int r = 0; r < 3; ++r)
       for (int p = 0; p < 6; ++p) wp[p * nl + 3 * a + r] = W(p, r);
   }
-  double* T = t_.data() + lu_off_[i];
+  double* T = local_delassus_.data() + lr.offset;
   for (int j = 0; j < nl; ++j) {
     double* row = T + j * w;
     Eigen::Map<Eigen::Matrix<double, 1, NF>> G(row, nl);
@@ -236,13 +199,13 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
 
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
 // the augmented system [K | D_b Y^T | rhs] is reduced by Gaussian elimination with partial
-// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact, then S = M^-1 - Y R_(:,0:6)
-// and s = Y R_(:,6). NL = nl at compile time (0: from k). Each row of A holds K in columns
+// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_), then S = M^-1 - Y R(:,0:6)
+// and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A holds K in columns
 // [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on, so a
 // row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
 // keep rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
 // that is read back whole next stalls on store forwarding, on the critical path). The
-// multipliers and inverse pivots (lm_), the scaled U above the diagonal (in A; its diagonal is
+// multipliers and inverse pivots (multipliers_), the scaled U above the diagonal (in A; its diagonal is
 // taken as 1) and the row swaps (piv_) stay for resolve_newton.
 template <int NL>
 void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
@@ -251,15 +214,13 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
   using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
   using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
-  const int k0 = link_start_[i];
-  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
-  const int nl = 3 * k;
-  const int P = padded(nl), w = P + 8;  // row length
-  double* A = lu_.data() + lu_off_[i];
-  double* Lm = lm_.data() + lm_off_[i];  // nl x nl: multipliers below, inverse pivots on the diagonal
+  const LinkRows lr = link_rows<NL>(i);
+  const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
+  double* A = augmented_.data() + lr.offset;
+  double* Lm = multipliers_.data() + lr.mult_offset;  // nl x nl: multipliers below, inverse pivots on the diagonal
   int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
-  const double* T = t_.data() + lu_off_[i];
+  const double* T = local_delassus_.data() + lr.offset;
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     const ContactRows& b = rows_[kc];
@@ -309,18 +270,18 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
       if (f != 0.0) Rhs(A + r * w + P).noalias() -= f * xc;
     }
   }
-  // R per contact; S = M^-1 - Y R_(:,0:6), s = Y R_(:,6).
+  // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6).
   Mat6 S = Minv(i).asDiagonal();
   Vec6 sv = Vec6::Zero();
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
-    Mat37& R = R_[kc];
+    Mat37& R = contact_solve_[kc];
     for (int r = 0; r < 3; ++r) R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
     S.noalias() -= Y3_[kc] * R.leftCols<6>();
     sv.noalias() += Y3_[kc] * R.col(6);
   }
-  S_[i] = S;
-  s_[i] = sv;
+  response_S_[i] = S;
+  response_s_[i] = sv;
 }
 
 bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
@@ -333,8 +294,8 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   for (int i = 0; i < n_; ++i) {
     const int k_i = link_start_[i + 1] - link_start_[i];
     if (k_i == 0) {
-      S_[i] = Minv(i).asDiagonal();
-      s_[i].setZero();
+      response_S_[i] = Minv(i).asDiagonal();
+      response_s_[i].setZero();
       continue;
     }
     by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
@@ -343,39 +304,37 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   // 2. The joint impulses x: W_J^T u = 0 with u_i = S_i f_i + s_i, f = W_J x, is block
   //    tridiagonal, D_j = Wa_j^T S_j Wa_j + Wb_j^T S_j+1 Wb_j, L_j = Wa_j^T S_j Wb_j-1,
   //    U_j = Wb_j^T S_j+1 Wa_j+1, b_j = -(Wa_j^T s_j + Wb_j^T s_j+1). Block Thomas.
+  auto impulse = [&](int j) -> Eigen::Vector4d& { return joint_impulse_[j]; };
   for (int j = 0; j < nj; ++j) {
     const JointSide Wa = joints_->front(j);
     const JointSide Wb = joints_->rear(j);
-    const Eigen::Matrix<double, 4, 6> WaS = Wa.tr_times(S_[j]);
-    const Eigen::Matrix<double, 4, 6> WbS = Wb.tr_times(S_[j + 1]);
+    const Eigen::Matrix<double, 4, 6> WaS = Wa.tr_times(response_S_[j]);
+    const Eigen::Matrix<double, 4, 6> WbS = Wb.tr_times(response_S_[j + 1]);
     Mat4 D = Wa.right_times(WaS) + Wb.right_times(WbS);
-    Eigen::Vector4d b = -(Wa.tr_times(s_[j]) + Wb.tr_times(s_[j + 1]));
-    if (j > 0) {
-      L_[j] = joints_->rear(j - 1).right_times(WaS);
-      D.noalias() -= L_[j] * X_[j - 1];
-      b.noalias() -= L_[j] * y_[j - 1];
-    }
+    if (j > 0) joint_thomas_.set_lower(j, joints_->rear(j - 1).right_times(WaS));
+    joint_thomas_.eliminate(j, D);
     // A pivoted LU: with over-constrained links S_j is near-singular and D_j ill-conditioned,
     // where the cofactor inverse loses up to 1e-11 of backward error (tested).
-    const Mat4 inv = pivoted_inverse(D);
-    D_inv_[j] = inv;
-    if (j + 1 < nj) X_[j].noalias() = inv * joints_->front(j + 1).right_times(WbS);
-    y_[j].noalias() = inv * b;
+    joint_thomas_.set_pivot_inverse(j, pivoted_inverse4(D));
+    if (j + 1 < nj) joint_thomas_.set_upper(j, joints_->front(j + 1).right_times(WbS));
+    // The forward sweep row by row, as the rows are factored.
+    joint_impulse_[j] = joint_thomas_.forward_row(
+        j, -(Wa.tr_times(response_s_[j]) + Wb.tr_times(response_s_[j + 1])),
+        joint_impulse_[j > 0 ? j - 1 : 0]);
   }
-  for (int j = nj - 2; j >= 0; --j) y_[j].noalias() -= X_[j] * y_[j + 1];
+  joint_thomas_.back(nj, impulse);
   factored_ = true;
   return contact_steps(d, dgamma);
 }
 
-// K_i^-1 rhs_i for link i with the LU that eliminate_link<NL> left, into R_'s last column,
-// and s_i = Y R_(:,6). Fixed sizes (NL > 0) let the short loops unroll.
+// K_i^-1 rhs_i for link i with the LU that eliminate_link<NL> left, into R's last column (contact_solve_),
+// and s_i = Y R(:,6). Fixed sizes (NL > 0) let the short loops unroll.
 template <int NL>
 void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
-  const int k0 = link_start_[i];
-  const int k = NL > 0 ? NL / 3 : link_start_[i + 1] - k0;
-  const int nl = 3 * k, w = padded(nl) + 8;
-  const double* __restrict A = lu_.data() + lu_off_[i];
-  const double* __restrict Lm = lm_.data() + lm_off_[i];
+  const LinkRows lr = link_rows<NL>(i);
+  const int k0 = lr.first, k = lr.k, nl = lr.nl, w = lr.width;
+  const double* __restrict A = augmented_.data() + lr.offset;
+  const double* __restrict Lm = multipliers_.data() + lr.mult_offset;
   const int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   double x[NL > 0 ? NL : 1];
@@ -399,10 +358,10 @@ void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int
   Vec6 sv = Vec6::Zero();
   for (int a = 0; a < k; ++a) {
     const Eigen::Map<const Eigen::Vector3d> z(b + 3 * a);
-    R_[ks[a]].col(6) = z;
+    contact_solve_[ks[a]].col(6) = z;
     sv.noalias() += Y3_[ks[a]] * z;
   }
-  s_[i] = sv;
+  response_s_[i] = sv;
 }
 
 bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
@@ -414,13 +373,13 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
     if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
       by_link_rows(k, [&](auto NL) { solve_link<decltype(NL)::value>(rhs, i); });
   // 2. The joint impulses with the stored block Thomas factors.
-  for (int j = 0; j < nj; ++j) {
-    Eigen::Vector4d b = -(joints_->front(j).tr_times(s_[j]) +
-                          joints_->rear(j).tr_times(s_[j + 1]));
-    if (j > 0) b.noalias() -= L_[j] * y_[j - 1];
-    y_[j].noalias() = D_inv_[j] * b;
-  }
-  for (int j = nj - 2; j >= 0; --j) y_[j].noalias() -= X_[j] * y_[j + 1];
+  joint_thomas_.solve(
+      nj,
+      [&](int j) -> Eigen::Vector4d {
+        return -(joints_->front(j).tr_times(response_s_[j]) +
+                 joints_->rear(j).tr_times(response_s_[j + 1]));
+      },
+      [&](int j) -> Eigen::Vector4d& { return joint_impulse_[j]; });
   return contact_steps(d, dgamma);
 }
 
@@ -430,13 +389,13 @@ bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eige
   for (int i = 0; i < n_; ++i) {
     if (link_start_[i + 1] == link_start_[i]) continue;
     Vec6 f = Vec6::Zero();
-    if (i > 0) f += joints_->rear(i - 1).times(y_[i - 1]);
-    if (i < nj) f += joints_->front(i).times(y_[i]);
+    if (i > 0) f += joints_->rear(i - 1).times(joint_impulse_[i - 1]);
+    if (i < nj) f += joints_->front(i).times(joint_impulse_[i]);
     Vec6 du = Minv(i).cwiseProduct(f);
     for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
       const int k = link_contacts_[a];
       const ContactRows& b = rows_[k];
-      Eigen::Vector3d dk = R_[k].col(6) - R_[k].leftCols<6>() * f;
+      Eigen::Vector3d dk = contact_solve_[k].col(6) - contact_solve_[k].leftCols<6>() * f;
       if (b.nrows == 3) {
         d.segment<3>(b.row) = dk;
       } else {
@@ -498,7 +457,7 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
       joints_->forward(first, Qt_.col(col));
       for (int i = first; i < nj; ++i)
         Qd_.col(col).segment<4>(4 * i).noalias() =
-            joints_->D_inv[i] * Qt_.col(col).segment<4>(4 * i);
+            joints_->thomas.pivot_inverse(i) * Qt_.col(col).segment<4>(4 * i);
       first_joint_[col] = first;
     }
   }
@@ -517,7 +476,7 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
   for (int i = 0; i < n_; ++i) {
     const int k0 = link_start_[i], k_i = link_start_[i + 1] - k0;
     const int w = padded(3 * k_i) + 8;
-    const double* T = t_.data() + lu_off_[i];
+    const double* T = local_delassus_.data() + row_offset_[i];
     for (int a = 0; a < k_i; ++a)
       for (int b = 0; b < k_i; ++b) {
         const ContactRows& ra = rows_[link_contacts_[k0 + a]];

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/block_thomas.hpp"
 #include "engine/contact.hpp"
 #include "engine/delassus.hpp"
 #include "engine/joint_system.hpp"
@@ -90,23 +91,51 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<int> contact_link_;   // link of each contact
   std::vector<Mat63> W3_, Y3_;      // w and M^-1 w of each contact's rows
   Eigen::VectorXd c_;               // c = W^T u_free, by row
-  std::vector<double> t_;           // per link: [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0], as lu_
-  std::vector<double> wp_;          // scratch: W_i by rows
+
+  // Each link's local system is nl = 3 k rows (k contacts) of `width` = padded(nl) + 8 doubles:
+  // columns [0, nl) the link's block, zeros up to padded(nl), then 7 right-hand columns and a
+  // zero, so that a row operation is a few whole SIMD vectors. Link i's rows start at
+  // `offset` in local_delassus_ and augmented_, its nl x nl multipliers at `mult_offset` in
+  // multipliers_. NL > 0: nl at compile time (k = NL / 3), 0: from the link's contact count.
+  static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
+  struct LinkRows {
+    int first = 0;        // the link's first entry in link_contacts_
+    int k = 0;            // its contacts
+    int nl = 0;           // its rows, 3 k
+    int pad = 0;          // padded(nl): where the right-hand columns start
+    int width = 0;        // row length, pad + 8
+    int offset = 0;       // its first row in local_delassus_ and augmented_
+    int mult_offset = 0;  // its multipliers in multipliers_
+  };
+  template <int NL>
+  LinkRows link_rows(int i) const {
+    LinkRows L;
+    L.first = link_start_[i];
+    L.k = NL > 0 ? NL / 3 : link_start_[i + 1] - L.first;
+    L.nl = 3 * L.k;
+    L.pad = padded(L.nl);
+    L.width = L.pad + 8;
+    L.offset = row_offset_[i];
+    L.mult_offset = mult_offset_[i];
+    return L;
+  }
+  std::vector<int> row_offset_, mult_offset_;  // LinkRows::offset, mult_offset of each link
+  // Per link: T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0], setup()'s local Delassus rows.
+  std::vector<double> local_delassus_;
+  std::vector<double> W_rows_;      // scratch: W_i by rows (6 x nl)
 
   // Newton scratch
-  static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
-  std::vector<double> lu_;        // per link: its augmented system, nl x (padded(nl) + 8)
-  std::vector<double> lm_;        // per link: the multipliers and inverse pivots, nl x nl
-  std::vector<int> lu_off_, lm_off_;  // where link i's start in lu_ and lm_
-  std::vector<int> piv_;          // row swaps, 3 per contact (in link order)
-  std::vector<double> rhs_local_;  // a link's right-hand side when it has more contacts
-  std::vector<Eigen::Matrix4d> D_inv_, L_;  // block Thomas: D'_j^-1 and L_j
-  bool factored_ = false;         // a Newton matrix of this problem is factored
-  std::vector<Mat37> R_;            // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
-  std::vector<Mat6> S_;             // u_i = S_i f_i + s_i
-  std::vector<Vec6> s_;
-  std::vector<Eigen::Matrix4d> X_;  // block Thomas: D'_j^-1 U_j
-  std::vector<Eigen::Vector4d> y_;  // D'_j^-1 b'_j, then the joint impulses
+  std::vector<double> augmented_;   // per link: [K_i | D_b Y^T | rhs] reduced in place to U
+  std::vector<double> multipliers_; // per link: the multipliers and inverse pivots, nl x nl
+  std::vector<int> piv_;            // row swaps, 3 per contact (in link order)
+  std::vector<double> rhs_local_;   // a link's right-hand side when it has more contacts
+  bool factored_ = false;           // a Newton matrix of this problem is factored
+  std::vector<Mat37> contact_solve_;  // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
+  // Link i's response to the joint forces f_i on it: u_i = S_i f_i + s_i.
+  std::vector<Mat6> response_S_;
+  std::vector<Vec6> response_s_;
+  BlockThomas4 joint_thomas_;       // the joint impulses' block-tridiagonal system
+  std::vector<Eigen::Vector4d> joint_impulse_;  // its right-hand side, then the joint impulses
 
   // gamma scratch; v_ = M_J^-1 W Lambda_v_ of the last evaluation
   Eigen::VectorXd v_, rhs_, lam_, Lambda_v_;

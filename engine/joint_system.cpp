@@ -1,8 +1,8 @@
 #include "engine/joint_system.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 
+#include "engine/dense_lu.hpp"
 #include "engine/dynamics.hpp"
 
 namespace snake {
@@ -15,11 +15,9 @@ void JointSystem::resize(const Model& model) {
   for (int i = 0; i < model.n; ++i)
     Minv[static_cast<std::size_t>(i)] = inverse_mass_diagonal(model, i);
   W_J.resize(nj);
-  A_lo.resize(nj);
   BT_front.resize(nj);
   BT_rear.resize(nj);
-  D_inv.resize(nj);
-  U.resize(nj);
+  thomas.resize(nj);
 }
 
 namespace {
@@ -53,15 +51,15 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     D.noalias() = (BaT * Theta_inv_a.asDiagonal()) * BaT.transpose();
     D.noalias() += BbTs * BbT.transpose();
     D.topLeftCorner<3, 3>().diagonal().array() += Minv_a(0) + m_inv_b;  // 2 m^-1 if uniform
-    if (i > 0) D.noalias() -= A_lo[i - 1] * U[i - 1];
+    thomas.eliminate(i, D);
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
-    D_inv[i] = D.inverse();
+    thomas.set_pivot_inverse(i, spd_inverse4(D));
     if (i + 1 < nj) {
       Mat4 A_next;
       A_next.noalias() = BbTs * BT_front[i + 1].transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
-      A_lo[i] = A_next.transpose();
-      U[i].noalias() = D_inv[i] * A_next;
+      thomas.set_lower(i + 1, A_next.transpose());
+      thomas.set_upper(i, A_next);
     }
   }
 }
@@ -83,18 +81,12 @@ void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) cons
 
 void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
   for (int i = first + 1; i < nj; ++i)
-    b.segment<4>(4 * i).noalias() -= U[i - 1].transpose() * b.segment<4>(4 * (i - 1));
+    b.segment<4>(4 * i).noalias() -= thomas.X(i - 1).transpose() * b.segment<4>(4 * (i - 1));
 }
 
-// Block Thomas: y_i = D_i^-1 (b_i - A_(i,i-1) y_(i-1)), then x_i = y_i - U_i x_(i+1).
 void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
-  for (int i = 0; i < nj; ++i) {
-    Eigen::Vector4d r = b.segment<4>(4 * i);
-    if (i > 0) r.noalias() -= A_lo[i - 1] * b.segment<4>(4 * (i - 1));
-    b.segment<4>(4 * i).noalias() = D_inv[i] * r;
-  }
-  for (int i = nj - 2; i >= 0; --i)
-    b.segment<4>(4 * i).noalias() -= U[i] * b.segment<4>(4 * (i + 1));
+  auto block = [&](int i) { return b.segment<4>(4 * i); };
+  thomas.solve(nj, [&](int i) -> Eigen::Vector4d { return block(i); }, block);
 }
 
 void JointSystem::remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& rhs,

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/block_thomas.hpp"
 #include "engine/joints.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/model.hpp"
@@ -68,10 +69,10 @@ struct JointSystem {
   std::vector<Vec6> Minv;                // diagonal of M_i^-1 (47), link by link
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
   std::vector<Mat43> BT_front, BT_rear;  // B^T of each joint's two sides (rows 3-5, 9-11)
-  // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = U_i^T:
-  std::vector<Eigen::Matrix4d> A_lo;     // A_(i+1,i), the sub-diagonal blocks of A
-  std::vector<Eigen::Matrix4d> D_inv;    // D_i^-1, D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i)
-  std::vector<Eigen::Matrix4d> U;        // D_i^-1 A_(i,i+1)
+  // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = X_i^T,
+  // as block Thomas factors (lower(i) = A_(i,i-1), pivot_inverse(i) = D_i^-1 with
+  // D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i), X(i) = D_i^-1 A_(i,i+1)).
+  BlockThomas4 thomas;
 
   JointSide front(int j) const { return {1.0, W_J[j].data() + 3, &BT_front[j]}; }
   JointSide rear(int j) const { return {-1.0, W_J[j].data() + 9, &BT_rear[j]}; }
