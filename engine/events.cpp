@@ -14,11 +14,11 @@ EventTracker::EventTracker(const Model& model) {
   ground_next_.assign(n_ground, -1);
 }
 
-void EventTracker::update(const Model& model, const Options& opt, const Workspace& ws, double t,
+void EventTracker::update(const Model&, const Options& opt, const Workspace& ws, double t,
                           std::vector<Event>& out) {
   // The index of pair key `key` in `v` (ground keys through `slots`), or -1.
   auto find = [&](const std::vector<Entry>& v, const std::vector<int>& slots, ContactKey key) {
-    if (is_ground_key(model, key)) return slots[key];
+    if (is_ground_key(key)) return slots[key];
     for (std::size_t k = 0; k < v.size(); ++k)
       if (v[k].key == key) return static_cast<int>(k);
     return -1;
@@ -39,7 +39,7 @@ void EventTracker::update(const Model& model, const Options& opt, const Workspac
       e.link = cp.link;
       e.target = cp.target;
       next_.push_back(e);
-      if (is_ground_key(model, key)) ground_next_[key] = slot;
+      if (is_ground_key(key)) ground_next_[key] = slot;
     }
     Entry& e = next_[slot];
     if (r.nrows == 3) {
@@ -79,10 +79,10 @@ void EventTracker::update(const Model& model, const Options& opt, const Workspac
     out.push_back(ev);
   }
   for (const Entry& e : closed_)
-    if (is_ground_key(model, e.key)) ground_slot_[e.key] = -1;
+    if (is_ground_key(e.key)) ground_slot_[e.key] = -1;
   closed_.swap(next_);
   for (std::size_t k = 0; k < closed_.size(); ++k)
-    if (is_ground_key(model, closed_[k].key)) {
+    if (is_ground_key(closed_[k].key)) {
       ground_slot_[closed_[k].key] = static_cast<int>(k);
       ground_next_[closed_[k].key] = -1;
     }

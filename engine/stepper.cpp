@@ -76,16 +76,6 @@ void Workspace::reserve_rows(int n_contacts, int m_rows) {
   solver.reserve(std::max(row_capacity, n_contacts));
 }
 
-ContactKey contact_key(const Model&, const ContactPoint& c) {
-  if (c.target == kGroundFront) return 2 * static_cast<ContactKey>(c.link);
-  if (c.target == kGroundRear) return 2 * static_cast<ContactKey>(c.link) + 1;
-  // bit 63 | link (15 bits) | target + 2^23 (24 bits) | element (22 bits) | feature (2 bits)
-  return (ContactKey{1} << 63) | (static_cast<ContactKey>(c.link & 0x7FFF) << 48) |
-         (static_cast<ContactKey>((c.target + (1 << 23)) & 0xFFFFFF) << 24) |
-         (static_cast<ContactKey>(c.element & 0x3FFFFF) << 2) |
-         static_cast<ContactKey>(c.feature & 3);
-}
-
 namespace {
 
 // Whether the non-ground contact `key` is in the active set (ground keys use ws.is_active).
@@ -229,9 +219,9 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       r.r_N = ground ? opt.r_N : opt.r_H;
       r.r_T = opt.r_T;
       ws.rows.push_back(r);
-      const ContactKey key = contact_key(model, cp);
+      const ContactKey key = contact_key(cp);
       ws.active_key.push_back(key);
-      if (is_ground_key(model, key)) ws.is_active[key] = 1;
+      if (is_ground_key(key)) ws.is_active[key] = 1;
       ws.m += r.nrows;
     }
     ws.reserve_rows(static_cast<int>(ws.active.size()), ws.m);
@@ -251,7 +241,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     auto gamma = ws.gamma.head(m);
     for (std::size_t k = solved; k < ws.active.size(); ++k) {
       const ContactKey key = ws.active_key[k];
-      if (is_ground_key(model, key)) {
+      if (is_ground_key(key)) {
         const bool warm = ws.Lambda_prev_step[key] == ws.step_count - 1;
         for (int j = 0; j < ws.rows[k].nrows; ++j)
           Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * key + j) : 0.0;
@@ -289,8 +279,8 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     const std::size_t before = ws.active.size();
     solved = before;
     auto violated = [&](const ContactPoint& cp) {
-      const ContactKey key = contact_key(model, cp);
-      const bool active = is_ground_key(model, key) ? ws.is_active[key] != 0 : in_active(ws, key);
+      const ContactKey key = contact_key(cp);
+      const bool active = is_ground_key(key) ? ws.is_active[key] != 0 : in_active(ws, key);
       return !active &&
              cp.g + dt * cp.w_N.dot(ws.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
     };
@@ -323,7 +313,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     const ContactPoint& cp = ws.active[k];
     const ContactRows& r = ws.rows[k];
     const ContactKey key = ws.active_key[k];
-    if (is_ground_key(model, key)) {
+    if (is_ground_key(key)) {
       ws.Lambda_prev.segment<3>(3 * key).setZero();
       for (int j = 0; j < r.nrows; ++j) ws.Lambda_prev(3 * key + j) = Lambda(r.row + j);
       ws.Lambda_prev_step[key] = ws.step_count;

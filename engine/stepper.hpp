@@ -88,17 +88,7 @@ struct Workspace {
   void reserve_rows(int n_contacts, int m_rows);
 };
 
-/// Contact key: ground front 2i, ground rear 2i+1; every other contact (obstacle j or terrain
-/// piece k of link i) the composite of its link, target, element and feature with the top bit
-/// set (so >= 2n): unique within a step, independent of the number of obstacles.
-ContactKey contact_key(const Model& model, const ContactPoint& c);
-inline bool is_ground_key(const Model& model, ContactKey key) {
-  return key < static_cast<ContactKey>(2 * model.n);
-}
-/// The (link, target) pair of a key (features and elements folded): what events.csv names.
-inline ContactKey pair_key(ContactKey key) {
-  return key < (ContactKey{1} << 63) ? key : key & ~((ContactKey{1} << 24) - 1);
-}
+// Contact keys (contact_key, is_ground_key, pair_key): geometry/contact_point.hpp.
 
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the
 /// model has no obstacles.

@@ -24,6 +24,20 @@ constexpr bool is_obstacle_target(int target) { return target >= 0; }
 
 /// Identifies a contact from one step to the next (warm start, events); see contact_key.
 using ContactKey = std::uint64_t;
+struct ContactPoint;
+/// The key of a contact, unique within a step and independent of the number of obstacles:
+/// ground front 2i, ground rear 2i+1 for link i (so a ground key is also the contact's index
+/// in arrays of the 2n ground contacts); every other contact (obstacle j or terrain piece k of
+/// link i) the composite of its link, target, element and feature with the top bit set:
+///   bit 63 | link (15 bits) | target + 2^23 (24 bits) | element (22 bits) | feature (2 bits).
+/// The only place that knows the encoding.
+ContactKey contact_key(const ContactPoint& c);
+/// Whether `key` is a ground sphere contact's (then it is also its index, see contact_key).
+constexpr bool is_ground_key(ContactKey key) { return (key >> 63) == 0; }
+/// The (link, target) pair of a key (features and elements folded): what events.csv names.
+constexpr ContactKey pair_key(ContactKey key) {
+  return is_ground_key(key) ? key : key & ~((ContactKey{1} << 24) - 1);
+}
 
 struct ContactPoint {
   int link = 0;             // link index i, 0-based
@@ -50,5 +64,14 @@ struct ContactPoint {
   Vec3 t1 = Vec3::UnitX();     // unit tangents in I matching w_T1, w_T2 (for force display)
   Vec3 t2 = Vec3::UnitY();
 };
+
+inline ContactKey contact_key(const ContactPoint& c) {
+  if (c.target == kGroundFront) return 2 * static_cast<ContactKey>(c.link);
+  if (c.target == kGroundRear) return 2 * static_cast<ContactKey>(c.link) + 1;
+  return (ContactKey{1} << 63) | (static_cast<ContactKey>(c.link & 0x7FFF) << 48) |
+         (static_cast<ContactKey>((c.target + (1 << 23)) & 0xFFFFFF) << 24) |
+         (static_cast<ContactKey>(c.element & 0x3FFFFF) << 2) |
+         static_cast<ContactKey>(c.feature & 3);
+}
 
 }  // namespace snake
