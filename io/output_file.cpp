@@ -155,11 +155,8 @@ bool OutputFile::commit(std::string& error) {
   if (::close(fd) != 0 && !failed()) fail(errno, "write failed (close)");
   // Renamed even when no record is complete: an empty file then replaces any older one of
   // that name (a run owns its files: none is left from an earlier run).
-  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp_.c_str());
-    error = (failed() ? error_ + "; and " : std::string()) + path_ +
-            ": cannot rename the temporary file into place: " + errno_text(err);
+  if (std::string why; !rename_into_place(tmp_, path_, why)) {
+    error = (failed() ? error_ + "; and " : std::string()) + why;
     return false;
   }
   if (failed()) {
@@ -174,6 +171,14 @@ bool write_file_atomic(const std::string& path, const std::string& text, std::st
   if (!f.open(path, error)) return false;
   f.write(text);
   return f.commit(error);
+}
+
+bool rename_into_place(const std::string& tmp, const std::string& path, std::string& error) {
+  if (::rename(tmp.c_str(), path.c_str()) == 0) return true;
+  const int err = errno;
+  ::unlink(tmp.c_str());
+  error = path + ": cannot rename the temporary file into place: " + errno_text(err);
+  return false;
 }
 
 bool reserve_temp_name(const std::string& path, const std::string& suffix, std::string& tmp,

@@ -4,8 +4,10 @@
 //  - The data goes to a temporary name of its own, "<path>.tmp-<pid>-<n>", created with
 //    O_CREAT | O_EXCL | O_NOFOLLOW: never an existing file, never through a planted symlink,
 //    never shared with another run writing into the same folder.
-//  - commit() renames it to `path` (rename replaces a symlink standing there, it never follows
-//    it), so no half-written file ever stands under a final name.
+//  - commit() renames it to `path` (rename_into_place: rename replaces a symlink standing
+//    there, it never follows it), so no half-written file ever stands under a final name.
+//  - Files another program writes (gnuplot's figures, ffmpeg's video) use the same names
+//    (reserve_temp_name) and the same rename_into_place; there is no other scheme.
 //  - A write error (full disk, EFBIG, EIO) is remembered at once: failed(), error() names the
 //    file and the errno, every later write() returns false, and the optional failure flag
 //    (set_failure_flag) is raised so a run loop polling it stops at the next step.
@@ -89,6 +91,12 @@ bool write_file_atomic(const std::string& path, const std::string& text, std::st
 /// O_EXCL | O_NOFOLLOW (the program then truncates it); false and `error` if that fails.
 bool reserve_temp_name(const std::string& path, const std::string& suffix, std::string& tmp,
                        std::string& error);
+
+/// Puts a finished temporary (from reserve_temp_name or OutputFile) under its final name:
+/// rename(2) (replaces a symlink standing at `path`, never follows it). On failure the
+/// temporary is removed and `error` is "<path>: cannot rename the temporary file into place:
+/// <why>". Every output that is written under a temporary name ends here.
+bool rename_into_place(const std::string& tmp, const std::string& path, std::string& error);
 
 /// An exclusive lock on an output folder for the lifetime of the object (flock on the folder
 /// itself: no lock file is left behind, the kernel drops it when the process ends).

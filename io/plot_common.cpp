@@ -1,9 +1,6 @@
 // Shared plumbing of the figures: temporary files, output folders, the three terminals.
 #include "io/plot_common.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,15 +22,20 @@ OutputSet::~OutputSet() {
 }
 
 std::string OutputSet::add(const std::string& final_path) {
-  static std::atomic<unsigned> counter{0};
   std::string tmp, error;
-  if (!reserve_temp_name(final_path, "", tmp, error))  // the write then fails and says so
-    tmp = final_path + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
+  if (!reserve_temp_name(final_path, "", tmp, error)) {
+    if (reserve_error_.empty()) reserve_error_ = error;
+    return "/dev/null";
+  }
   files_.push_back({final_path, tmp});
   return files_.back().tmp;
 }
 
-bool OutputSet::commit(std::string& error) {
+bool OutputSet::check(std::string& error) const {
+  if (!reserve_error_.empty()) {
+    error = reserve_error_;
+    return false;
+  }
   for (const auto& f : files_) {
     std::error_code ec;
     if (!fs::is_regular_file(f.tmp, ec) || fs::file_size(f.tmp, ec) == 0) {
@@ -41,9 +43,14 @@ bool OutputSet::commit(std::string& error) {
       return false;
     }
   }
-  for (const auto& f : files_) {
-    if (std::rename(f.tmp.c_str(), f.final_path.c_str()) != 0) {
-      error = f.final_path + ": cannot rename the temporary file into place";
+  return true;
+}
+
+bool OutputSet::commit(std::string& error) {
+  if (!check(error)) return false;
+  for (std::size_t k = 0; k < files_.size(); ++k) {
+    if (!rename_into_place(files_[k].tmp, files_[k].final_path, error)) {
+      files_.erase(files_.begin(), files_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
       return false;
     }
   }

@@ -31,11 +31,14 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
   ~OutputSet();
-  /// The temporary name for `final_path`. Reserved with O_EXCL | O_NOFOLLOW
-  /// (io/output_file.hpp), so gnuplot never writes through a planted symlink or into another
-  /// run's file.
+  /// The temporary name for `final_path` (reserve_temp_name, io/output_file.hpp: O_EXCL |
+  /// O_NOFOLLOW), so gnuplot never writes through a planted symlink or into another run's
+  /// file. When no name can be reserved the set remembers why (check() and commit() report it)
+  /// and the output goes to /dev/null.
   std::string add(const std::string& final_path);
-  /// Renames every file into place; false (naming the file) when one is missing or empty.
+  /// False (naming the file) when a name could not be reserved or a file is missing or empty.
+  bool check(std::string& error) const;
+  /// check(), then renames every file into place (rename_into_place).
   bool commit(std::string& error);
 
  private:
@@ -43,6 +46,7 @@ class OutputSet {
     std::string final_path, tmp;
   };
   std::vector<File> files_;
+  std::string reserve_error_;  // the first add() that could not reserve a name
 };
 
 /// Writes `text` to `path`; false with `error` naming it.

@@ -1,7 +1,6 @@
 // plot-sweep: summary.csv to a line with bars or a heat map (io/sweep_plot.hpp).
 #include "io/sweep_plot.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +14,7 @@
 
 #include "io/gnuplot.hpp"
 #include "io/output_file.hpp"
+#include "io/plot_common.hpp"
 #include "io/sweep_results.hpp"
 
 namespace snake::io {
@@ -187,43 +187,25 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir, const 
   fs::create_directories(out_dir, ec);
   const std::string base = out_dir + "/" + basename;
   if (!gnuplot_path_ok(base, error)) return false;
-  const std::string tag = ".part-" + std::to_string(::getpid());
-  const std::string exts[3] = {".png", ".svg", ".pdf"};
+  plot_detail::OutputSet files;  // the one temporary-name scheme (io/output_file.hpp)
+  const std::string png = files.add(base + ".png"), svg = files.add(base + ".svg"),
+                    pdf = files.add(base + ".pdf");
   std::string script;
   script += "set terminal pngcairo size 1280,720 noenhanced font '" + std::string(kFont) + "'\n";
-  script += "set output " + gnuplot_quote(base + ".png" + tag) + "\n" + body + "set output\n";
+  script += "set output " + gnuplot_quote(png) + "\n" + body + "set output\n";
   script += "set terminal svg size 1280,720 noenhanced font '" + std::string(kFont) +
             "' background rgb 'white'\n";
-  script += "set output " + gnuplot_quote(base + ".svg" + tag) + "\n" + body + "set output\n";
+  script += "set output " + gnuplot_quote(svg) + "\n" + body + "set output\n";
   script += "set terminal pdfcairo size 16cm,9cm noenhanced font 'Sans,9'\n";
-  script += "set output " + gnuplot_quote(base + ".pdf" + tag) + "\n" + body + "set output\n";
-  auto cleanup = [&] {
-    for (const std::string& e : exts) std::remove((base + e + tag).c_str());
-  };
+  script += "set output " + gnuplot_quote(pdf) + "\n" + body + "set output\n";
   std::string gp_error;
   if (!run_gnuplot(script, gp_error)) {
-    cleanup();
     error = base + ".png: " + gp_error;
     return false;
   }
-  for (const std::string& e : exts) {
-    if (!fs::is_regular_file(base + e + tag, ec) || fs::file_size(base + e + tag, ec) == 0) {
-      cleanup();
-      error = base + e + ": gnuplot did not write it";
-      return false;
-    }
-  }
-  if (!write_file_atomic(base + ".csv", csv, error)) {
-    cleanup();
-    return false;
-  }
-  for (const std::string& e : exts) {
-    if (std::rename((base + e + tag).c_str(), (base + e).c_str()) != 0) {
-      cleanup();
-      error = base + e + ": cannot rename the temporary file into place";
-      return false;
-    }
-  }
+  if (!files.check(error)) return false;
+  if (!write_file_atomic(base + ".csv", csv, error)) return false;
+  if (!files.commit(error)) return false;
   return true;
 }
 

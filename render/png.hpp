@@ -12,8 +12,9 @@ namespace snake::render {
 bool encode_png(int width, int height, const std::uint8_t* rgb, std::vector<std::uint8_t>& out,
                 std::string& err);
 
-/// Writes `path` via "<path>.tmp" and rename(), so no half-written file is ever left under the
-/// final name. On failure returns false, sets `err` (naming the file) and removes the .tmp.
+/// Writes `path` through io::OutputFile (a unique temporary, renamed when complete), so no
+/// half-written file is ever left under the final name. On failure returns false, sets `err`
+/// (naming the file) and removes the temporary.
 bool write_png(const std::string& path, int width, int height, const std::uint8_t* rgb,
                std::string& err);
 inline bool write_png(const std::string& path, int width, int height,

@@ -138,12 +138,7 @@ bool encode_video(const std::string& frames_dir, double fps, const std::string& 
     message = "ffmpeg wrote no output for " + out_path;
     return false;
   }
-  fs::rename(tmp, out_path, ec);
-  if (ec) {
-    message = out_path + ": rename from .tmp.mp4 failed: " + ec.message();
-    fs::remove(tmp, ec);
-    return false;
-  }
+  if (!io::rename_into_place(tmp, out_path, message)) return false;
   message = "wrote " + out_path;
   return true;
 }
