@@ -80,7 +80,7 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
     // Share of the step per stage [%], from the stepper's own stage clock.
     double total = 0.0;
     for (double t : times.seconds) total += t;
-    const char* names[] = {"smooth%", "detect%", "joints%", "assembly%", "solve%", "endpoint%", "diag%"};
+    const char* names[] = {"smooth%", "joints%", "detect%", "assembly%", "solve%", "endpoint%", "diag%"};
     for (int k = 0; k < static_cast<int>(Stage::Count); ++k)
       st.counters[names[k]] = 100.0 * times.seconds[k] / std::max(total, 1e-300);
   }

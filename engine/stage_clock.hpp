@@ -8,11 +8,11 @@ namespace snake {
 
 enum class Stage : int {
   Smooth,       // 1.-2. midpoint, smooth forces, control
-  Detection,    // 3. ground and obstacle contacts at q_M
-  Joints,       // 4. W_J and the joint factor
-  Assembly,     // 5. joint-consistent free velocity, warm start, the chain operator's set-up
-  Solve,        // 5. the prox solver
-  EndPoint,     // 6.-7. velocities, q_E, joint projection
+  Joints,       // 3. W_J, the joint factor, the joint-consistent free velocity
+  Detection,    // 4. ground and obstacle contacts at q_M, the active sets and their rows
+  Assembly,     // 5. warm start, gap offsets, the chain operator's set-up
+  Solve,        // 5.-6. the prox solver, u_E (and the predictive re-checks)
+  EndPoint,     // 7. warm-start store, q_E, joint projection
   Diagnostics,  // gaps at q_E
   Count
 };

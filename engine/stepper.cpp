@@ -90,17 +90,17 @@ void Workspace::reserve_rows(int n_contacts, int m_rows) {
 
 namespace {
 
-// Whether the non-ground contact `key` is in the active set (ground keys use ws.is_active).
-bool in_active(const Workspace& ws, ContactKey key) {
-  for (const ContactKey k : ws.active_key)
+// Whether the non-ground contact `key` is in the active set (ground keys use is_active).
+bool in_active(const StepOutput& out, ContactKey key) {
+  for (const ContactKey k : out.active_key)
     if (k == key) return true;
   return false;
 }
 
 // The previous step's impulses of a non-ground contact, or null.
-const Workspace::WarmStart* find_warm(const Workspace& ws, ContactKey key) {
+const WarmStartStore::Entry* find_warm(const WarmStartStore& ws, ContactKey key) {
   auto it = std::lower_bound(ws.warm.begin(), ws.warm.end(), key,
-                             [](const Workspace::WarmStart& w, ContactKey k) { return w.key < k; });
+                             [](const WarmStartStore::Entry& w, ContactKey k) { return w.key < k; });
   return it != ws.warm.end() && it->key == key ? &*it : nullptr;
 }
 
@@ -136,55 +136,104 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Wo
   return worst;
 }
 
-void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
-          State& state, Workspace& ws, StepReport& report) {
+namespace {
+
+// The step's fixed inputs, passed to every stage.
+struct StepInput {
+  const Model& model;
+  const Options& opt;
+  double dt;
+  ObstacleDetector* detector;  // null without obstacles and terrain
+  bool detects() const {
+    return detector && (!model.obstacles.empty() || !model.terrain.empty());
+  }
+};
+
+// 1. midpoint: q_M = q_A + dt/2 F(q_A) u_A and the poses there.
+void stage_midpoint(const StepInput& in, const State& state, StepOutput& out, StepScratch& s) {
+  s.q_A = state.q;
+  out.u_A = state.u;
+  advance(in.model, state.q, state.u, 0.5 * in.dt, out.q_M);
+  normalize_quaternions(in.model, out.q_M);
+  link_poses(in.model, out.q_M, out.P_M.data());
+}
+
+// 2. smooth forces and control torques at the midpoint (velocities of t_A), and the free
+// velocity u_free = u_A + M^-1 (h_M + tau_C) dt.
+void stage_smooth_forces(const StepInput& in, const State& state, Controller& controller,
+                         StepOutput& out, StepScratch& s) {
+  const std::vector<LinkPose>& P_M = out.P_M;
+  const Model& model = in.model;
   const int n = model.n;
+  const double dt = in.dt;
   const double t_M = state.t + 0.5 * dt;
-  ws.q_A = state.q;
-  ws.u_A = state.u;
-  StageClock clock(ws.stage_times);
-
-  // 1. midpoint
-  advance(model, state.q, state.u, 0.5 * dt, ws.q_M);
-  normalize_quaternions(model, ws.q_M);
-  link_poses(model, ws.q_M, ws.P_M.data());
-
-  // 2. smooth forces and control torques at the midpoint (velocities of t_A)
-  Controller& controller = ws.controller ? *ws.controller : ws.gait_controller;
-  ws.joint_command_kind = controller.kind();
-  if (n > 1) controller.command(ControlInput{model, t_M, ws.P_M.data(), state.u}, ws.joint_command.data());
-  control_torques(model, ws.P_M.data(), state.u, ws.joint_command_kind, ws.joint_command.data(),
-                  ws.tau_C, ws.joint_torque.data());
-  if (opt.gyroscopic_predictor) {
+  out.joint_command_kind = controller.kind();
+  if (n > 1) controller.command(ControlInput{model, t_M, P_M.data(), state.u}, out.joint_command.data());
+  control_torques(model, P_M.data(), state.u, out.joint_command_kind, out.joint_command.data(),
+                  s.tau_C, out.joint_torque.data());
+  if (in.opt.gyroscopic_predictor) {
     // The body rates at t_M, predicted by half an explicit step of the free Euler equations,
     // make the gyroscopic term a midpoint evaluation (second order) instead of an explicit one.
-    smooth_forces(model, state.u, ws.h_M);
-    ws.delta = state.u;
+    smooth_forces(model, state.u, s.h_M);
+    s.delta = state.u;
     for (int i = 0; i < n; ++i)
-      ws.delta.segment<3>(6 * i + 3) +=
+      s.delta.segment<3>(6 * i + 3) +=
           0.5 * dt *
-          ws.joints.Minv[static_cast<std::size_t>(i)].tail<3>().cwiseProduct(
-              ws.h_M.segment<3>(6 * i + 3) + ws.tau_C.segment<3>(6 * i + 3));
-    smooth_forces(model, ws.delta, ws.h_M);
+          s.joints.Minv[static_cast<std::size_t>(i)].tail<3>().cwiseProduct(
+              s.h_M.segment<3>(6 * i + 3) + s.tau_C.segment<3>(6 * i + 3));
+    smooth_forces(model, s.delta, s.h_M);
   } else {
-    smooth_forces(model, state.u, ws.h_M);
+    smooth_forces(model, state.u, s.h_M);
   }
   for (int i = 0; i < n; ++i)
-    ws.u_free.segment<6>(6 * i) =
-        state.u.segment<6>(6 * i) + ws.joints.Minv[static_cast<std::size_t>(i)].cwiseProduct(
-                                        ws.h_M.segment<6>(6 * i) + ws.tau_C.segment<6>(6 * i)) *
+    s.u_free.segment<6>(6 * i) =
+        state.u.segment<6>(6 * i) + s.joints.Minv[static_cast<std::size_t>(i)].cwiseProduct(
+                                        s.h_M.segment<6>(6 * i) + s.tau_C.segment<6>(6 * i)) *
                                         dt;
+}
 
-  clock.lap(Stage::Smooth);
+// 3. joints: W_J and the factor of W_J^T M^-1 W_J at q_M, and the joint-consistent free
+// velocity u_free,J (which the predictive activation uses: the joints pass a push on one link
+// to its neighbours).
+void stage_joints(const StepInput& in, const StepOutput& out, StepScratch& s) {
+  s.joints.factor(in.model, out.P_M.data());
+  s.joints.remove_violation(s.u_free, s.joint_rhs, s.Lambda_J);
+}
 
-  // 3. joints, and the joint-consistent free velocity u_free,J (which the predictive
-  // activation below uses: the joints pass a push on one link to its neighbours)
-  ws.joints.factor(model, ws.P_M.data());
-  ws.joints.remove_violation(ws.u_free, ws.joint_rhs, ws.Lambda_J);
+// Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
+void number_rows(const Options& opt, Workspace& ws) {
+  for (std::size_t k = ws.rows.size(); k < ws.active.size(); ++k) {
+    const ContactPoint& cp = ws.active[k];
+    ContactRows r;
+    r.row = ws.m;
+    r.mu = cp.mu;
+    r.s1 = cp.friction_scale(0);
+    r.s2 = cp.friction_scale(1);
+    r.nrows = cp.mu > 0.0 ? 3 : 1;
+    const bool ground = cp.target < 0;
+    r.r_N = ground ? opt.r_N : opt.r_H;
+    // On the friction ellipse the law is the disk's in the scaled variables Lambda' = S^-1
+    // Lambda_T, gamma' = S gamma_T (engine/solver.cpp), which change the ratio of impulse to
+    // velocity by 1 / (s1 s2) on average: the prox parameter follows, so that Newton weighs
+    // impulses against velocities as on the disk (paper scene along 0.05, across 0.5: 2.29 ->
+    // ~2.0 iterations a step). The solution does not depend on r.
+    r.r_T = opt.r_T / (r.s1 * r.s2);
+    ws.rows.push_back(r);
+    const ContactKey key = contact_key(cp);
+    ws.active_key.push_back(key);
+    if (is_ground_key(key)) ws.is_active[key] = 1;
+    ws.m += r.nrows;
+  }
+  ws.reserve_rows(static_cast<int>(ws.active.size()), ws.m);
+}
 
-  clock.lap(Stage::Joints);
-
-  // 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49)
+// 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49) at q_M and their
+// rows.
+void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
+  const Model& model = in.model;
+  const Options& opt = in.opt;
+  const int n = model.n;
+  const double dt = in.dt;
   ws.active.clear();
   ws.active_key.clear();
   // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
@@ -209,47 +258,26 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
       }
   for (const ContactPoint& cp : ws.ground_candidates)
     if (activates(cp)) ws.active.push_back(cp);
-  if (detector && (!model.obstacles.empty() || !model.terrain.empty())) {
+  if (in.detects()) {
     ws.candidates.clear();
     const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
-    detector->detect(ws.P_M.data(), margin, ws.candidates);
+    in.detector->detect(ws.P_M.data(), margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }
-
-  // Rows of the active contacts in Lambda (those not numbered yet).
-  auto number_rows = [&]() {
-    for (std::size_t k = ws.rows.size(); k < ws.active.size(); ++k) {
-      const ContactPoint& cp = ws.active[k];
-      ContactRows r;
-      r.row = ws.m;
-      r.mu = cp.mu;
-      r.s1 = cp.friction_scale(0);
-      r.s2 = cp.friction_scale(1);
-      r.nrows = cp.mu > 0.0 ? 3 : 1;
-      const bool ground = cp.target < 0;
-      r.r_N = ground ? opt.r_N : opt.r_H;
-      // On the friction ellipse the law is the disk's in the scaled variables Lambda' = S^-1
-      // Lambda_T, gamma' = S gamma_T (engine/solver.cpp), which change the ratio of impulse to
-      // velocity by 1 / (s1 s2) on average: the prox parameter follows, so that Newton weighs
-      // impulses against velocities as on the disk (paper scene along 0.05, across 0.5: 2.29 ->
-      // ~2.0 iterations a step). The solution does not depend on r.
-      r.r_T = opt.r_T / (r.s1 * r.s2);
-      ws.rows.push_back(r);
-      const ContactKey key = contact_key(cp);
-      ws.active_key.push_back(key);
-      if (is_ground_key(key)) ws.is_active[key] = 1;
-      ws.m += r.nrows;
-    }
-    ws.reserve_rows(static_cast<int>(ws.active.size()), ws.m);
-  };
   ws.rows.clear();
   ws.m = 0;
-  number_rows();
+  number_rows(opt, ws);
+}
 
-  clock.lap(Stage::Detection);
-
-  // 5. contact problem, on the joint-consistent free velocity u_free,J; warm start by id.
+// 5. contact problem, on the joint-consistent free velocity u_free,J, warm-started by contact
+// key; 6. velocities u_E = u_free,J + M_J^-1 W Lambda. With predictive contacts, an inactive
+// contact that u_E (not only the free motion) drives through its surface by the next midpoint
+// joins the active set and the problem is solved again (rarely: a link pushed down by its
+// neighbours; at most twice more).
+SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Workspace& ws) {
+  const Options& opt = in.opt;
+  const double dt = in.dt;
   SolveResult sr;
   std::size_t solved = 0;  // contacts whose Lambda comes from the previous round
   for (int round = 0;; ++round) {
@@ -263,7 +291,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
         for (int j = 0; j < ws.rows[k].nrows; ++j)
           Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * key + j) : 0.0;
       } else {
-        const Workspace::WarmStart* w = find_warm(ws, key);
+        const WarmStartStore::Entry* w = find_warm(ws, key);
         for (int j = 0; j < ws.rows[k].nrows; ++j)
           Lambda(ws.rows[k].row + j) = w ? w->Lambda[j] : 0.0;
       }
@@ -284,13 +312,10 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     sr.chord_steps += r.chord_steps;
     sr.residual = r.residual;
 
-    // 6. velocities: u_E = u_free,J + M_J^-1 W Lambda
+    // 6. velocities
     ws.delassus.velocity(Lambda, ws.u_E);
     clock.lap(Stage::Solve);
 
-    // Predictive contacts: an inactive contact that u_E (not only the free motion) drives
-    // through its surface by the next midpoint joins the active set, and the problem is solved
-    // again (rarely: a link pushed down by its neighbours; at most twice more).
     if (!opt.predictive_contacts || round == 2) break;
     const std::size_t before = ws.active.size();
     solved = before;
@@ -305,8 +330,96 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     for (const ContactPoint& cp : ws.candidates)
       if (violated(cp)) ws.active.push_back(cp);
     if (ws.active.size() == before) break;
-    number_rows();
+    number_rows(opt, ws);
   }
+  return sr;
+}
+
+// The step's impulses into the warm-start store, and the contact forces for display.
+void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm,
+                    StepScratch& s) {
+  auto Lambda = out.Lambda.head(out.m);
+  out.forces.clear();
+  warm.warm_next.clear();
+  for (std::size_t k = 0; k < out.active.size(); ++k) {
+    const ContactPoint& cp = out.active[k];
+    const ContactRows& r = out.rows[k];
+    const ContactKey key = out.active_key[k];
+    if (is_ground_key(key)) {
+      warm.Lambda_prev.segment<3>(3 * key).setZero();
+      for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
+      warm.Lambda_prev_step[key] = warm.step_count;
+      s.is_active[key] = 0;
+    } else {
+      WarmStartStore::Entry w;
+      w.key = key;
+      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = Lambda(r.row + j);
+      warm.warm_next.push_back(w);
+    }
+    ContactForce f;
+    f.link = cp.link;
+    f.target = cp.target;
+    f.point = cp.point;
+    f.normal_force = cp.normal * (Lambda(r.row) / in.dt);
+    if (r.nrows == 3)
+      f.friction_force = (cp.t1 * Lambda(r.row + 1) + cp.t2 * Lambda(r.row + 2)) / in.dt;
+    out.forces.push_back(f);
+  }
+  // Insertion sort: the active list is link-major already, so this is about linear.
+  for (std::size_t a = 1; a < warm.warm_next.size(); ++a)
+    for (std::size_t b = a; b > 0 && warm.warm_next[b].key < warm.warm_next[b - 1].key; --b)
+      std::swap(warm.warm_next[b], warm.warm_next[b - 1]);
+  warm.warm.swap(warm.warm_next);
+}
+
+// 7. end point: q_E = q_M + dt/2 F(q_M) u_E, quaternions normalised, joints projected.
+// Returns the largest joint gap at q_E.
+double stage_end_point(const StepInput& in, State& state, Workspace& ws) {
+  advance(in.model, ws.q_M, ws.u_E, 0.5 * in.dt, state.q);
+  normalize_quaternions(in.model, state.q);
+  state.u = ws.u_E;
+  state.t += in.dt;
+  if (in.opt.joint_projection)
+    return project_joints(in.model, in.opt.joint_projection_iterations, state.q, ws);
+  link_poses(in.model, state.q, ws.P_E.data());
+  return max_joint_gap(in.model, ws.P_E.data());
+}
+
+// Diagnostics at q_E: the smallest gap of any contact.
+double min_gap_at_end(const StepInput& in, StepOutput& out, const StepScratch& s) {
+  const Model& model = in.model;
+  double g_min = std::numeric_limits<double>::infinity();
+  if (model.has_ground)
+    for (int i = 0; i < model.n; ++i)
+      g_min = std::min(
+          {g_min, ground_gap(model, out.P_E[i], i, true), ground_gap(model, out.P_E[i], i, false)});
+  if (in.detects()) {
+    // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step.
+    out.candidates_E.clear();
+    in.detector->detect_pairs(out.P_E.data(), s.candidates.data(),
+                              static_cast<int>(s.candidates.size()), 0.0, out.candidates_E);
+    for (const ContactPoint& cp : out.candidates_E) g_min = std::min(g_min, cp.g);
+  }
+  return g_min;
+}
+
+}  // namespace
+
+void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
+          State& state, Workspace& ws, StepReport& report) {
+  const StepInput in{model, opt, dt, detector};
+  StageClock clock(ws.stage_times);
+  Controller& controller = ws.controller ? *ws.controller : ws.gait_controller;
+
+  stage_midpoint(in, state, ws, ws);                     // 1.
+  stage_smooth_forces(in, state, controller, ws, ws);    // 2.
+  clock.lap(Stage::Smooth);
+  stage_joints(in, ws, ws);                              // 3.
+  clock.lap(Stage::Joints);
+  stage_contacts(in, state, ws);                         // 4.
+  clock.lap(Stage::Detection);
+  const SolveResult sr = stage_contact_problem(in, clock, ws);  // 5., 6.
+
   report.converged = sr.converged;
   report.command_kind = ws.joint_command_kind;
   report.joint_command = ws.joint_command.data();
@@ -319,71 +432,11 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   for (const ContactPoint& cp : ws.active) n_ground += cp.target < 0 ? 1 : 0;
   report.active_ground = n_ground;
   report.active_obstacle = static_cast<int>(ws.active.size()) - n_ground;
-  const int m = ws.m;
-  auto Lambda = ws.Lambda.head(m);
 
-  // Warm start store and the contact forces for display.
-  ws.forces.clear();
-  ws.warm_next.clear();
-  for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const ContactPoint& cp = ws.active[k];
-    const ContactRows& r = ws.rows[k];
-    const ContactKey key = ws.active_key[k];
-    if (is_ground_key(key)) {
-      ws.Lambda_prev.segment<3>(3 * key).setZero();
-      for (int j = 0; j < r.nrows; ++j) ws.Lambda_prev(3 * key + j) = Lambda(r.row + j);
-      ws.Lambda_prev_step[key] = ws.step_count;
-      ws.is_active[key] = 0;
-    } else {
-      Workspace::WarmStart w;
-      w.key = key;
-      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = Lambda(r.row + j);
-      ws.warm_next.push_back(w);
-    }
-    ContactForce f;
-    f.link = cp.link;
-    f.target = cp.target;
-    f.point = cp.point;
-    f.normal_force = cp.normal * (Lambda(r.row) / dt);
-    if (r.nrows == 3)
-      f.friction_force = (cp.t1 * Lambda(r.row + 1) + cp.t2 * Lambda(r.row + 2)) / dt;
-    ws.forces.push_back(f);
-  }
-
-  // Insertion sort: the active list is link-major already, so this is about linear.
-  for (std::size_t a = 1; a < ws.warm_next.size(); ++a)
-    for (std::size_t b = a; b > 0 && ws.warm_next[b].key < ws.warm_next[b - 1].key; --b)
-      std::swap(ws.warm_next[b], ws.warm_next[b - 1]);
-  ws.warm.swap(ws.warm_next);
-
-  // 7. end point
-  advance(model, ws.q_M, ws.u_E, 0.5 * dt, state.q);
-  normalize_quaternions(model, state.q);
-  state.u = ws.u_E;
-  state.t += dt;
-  if (opt.joint_projection)
-    report.joint_gap = project_joints(model, opt.joint_projection_iterations, state.q, ws);
-  else {
-    link_poses(model, state.q, ws.P_E.data());
-    report.joint_gap = max_joint_gap(model, ws.P_E.data());
-  }
-
+  store_impulses(in, ws, ws, ws);
+  report.joint_gap = stage_end_point(in, state, ws);     // 7.
   clock.lap(Stage::EndPoint);
-
-  // Diagnostics at q_E: the smallest gap of any contact.
-  double g_min = std::numeric_limits<double>::infinity();
-  if (model.has_ground)
-    for (int i = 0; i < n; ++i)
-      g_min = std::min(
-          {g_min, ground_gap(model, ws.P_E[i], i, true), ground_gap(model, ws.P_E[i], i, false)});
-  if (detector && (!model.obstacles.empty() || !model.terrain.empty())) {
-    // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step.
-    ws.candidates_E.clear();
-    detector->detect_pairs(ws.P_E.data(), ws.candidates.data(),
-                           static_cast<int>(ws.candidates.size()), 0.0, ws.candidates_E);
-    for (const ContactPoint& cp : ws.candidates_E) g_min = std::min(g_min, cp.g);
-  }
-  report.min_gap = g_min;
+  report.min_gap = min_gap_at_end(in, ws, ws);
   clock.lap(Stage::Diagnostics);
   report.t = state.t;
   ++ws.step_count;
