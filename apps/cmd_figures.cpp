@@ -70,7 +70,7 @@ std::vector<io::PlotTerrain> terrain_maps(const Model& m) {
 
 // The ground rectangle that holds the start, the obstacles and ~4 m of travel along +x.
 render::ViewRect figure_rect(const io::Scene& s) {
-  double length = s.model.n * s.model.L;  // the straight snake's joint-to-joint length
+  double length = s.model.n * s.model.link.L;  // the straight snake's joint-to-joint length
   if (!s.model.uniform()) {
     length = 0.0;
     for (int i = 0; i < s.model.n; ++i) length += s.model.body(i).L;

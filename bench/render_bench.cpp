@@ -37,7 +37,7 @@ Model bench_model() {
 // The snake in a lateral-undulation shape: link headings theta_i = 30 deg sin(50 deg i).
 State bench_state(const Model& m) {
   State s = initial_state(m, StartParams{});
-  Eigen::Vector3d joint(-0.5 * m.n * m.L, 0.0, m.L_SC);
+  Eigen::Vector3d joint(-0.5 * m.n * m.link.L, 0.0, m.link.L_SC);
   for (int i = 0; i < m.n; ++i) {
     const double th = 0.5236 * std::sin(0.8727 * i);
     const Eigen::Vector3d ez(std::cos(th), std::sin(th), 0.0);
@@ -45,9 +45,9 @@ State bench_state(const Model& m) {
     R.col(2) = ez;
     R.col(1) = Eigen::Vector3d::UnitZ();
     R.col(0) = R.col(1).cross(R.col(2));
-    s.q.segment<3>(7 * i) = joint + 0.5 * m.L * ez;
+    s.q.segment<3>(7 * i) = joint + 0.5 * m.link.L * ez;
     s.q.segment<4>(7 * i + 3) = euler_parameters(R);
-    joint += m.L * ez;
+    joint += m.link.L * ez;
   }
   s.t = 3.25;
   return s;

@@ -140,7 +140,7 @@ std::vector<double> start_offsets(const Model& model) {
   std::vector<double> s(static_cast<std::size_t>(std::max(model.n, 0)), 0.0);
   if (model.uniform()) {
     for (int i = 0; i < model.n; ++i)
-      s[static_cast<std::size_t>(i)] = (i - 0.5 * (model.n - 1)) * model.L;
+      s[static_cast<std::size_t>(i)] = (i - 0.5 * (model.n - 1)) * model.link.L;
     return s;
   }
   double moment = 0.0;

@@ -15,7 +15,7 @@ void set_ground_slope(Model& model, double slope, double downhill) {
 }
 
 double Model::max_radius() const {
-  double r = L_SC;
+  double r = link.L_SC;
   if (!bodies.empty()) {
     r = bodies.front().L_SC;
     for (const LinkBody& b : bodies) r = std::max(r, b.L_SC);
@@ -24,7 +24,7 @@ double Model::max_radius() const {
 }
 
 double Model::total_mass() const {
-  if (bodies.empty()) return m * n;
+  if (bodies.empty()) return link.m * n;
   double M = 0.0;
   for (const LinkBody& b : bodies) M += b.m;
   return M;

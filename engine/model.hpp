@@ -58,21 +58,16 @@ struct LinkBody {
 /// parameters reads them through body(i).
 struct Model {
   int n = 11;                // number of links n [-]
-  // The uniform link (every link's body while `bodies` is empty; unused otherwise):
-  double L = 0.269;          // L_i, joint-to-joint length of a link [m]
-  double L_SC = 0.0795;      // radius of the link capsule [m]
-  double L_GS = 0.1016;      // distance from G_i to the sphere centres S_F, S_R [m]
-  double m = 7.0;            // link mass m_i [kg]
-  double Theta1 = 0.0450;    // transverse moment of inertia Theta_1 [kg m^2]
-  double Theta3 = 0.0055;    // axial moment of inertia Theta_3 [kg m^2]
+  // The uniform link: every link's body while `bodies` is empty, unused otherwise (the
+  // paper's section VII values). Set it here; read any link's parameters through body(i).
+  LinkBody link;
   // Per-link bodies, index i = 0 (link 1, the tail) .. n-1 (link n, the head); empty: uniform.
   std::vector<LinkBody> bodies;
 
   bool uniform() const { return bodies.empty(); }
   /// The body of link i (0-based).
   LinkBody body(int i) const {
-    return bodies.empty() ? LinkBody{L, L_SC, L_GS, m, Theta1, Theta3}
-                          : bodies[static_cast<std::size_t>(i)];
+    return bodies.empty() ? link : bodies[static_cast<std::size_t>(i)];
   }
   /// The largest capsule radius max_i L_SC,i [m].
   double max_radius() const;

@@ -184,7 +184,7 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
   const long count = static_cast<long>(wanted);
   // The starting snake as one segment from its tail's rear sphere to its head's front sphere.
   const V2 h(std::cos(start.heading), std::sin(start.heading));
-  const double half = 0.5 * (model.n - 1) * model.L + model.L_GS;
+  const double half = 0.5 * (model.n - 1) * model.link.L + model.link.L_GS;
   V2 tail = start.position - half * h, head = start.position + half * h;
   const double r_link = model.max_radius();
   if (!model.uniform() && model.n > 0) {  // per-link bodies: the start's ends (start_offsets)

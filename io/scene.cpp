@@ -423,24 +423,24 @@ void set_link_bodies(Model& model, const std::vector<double>& L, const std::vect
   bool same = true;
   for (int i = 0; i < model.n; ++i) {
     LinkBody& b = bodies[static_cast<size_t>(i)];
-    b.L = pick(L, model.L, i);
-    b.L_SC = pick(L_SC, model.L_SC, i);
-    b.L_GS = pick(L_GS, model.L_GS, i);
-    b.m = pick(m, model.m, i);
-    b.Theta1 = pick(Theta1, model.Theta1, i);
-    b.Theta3 = pick(Theta3, model.Theta3, i);
+    b.L = pick(L, model.link.L, i);
+    b.L_SC = pick(L_SC, model.link.L_SC, i);
+    b.L_GS = pick(L_GS, model.link.L_GS, i);
+    b.m = pick(m, model.link.m, i);
+    b.Theta1 = pick(Theta1, model.link.Theta1, i);
+    b.Theta3 = pick(Theta3, model.link.Theta3, i);
     const LinkBody& f = bodies.front();
     same = same && b.L == f.L && b.L_SC == f.L_SC && b.L_GS == f.L_GS && b.m == f.m &&
            b.Theta1 == f.Theta1 && b.Theta3 == f.Theta3;
   }
   if (same && !bodies.empty()) {
     const LinkBody& f = bodies.front();
-    model.L = f.L;
-    model.L_SC = f.L_SC;
-    model.L_GS = f.L_GS;
-    model.m = f.m;
-    model.Theta1 = f.Theta1;
-    model.Theta3 = f.Theta3;
+    model.link.L = f.L;
+    model.link.L_SC = f.L_SC;
+    model.link.L_GS = f.L_GS;
+    model.link.m = f.m;
+    model.link.Theta1 = f.Theta1;
+    model.link.Theta3 = f.Theta3;
     return;
   }
   model.bodies = std::move(bodies);
@@ -568,13 +568,13 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     // Each body key: a number (every link) or an array of n (per-link bodies, beyond the paper).
     std::vector<double> L, L_SC, L_GS, m, Theta1, Theta3;
     const int n = links_ok ? model.n : 0;
-    geometry_ok = s.number_or_links("link_length", model.L, L, n, Bound::Positive) && geometry_ok;
-    geometry_ok = s.number_or_links("radius", model.L_SC, L_SC, n, Bound::Positive) && geometry_ok;
+    geometry_ok = s.number_or_links("link_length", model.link.L, L, n, Bound::Positive) && geometry_ok;
+    geometry_ok = s.number_or_links("radius", model.link.L_SC, L_SC, n, Bound::Positive) && geometry_ok;
     geometry_ok =
-        s.number_or_links("half_length", model.L_GS, L_GS, n, Bound::NonNegative) && geometry_ok;
-    geometry_ok = s.number_or_links("mass", model.m, m, n, Bound::Positive) && geometry_ok;
-    s.number_or_links("inertia_transverse", model.Theta1, Theta1, n, Bound::Positive);
-    s.number_or_links("inertia_axial", model.Theta3, Theta3, n, Bound::Positive);
+        s.number_or_links("half_length", model.link.L_GS, L_GS, n, Bound::NonNegative) && geometry_ok;
+    geometry_ok = s.number_or_links("mass", model.link.m, m, n, Bound::Positive) && geometry_ok;
+    s.number_or_links("inertia_transverse", model.link.Theta1, Theta1, n, Bound::Positive);
+    s.number_or_links("inertia_axial", model.link.Theta3, Theta3, n, Bound::Positive);
     set_link_bodies(model, L, L_SC, L_GS, m, Theta1, Theta3);
     bool start_ok = true;
     ObjectReader st = s.object("start", &start_ok);
@@ -845,7 +845,7 @@ double pd_stability_dt(const Model& m) {
   // rate, with the neighbour's in opposite sense: c = 2 K_d / Theta_1. The midpoint step with
   // the torques at (q_M, u_A) is stable for x'' = -c x' - w2 x while c dt + w2 dt^2 / 2 < 2.
   // Per-link bodies: the lightest link's Theta_1 (its mode is the fastest).
-  double Theta1 = m.Theta1;
+  double Theta1 = m.link.Theta1;
   if (!m.uniform()) {
     Theta1 = m.body(0).Theta1;
     for (int i = 1; i < m.n; ++i) Theta1 = std::min(Theta1, m.body(i).Theta1);

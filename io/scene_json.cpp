@@ -65,12 +65,12 @@ json scene_to_json(const Scene& scene) {
   const StartParams& s = scene.start;
   json j;
   j["snake"] = {{"links", m.n},
-                {"link_length", link_values(m, m.L, &LinkBody::L)},
-                {"radius", link_values(m, m.L_SC, &LinkBody::L_SC)},
-                {"half_length", link_values(m, m.L_GS, &LinkBody::L_GS)},
-                {"mass", link_values(m, m.m, &LinkBody::m)},
-                {"inertia_transverse", link_values(m, m.Theta1, &LinkBody::Theta1)},
-                {"inertia_axial", link_values(m, m.Theta3, &LinkBody::Theta3)},
+                {"link_length", link_values(m, m.link.L, &LinkBody::L)},
+                {"radius", link_values(m, m.link.L_SC, &LinkBody::L_SC)},
+                {"half_length", link_values(m, m.link.L_GS, &LinkBody::L_GS)},
+                {"mass", link_values(m, m.link.m, &LinkBody::m)},
+                {"inertia_transverse", link_values(m, m.link.Theta1, &LinkBody::Theta1)},
+                {"inertia_axial", link_values(m, m.link.Theta3, &LinkBody::Theta3)},
                 {"start",
                  {{"position", array_of(s.position)},
                   {"heading_deg", s.heading * kRadToDeg},

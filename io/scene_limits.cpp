@@ -55,7 +55,7 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
     length += b.L;
     if (m.uniform()) break;
   }
-  if (m.uniform()) length = m.n * m.L;
+  if (m.uniform()) length = m.n * m.link.L;
   coordinate("snake.start.position", scene.start.position.x());
   coordinate("snake.start.position", scene.start.position.y());
   coordinate("snake.start.height", scene.start.height);

@@ -121,7 +121,7 @@ TEST(ContactLaws, DropLandsWithoutBounce) {
   opt.predictive_contacts = false;  // the paper's midpoint activation
   const Drop d = drop(model, opt);
   // Completely inelastic (57): after the impact the snake stays on the ground.
-  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
   EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
   EXPECT_LT(d.penetration, 9.81 * d.t_land * opt.dt) << "penetration " << d.penetration << " m";
 }
@@ -133,11 +133,11 @@ TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
   Options opt;
   opt.predictive_contacts = true;
   const Drop d = drop(model, opt);
-  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
   EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
   EXPECT_LT(d.penetration, 1e-9) << "penetration " << d.penetration << " m (paper activation: up to "
                                  << 9.81 * d.t_land * opt.dt << " m)";
-  EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.L_SC, 1e-9);
+  EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.link.L_SC, 1e-9);
 }
 
 TEST(Control, OneJointStepResponseSettlesOnReference) {

@@ -54,7 +54,7 @@ TEST(ForceDirections, GroundTangentsMatchSphereCentreVelocity) {
       for (int zeta = 0; zeta < 2; ++zeta) {
         const double fd = test::flow_derivative(model, s, [&](const Eigen::VectorXd& q) {
           const LinkPose Q = link_pose(q, 0);
-          return (front ? S_F(Q, model.L_GS) : S_R(Q, model.L_GS))(zeta);
+          return (front ? S_F(Q, model.link.L_GS) : S_R(Q, model.link.L_GS))(zeta);
         });
         const Vec6& wt = zeta == 0 ? c.w_T1 : c.w_T2;
         w.add(std::abs(wt.dot(s.u.head<6>()) - fd), k);

@@ -14,17 +14,17 @@ namespace {
 
 Vec3 linear_momentum(const Model& m, const State& s) {
   Vec3 p = Vec3::Zero();
-  for (int i = 0; i < m.n; ++i) p += m.m * s.u.segment<3>(6 * i);
+  for (int i = 0; i < m.n; ++i) p += m.link.m * s.u.segment<3>(6 * i);
   return p;
 }
 
 Vec3 angular_momentum(const Model& m, const State& s) {
   const Vec3 c = center_of_gravity(m, s.q);
-  const Vec3 Theta(m.Theta1, m.Theta1, m.Theta3);
+  const Vec3 Theta(m.link.Theta1, m.link.Theta1, m.link.Theta3);
   Vec3 L = Vec3::Zero();
   for (int i = 0; i < m.n; ++i) {
     const LinkPose P = link_pose(s.q, i);
-    L += (P.r_G - c).cross(m.m * s.u.segment<3>(6 * i)) +
+    L += (P.r_G - c).cross(m.link.m * s.u.segment<3>(6 * i)) +
          P.R * Theta.cwiseProduct(s.u.segment<3>(6 * i + 3));
   }
   return L;

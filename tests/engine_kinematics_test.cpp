@@ -73,7 +73,7 @@ TEST(Kinematics, InitialStateIsStraightFlatAndCentred) {
   const Vec3 cg = center_of_gravity(model, s.q);
   EXPECT_NEAR(cg.x(), 1.0, 1e-14);
   EXPECT_NEAR(cg.y(), -2.0, 1e-14);
-  EXPECT_NEAR(cg.z(), 0.05 + model.L_SC, 1e-14);
+  EXPECT_NEAR(cg.z(), 0.05 + model.link.L_SC, 1e-14);
   const LinkPose head = link_pose(s.q, model.n - 1), tail = link_pose(s.q, 0);
   EXPECT_NEAR(head.e_z.x(), std::cos(0.7), 1e-14);
   EXPECT_NEAR(head.e_z.y(), std::sin(0.7), 1e-14);

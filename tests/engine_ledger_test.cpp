@@ -100,9 +100,9 @@ TEST(Ledger, WeightCheckContactForcesIntegrateToWeightTimesTimePlusMomentum) {
         if (ts < t - 1e-9) t_prev = ts;
       impulse_z += (std::stod(r[ifn]) * std::stod(r[inz]) + std::stod(r[iftz])) * (t - t_prev);
     }
-    const double M = s.model.m * s.model.n, g = -s.model.gravity.z();
+    const double M = s.model.link.m * s.model.n, g = -s.model.gravity.z();
     double P_z = 0.0;
-    for (int i = 0; i < s.model.n; ++i) P_z += s.model.m * end.u(6 * i + 2);
+    for (int i = 0; i < s.model.n; ++i) P_z += s.model.link.m * end.u(6 * i + 2);
     const double expected = M * g * s.options.duration + P_z;
     std::printf("weight check, rate %g Hz: %.17g N s against %.17g (relative %.3g)\n", rate,
                 impulse_z, expected, impulse_z / expected - 1.0);

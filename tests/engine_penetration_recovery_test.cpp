@@ -25,8 +25,8 @@ double kinetic_energy(const Model& m, const State& s) {
   double e = 0.0;
   for (int i = 0; i < m.n; ++i) {
     const Vec3 v = s.u.segment<3>(6 * i), w = s.u.segment<3>(6 * i + 3);
-    e += 0.5 * m.m * v.squaredNorm() +
-         0.5 * (m.Theta1 * (w.x() * w.x() + w.y() * w.y()) + m.Theta3 * w.z() * w.z());
+    e += 0.5 * m.link.m * v.squaredNorm() +
+         0.5 * (m.link.Theta1 * (w.x() * w.x() + w.y() * w.y()) + m.link.Theta3 * w.z() * w.z());
   }
   return e;
 }
@@ -69,10 +69,10 @@ TEST(PenetrationRecovery, SnakeInsideTheGroundLeavesSlowly) {
     StartParams st;
     st.height = -depth;  // every sphere `depth` inside the ground
     const Recovery r = run(model, opt, initial_state(model, st), 1.0);
-    const double bound = 0.5 * model.n * model.m * opt.max_correction_speed * opt.max_correction_speed;
+    const double bound = 0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
     std::printf("%.0f mm inside the ground: kinetic energy max %.4f J (bound %.4f J; uncapped "
                 "%.0f J), end %.2e J, depth left %.1e m\n",
-                1e3 * depth, r.ke_max, bound, 0.5 * model.n * model.m * std::pow(depth / opt.dt, 2),
+                1e3 * depth, r.ke_max, bound, 0.5 * model.n * model.link.m * std::pow(depth / opt.dt, 2),
                 r.ke_end, r.depth_end);
     EXPECT_EQ(r.unconverged, 0);
     EXPECT_LE(r.ke_max, 1.01 * bound);
@@ -86,11 +86,11 @@ TEST(PenetrationRecovery, LinkInsideACylinderLeavesSlowly) {
     Model model = straight();
     Obstacle o;
     o.radius = 0.2;
-    o.center = Eigen::Vector2d(0.0, o.radius + model.L_SC - depth);  // beside link 6 (x = 0)
+    o.center = Eigen::Vector2d(0.0, o.radius + model.link.L_SC - depth);  // beside link 6 (x = 0)
     model.obstacles.push_back(o);
     Options opt;
     const Recovery r = run(model, opt, initial_state(model, StartParams{}), 1.0);
-    const double bound = 0.5 * model.n * model.m * opt.max_correction_speed * opt.max_correction_speed;
+    const double bound = 0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
     std::printf("%.0f mm inside a cylinder: kinetic energy max %.4f J (bound %.4f J), end %.2e J, "
                 "depth left %.1e m\n",
                 1e3 * depth, r.ke_max, bound, r.ke_end, r.depth_end);
@@ -114,7 +114,7 @@ TEST(PenetrationRecovery, CoarseStepImpactAddsNoEnergy) {
     model.mu_T = 0.0;
     model.control = ControlParams{0.0, 0.0, 0.0, 0.0};
     Obstacle o;
-    const double y0 = model.L_SC + 0.1;
+    const double y0 = model.link.L_SC + 0.1;
     if (shape == 0) {
       o.radius = 0.1;
       o.center = Eigen::Vector2d(0.03, y0 + 0.1);

@@ -83,8 +83,8 @@ TEST(Slope, StraightStartLiesOnTheInclinedPlane) {
   }
   const Vec3 cg = center_of_gravity(model, s.q);
   const Vec3 n = model.ground_frame.col(2);
-  EXPECT_NEAR((cg - (0.02 + model.L_SC) * n).head<2>().x(), 1.0, 1e-12);
-  EXPECT_NEAR((cg - (0.02 + model.L_SC) * n).head<2>().y(), 2.0, 1e-12);
+  EXPECT_NEAR((cg - (0.02 + model.link.L_SC) * n).head<2>().x(), 1.0, 1e-12);
+  EXPECT_NEAR((cg - (0.02 + model.link.L_SC) * n).head<2>().y(), 2.0, 1e-12);
 }
 
 // Distance moved along the downhill direction of the plane (and across it).

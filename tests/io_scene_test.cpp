@@ -68,12 +68,12 @@ TEST(SceneLoad, EmptyObjectGivesThePapersValues) {
   ASSERT_TRUE(r.ok) << joined(r.errors);
   const snake::Model& m = r.scene.model;
   EXPECT_EQ(m.n, 11);
-  EXPECT_DOUBLE_EQ(m.L, 0.269);
-  EXPECT_DOUBLE_EQ(m.L_SC, 0.0795);
-  EXPECT_DOUBLE_EQ(m.L_GS, 0.1016);
-  EXPECT_DOUBLE_EQ(m.m, 7.0);
-  EXPECT_DOUBLE_EQ(m.Theta1, 0.0450);
-  EXPECT_DOUBLE_EQ(m.Theta3, 0.0055);
+  EXPECT_DOUBLE_EQ(m.link.L, 0.269);
+  EXPECT_DOUBLE_EQ(m.link.L_SC, 0.0795);
+  EXPECT_DOUBLE_EQ(m.link.L_GS, 0.1016);
+  EXPECT_DOUBLE_EQ(m.link.m, 7.0);
+  EXPECT_DOUBLE_EQ(m.link.Theta1, 0.0450);
+  EXPECT_DOUBLE_EQ(m.link.Theta3, 0.0055);
   EXPECT_DOUBLE_EQ(m.control.K_hp, 400.0);
   EXPECT_DOUBLE_EQ(m.control.K_hd, 20.0);
   EXPECT_DOUBLE_EQ(m.control.K_vp, 200.0);
@@ -362,8 +362,8 @@ TEST(SceneLoad, ArraysOfOneValueAreUniformLinks) {
   const SceneLoad r = parse(R"({"snake": {"links": 2, "radius": [0.07, 0.07], "mass": [5, 5]}})");
   ASSERT_TRUE(r.ok) << joined(r.errors);
   EXPECT_TRUE(r.scene.model.uniform());  // the paper's arithmetic
-  EXPECT_EQ(r.scene.model.L_SC, 0.07);
-  EXPECT_EQ(r.scene.model.m, 5.0);
+  EXPECT_EQ(r.scene.model.link.L_SC, 0.07);
+  EXPECT_EQ(r.scene.model.link.m, 5.0);
   EXPECT_TRUE(snake::io::scene_to_json(r.scene)["snake"]["radius"].is_number());
 }
 

@@ -114,14 +114,14 @@ TEST(ObstacleField, RandomKeepsItsPromisesAndIsDeterministic) {
   const auto& obs = a.scene.model.obstacles;
   ASSERT_EQ(obs.size(), 54u);  // round(1.5 * 9 * 4)
   const Model& m = a.scene.model;
-  const double half = 0.5 * (m.n - 1) * m.L + m.L_GS;
+  const double half = 0.5 * (m.n - 1) * m.link.L + m.link.L_GS;
   double min_gap = 1e9, min_clear = 1e9;
   for (size_t i = 0; i < obs.size(); ++i) {
     EXPECT_TRUE(obs[i].center.x() >= -3 && obs[i].center.x() <= 6 && std::abs(obs[i].center.y()) <= 2);
     EXPECT_TRUE(obs[i].radius >= 0.05 && obs[i].radius <= 0.2);
     EXPECT_EQ(obs[i].center, b.scene.model.obstacles[i].center);  // same seed, same field
     const double x = std::clamp(obs[i].center.x(), -half, half);  // the snake lies on the x axis
-    min_clear = std::min(min_clear, std::hypot(obs[i].center.x() - x, obs[i].center.y()) - obs[i].radius - m.L_SC);
+    min_clear = std::min(min_clear, std::hypot(obs[i].center.x() - x, obs[i].center.y()) - obs[i].radius - m.link.L_SC);
     for (size_t j = 0; j < i; ++j)
       min_gap = std::min(min_gap, (obs[i].center - obs[j].center).norm() - obs[i].radius - obs[j].radius);
   }

@@ -34,7 +34,7 @@ Model straight_snake(const Obstacle& obstacle, double mu_ground = 0.05) {
 }
 
 // x of the head's tip of a straight snake along +x with its CG at the origin [m].
-double head_tip_x(const Model& m) { return 0.5 * (m.n - 1) * m.L + m.L_GS + m.L_SC; }
+double head_tip_x(const Model& m) { return 0.5 * (m.n - 1) * m.link.L + m.link.L_GS + m.link.L_SC; }
 
 Obstacle cylinder(double x, double y, double r) {
   Obstacle o;
@@ -136,7 +136,7 @@ SlideResult expect_stops(const char* name, const Obstacle& obstacle, double x_fr
   // The head link's centre never got past the obstacle's front, and the CG stays half a snake
   // behind it: the inelastic impact (57) took the forward momentum.
   EXPECT_LT(r.max_link_x, x_front) << name;
-  EXPECT_LT(r.cg_end.x(), x_front - 0.5 * (model.n - 1) * model.L) << name;
+  EXPECT_LT(r.cg_end.x(), x_front - 0.5 * (model.n - 1) * model.link.L) << name;
   EXPECT_LT(std::abs(r.v_cg_end.x()), 1e-3) << name;
   return r;
 }
@@ -149,7 +149,7 @@ void expect_glances(const char* name, const Obstacle& obstacle, double r_in) {
   st.velocity = Vec3(kV0, 0.0, 0.0);
   const Options opt;
   const SlideResult r = slide(model, st, 1.0, opt);
-  const double clearance = r_in + model.L_SC - kV0 * opt.dt;
+  const double clearance = r_in + model.link.L_SC - kV0 * opt.dt;
   std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
               "link CGs at least %.4f m from the obstacle's centre (must be > %.4f), "
               "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
@@ -226,7 +226,7 @@ TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
   // by 45 deg, both in front of link 6 (index 5, CG at x = 0); the snake folds round it and
   // must not go through it.
   const Model probe;
-  const double y_front = probe.L_SC + 0.1;  // the obstacle's nearest point [m]
+  const double y_front = probe.link.L_SC + 0.1;  // the obstacle's nearest point [m]
   const double half = 0.1;
   for (int shape = 0; shape < 2; ++shape) {
     Obstacle o = shape == 0 ? cylinder(0.03, y_front + 0.1, 0.1)
@@ -236,7 +236,7 @@ TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
     st.velocity = Vec3(0.0, kV0, 0.0);
     const Options opt;
     const SlideResult r = slide(model, st, 1.0, opt);
-    const double clearance = (shape == 0 ? 0.1 : half) + model.L_SC - kV0 * opt.dt;
+    const double clearance = (shape == 0 ? 0.1 : half) + model.link.L_SC - kV0 * opt.dt;
     std::printf("broadside into %s: max penetration %.3e m (bound %.1e m), %ld steps in "
                 "contact, link CGs at least %.4f m from its centre (must be > %.4f), "
                 "v end (%.4f, %.4f) m/s\n",

@@ -36,9 +36,9 @@ TEST(RenderScene, CapsulesAtTheLinkEndpoints) {
   double worst = 0.0;
   for (int i = 0; i < m.n; ++i) {
     const LinkPose P = link_pose(st.q, i);
-    worst = std::max(worst, (s.capsules[std::size_t(i)].a - S_R(P, m.L_GS)).norm());
-    worst = std::max(worst, (s.capsules[std::size_t(i)].b - S_F(P, m.L_GS)).norm());
-    EXPECT_DOUBLE_EQ(s.capsules[std::size_t(i)].radius, m.L_SC);
+    worst = std::max(worst, (s.capsules[std::size_t(i)].a - S_R(P, m.link.L_GS)).norm());
+    worst = std::max(worst, (s.capsules[std::size_t(i)].b - S_F(P, m.link.L_GS)).norm());
+    EXPECT_DOUBLE_EQ(s.capsules[std::size_t(i)].radius, m.link.L_SC);
     EXPECT_EQ(s.capsules[std::size_t(i)].link, i);
   }
   EXPECT_LT(worst, 1e-12) << "largest endpoint error";

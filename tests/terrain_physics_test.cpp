@@ -120,7 +120,7 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
   groove.triangles = {{0, 1, 2}, {0, 2, 3}, {3, 2, 4}, {3, 4, 5}};
   v.model.terrain.push_back(groove);
   StartParams start;
-  start.height = v.model.L_SC / std::cos(a) - v.model.L_SC + 2e-3;  // 2 mm above the faces
+  start.height = v.model.link.L_SC / std::cos(a) - v.model.link.L_SC + 2e-3;  // 2 mm above the faces
   v.s = initial_state(v.model, start);
   v.init();
   v.run(0.5);
@@ -131,7 +131,7 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
     vmax = std::max(vmax, v.s.u.cwiseAbs().maxCoeff());
   }
   const double drift = (v.cg() - c1).norm();
-  const double rest_z = v.model.L_SC / std::cos(a);
+  const double rest_z = v.model.link.L_SC / std::cos(a);
   std::printf("V-groove: penetration %.2e m, drift over 1 s %.2e m, max speed %.2e, z - z_rest %.2e\n",
               v.max_pen, drift, vmax, v.cg().z() - rest_z);
   EXPECT_LT(v.max_pen, 1e-5);
@@ -153,7 +153,7 @@ TEST(TerrainPhysics, LinkRestsOnStepEdgeWithoutCreep) {
   geometry::triangulate_box(step);
   e.model.terrain.push_back(step);
   // Rear sphere on the ground, the cylinder side on the edge (0, 0.1) at 3/4 of the axis.
-  const double L = 2.0 * e.model.L_GS, r = e.model.L_SC, t = 0.75;
+  const double L = 2.0 * e.model.link.L_GS, r = e.model.link.L_SC, t = 0.75;
   double beta = 0.6;
   for (int it = 0; it < 60; ++it) {  // r + t L sin(beta) - r cos(beta) = 0.1, by Newton
     const double f = r + t * L * std::sin(beta) - r * std::cos(beta) - 0.1;
