@@ -13,6 +13,7 @@
 #include "engine/state.hpp"
 #include "geometry/brute_force_detector.hpp"
 #include "geometry/fcl_detector.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace {
 
@@ -25,15 +26,7 @@ struct Scene {
 
 Scene make_scene(int N) {
   Scene s;
-  std::mt19937_64 rng(1);
-  const double half = std::sqrt(static_cast<double>(N));
-  std::uniform_real_distribution<double> U(-half, half), R(0.02, 0.3);
-  for (int j = 0; j < N; ++j) {
-    snake::Obstacle o;
-    o.center = Eigen::Vector2d(U(rng), U(rng));
-    o.radius = R(rng);
-    s.model.obstacles.push_back(o);
-  }
+  s.model.obstacles = snake::scenes::random_cylinder_field(N);
   const snake::State st = snake::initial_state(s.model, snake::StartParams{});
   s.poses.resize(s.model.n);
   snake::link_poses(s.model, st.q, s.poses.data());

@@ -14,6 +14,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "io/scene.hpp"
+#include "tests/support/scenes.hpp"
 
 #ifndef SNAKESIM_ASSETS
 #define SNAKESIM_ASSETS "assets"
@@ -23,13 +24,8 @@ namespace {
 
 using namespace snake;
 
-io::Scene load(const std::string& name) {
-  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/" + name);
-  if (!l.ok) throw std::runtime_error("cannot load " + name);
-  return l.scene;
-}
-
-io::Scene paper_scene() { return load("paper.json"); }
+io::Scene load(const std::string& name) { return scenes::asset_scene(name); }
+using scenes::paper_scene;
 
 // Obstacles on a jittered grid around the path, `count` of them, radius 0.05-0.25 m, none on
 // the start.

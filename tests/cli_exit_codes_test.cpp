@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/files.hpp"
+
 extern char** environ;
 
 namespace {
@@ -45,12 +47,7 @@ struct Tmp {
   }
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using snake::test::read_file;
 
 struct Proc {
   int code = -1;
@@ -95,8 +92,8 @@ Proc spawn_wait(const std::string& program, const std::vector<std::string>& args
   int status = 0;
   if (::waitpid(pid, &status, 0) == pid)
     p.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  p.out = slurp(base + ".out");
-  p.err = slurp(base + ".err");
+  p.out = read_file(base + ".out");
+  p.err = read_file(base + ".err");
   return p;
 }
 
@@ -191,21 +188,21 @@ TEST(CliGround, SceneWithoutGroundStaysOnThePapersGround) {
   const fs::path out = t.path / "out";
   const Proc p = snakesim({"run", scene, "--out", out.string(), "--duration", "2", "--quiet"});
   ASSERT_EQ(p.code, 0) << describe(p);
-  const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+  const nlohmann::json s = nlohmann::json::parse(read_file(out / "summary.json"));
   // Before: the snake fell 19.5 m in 2 s with status ok. On the ground its CG stays at L_SC.
   EXPECT_NEAR(s["cg_end"][2].get<double>(), 0.0795, 2e-3) << s.dump();
   const std::string null_scene = t.write("null_ground.json", R"({"ground": null})");
   const Proc q = snakesim({"run", null_scene, "--out", (t.path / "fall").string(), "--duration",
                            "0.5", "--quiet"});
   ASSERT_EQ(q.code, 0) << describe(q);
-  const nlohmann::json f = nlohmann::json::parse(slurp(t.path / "fall" / "summary.json"));
+  const nlohmann::json f = nlohmann::json::parse(read_file(t.path / "fall" / "summary.json"));
   EXPECT_NEAR(f["cg_end"][2].get<double>(), 0.0795 - 0.5 * 9.81 * 0.25, 1e-2) << f.dump();
 }
 
 // ---- 4: tools/test.sh sets its options and checks every ctest run ---------------------------
 
 TEST(TestScript, SetsEveryOptionItReliesOnAndChecksEveryCtestRun) {
-  const std::string text = slurp(kSource / "tools/test.sh");
+  const std::string text = read_file(kSource / "tools/test.sh");
   ASSERT_FALSE(text.empty());
   std::istringstream in(text);
   std::string line, command;

@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/files.hpp"
+
 extern char** environ;
 
 namespace {
@@ -53,12 +55,7 @@ struct TempDir {
   }
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using snake::test::read_file;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> l;

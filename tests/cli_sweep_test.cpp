@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/files.hpp"
 #include "tests/test_temp_dir.hpp"
 
 extern char** environ;
@@ -36,12 +37,7 @@ struct Dir : snake::test::TempDir {
   std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using snake::test::read_file;
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log,
             const std::string& exe = kExe) {

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "io/png_header.hpp"
+#include "tests/support/files.hpp"
 
 extern char** environ;
 
@@ -63,12 +64,7 @@ struct TempDir {
   }
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using snake::test::read_file;
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;

@@ -9,16 +9,12 @@
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
 
-Model straight_snake(double mu) {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu;
-  return m;
-}
+using scenes::straight_snake;
 
 // Steps the model for `t` seconds and returns the final state.
 State simulate(const Model& model, Options opt, State s, double t, double* max_pen = nullptr,

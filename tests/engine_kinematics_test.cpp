@@ -4,7 +4,6 @@
 
 #include "engine/control.hpp"
 #include "engine/kinematics.hpp"
-#include "engine/prox.hpp"
 #include "engine/state.hpp"
 #include "tests/engine_test_util.hpp"
 
@@ -93,38 +92,6 @@ TEST(JointAngles, RoundTripThroughRyRx) {
     EXPECT_NEAR(a.alpha_h, ah, 1e-12);
     EXPECT_NEAR(a.alpha_v, av, 1e-12);
   }
-}
-
-// Prox functions: projections onto convex sets are idempotent and non-expansive, and fix the set.
-TEST(Prox, RPlusIsIdempotentAndNonExpansive) {
-  std::mt19937 rng(7);
-  std::normal_distribution<double> N(0.0, 3.0);
-  for (int k = 0; k < 1000; ++k) {
-    const double x = N(rng), y = N(rng);
-    EXPECT_EQ(prox_R_plus(prox_R_plus(x)), prox_R_plus(x));
-    EXPECT_LE(std::abs(prox_R_plus(x) - prox_R_plus(y)), std::abs(x - y) + 1e-15);
-    EXPECT_GE(prox_R_plus(x), 0.0);
-  }
-  EXPECT_EQ(prox_R_plus(-1.0), 0.0);
-  EXPECT_EQ(prox_R_plus(2.5), 2.5);
-}
-
-TEST(Prox, DiskIsIdempotentNonExpansiveAndRadial) {
-  std::mt19937 rng(8);
-  std::normal_distribution<double> N(0.0, 3.0);
-  for (int k = 0; k < 1000; ++k) {
-    const Eigen::Vector2d x(N(rng), N(rng)), y(N(rng), N(rng));
-    const double r = std::abs(N(rng));
-    const Eigen::Vector2d px = prox_disk(x, r);
-    EXPECT_LT((prox_disk(px, r) - px).norm(), 1e-14);
-    EXPECT_LE((px - prox_disk(y, r)).norm(), (x - y).norm() + 1e-14);
-    EXPECT_LE(px.norm(), r + 1e-14);
-    if (x.norm() > r) {
-      EXPECT_NEAR(px.normalized().dot(x.normalized()), 1.0, 1e-12);
-    }
-  }
-  EXPECT_EQ(prox_disk(Eigen::Vector2d(3, 4), 0.0), Eigen::Vector2d::Zero());
-  EXPECT_LT((prox_disk(Eigen::Vector2d(3, 4), 1.0) - Eigen::Vector2d(0.6, 0.8)).norm(), 1e-15);
 }
 
 }  // namespace

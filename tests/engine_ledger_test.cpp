@@ -20,15 +20,12 @@
 #include "io/ledger_writers.hpp"
 #include "io/scene.hpp"
 #include "test_temp_dir.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
 
-io::Scene scene(const std::string& name) {
-  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/" + name);
-  EXPECT_TRUE(l.ok);
-  return l.scene;
-}
+io::Scene scene(const std::string& name) { return scenes::asset_scene(name); }
 
 struct Csv {
   std::vector<std::string> header;

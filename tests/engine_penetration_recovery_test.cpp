@@ -17,6 +17,7 @@
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
@@ -56,11 +57,7 @@ Recovery run(const Model& model, const Options& opt, State s, double t) {
   return r;
 }
 
-Model straight() {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  return m;
-}
+Model straight() { return scenes::straight_snake(); }
 
 TEST(PenetrationRecovery, SnakeInsideTheGroundLeavesSlowly) {
   for (const double depth : {0.005, 0.02}) {

@@ -8,18 +8,14 @@
 #include "engine/ground.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Model straight_snake(double mu) {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu;
-  return m;
-}
+using scenes::straight_snake;
 
 State simulate(const Model& model, const Options& opt, State s, double t) {
   Workspace ws(model);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "io/scene.hpp"
+#include "tests/support/files.hpp"
 
 namespace {
 
@@ -40,12 +41,7 @@ const std::vector<std::string> kCoverageScenes = {
     R"({"obstacles": [{"shape": "cylinder"}, {"shape": "box"}, {"shape": "mesh"}]})",
 };
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using snake::test::read_file;
 
 // "obstacles[]" and "obstacles" are the same section.
 std::string normalise(std::string k) {
@@ -147,7 +143,7 @@ TEST(SceneKeys, ParserOfTheReadmeTables) {
 
 // Every key the loader accepts has a README row.
 TEST(SceneKeys, EveryLoaderKeyIsDocumentedInTheReadme) {
-  const std::string text = read_text(kReadme);
+  const std::string text = read_file(kReadme);
   ASSERT_FALSE(text.empty()) << "cannot read " << kReadme;
   const std::map<std::string, int> documented = readme_keys(text);
   const std::set<std::string> accepted = loader_keys();
@@ -163,7 +159,7 @@ TEST(SceneKeys, EveryLoaderKeyIsDocumentedInTheReadme) {
 
 // Every key the README documents is one the loader accepts.
 TEST(SceneKeys, EveryReadmeKeyIsReadByTheLoader) {
-  const std::string text = read_text(kReadme);
+  const std::string text = read_file(kReadme);
   ASSERT_FALSE(text.empty()) << "cannot read " << kReadme;
   const std::map<std::string, int> documented = readme_keys(text);
   ASSERT_GT(documented.size(), 40u);

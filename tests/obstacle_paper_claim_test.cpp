@@ -13,6 +13,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "io/scene.hpp"
+#include "tests/support/scenes.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SNAKESIM_TEST_SANITIZED 1
@@ -31,11 +32,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-io::Scene load(const std::string& name) {
-  const io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS "/scenes/") + name);
-  EXPECT_TRUE(l.ok) << name << ": " << (l.errors.empty() ? "" : l.errors.front());
-  return l.scene;
-}
+io::Scene load(const std::string& name) { return scenes::asset_scene(name); }
 
 struct Progress {
   double dx = 0.0;  // x_CG(end) - x_CG(start) [m]

@@ -19,6 +19,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "io/mesh.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
@@ -26,9 +27,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 Model straight_snake(const Obstacle& obstacle, double mu_ground = 0.05) {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu_ground;
+  Model m = scenes::straight_snake(mu_ground);
   m.obstacles.push_back(obstacle);
   return m;
 }
@@ -36,21 +35,10 @@ Model straight_snake(const Obstacle& obstacle, double mu_ground = 0.05) {
 // x of the head's tip of a straight snake along +x with its CG at the origin [m].
 double head_tip_x(const Model& m) { return 0.5 * (m.n - 1) * m.link.L + m.link.L_GS + m.link.L_SC; }
 
-Obstacle cylinder(double x, double y, double r) {
-  Obstacle o;
-  o.shape = Obstacle::Shape::Cylinder;
-  o.center = Eigen::Vector2d(x, y);
-  o.radius = r;
-  return o;
-}
+using scenes::cylinder;
 
 Obstacle box(double x, double y, const Vec3& size, double yaw_deg) {
-  Obstacle o;
-  o.shape = Obstacle::Shape::Box;
-  o.center = Eigen::Vector2d(x, y);
-  o.size = size;
-  o.yaw = yaw_deg * kPi / 180.0;
-  return o;
+  return scenes::box(x, y, size, yaw_deg * kPi / 180.0);
 }
 
 // The hexagonal prism of assets/meshes/hex_prism.obj (circumradius 0.15 m scale), loaded with io.

@@ -13,6 +13,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_mesh.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
@@ -42,12 +43,7 @@ struct Sim {
   Vec3 cg() const { return center_of_gravity(model, s.q); }
 };
 
-Model straight_snake(int links) {
-  Model m;
-  m.n = links;
-  m.gait.type = GaitParams::Type::None;
-  return m;
-}
+Model straight_snake(int links) { return scenes::straight_snake(Model{}.mu_T, links); }
 
 // Rigid motion of a state: positions and orientations by R (about the origin), velocities too.
 void rotate_state(const Model& model, const Mat3& R, State& s) {
