@@ -9,16 +9,12 @@
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
 
-Model straight_snake(double mu) {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu;
-  return m;
-}
+using scenes::straight_snake;
 
 // Steps the model for `t` seconds and returns the final state.
 State simulate(const Model& model, Options opt, State s, double t, double* max_pen = nullptr,
@@ -121,7 +117,7 @@ TEST(ContactLaws, DropLandsWithoutBounce) {
   opt.predictive_contacts = false;  // the paper's midpoint activation
   const Drop d = drop(model, opt);
   // Completely inelastic (57): after the impact the snake stays on the ground.
-  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
   EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
   EXPECT_LT(d.penetration, 9.81 * d.t_land * opt.dt) << "penetration " << d.penetration << " m";
 }
@@ -133,11 +129,11 @@ TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
   Options opt;
   opt.predictive_contacts = true;
   const Drop d = drop(model, opt);
-  EXPECT_LT(d.z_max_after, model.L_SC + 1e-9) << "bounced to " << d.z_max_after;
+  EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
   EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
   EXPECT_LT(d.penetration, 1e-9) << "penetration " << d.penetration << " m (paper activation: up to "
                                  << 9.81 * d.t_land * opt.dt << " m)";
-  EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.L_SC, 1e-9);
+  EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.link.L_SC, 1e-9);
 }
 
 TEST(Control, OneJointStepResponseSettlesOnReference) {

@@ -8,18 +8,14 @@
 #include "engine/ground.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Model straight_snake(double mu) {
-  Model m;
-  m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu;
-  return m;
-}
+using scenes::straight_snake;
 
 State simulate(const Model& model, const Options& opt, State s, double t) {
   Workspace ws(model);
@@ -83,8 +79,8 @@ TEST(Slope, StraightStartLiesOnTheInclinedPlane) {
   }
   const Vec3 cg = center_of_gravity(model, s.q);
   const Vec3 n = model.ground_frame.col(2);
-  EXPECT_NEAR((cg - (0.02 + model.L_SC) * n).head<2>().x(), 1.0, 1e-12);
-  EXPECT_NEAR((cg - (0.02 + model.L_SC) * n).head<2>().y(), 2.0, 1e-12);
+  EXPECT_NEAR((cg - (0.02 + model.link.L_SC) * n).head<2>().x(), 1.0, 1e-12);
+  EXPECT_NEAR((cg - (0.02 + model.link.L_SC) * n).head<2>().y(), 2.0, 1e-12);
 }
 
 // Distance moved along the downhill direction of the plane (and across it).
