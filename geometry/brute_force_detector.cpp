@@ -14,41 +14,20 @@ BruteForceDetector::BruteForceDetector(const ContactWorld& world) : links_(world
   obstacles_.reserve(world.obstacles.size());
   for (std::size_t j = 0; j < world.obstacles.size(); ++j) {
     const Obstacle& o = world.obstacles[j];
-    Entry e{};
-    e.shape = o.shape;
-    e.center = o.center;
-    e.mu = o.friction;
-    switch (o.shape) {
-      case Obstacle::Shape::Cylinder:
-        e.cylinder = VerticalCylinder{o.center, o.radius};
-        e.radius = o.radius;
-        break;
-      case Obstacle::Shape::Box:
-        e.box = box_shape(o);
-        e.radius = 0.5 * std::hypot(o.size.x(), o.size.y());
-        break;
-      case Obstacle::Shape::Mesh:
-        throw std::invalid_argument("BruteForceDetector: obstacle " + std::to_string(j + 1) +
-                                    " is a mesh; mesh obstacles need FclDetector");
-    }
-    obstacles_.push_back(e);
+    if (!is_analytic(o))
+      throw std::invalid_argument("BruteForceDetector: obstacle " + std::to_string(j + 1) +
+                                  " is a mesh; mesh obstacles need FclDetector");
+    obstacles_.push_back(make_analytic(o));
   }
 }
 
 void BruteForceDetector::narrow(const LinkPose& P, int i, double link_radius, std::size_t j,
                                 double margin, std::vector<ContactPoint>& out) const {
-  const Entry& e = obstacles_[j];
+  const AnalyticObstacle& e = obstacles_[j];
   const double reach = link_radius + e.radius + margin;
   const double dx = P.r_G.x() - e.center.x(), dy = P.r_G.y() - e.center.y();
   if (dx * dx + dy * dy > reach * reach) return;  // bounding circles apart by > margin
-  const LinkShape& L = links_[static_cast<std::size_t>(i)];
-  const int target = static_cast<int>(j);
-  if (e.shape == Obstacle::Shape::Box) {
-    box_contacts(P, L, e.box, i, target, e.mu, margin, out);
-    return;
-  }
-  const ContactPoint c = cylinder_contact(P, L, e.cylinder, i, target, e.mu);
-  if (c.g <= margin) out.push_back(c);
+  analytic_contacts(e, P, links_[static_cast<std::size_t>(i)], i, static_cast<int>(j), margin, out);
 }
 
 // The ground-plane bounding circle radius of link i: L_GS |A_xy e_z^B| + L_SC.

@@ -4,8 +4,7 @@
 #include <vector>
 
 #include "geometry/detector.hpp"
-#include "geometry/box_contact.hpp"
-#include "geometry/cylinder_contact.hpp"
+#include "geometry/analytic_obstacle.hpp"
 
 namespace snake::geometry {
 
@@ -29,19 +28,11 @@ class BruteForceDetector : public ObstacleDetector {
                    std::vector<ContactPoint>& out) override;
 
  private:
-  struct Entry {
-    Obstacle::Shape shape;
-    VerticalCylinder cylinder;  // Shape::Cylinder
-    BoxShape box;               // Shape::Box
-    Eigen::Vector2d center;     // bounding circle centre [m]
-    double radius;              // bounding circle radius [m]
-    double mu;
-  };
   // The narrow phase of link i (bounding circle radius link_radius) against obstacle j.
   void narrow(const LinkPose& P, int i, double link_radius, std::size_t j, double margin,
               std::vector<ContactPoint>& out) const;
   std::vector<LinkShape> links_;
-  std::vector<Entry> obstacles_;
+  std::vector<AnalyticObstacle> obstacles_;
 };
 
 }  // namespace snake::geometry

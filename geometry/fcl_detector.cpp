@@ -19,6 +19,7 @@
 #include "geometry/box_contact.hpp"
 #include "geometry/contact_frame.hpp"
 #include "geometry/convex_min.hpp"
+#include "geometry/analytic_obstacle.hpp"
 #include "geometry/cylinder_contact.hpp"
 #include "geometry/terrain_contact.hpp"
 
@@ -53,8 +54,7 @@ double segment_parameter(const Vec3& A, const Vec3& B, const Vec3& p) {
 struct FclDetector::Impl {
   struct Entry {
     Obstacle::Shape shape;
-    VerticalCylinder cylinder;
-    BoxShape box;
+    AnalyticObstacle analytic;  // cylinders and boxes: the shared narrow phase
     double mu = 0.0;
     std::shared_ptr<fcl::CollisionGeometryd> geometry;
     fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -167,9 +167,9 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     e.shape = o.shape;
     e.mu = o.friction;
     Vec3 lo, hi;
+    if (is_analytic(o)) e.analytic = make_analytic(o);
     switch (o.shape) {
       case Obstacle::Shape::Cylinder: {
-        e.cylinder = VerticalCylinder{o.center, o.radius};
         e.geometry = std::make_shared<fcl::Cylinderd>(o.radius, 2.0 * kCylinderHalfHeight);
         e.tf.translation() = Vec3(o.center.x(), o.center.y(), 0.0);
         lo = Vec3(o.center.x() - o.radius, o.center.y() - o.radius, -kCylinderHalfHeight);
@@ -177,16 +177,14 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
         break;
       }
       case Obstacle::Shape::Box: {
-        e.box = box_shape(o);
-        e.geometry = std::make_shared<fcl::Boxd>(2.0 * e.box.half);
+        const BoxShape& box = e.analytic.box;
+        e.geometry = std::make_shared<fcl::Boxd>(2.0 * box.half);
         e.tf.linear() = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
-        e.tf.translation() = e.box.center;
-        const double ex = std::abs(e.box.cos_yaw) * e.box.half.x() +
-                          std::abs(e.box.sin_yaw) * e.box.half.y();
-        const double ey = std::abs(e.box.sin_yaw) * e.box.half.x() +
-                          std::abs(e.box.cos_yaw) * e.box.half.y();
-        lo = e.box.center - Vec3(ex, ey, e.box.half.z());
-        hi = e.box.center + Vec3(ex, ey, e.box.half.z());
+        e.tf.translation() = box.center;
+        const double ex = std::abs(box.cos_yaw) * box.half.x() + std::abs(box.sin_yaw) * box.half.y();
+        const double ey = std::abs(box.sin_yaw) * box.half.x() + std::abs(box.cos_yaw) * box.half.y();
+        lo = box.center - Vec3(ex, ey, box.half.z());
+        hi = box.center + Vec3(ex, ey, box.half.z());
         break;
       }
       case Obstacle::Shape::Mesh: {
@@ -432,20 +430,10 @@ void FclDetector::detect(const LinkPose* poses, double margin, std::vector<Conta
 void FclDetector::Impl::narrow(const LinkPose& P, int i, int j, double margin,
                                std::vector<ContactPoint>& out) {
   const Entry& e = obstacles[j];
-  const LinkShape& link = shape(i);
-  switch (e.shape) {
-    case Obstacle::Shape::Cylinder: {
-      const ContactPoint c = cylinder_contact(P, link, e.cylinder, i, j, e.mu);
-      if (c.g <= margin) out.push_back(c);
-      break;
-    }
-    case Obstacle::Shape::Box:
-      box_contacts(P, link, e.box, i, j, e.mu, margin, out);
-      break;
-    case Obstacle::Shape::Mesh:
-      mesh_contact(P, i, j, margin, out);
-      break;
-  }
+  if (e.shape == Obstacle::Shape::Mesh)
+    mesh_contact(P, i, j, margin, out);
+  else
+    analytic_contacts(e.analytic, P, shape(i), i, j, margin, out);
 }
 
 void FclDetector::detect_pair(const LinkPose& P, int link, int target, double margin,
