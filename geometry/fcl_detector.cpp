@@ -67,6 +67,7 @@ struct FclDetector::Impl {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
     std::vector<Vec3> vertices;                // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
+    std::vector<std::uint8_t> flat;            // flat_edges of the triangles
     TriangleSurface surface;
     double mu = 0.0;
   };
@@ -266,6 +267,8 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
                                       " has a triangle index out of range");
       tris.emplace_back(t(0), t(1), t(2));
     }
+    e.flat = flat_edges(e.vertices, e.triangles);
+    e.surface.flat_edges = e.flat.data();
     e.bvh = std::make_shared<fcl::BVHModel<fcl::AABBd>>();
     e.bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
     e.bvh->addSubModel(pts, tris);
@@ -283,6 +286,7 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   m.triangles.reserve(256);
   m.stack.reserve(128);
   for (auto& v : m.scratch.feature) v.reserve(256);
+  m.scratch.all.reserve(256);
   for (const LinkShape& l : m.links) {
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();

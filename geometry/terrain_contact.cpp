@@ -1,5 +1,6 @@
 #include "geometry/terrain_contact.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -27,6 +28,53 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+std::vector<std::uint8_t> flat_edges(const std::vector<Vec3>& vertices,
+                                     const std::vector<Eigen::Vector3i>& triangles) {
+  const int nt = static_cast<int>(triangles.size());
+  std::vector<std::uint8_t> flags(triangles.size(), 0);
+  struct Edge {
+    int v0, v1, t, k;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * triangles.size());
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v0 = triangles[t](k), v1 = triangles[t]((k + 1) % 3);
+      edges.push_back(Edge{std::min(v0, v1), std::max(v0, v1), t, k});
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& l, const Edge& r) {
+    return l.v0 != r.v0 ? l.v0 < r.v0 : l.v1 != r.v1 ? l.v1 < r.v1 : l.t < r.t;
+  });
+  // The corner of triangle t opposite edge k, and t's unit normal (zero if degenerate).
+  auto third = [&](const Edge& e) { return vertices[triangles[e.t]((e.k + 2) % 3)]; };
+  auto normal = [&](int t) -> Vec3 {
+    const Eigen::Vector3i& tri = triangles[t];
+    const Vec3 n = (vertices[tri(1)] - vertices[tri(0)]).cross(vertices[tri(2)] - vertices[tri(0)]);
+    const double len = n.norm();
+    return len > 0.0 ? Vec3(n / len) : Vec3(Vec3::Zero());
+  };
+  for (std::size_t a = 0; a < edges.size();) {
+    std::size_t b = a + 1;
+    while (b < edges.size() && edges[b].v0 == edges[a].v0 && edges[b].v1 == edges[a].v1) ++b;
+    if (b == a + 2) {  // an edge of exactly two triangles (more: a non-manifold edge, a feature)
+      const Edge &e = edges[a], &f = edges[a + 1];
+      const Vec3 n_e = normal(e.t), n_f = normal(f.t);
+      const Vec3& p = vertices[e.v0];
+      const Vec3 ce = third(e), cf = third(f);
+      // Coplanar: each third corner lies in the other triangle's plane (to rounding).
+      constexpr double kRel = 1e-12;
+      if (n_e.squaredNorm() > 0.0 && n_f.squaredNorm() > 0.0 &&
+          std::abs(n_e.dot(cf - p)) <= kRel * (cf - p).norm() &&
+          std::abs(n_f.dot(ce - p)) <= kRel * (ce - p).norm()) {
+        flags[e.t] |= static_cast<std::uint8_t>(1u << e.k);
+        flags[f.t] |= static_cast<std::uint8_t>(1u << f.k);
+      }
+    }
+    a = b;
+  }
+  return flags;
 }
 
 void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, const Vec3& Q1,
@@ -70,7 +118,7 @@ struct Feature {
 
 // The three features of the link axis [A, B] against triangle abc (d = INFINITY: none).
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
-                       Feature f[3]) {
+                       unsigned flat, Feature f[3]) {
   f[1].x = A;
   f[1].q = closest_point_on_triangle(A, a, b, c);
   f[1].d = (A - f[1].q).norm();
@@ -82,6 +130,7 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
   double best = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
   for (int k = 0; k < 3; ++k) {
+    if (flat & (1u << k)) continue;  // between coplanar triangles: no feature of the surface
     const Vec3& e0 = *corners[k];
     const Vec3& e1 = *corners[(k + 1) % 3];
     double s, u;
@@ -132,7 +181,7 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
     const double s_c = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
     if ((A + s_c * D - centre).norm() - rho > link.L_SC + margin) continue;
     Feature f[3];
-    triangle_features(A, B, a, b, cc, f);
+    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, f);
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;
       const Vec3 n = (f[j].x - f[j].q) / f[j].d;
@@ -164,31 +213,38 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
                              }),
               v.end());
     }
+  // One list of the link's contacts (all features), by gap, ties by feature and triangle
+  // (deterministic); a contact is kept unless a kept one (of smaller gap) is about the same row.
+  auto& all = scratch.all;
+  all.clear();
+  for (const int j : {1, 2, 0}) all.insert(all.end(), scratch.feature[j].begin(), scratch.feature[j].end());
+  std::sort(all.begin(), all.end(), [](const ContactPoint& l, const ContactPoint& r) {
+    if (l.g != r.g) return l.g < r.g;
+    if (l.feature != r.feature) return l.feature < r.feature;
+    return l.element < r.element;
+  });
+  const double merge_distance = kTerrainSideMergeDistance * link.L_GS;
   const std::size_t link_first = out.size();
-  for (const int j : {1, 2, 0}) {
-    auto& v = scratch.feature[j];
-    // By gap, ties by triangle (deterministic); insertion sort: the lists are short.
-    for (std::size_t a = 1; a < v.size(); ++a)
-      for (std::size_t b = a; b > 0; --b) {
-        const ContactPoint &l = v[b - 1], &r = v[b];
-        if (r.g < l.g || (r.g == l.g && r.element < l.element))
-          std::swap(v[b - 1], v[b]);
-        else
-          break;
-      }
-    const std::size_t first = out.size();
-    for (const ContactPoint& c : v) {
-      bool merged = false;
-      for (std::size_t k = first; k < out.size() && !merged; ++k)
-        merged = out[k].normal.dot(c.normal) > cos_merge;
-      // A side contact next to an end sphere's contact of about the same normal is that
-      // contact (two near-parallel rows would make the contact problem ill-conditioned).
-      for (std::size_t k = link_first; j == 0 && k < first && !merged; ++k)
-        merged = out[k].normal.dot(c.normal) > cos_merge &&
-                 (out[k].point - c.point).norm() < kTerrainSideMergeDistance * link.L_GS;
-      if (!merged) out.push_back(c);
+  for (const ContactPoint& c : all) {
+    bool merged = false;
+    for (std::size_t k = link_first; k < out.size() && !merged; ++k) {
+      const ContactPoint& o = out[k];
+      if (o.normal.dot(c.normal) <= cos_merge) continue;
+      // One end sphere's contacts all act at its centre: about the same normal is about the same
+      // row. Side contacts act at their own points along the axis, so a side contact is the same
+      // row as another contact only next to it: two apart (a link across two vertices of a bump,
+      // a seesaw) differ in the moment, and merging them would let the link turn about the kept
+      // one into the other.
+      merged = (o.feature == c.feature && c.feature != 0) ||
+               (o.point - c.point).norm() < merge_distance;
     }
+    if (!merged) out.push_back(c);
   }
+  // Spheres first (feature 1, 2, 0), each by increasing gap.
+  std::stable_sort(out.begin() + static_cast<std::ptrdiff_t>(link_first), out.end(),
+                   [](const ContactPoint& l, const ContactPoint& r) {
+                     return (l.feature + 2) % 3 < (r.feature + 2) % 3;
+                   });
 }
 
 double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
@@ -198,7 +254,8 @@ double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurfa
   for (int k = 0; k < n_ids; ++k) {
     const Eigen::Vector3i& tri = S.triangles[tri_ids[k]];
     Feature f[3];
-    triangle_features(A, B, S.vertices[tri(0)], S.vertices[tri(1)], S.vertices[tri(2)], f);
+    triangle_features(A, B, S.vertices[tri(0)], S.vertices[tri(1)], S.vertices[tri(2)],
+                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, f);
     g = std::min({g, f[0].d, f[1].d, f[2].d});
   }
   return g - link.L_SC;

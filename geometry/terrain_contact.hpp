@@ -9,8 +9,10 @@
 //   feature 0:     the cylinder side, when the link axis' nearest point to T lies strictly inside
 //                  the axis (then it is on an edge of T: a point of the axis over the face is
 //                  never a strict interior minimum, the plane distance being linear along the
-//                  axis): segment-segment closest points of the axis and the three edges, kept
-//                  only when its distance is below both end spheres' by kFeatureGapTol.
+//                  axis): segment-segment closest points of the axis and the three edges (but
+//                  not the flat ones between two coplanar triangles, TriangleSurface::
+//                  flat_edges), kept only when its distance is below both end spheres' by
+//                  kFeatureGapTol.
 // The force directions are the gap gradients (envelope theorem, as for boxes and meshes):
 // w_N = [n; R^T ((x - r_G) x n)] at the axis point x; W_T along the tangents of
 // set_contact_frame, of the velocity of the sphere centre for the end spheres (as the ground
@@ -19,17 +21,24 @@
 // Distances are unsigned: valid while the sphere centres and the axis stay off the surface,
 // i.e. for any penetration shallower than L_SC (the stepper's stop threshold is far below it).
 //
-// Contact sets at creases and vertices (what keeps them from sinking or jittering): the contacts
-// of one feature from all triangles are sorted by gap and a contact is kept only if its normal
-// differs from every kept one of the same feature by more than kTerrainNormalAngle. A sphere in
-// a V-groove or at a crease keeps one contact per face (two independent rows: it cannot sink
-// into either face); neighbouring triangles of one flat face, or the two faces of a convex edge
-// seen from a point past the edge, give (nearly) the same normal and are merged into one row,
-// so the contact problem never gets (near-)duplicate rows. Triangles whose contact is farther
-// than the margin are skipped.
+// Contact sets at creases and vertices (what keeps them from sinking or jittering): all contacts
+// of the link (every feature, every triangle) are sorted by gap, and a contact is kept unless a
+// kept one (of smaller or equal gap) is about the same row: its normal within
+// kTerrainNormalAngle and either the same end sphere (whose contacts all act at its centre) or,
+// when a side contact is involved, a contact point within kTerrainSideMergeDistance L_GS (side
+// contacts act at their own points along the axis). A sphere in a V-groove or at a crease keeps
+// one contact per face (two independent rows: it cannot sink into either face); neighbouring
+// triangles of one flat face, or the two faces of a convex edge seen from a point past the edge,
+// give (nearly) the same normal and are merged into one row, so the contact problem never gets
+// (near-)duplicate rows. The link across two vertices of a bump keeps a side row at each (they
+// differ in the moment: with one of them the link turns about it into the other), and a side
+// contact deeper than an end sphere's next to it is the one kept (issue 20: both were merged
+// away before, 2.1e-3 m on rubble.json, 1.2e-4 m in the heightfield drop). Triangles whose
+// contact is farther than the margin are skipped.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "geometry/contact_point.hpp"
@@ -50,7 +59,19 @@ struct TriangleSurface {
   const Vec3* vertices = nullptr;
   const Eigen::Vector3i* triangles = nullptr;
   int n_triangles = 0;
+  // Per triangle (or null: none): bit k set when edge k (corner k to k + 1) lies between two
+  // coplanar triangles (see flat_edges): no feature of the surface, no side contact.
+  const std::uint8_t* flat_edges = nullptr;
 };
+
+/// The flat edges of a triangle surface (TriangleSurface::flat_edges): an edge shared by
+/// exactly two triangles in one plane (to rounding: the flat stretches of a heightfield, the
+/// diagonals of a box's faces). Under a link lying on a flat stretch the axis' nearest point to
+/// a single triangle is often on such an edge, strictly inside the axis; that side contact
+/// would only repeat the end spheres' (one redundant row per edge under the link, on which the
+/// contact problem stalled: rubble.json, the zero heights between the stones).
+std::vector<std::uint8_t> flat_edges(const std::vector<Vec3>& vertices,
+                                     const std::vector<Eigen::Vector3i>& triangles);
 
 /// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
@@ -62,6 +83,7 @@ void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, con
 /// Scratch of terrain_contacts (reused, no allocation in steady state).
 struct TerrainScratch {
   std::vector<ContactPoint> feature[3];
+  std::vector<ContactPoint> all;
 };
 
 /// The contacts of link P with the triangles `tri_ids` (indices into S) of terrain piece

@@ -75,6 +75,13 @@ TEST(GeometryTerrain, ContactDirectionsMatchGapDerivatives) {
       out.clear();
       terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0),
                        0.4, 0.05, scratch, out);
+      // The link's gap is never merged away: the smallest kept gap is the gap of the link.
+      const double g_link = terrain_gap(P, kLink, S, all.data(), static_cast<int>(all.size()));
+      if (g_link <= 0.05) {
+        double g_min = INFINITY;
+        for (const ContactPoint& c : out) g_min = std::min(g_min, c.g);
+        EXPECT_EQ(g_min, g_link);
+      }
       for (const ContactPoint& c : out) {
         EXPECT_LE(c.g, 0.05);
         EXPECT_EQ(c.target, terrain_target(0));
@@ -136,6 +143,135 @@ TEST(GeometryTerrain, CreaseContactSets) {
     EXPECT_NEAR(c.g, 0.0, 1e-15);
     EXPECT_NEAR(std::abs(c.normal.y()), 0.5, 1e-12);
   }
+}
+
+// A link across two vertices of a bump (a seesaw) keeps a side row at each: one row would let it
+// turn about that vertex into the other (issue 20, the heightfield drop). Two spikes (vertical
+// triangles with their apex under the axis), 6 cm apart, normals both e_z.
+TEST(GeometryTerrain, SideContactsAtTwoVerticesAreTwoRows) {
+  TerrainPiece spikes;
+  const double h1 = 0.010, h2 = 0.0095;
+  spikes.vertices = {{-0.03, -0.05, 0}, {-0.03, 0.05, 0}, {-0.03, 0, h1},
+                     {0.03, -0.05, 0},  {0.03, 0.05, 0},  {0.03, 0, h2}};
+  spikes.triangles = {{0, 1, 2}, {3, 4, 5}};
+  const int ids[2] = {0, 1};
+  const double z = kLink.L_SC + h1 + 1e-3;
+  const LinkPose P = pose_with_axis(Vec3(0.0, 0.0, z), Vec3::UnitX(), 0.0);
+  TerrainScratch scratch;
+  std::vector<ContactPoint> out;
+  terrain_contacts(P, kLink, surface_of(spikes), ids, 2, 0, terrain_target(0), 0.3, 0.01, scratch,
+                   out);
+  std::vector<ContactPoint> side;
+  for (const ContactPoint& c : out)
+    if (c.feature == 0) side.push_back(c);
+  ASSERT_EQ(side.size(), 2u);
+  EXPECT_EQ(side[0].element, 0);
+  EXPECT_EQ(side[1].element, 1);
+  EXPECT_NEAR(side[0].g, 1e-3, 1e-15);
+  EXPECT_NEAR(side[1].g, 1e-3 + h1 - h2, 1e-15);
+  EXPECT_NEAR(side[0].normal.z(), 1.0, 1e-12);
+  EXPECT_NEAR(side[1].normal.z(), 1.0, 1e-12);
+}
+
+// A side contact deeper than an end sphere's contact next to it (within
+// kTerrainSideMergeDistance L_GS, the same normal) is the row kept, not the sphere's: a spike
+// 6.6 mm inside the front end, 3 mm high, under a link lying 4 mm above a flat triangle.
+TEST(GeometryTerrain, DeeperSideContactNextToASphereIsKept) {
+  TerrainPiece p;
+  const double x0 = 0.095, h = 0.003;
+  p.vertices = {{0.0, -0.2, 0}, {0.3, -0.2, 0}, {0.15, 0.3, 0},
+                {x0, -0.05, 0}, {x0, 0.05, 0},  {x0, 0, h}};
+  p.triangles = {{0, 1, 2}, {3, 4, 5}};
+  const int ids[2] = {0, 1};
+  const double z = kLink.L_SC + 0.004;
+  const LinkPose P = pose_with_axis(Vec3(0.0, 0.0, z), Vec3::UnitX(), 0.0);
+  TerrainScratch scratch;
+  std::vector<ContactPoint> out;
+  terrain_contacts(P, kLink, surface_of(p), ids, 2, 0, terrain_target(0), 0.3, 0.01, scratch, out);
+  double g_min = INFINITY;
+  int feature = -1;
+  for (const ContactPoint& c : out)
+    if (c.g < g_min) {
+      g_min = c.g;
+      feature = c.feature;
+    }
+  EXPECT_NEAR(g_min, 0.004 - h, 1e-15);
+  EXPECT_EQ(feature, 0);
+  EXPECT_DOUBLE_EQ(g_min, terrain_gap(P, kLink, surface_of(p), ids, 2));
+}
+
+// Flat edges (between coplanar triangles) are no features: a box's face diagonals and the
+// inner edges of a flat stretch of heightfield are flagged, its creases are not; a link lying
+// tilted on the flat stretch gets its end-sphere contacts only (without the flags: one side
+// contact per edge crossing under it, redundant rows).
+TEST(GeometryTerrain, FlatEdgesGiveNoSideContacts) {
+  TerrainPiece box;
+  box.type = TerrainPiece::Type::Box;
+  box.center = Eigen::Vector2d(0.0, 0.0);
+  box.size = Vec3(1.0, 2.0, 0.1);
+  triangulate_box(box);
+  const std::vector<std::uint8_t> fb = flat_edges(box.vertices, box.triangles);
+  int flagged = 0;
+  for (std::size_t t = 0; t < fb.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (fb[t] & (1u << k)) {
+        ++flagged;
+        const Vec3 a = box.vertices[box.triangles[t](k)], b = box.vertices[box.triangles[t]((k + 1) % 3)];
+        // a diagonal: neither along x, y nor z
+        EXPECT_GT(((b - a).cwiseAbs().array() > 1e-12).count(), 1) << t << " " << k;
+      }
+  EXPECT_EQ(flagged, 2 * 5);  // one diagonal (two triangle edges) per face: top and four sides
+
+  TerrainPiece hf;
+  hf.type = TerrainPiece::Type::Heightfield;
+  hf.rows = hf.cols = 8;
+  hf.cell = 0.05;
+  hf.origin = Eigen::Vector2d(-0.175, -0.175);
+  hf.heights.assign(64, 0.0);
+  const int raised = 5 * 8 + 2;  // one raised sample (x, y) = (-0.075, 0.075), away from the link
+  hf.heights[raised] = 0.01;
+  triangulate_heightfield(hf);
+  const std::vector<std::uint8_t> fh = flat_edges(hf.vertices, hf.triangles);
+  TriangleSurface S = surface_of(hf);
+  std::vector<int> all;
+  for (int t = 0; t < S.n_triangles; ++t) all.push_back(t);
+  // Lying along x over y = -0.06, tilted 1 degree (rear end down, touching).
+  const double tilt = 1.0 * M_PI / 180.0;
+  const Vec3 axis(std::cos(tilt), 0.0, std::sin(tilt));
+  const Vec3 r_G = Vec3(-0.1, -0.06, kLink.L_SC) + kLink.L_GS * axis;
+  const LinkPose P = pose_with_axis(r_G, axis, 0.0);
+  TerrainScratch scratch;
+  std::vector<ContactPoint> out;
+  auto sides = [&]() {
+    int n = 0;
+    for (const ContactPoint& c : out) n += c.feature == 0 ? 1 : 0;
+    return n;
+  };
+  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0),
+                   0.3, 0.01, scratch, out);
+  EXPECT_GT(sides(), 0);  // without the flags: the flat edges give side contacts
+  S.flat_edges = fh.data();
+  out.clear();
+  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0),
+                   0.3, 0.01, scratch, out);
+  EXPECT_EQ(sides(), 0);
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out[0].feature, 1);
+  EXPECT_NEAR(out[0].g, 0.0, 1e-15);
+  // The raised sample's six edges and the six around them are creases (each seen from two
+  // triangles), the 28 border edges belong to one triangle; every other edge is flat.
+  int flagged_hf = 0, crease_at_raised = 0;
+  for (std::size_t t = 0; t < fh.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const bool flat = fh[t] & (1u << k);
+      flagged_hf += flat ? 1 : 0;
+      if (hf.triangles[t](k) == raised || hf.triangles[t]((k + 1) % 3) == raised) {
+        EXPECT_FALSE(flat);
+        ++crease_at_raised;
+      }
+    }
+  EXPECT_EQ(crease_at_raised, 12);
+  EXPECT_EQ(flagged_hf, 3 * static_cast<int>(fh.size()) - 28 - 12 - 12);
 }
 
 // Terrain lying in the model's inclined ground plane duplicates the plane's own end-sphere rows

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_mesh.hpp"
+#include "io/scene.hpp"
 
 namespace snake {
 namespace {
@@ -218,15 +220,42 @@ TEST(TerrainPhysics, DropOntoHeightfieldWithoutBounce) {
               "after touch %.2e m/s, speed at 1.5 s %.2e m/s, unconverged %ld\n", -vz_impact,
               d.max_pen, vz_up, vmax, d.unconverged);
   EXPECT_TRUE(touched);
-  // The issue asks for 1e-4 m; h20 measured 8.7e-5 m, and with the correction speed cap of
-  // issue 12 (0.1 m/s) the drop now ends 1.24e-4 m deep: an open item of issue 20.
-  EXPECT_LT(d.max_pen, 1.5e-4);
+  // The issue asks for 1e-4 m. It ended 1.22e-4 m deep while side contacts at two vertices of
+  // a bump were merged into one row (the link turned about one into the other); with a row
+  // each (geometry/terrain_contact.hpp) 4.5e-6 m.
+  EXPECT_LT(d.max_pen, 1e-5);
   // No bounce (the impact law is inelastic): after the touch the CG never moves up faster than
   // a tenth of the impact speed (measured: 4.7 % from the links rocking and rolling on the
   // bumps afterwards; friction acts on the sphere centres, eq. (35), so rolling is free).
   EXPECT_LT(vz_up, 0.1 * -vz_impact);
   EXPECT_GT(-vz_impact, 0.9);  // fell ~5-7 cm: about 1.1 m/s
   EXPECT_EQ(d.unconverged, 0);
+}
+
+// The issue's rubble run: assets/scenes/rubble.json (the paper's snake and gait dropped onto a
+// 5 cm relief heightfield over the ground plane) for its full 20 s: 0 unconverged steps and a
+// penetration below 1 mm (measured 3.4e-5 m; 2.1e-3 m before side contacts kept their own rows
+// and flat edges stopped giving redundant ones).
+TEST(TerrainPhysics, RubbleRunConvergesWithoutPenetration) {
+  const io::SceneLoad load = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rubble.json");
+  ASSERT_TRUE(load.ok) << (load.errors.empty() ? "" : load.errors.front());
+  Sim r;
+  r.model = load.scene.model;
+  r.opt = load.scene.options;
+  r.s = initial_state(r.model, load.scene.start);
+  r.init();
+  ASSERT_TRUE(r.det);
+  const Vec3 c0 = r.cg();
+  const auto t0 = std::chrono::steady_clock::now();
+  r.run(r.opt.duration);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Vec3 c1 = r.cg();
+  std::printf("rubble %.0f s: penetration %.2e m, unconverged %ld, CG moved %.3f m (x %.3f m), "
+              "run time %.1f s\n", r.opt.duration, r.max_pen, r.unconverged, (c1 - c0).norm(),
+              c1.x() - c0.x(), secs);
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_LT(r.max_pen, 1e-4);  // the issue: 1 mm
+  EXPECT_GT((c1 - c0).head<2>().norm(), 0.1);  // it crawled over the rubble
 }
 
 }  // namespace
