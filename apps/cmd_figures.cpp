@@ -192,8 +192,9 @@ int figures_command(const FiguresArgs& a) {
   paths[0].trajectory_csv = a.out + "/paper/trajectory.csv";
   paths[1].label = "open ground";
   paths[1].trajectory_csv = a.out + "/open_ground/trajectory.csv";
+  // The scene's terrain (none in the paper's) as height colours under the paths.
   ok = ok && !stop.load() && io::plot_cg_paths(paths, a.out, "cg_paths", err, circles(paper.model),
-                               "CG path with and without obstacles");
+                               "CG path with and without obstacles", terrain_maps(paper.model));
   ok = ok && !stop.load() && io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
                                        static_cast<int>(paper.model.obstacles.size()), rp.t_end,
                                        a.out, "contacts", err);

@@ -57,6 +57,32 @@ json obstacle_json(const Obstacle& ob) {
   }
   return o;
 }
+json terrain_json(const TerrainPiece& t) {
+  json o;
+  switch (t.type) {
+    case TerrainPiece::Type::Box:
+      o["type"] = "box";
+      o["center"] = array_of(t.center);
+      o["size"] = array_of(t.size);
+      o["yaw_deg"] = t.yaw * kRadToDeg;
+      break;
+    case TerrainPiece::Type::Heightfield:
+      o["type"] = "heightfield";
+      o["file"] = t.file;  // absolute (the loader resolves it against the scene's folder)
+      o["origin"] = array_of(t.origin);
+      o["cell"] = t.cell;
+      break;
+    case TerrainPiece::Type::Mesh:
+      o["type"] = "mesh";
+      o["file"] = t.file;
+      o["position"] = array_of(t.position);
+      o["yaw_deg"] = t.yaw * kRadToDeg;
+      o["scale"] = t.scale;
+      break;
+  }
+  o["friction"] = t.friction;
+  return o;
+}
 }  // namespace
 
 json scene_to_json(const Scene& scene) {
@@ -89,6 +115,8 @@ json scene_to_json(const Scene& scene) {
   j["ground"] = m.has_ground ? json{{"friction", m.mu_T}} : json(nullptr);
   j["obstacles"] = json::array();
   for (const Obstacle& ob : m.obstacles) j["obstacles"].push_back(obstacle_json(ob));
+  j["terrain"] = json::array();
+  for (const TerrainPiece& t : m.terrain) j["terrain"].push_back(terrain_json(t));
   j["simulation"] = {{"duration", o.duration},
                      {"dt", o.dt},
                      {"sample_rate", o.sample_rate},

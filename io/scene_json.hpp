@@ -11,7 +11,7 @@
 namespace snake::io {
 
 /// The scene in the scene-file format (../shared/contract.md): snake (with start), control,
-/// gait, ground (null when there is none), obstacles, simulation, solver.
+/// gait, ground (null when there is none), obstacles, terrain, simulation, solver.
 nlohmann::json scene_to_json(const Scene& scene);
 
 }  // namespace snake::io

@@ -229,4 +229,22 @@ TEST(RunFolder, PlotMakesEveryFigureFromTheFolderAlone) {
   EXPECT_NE(read_file(d.path / "log").find("skipped propulsion"), std::string::npos);
 }
 
+// The top view of a terrain run: `snakesim plot` reads the run folder's scene.json, which keeps
+// the terrain, and draws the heightfield as height colours under the CG path (issue 20).
+TEST(RunFolder, PlotDrawsTheTerrainOfTheRun) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
+  TempDir d;
+  const fs::path out = d.path / "out";
+  ASSERT_EQ(snakesim({"run", kScenes + "/rubble.json", "--out", out.string(), "--duration", "0.05",
+                      "--quiet"}, d.path / "log"), 0) << read_file(d.path / "log");
+  const nlohmann::json scene = nlohmann::json::parse(read_file(out / "scene.json"));
+  ASSERT_EQ(scene["terrain"].size(), 1u);
+  EXPECT_EQ(scene["terrain"][0]["type"], "heightfield");
+  ASSERT_EQ(snakesim({"plot", out.string()}, d.path / "log"), 0) << read_file(d.path / "log");
+  const std::string svg = read_file(out / "plots" / "cg_path.svg");
+  EXPECT_NE(svg.find("terrain height [m]"), std::string::npos);  // the colour bar
+  EXPECT_NE(svg.find("<image"), std::string::npos);               // the heightfield
+  EXPECT_NE(svg.find("0.045<"), std::string::npos);  // colour bar up to the tallest stone, 4.9 cm
+}
+
 }  // namespace

@@ -326,6 +326,49 @@ TEST(PlotFigures, CgPathsWithObstacles) {
   EXPECT_FALSE(fs::exists(dir / "p2.png"));
 }
 
+// Terrain in the top view (issue 20): a heightfield as a height-coloured image under the paths
+// and box tops as filled polygons, with a colour bar 'terrain height [m]' whose range spans
+// every height (grid 1.5..3.0 m, a box top at 3.5 m: tics 1.5 to 3.5, which no axis has here).
+TEST(PlotFigures, CgPathsDrawTerrainHeights) {
+  SKIP_WITHOUT_GNUPLOT();
+  TempDir dir("terrain");
+  write_trajectory(dir / "a.csv");
+  PlotTerrain grid;
+  grid.x0 = -0.2, grid.y0 = -0.3, grid.cell = 0.1;
+  grid.rows = 7, grid.cols = 9;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) grid.heights.push_back(1.5 + 1.5 * (r * grid.cols + c) / 62.0);
+  PlotTerrain box;
+  box.polygons = {{{0.3, 0.1}, {0.5, 0.1}, {0.5, 0.2}}};
+  box.polygon_heights = {3.5};
+  std::string error;
+  ASSERT_TRUE(plot_cg_paths({{"rubble", dir / "a.csv"}}, dir.str(), "t", error, {}, "terrain",
+                            {grid, box}))
+      << error;
+  ASSERT_TRUE(plot_cg_paths({{"flat", dir / "a.csv"}}, dir.str(), "flat", error)) << error;
+  expect_png(dir / "t.png", 1280, 720);
+  const std::string svg = read(dir / "t.svg"), flat = read(dir / "flat.svg");
+  expect_svg(dir / "t.svg");
+  EXPECT_NE(svg.find("terrain height [m]"), std::string::npos);  // the colour bar
+  EXPECT_NE(svg.find("<image"), std::string::npos);               // the heightfield image
+  EXPECT_NE(svg.find("1.5<"), std::string::npos);                 // colour range: lowest height
+  EXPECT_NE(svg.find("3.5<"), std::string::npos);                 // ... to the box top
+  EXPECT_EQ(flat.find("terrain height [m]"), std::string::npos);  // no terrain, no colour bar
+  EXPECT_EQ(flat.find("<image"), std::string::npos);
+  EXPECT_EQ(flat.find("3.5<"), std::string::npos);
+
+  // plot_run's CG path figure (snakesim plot DIR: the scene's terrain) draws them too.
+  write(dir / "trajectory.csv", read(dir / "a.csv"));
+  write(dir / "events.csv", kEvents);
+  RunPlotOptions options;
+  options.terrain = {grid, box};
+  ASSERT_TRUE(plot_run(dir.str(), dir / "plots", options, error)) << error;
+  const std::string path_svg = read(dir / "plots/cg_path.svg");
+  EXPECT_NE(path_svg.find("terrain height [m]"), std::string::npos);
+  EXPECT_NE(path_svg.find("<image"), std::string::npos);
+  EXPECT_NE(path_svg.find("3.5<"), std::string::npos);
+}
+
 TEST(PlotFigures, ContactTimelineIntervals) {
   SKIP_WITHOUT_GNUPLOT();
   TempDir dir("timeline");

@@ -358,6 +358,46 @@ TEST(SceneLoad, PerLinkBodiesFromArrays) {
   }
 }
 
+// scene.json (the resolved scene a run folder keeps, and `snakesim plot DIR` reads for the
+// terrain of its top view) keeps every terrain piece: a box step, a heightfield, a mesh.
+TEST(SceneLoad, ResolvedSceneKeepsTheTerrain) {
+  TempDir dir;
+  dir.write("rock.obj", kCubeObj);
+  dir.write("hf.csv", "0,0.01,0.02\n0.03,0.04,0.05\n");
+  const std::string scene = dir.write("scene.json", R"({"ground": null,
+      "snake": {"start": {"height": 0.5}},
+      "terrain": [
+        {"type": "box", "center": [1, 0.5], "size": [0.5, 2, 0.1], "yaw_deg": 30, "friction": 0.4},
+        {"type": "heightfield", "file": "hf.csv", "origin": [-1, -2], "cell": 0.05, "friction": 0.3},
+        {"type": "mesh", "file": "rock.obj", "position": [2, 1, 0.1], "yaw_deg": 45, "scale": 2}]})");
+  const SceneLoad r = snake::io::load_scene(scene);
+  ASSERT_TRUE(r.ok) << joined(r.errors);
+  const nlohmann::json j = snake::io::scene_to_json(r.scene);
+  ASSERT_TRUE(j["terrain"].is_array());
+  ASSERT_EQ(j["terrain"].size(), 3u);
+  const SceneLoad back = parse(j.dump());  // the files are absolute now
+  ASSERT_TRUE(back.ok) << joined(back.errors);
+  const auto& a = r.scene.model.terrain;
+  const auto& b = back.scene.model.terrain;
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(b[k].type, a[k].type) << k;
+    EXPECT_EQ(b[k].friction, a[k].friction) << k;
+    EXPECT_EQ(b[k].heights, a[k].heights) << k;
+    ASSERT_EQ(b[k].vertices.size(), a[k].vertices.size()) << k;
+    EXPECT_EQ(b[k].triangles.size(), a[k].triangles.size()) << k;
+    for (std::size_t v = 0; v < a[k].vertices.size(); ++v)
+      EXPECT_LT((b[k].vertices[v] - a[k].vertices[v]).norm(), 1e-12) << k << " " << v;
+  }
+  EXPECT_EQ(b[1].rows, 2);
+  EXPECT_EQ(b[1].cols, 3);
+  EXPECT_EQ(b[1].origin, a[1].origin);
+  EXPECT_EQ(b[1].cell, 0.05);
+  EXPECT_EQ(b[2].scale, 2.0);
+  EXPECT_EQ(b[2].position, a[2].position);
+  EXPECT_FALSE(back.scene.model.has_ground);
+}
+
 TEST(SceneLoad, ArraysOfOneValueAreUniformLinks) {
   const SceneLoad r = parse(R"({"snake": {"links": 2, "radius": [0.07, 0.07], "mass": [5, 5]}})");
   ASSERT_TRUE(r.ok) << joined(r.errors);
