@@ -285,8 +285,8 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   m.terrain_candidates.reserve(world.terrain.size());
   m.triangles.reserve(256);
   m.stack.reserve(128);
-  for (auto& v : m.scratch.feature) v.reserve(256);
-  m.scratch.all.reserve(256);
+  m.scratch.candidates.reserve(1024);
+  m.scratch.kept.reserve(64);
   for (const LinkShape& l : m.links) {
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();

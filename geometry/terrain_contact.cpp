@@ -166,7 +166,10 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
                       double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
                       const Vec3* ground_normal) {
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
-  for (auto& v : scratch.feature) v.clear();
+  // Every feature within the margin as a light candidate first (gap, normal, points); the merge
+  // below keeps few of them, and only those become ContactPoints (force directions, frame).
+  auto& cand = scratch.candidates;
+  cand.clear();
   const Vec3 D = B - A;
   const double DD = D.squaredNorm();
   for (int k = 0; k < n_ids; ++k) {
@@ -184,51 +187,42 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
     triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, f);
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;
-      const Vec3 n = (f[j].x - f[j].q) / f[j].d;
-      ContactPoint c;
-      c.link = link_index;
-      c.target = target;
+      TerrainScratch::Candidate c;
+      c.g = f[j].d - link.L_SC;
       c.feature = j;
       c.element = t;
-      c.mu = mu;
-      c.g = f[j].d - link.L_SC;
-      c.w_N = point_force_direction(P, f[j].x, n);
-      set_contact_frame(P, f[j].x - link.L_SC * n, n, c);
-      if (j != 0) {  // end spheres: friction on the sphere centre's velocity, as the ground's (35)
-        c.w_T1 = point_force_direction(P, f[j].x, c.t1);
-        c.w_T2 = point_force_direction(P, f[j].x, c.t2);
-      }
-      scratch.feature[j].push_back(c);
+      c.x = f[j].x;
+      c.normal = (f[j].x - f[j].q) / f[j].d;
+      c.point = f[j].x - link.L_SC * c.normal;
+      cand.push_back(c);
     }
   }
   const double cos_merge = std::cos(kTerrainNormalAngle);
-  if (ground_normal != nullptr)
-    for (int j = 1; j <= 2; ++j) {
-      const Vec3& n_g = *ground_normal;
-      const double g_ground = n_g.dot(j == 1 ? A : B) - link.L_SC;  // (13), on the plane n_g.x = 0
-      auto& v = scratch.feature[j];
-      v.erase(std::remove_if(v.begin(), v.end(),
-                             [&](const ContactPoint& c) {
-                               return c.normal.dot(n_g) > cos_merge && c.g >= g_ground - kFeatureGapTol;
-                             }),
-              v.end());
-    }
-  // One list of the link's contacts (all features), by gap, ties by feature and triangle
-  // (deterministic); a contact is kept unless a kept one (of smaller gap) is about the same row.
-  auto& all = scratch.all;
-  all.clear();
-  for (const int j : {1, 2, 0}) all.insert(all.end(), scratch.feature[j].begin(), scratch.feature[j].end());
-  std::sort(all.begin(), all.end(), [](const ContactPoint& l, const ContactPoint& r) {
-    if (l.g != r.g) return l.g < r.g;
-    if (l.feature != r.feature) return l.feature < r.feature;
-    return l.element < r.element;
-  });
+  if (ground_normal != nullptr) {
+    const Vec3& n_g = *ground_normal;
+    const double g_ground[3] = {0.0, n_g.dot(A) - link.L_SC, n_g.dot(B) - link.L_SC};  // (13)
+    cand.erase(std::remove_if(cand.begin(), cand.end(),
+                              [&](const TerrainScratch::Candidate& c) {
+                                return c.feature != 0 && c.normal.dot(n_g) > cos_merge &&
+                                       c.g >= g_ground[c.feature] - kFeatureGapTol;
+                              }),
+               cand.end());
+  }
+  // All of the link's candidates (every feature) by gap, ties by feature and triangle
+  // (deterministic); one is kept unless a kept one (of smaller gap) is about the same row.
+  std::sort(cand.begin(), cand.end(),
+            [](const TerrainScratch::Candidate& l, const TerrainScratch::Candidate& r) {
+              if (l.g != r.g) return l.g < r.g;
+              if (l.feature != r.feature) return l.feature < r.feature;
+              return l.element < r.element;
+            });
   const double merge_distance = kTerrainSideMergeDistance * link.L_GS;
-  const std::size_t link_first = out.size();
-  for (const ContactPoint& c : all) {
+  auto& kept = scratch.kept;
+  kept.clear();
+  for (const TerrainScratch::Candidate& c : cand) {
     bool merged = false;
-    for (std::size_t k = link_first; k < out.size() && !merged; ++k) {
-      const ContactPoint& o = out[k];
+    for (std::size_t k = 0; k < kept.size() && !merged; ++k) {
+      const TerrainScratch::Candidate& o = kept[k];
       if (o.normal.dot(c.normal) <= cos_merge) continue;
       // One end sphere's contacts all act at its centre: about the same normal is about the same
       // row. Side contacts act at their own points along the axis, so a side contact is the same
@@ -238,13 +232,27 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       merged = (o.feature == c.feature && c.feature != 0) ||
                (o.point - c.point).norm() < merge_distance;
     }
-    if (!merged) out.push_back(c);
+    if (!merged) kept.push_back(c);
   }
   // Spheres first (feature 1, 2, 0), each by increasing gap.
-  std::stable_sort(out.begin() + static_cast<std::ptrdiff_t>(link_first), out.end(),
-                   [](const ContactPoint& l, const ContactPoint& r) {
-                     return (l.feature + 2) % 3 < (r.feature + 2) % 3;
-                   });
+  for (const int j : {1, 2, 0})
+    for (const TerrainScratch::Candidate& k : kept) {
+      if (k.feature != j) continue;
+      ContactPoint c;
+      c.link = link_index;
+      c.target = target;
+      c.feature = j;
+      c.element = k.element;
+      c.mu = mu;
+      c.g = k.g;
+      c.w_N = point_force_direction(P, k.x, k.normal);
+      set_contact_frame(P, k.point, k.normal, c);
+      if (j != 0) {  // end spheres: friction on the sphere centre's velocity, as the ground's (35)
+        c.w_T1 = point_force_direction(P, k.x, c.t1);
+        c.w_T2 = point_force_direction(P, k.x, c.t2);
+      }
+      out.push_back(c);
+    }
 }
 
 double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,

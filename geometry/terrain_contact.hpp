@@ -82,8 +82,12 @@ void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, con
 
 /// Scratch of terrain_contacts (reused, no allocation in steady state).
 struct TerrainScratch {
-  std::vector<ContactPoint> feature[3];
-  std::vector<ContactPoint> all;
+  struct Candidate {  // a feature within the margin, before the merge
+    double g;
+    int feature, element;
+    Vec3 x, normal, point;  // axis point (sphere centre or side), unit normal, contact point
+  };
+  std::vector<Candidate> candidates, kept;
 };
 
 /// The contacts of link P with the triangles `tri_ids` (indices into S) of terrain piece
