@@ -50,9 +50,12 @@ namespace snake::geometry {
 /// Two contacts of one feature whose normals make less than this angle are merged [rad].
 inline constexpr double kTerrainNormalAngle = 10.0 * 3.14159265358979323846 / 180.0;
 
-/// A side contact (feature 0) within this many L_GS of an end sphere's contact point of about the
-/// same normal is merged into it [-].
-inline constexpr double kTerrainSideMergeDistance = 0.1;
+/// A side contact (feature 0) and another contact of about the same normal whose contact points
+/// are closer than this many L_GS are one row (the nearer is kept) [-]. 0.2 L_GS = 2 cm for the
+/// paper's links, half a rubble.json cell: side contacts at neighbouring vertices stay two rows.
+/// (rubble.json 20 s: 0.1 -> 0.2 took the Gauss-Seidel fallback steps from 176 to 109 and the
+/// penetration from 3.4e-5 to 2.3e-5 m; the heightfield drop is the same.)
+inline constexpr double kTerrainSideMergeDistance = 0.2;
 
 /// A triangle surface in I: vertices and index triples.
 struct TriangleSurface {

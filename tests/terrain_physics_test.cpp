@@ -234,7 +234,7 @@ TEST(TerrainPhysics, DropOntoHeightfieldWithoutBounce) {
 
 // The rubble run: assets/scenes/rubble.json (the paper's snake and gait dropped onto a
 // 5 cm relief heightfield over the ground plane) for its full 20 s: 0 unconverged steps and a
-// penetration below 1 mm (measured 3.4e-5 m; 2.1e-3 m before side contacts kept their own rows
+// penetration below 1 mm (measured 2.5e-5 m; 2.1e-3 m before side contacts kept their own rows
 // and flat edges stopped giving redundant ones).
 TEST(TerrainPhysics, RubbleRunConvergesWithoutPenetration) {
   const io::SceneLoad load = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rubble.json");
