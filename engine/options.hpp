@@ -55,6 +55,13 @@ struct Options {
   // Candidate margin for obstacle contacts: pairs farther apart than this are skipped. It
   // must exceed the largest relative speed times dt; the stepper widens it when needed [m].
   double obstacle_margin = 0.05;
+  // Candidate margin for terrain contacts, widened like obstacle_margin to twice the fastest
+  // point's travel in a step, and never above obstacle_margin. Smaller than the obstacles': a
+  // contact farther than that travel cannot become active in the step (the contacts kept
+  // within it do not depend on farther ones, geometry/terrain_contact.hpp), and 5 cm of a
+  // rubble field is ~150 triangles a link (rubble.json: 578 -> 96 us a step, the same
+  // trajectory bit for bit) [m].
+  double terrain_margin = 0.005;
   // Evaluate the gyroscopic term -omega~ Theta omega at a predicted midpoint rate (second order)
   // rather than at omega_A (first order: a free spinning link's energy drifts ~3e-3 in 1 s).
   bool gyroscopic_predictor = false;

@@ -221,8 +221,10 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
     if (activates(cp)) ws.active.push_back(cp);
   if (detector && (!model.obstacles.empty() || !model.terrain.empty())) {
     ws.candidates.clear();
-    const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
-    detector->detect(ws.P_M.data(), margin, ws.candidates);
+    const double travel = 2.0 * max_point_speed(model, state.u) * dt;
+    const double margin = std::max(opt.obstacle_margin, travel);
+    const double terrain_margin = std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
+    detector->detect(ws.P_M.data(), margin, terrain_margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }

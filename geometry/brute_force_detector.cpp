@@ -56,7 +56,7 @@ static double bounding_radius(const LinkShape& L, const LinkPose& P) {
   return L.L_GS * std::hypot(P.e_z.x(), P.e_z.y()) + L.L_SC;
 }
 
-void BruteForceDetector::detect(const LinkPose* poses, double margin,
+void BruteForceDetector::detect(const LinkPose* poses, double margin, double /*terrain_margin*/,
                                 std::vector<ContactPoint>& out) {
   for (std::size_t i = 0; i < links_.size(); ++i) {
     const LinkPose& P = poses[i];

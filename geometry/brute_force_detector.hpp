@@ -24,7 +24,10 @@ namespace snake::geometry {
 class BruteForceDetector : public ObstacleDetector {
  public:
   explicit BruteForceDetector(const ContactWorld& world);
-  void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) override;
+  using ObstacleDetector::detect;
+  /// No terrain: terrain_margin is not used.
+  void detect(const LinkPose* poses, double margin, double terrain_margin,
+              std::vector<ContactPoint>& out) override;
   void detect_pair(const LinkPose& P, int link, int target, double margin,
                    std::vector<ContactPoint>& out) override;
 

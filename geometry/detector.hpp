@@ -40,7 +40,13 @@ namespace snake {
 class ObstacleDetector {
  public:
   virtual ~ObstacleDetector() = default;
-  virtual void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) = 0;
+  void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) {
+    detect(poses, margin, margin, out);
+  }
+  /// The same with a margin of its own for the terrain contacts (the stepper's is smaller than
+  /// the obstacles': a terrain piece within 5 cm of a link is ~150 triangles of a rubble field).
+  virtual void detect(const LinkPose* poses, double margin, double terrain_margin,
+                      std::vector<ContactPoint>& out) = 0;
   /// The narrow phase of one pair: appends the contacts of link `link` at pose `P` with
   /// `target` (an obstacle or terrain target, see contact_point.hpp) whose g <= margin, as
   /// detect() would for that pair.

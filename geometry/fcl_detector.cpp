@@ -409,7 +409,8 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
                        sphere_contact(P, link, B, sd_F, n_F, i, j, e.mu, 2), margin, out);
 }
 
-void FclDetector::detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) {
+void FclDetector::detect(const LinkPose* poses, double margin, double terrain_margin,
+                         std::vector<ContactPoint>& out) {
   Impl& m = *impl_;
   m.last_candidates = 0;
   m.last_triangles = 0;
@@ -429,7 +430,7 @@ void FclDetector::detect(const LinkPose* poses, double margin, std::vector<Conta
     std::sort(m.candidates.begin(), m.candidates.end());
     m.last_candidates += static_cast<int>(m.candidates.size());
     for (const int j : m.candidates) m.narrow(P, i, j, margin, out);
-    if (!m.terrain_objects.empty()) m.terrain_link(P, i, margin, nullptr, 0, out);
+    if (!m.terrain_objects.empty()) m.terrain_link(P, i, terrain_margin, nullptr, 0, out);
   }
 }
 

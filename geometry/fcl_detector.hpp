@@ -67,7 +67,9 @@ class FclDetector : public ObstacleDetector {
   FclDetector(const FclDetector&) = delete;
   FclDetector& operator=(const FclDetector&) = delete;
 
-  void detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) override;
+  using ObstacleDetector::detect;
+  void detect(const LinkPose* poses, double margin, double terrain_margin,
+              std::vector<ContactPoint>& out) override;
   void detect_pair(const LinkPose& P, int link, int target, double margin,
                    std::vector<ContactPoint>& out) override;
 

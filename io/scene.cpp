@@ -657,6 +657,7 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     s.boolean("joint_projection", opt.joint_projection);
     s.integer("joint_projection_iterations", opt.joint_projection_iterations, 0);
     s.number("obstacle_margin", opt.obstacle_margin, Bound::NonNegative);
+    s.number("terrain_margin", opt.terrain_margin, Bound::NonNegative);
     s.number("stick_velocity", opt.stick_velocity, Bound::Positive);
     s.number("impact_velocity", opt.impact_velocity, Bound::Positive);
     s.integer("stop_unconverged_steps", opt.stop_unconverged_steps, 1);

@@ -128,6 +128,7 @@ json scene_to_json(const Scene& scene) {
                      {"joint_projection", o.joint_projection},
                      {"joint_projection_iterations", o.joint_projection_iterations},
                      {"obstacle_margin", o.obstacle_margin},
+                     {"terrain_margin", o.terrain_margin},
                      {"stick_velocity", o.stick_velocity},
                      {"impact_velocity", o.impact_velocity},
                      {"stop_unconverged_steps", o.stop_unconverged_steps},
