@@ -260,8 +260,10 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
     if (activates(cp)) ws.active.push_back(cp);
   if (in.detects()) {
     ws.candidates.clear();
-    const double margin = std::max(opt.obstacle_margin, 2.0 * max_point_speed(model, state.u) * dt);
-    in.detector->detect(ws.P_M.data(), margin, ws.candidates);
+    const double travel = 2.0 * max_point_speed(model, state.u) * dt;
+    const double margin = std::max(opt.obstacle_margin, travel);
+    const double terrain_margin = std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
+    in.detector->detect(ws.P_M.data(), margin, terrain_margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }

@@ -67,6 +67,7 @@ struct FclDetector::Impl {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
     std::vector<Vec3> vertices;                // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
+    std::vector<std::uint8_t> flat;            // flat_edges of the triangles
     TriangleSurface surface;
     double mu = 0.0;
   };
@@ -264,6 +265,8 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
                                       " has a triangle index out of range");
       tris.emplace_back(t(0), t(1), t(2));
     }
+    e.flat = flat_edges(e.vertices, e.triangles);
+    e.surface.flat_edges = e.flat.data();
     e.bvh = std::make_shared<fcl::BVHModel<fcl::AABBd>>();
     e.bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
     e.bvh->addSubModel(pts, tris);
@@ -280,7 +283,8 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   m.terrain_candidates.reserve(world.terrain.size());
   m.triangles.reserve(256);
   m.stack.reserve(128);
-  for (auto& v : m.scratch.feature) v.reserve(256);
+  m.scratch.candidates.reserve(1024);
+  m.scratch.kept.reserve(64);
   for (const LinkShape& l : m.links) {
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();
@@ -403,7 +407,8 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
                        sphere_contact(P, link, B, sd_F, n_F, i, j, e.mu, 2), margin, out);
 }
 
-void FclDetector::detect(const LinkPose* poses, double margin, std::vector<ContactPoint>& out) {
+void FclDetector::detect(const LinkPose* poses, double margin, double terrain_margin,
+                         std::vector<ContactPoint>& out) {
   Impl& m = *impl_;
   m.last_candidates = 0;
   m.last_triangles = 0;
@@ -423,7 +428,7 @@ void FclDetector::detect(const LinkPose* poses, double margin, std::vector<Conta
     std::sort(m.candidates.begin(), m.candidates.end());
     m.last_candidates += static_cast<int>(m.candidates.size());
     for (const int j : m.candidates) m.narrow(P, i, j, margin, out);
-    if (!m.terrain_objects.empty()) m.terrain_link(P, i, margin, nullptr, 0, out);
+    if (!m.terrain_objects.empty()) m.terrain_link(P, i, terrain_margin, nullptr, 0, out);
   }
 }
 
