@@ -112,7 +112,17 @@ json scene_to_json(const Scene& scene) {
                {"phase_offset_deg", m.gait.delta_h * kRadToDeg},
                {"direction_deg", m.gait.psi_h * kRadToDeg},
                {"ramp_time", m.gait.ramp_time}};
-  j["ground"] = m.has_ground ? json{{"friction", m.mu_T}} : json(nullptr);
+  if (m.has_ground) {
+    // The loader's keys: friction, or friction_along and friction_across (not both); the
+    // inclined plane's slope_deg and downhill_deg.
+    json g = m.anisotropic ? json{{"friction_along", m.mu_along}, {"friction_across", m.mu_across}}
+                           : json{{"friction", m.mu_T}};
+    g["slope_deg"] = m.ground_slope * kRadToDeg;
+    g["downhill_deg"] = m.ground_downhill * kRadToDeg;
+    j["ground"] = g;
+  } else {
+    j["ground"] = nullptr;
+  }
   j["obstacles"] = json::array();
   for (const Obstacle& ob : m.obstacles) j["obstacles"].push_back(obstacle_json(ob));
   j["terrain"] = json::array();

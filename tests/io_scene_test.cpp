@@ -398,6 +398,30 @@ TEST(SceneLoad, ResolvedSceneKeepsTheTerrain) {
   EXPECT_FALSE(back.scene.model.has_ground);
 }
 
+// scene.json keeps the ground as it was read: an inclined plane (slope_deg, downhill_deg) and
+// anisotropic friction (friction_along, friction_across), so a run folder of slope.json or an
+// anisotropic scene reloads to the same model (before, the writer kept only ground.friction).
+TEST(SceneLoad, ResolvedSceneKeepsTheGround) {
+  for (const char* text :
+       {R"({"ground": {"friction_along": 0.05, "friction_across": 0.5, "slope_deg": 5, "downhill_deg": 90}})",
+        R"({"ground": {"friction": 0.3, "slope_deg": 12.5, "downhill_deg": -30}})",
+        R"({"ground": {"friction": 0.2}})"}) {
+    const SceneLoad r = parse(text);
+    ASSERT_TRUE(r.ok) << joined(r.errors);
+    const SceneLoad back = parse(snake::io::scene_to_json(r.scene).dump());
+    ASSERT_TRUE(back.ok) << joined(back.errors);
+    const snake::Model& a = r.scene.model;
+    const snake::Model& b = back.scene.model;
+    EXPECT_EQ(b.anisotropic, a.anisotropic) << text;
+    EXPECT_EQ(b.mu_T, a.mu_T) << text;
+    EXPECT_EQ(b.mu_along, a.mu_along) << text;
+    EXPECT_EQ(b.mu_across, a.mu_across) << text;
+    EXPECT_NEAR(b.ground_slope, a.ground_slope, 1e-15) << text;
+    EXPECT_NEAR(b.ground_downhill, a.ground_downhill, 1e-15) << text;
+    EXPECT_LT((b.ground_frame - a.ground_frame).cwiseAbs().maxCoeff(), 1e-15) << text;
+  }
+}
+
 TEST(SceneLoad, ArraysOfOneValueAreUniformLinks) {
   const SceneLoad r = parse(R"({"snake": {"links": 2, "radius": [0.07, 0.07], "mass": [5, 5]}})");
   ASSERT_TRUE(r.ok) << joined(r.errors);
