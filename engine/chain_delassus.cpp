@@ -2,6 +2,7 @@
 
 #include "engine/dense_lu.hpp"
 
+#include <cassert>
 #include <new>
 
 #include <algorithm>
@@ -74,6 +75,8 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
 void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contacts,
                           const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
                           const double* normal_offset) {
+  assert(n_contacts >= 0 && (n_contacts == 0 || (contacts != nullptr && rows != nullptr)));
+  assert(u_free.size() == 6 * n_ && joints.nj == std::max(n_ - 1, 0));
   joints_ = &joints;
   rows_ = rows;
   u_free_ = &u_free;
@@ -84,7 +87,10 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
 
   // The contacts of each link, in their order (a counting sort).
   std::fill(link_start_.begin(), link_start_.end(), 0);
-  for (int k = 0; k < nc_; ++k) ++link_start_[contacts[k].link + 1];
+  for (int k = 0; k < nc_; ++k) {
+    assert(contacts[k].link >= 0 && contacts[k].link < n_);
+    ++link_start_[contacts[k].link + 1];
+  }
   int max_k = 0;
   for (int i = 0; i < n_; ++i) {
     max_k = std::max(max_k, link_start_[i + 1]);

@@ -1,5 +1,6 @@
 #include "engine/joint_system.hpp"
 
+#include <cassert>
 #include <algorithm>
 
 #include "engine/dense_lu.hpp"
@@ -31,6 +32,7 @@ Mat43 side_T(const Mat12x4& W, int row) { return W.block<3, 4>(row, 0).transpose
 // translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
 void JointSystem::factor(const Model& model, const LinkPose* P) {
+  assert(nj == std::max(model.n - 1, 0) && (P != nullptr || model.n == 0));
   for (int i = 0; i < nj; ++i) {
     W_J[i] = joint_force_directions(model, i, P[i], P[i + 1]);
     BT_front[i] = side_T(W_J[i], 3);

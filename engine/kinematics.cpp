@@ -1,5 +1,6 @@
 #include "engine/kinematics.hpp"
 
+#include <cassert>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -78,6 +79,7 @@ LinkPose link_pose(const Eigen::VectorXd& q, int i) {
 }
 
 void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out) {
+  assert(q.size() >= 7 * model.n && (out != nullptr || model.n == 0));
   for (int i = 0; i < model.n; ++i) out[i] = link_pose(q, i);
 }
 

@@ -1,5 +1,6 @@
 #include "geometry/brute_force_detector.hpp"
 
+#include <cassert>
 #include <Eigen/Geometry>  // cross(): declared in Core, defined in Geometry
 
 #include <cmath>
@@ -37,6 +38,7 @@ static double bounding_radius(const LinkShape& L, const LinkPose& P) {
 
 void BruteForceDetector::detect(const LinkPose* poses, double margin, double /*terrain_margin*/,
                                 std::vector<ContactPoint>& out) {
+  assert(poses != nullptr || links_.empty());
   for (std::size_t i = 0; i < links_.size(); ++i) {
     const LinkPose& P = poses[i];
     const double link_radius = bounding_radius(links_[i], P);
@@ -47,6 +49,7 @@ void BruteForceDetector::detect(const LinkPose* poses, double margin, double /*t
 
 void BruteForceDetector::detect_pair(const LinkPose& P, int link, int target, double margin,
                                      std::vector<ContactPoint>& out) {
+  assert(link >= 0 && static_cast<std::size_t>(link) < links_.size());
   if (!is_obstacle_target(target) || static_cast<std::size_t>(target) >= obstacles_.size())
     return;  // no terrain here (the constructor refuses it)
   narrow(P, link, bounding_radius(links_[static_cast<std::size_t>(link)], P),

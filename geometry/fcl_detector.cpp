@@ -1,6 +1,7 @@
 // The only translation unit that includes FCL.
 #include "geometry/fcl_detector.hpp"
 
+#include <cassert>
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/AABB.h>
@@ -413,6 +414,7 @@ void FclDetector::detect(const LinkPose* poses, double margin, double terrain_ma
   m.last_candidates = 0;
   m.last_triangles = 0;
   const int n = static_cast<int>(m.links.size());
+  assert(poses != nullptr || n == 0);
   for (int i = 0; i < n; ++i) {
     const LinkShape& link = m.shape(i);
     const double r = link.L_SC + std::max(margin, 0.0);
@@ -444,6 +446,7 @@ void FclDetector::Impl::narrow(const LinkPose& P, int i, int j, double margin,
 void FclDetector::detect_pair(const LinkPose& P, int link, int target, double margin,
                               std::vector<ContactPoint>& out) {
   Impl& m = *impl_;
+  assert(link >= 0 && static_cast<std::size_t>(link) < m.links.size());
   if (is_terrain_target(target)) {
     const int piece = terrain_index(target);
     if (piece < static_cast<int>(m.terrain.size())) m.terrain_link(P, link, margin, &piece, 1, out);
