@@ -15,6 +15,7 @@
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_mesh.hpp"
 #include "io/scene.hpp"
+#include "sim/simulation.hpp"
 #include "tests/support/scenes.hpp"
 
 namespace snake {
@@ -233,24 +234,21 @@ TEST(TerrainPhysics, DropOntoHeightfieldWithoutBounce) {
 // penetration below 1 mm (measured 2.5e-5 m; 2.1e-3 m before side contacts kept their own rows
 // and flat edges stopped giving redundant ones).
 TEST(TerrainPhysics, RubbleRunConvergesWithoutPenetration) {
-  const io::SceneLoad load = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rubble.json");
-  ASSERT_TRUE(load.ok) << (load.errors.empty() ? "" : load.errors.front());
-  Sim r;
-  r.model = load.scene.model;
-  r.opt = load.scene.options;
-  r.s = initial_state(r.model, load.scene.start);
-  r.init();
-  ASSERT_TRUE(r.det);
-  const Vec3 c0 = r.cg();
+  // As `snakesim run` runs it (Simulation: the same steps, each ending at t_0 + (k + 1) dt;
+  // a loop of constant dt rounds the step ends differently and, over 20 s of rubble, lands on
+  // a different trajectory).
+  Simulation sim(load_scene_or_throw(std::string(SNAKESIM_ASSETS) + "/scenes/rubble.json"));
+  const Vec3 c0 = center_of_gravity(sim.model(), sim.state().q);
   const auto t0 = std::chrono::steady_clock::now();
-  r.run(r.opt.duration);
+  ASSERT_TRUE(sim.run(sim.options().duration));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Vec3 c1 = r.cg();
+  const Vec3 c1 = center_of_gravity(sim.model(), sim.state().q);
+  const RunResult r = sim.summary();
   std::printf("rubble %.0f s: penetration %.2e m, unconverged %ld, CG moved %.3f m (x %.3f m), "
-              "run time %.1f s\n", r.opt.duration, r.max_pen, r.unconverged, (c1 - c0).norm(),
-              c1.x() - c0.x(), secs);
-  EXPECT_EQ(r.unconverged, 0);
-  EXPECT_LT(r.max_pen, 1e-4);  // the issue: 1 mm
+              "run time %.1f s\n", sim.options().duration, r.max_penetration, r.unconverged_steps,
+              (c1 - c0).norm(), c1.x() - c0.x(), secs);
+  EXPECT_EQ(r.unconverged_steps, 0);
+  EXPECT_LT(r.max_penetration, 1e-4);  // the issue: 1 mm; measured 2.5e-5 m
   EXPECT_GT((c1 - c0).head<2>().norm(), 0.1);  // it crawled over the rubble
 }
 
