@@ -25,11 +25,9 @@ using testing::pose_with_axis;
 using testing::random_quaternion;
 using testing::random_u;
 
-const LinkShape kLink{0.1016, 0.0795};
+using testing::kLink;
 
-Obstacle make_box(double x, double y, double sx, double sy, double sz, double yaw) {
-  return scenes::box(x, y, Vec3(sx, sy, sz), yaw);
-}
+using testing::make_box;
 
 double fcl_box_distance(const LinkPose& P, const BoxShape& B) {
   fcl::Capsuled cap(kLink.L_SC, 2.0 * kLink.L_GS);

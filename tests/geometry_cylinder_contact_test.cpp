@@ -24,7 +24,7 @@ using testing::pose_with_axis;
 using testing::random_quaternion;
 using testing::random_u;
 
-const LinkShape kLink{0.1016, 0.0795};
+using testing::kLink;
 
 double fcl_distance(const LinkPose& P, const VerticalCylinder& H) {
   fcl::Capsuled cap(kLink.L_SC, 2.0 * kLink.L_GS);

@@ -17,7 +17,7 @@ namespace {
 
 using namespace snake::geometry::testing;
 
-const LinkShape kLink{0.1016, 0.0795};
+using testing::kLink;
 
 // A rough heightfield: 12 x 12 samples, cell 0.1 m, heights in [0, 0.06] m.
 TerrainPiece rough_field(std::uint64_t seed) {

@@ -10,8 +10,17 @@
 
 #include "engine/kinematics.hpp"
 #include "engine/model.hpp"
+#include "tests/support/scenes.hpp"
 
 namespace snake::geometry::testing {
+
+/// The paper's link capsule: sphere centres L_GS = 0.1016 m from G, radius L_SC = 0.0795 m.
+inline const LinkShape kLink{0.1016, 0.0795};
+
+/// A box obstacle centred at (x, y) on the ground, of size (sx, sy, sz), turned by yaw [rad].
+inline Obstacle make_box(double x, double y, double sx, double sy, double sz, double yaw) {
+  return scenes::box(x, y, Vec3(sx, sy, sz), yaw);
+}
 
 /// A one-link model, for kinematics of a single link (q: 7, u: 6).
 inline Model one_link_model() {
