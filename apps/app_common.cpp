@@ -3,9 +3,9 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
@@ -14,8 +14,8 @@
 #include "io/ledger_writers.hpp"
 #include "io/output_file.hpp"
 #include "io/run_writers.hpp"
-#include "io/scene_override.hpp"
 #include "io/scene_json.hpp"
+#include "io/scene_override.hpp"
 
 namespace snake::app {
 
@@ -160,12 +160,15 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   std::vector<RunObserver*> obs{&totals};
   if (out.trajectory)
     obs.push_back((traj = std::make_unique<io::TrajectoryWriter>(dir + "/trajectory.csv", rate,
-                                                                 req.velocities)).get());
-  if (out.events) obs.push_back((events = std::make_unique<io::EventWriter>(dir + "/events.csv")).get());
+                                                                 req.velocities))
+                      .get());
+  if (out.events)
+    obs.push_back((events = std::make_unique<io::EventWriter>(dir + "/events.csv")).get());
   if (out.joints)
     obs.push_back((joints = std::make_unique<io::JointWriter>(dir + "/joints.csv", rate)).get());
   if (out.contacts)
-    obs.push_back((contacts = std::make_unique<io::ContactWriter>(dir + "/contacts.csv", rate)).get());
+    obs.push_back(
+        (contacts = std::make_unique<io::ContactWriter>(dir + "/contacts.csv", rate)).get());
   if (out.energy)
     obs.push_back((energy = std::make_unique<io::EnergyWriter>(dir + "/energy.csv", rate)).get());
   if (traj) traj->set_failure_flag(stop);

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -34,7 +33,8 @@ extern const CLI::Validator kPositiveInt;
 /// (io::SceneLoad::warnings) go to stderr as "warning: <file>: <field>: ...".
 bool load_scene_or_report(const std::string& path, io::Scene& scene);
 /// The same with --set KEY.PATH=VALUE overrides (io/scene_override.hpp), given as typed.
-bool load_scene_or_report(const std::string& path, const std::vector<std::string>& sets, io::Scene& scene);
+bool load_scene_or_report(const std::string& path, const std::vector<std::string>& sets,
+                          io::Scene& scene);
 
 /// Adds the repeatable `--set KEY.PATH=VALUE` option (one override per occurrence).
 void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);
@@ -45,7 +45,7 @@ struct RunRequest {
   std::string out_dir;
   std::string detector = "fcl";
   std::vector<RunObserver*> extra_observers;  // e.g. a frame recorder, a progress bar
-  io::OutputSelection outputs;                      // the CSVs to write (--outputs)
+  io::OutputSelection outputs;                // the CSVs to write (--outputs)
   bool velocities = false;                    // trajectory.csv with u (--velocities)
   // When the command started (summary.json wall_seconds covers the whole command).
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();

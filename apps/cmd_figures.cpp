@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/app_common.hpp"
@@ -56,7 +55,8 @@ std::vector<io::PlotTerrain> terrain_maps(const Model& m) {
       p.heights = t.heights;
     } else {
       for (const Eigen::Vector3i& tri : t.triangles) {
-        const Eigen::Vector3d a = t.vertices[tri(0)], b = t.vertices[tri(1)], c = t.vertices[tri(2)];
+        const Eigen::Vector3d a = t.vertices[tri(0)], b = t.vertices[tri(1)],
+                              c = t.vertices[tri(2)];
         if ((b - a).cross(c - a).z() <= 1e-12) continue;  // only faces seen from above
         p.polygons.push_back({{a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}});
         p.polygon_heights.push_back((a.z() + b.z() + c.z()) / 3.0);
@@ -80,7 +80,8 @@ render::ViewRect figure_rect(const io::Scene& s) {
                      s.start.position.x() + half + 2.0, s.start.position.y() + 1.2};
   double x_obstacles = r.x_max;
   for (const Obstacle& o : s.model.obstacles) {
-    const double rad = o.shape == Obstacle::Shape::Cylinder ? o.radius : 0.5 * o.size.head<2>().norm();
+    const double rad =
+        o.shape == Obstacle::Shape::Cylinder ? o.radius : 0.5 * o.size.head<2>().norm();
     r.x_min = std::min(r.x_min, o.center.x() - rad - 0.3);
     x_obstacles = std::max(x_obstacles, o.center.x() + rad);
     r.y_min = std::min(r.y_min, o.center.y() - rad - 0.3);
@@ -185,19 +186,22 @@ int figures_command(const FiguresArgs& a) {
     snaps.push_back({snap_dir + name, label});
   }
   bool ok = io::compose_snapshots(snaps, a.out + "/fig6.png", a.out + "/fig6.pdf", err);
-  ok = ok && !stop.load() && io::plot_cg(a.out + "/paper/trajectory.csv", a.out, "fig7",
-                         "Fig. 7: position of the CG of the snake robot", err);
+  ok = ok && !stop.load() &&
+       io::plot_cg(a.out + "/paper/trajectory.csv", a.out, "fig7",
+                   "Fig. 7: position of the CG of the snake robot", err);
   std::vector<io::CgPathRun> paths(2);
   paths[0].label = "with obstacles";
   paths[0].trajectory_csv = a.out + "/paper/trajectory.csv";
   paths[1].label = "open ground";
   paths[1].trajectory_csv = a.out + "/open_ground/trajectory.csv";
   // The scene's terrain (none in the paper's) as height colours under the paths.
-  ok = ok && !stop.load() && io::plot_cg_paths(paths, a.out, "cg_paths", err, circles(paper.model),
-                               "CG path with and without obstacles", terrain_maps(paper.model));
-  ok = ok && !stop.load() && io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
-                                       static_cast<int>(paper.model.obstacles.size()), rp.t_end,
-                                       a.out, "contacts", err);
+  ok = ok && !stop.load() &&
+       io::plot_cg_paths(paths, a.out, "cg_paths", err, circles(paper.model),
+                         "CG path with and without obstacles", terrain_maps(paper.model));
+  ok = ok && !stop.load() &&
+       io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
+                                 static_cast<int>(paper.model.obstacles.size()), rp.t_end, a.out,
+                                 "contacts", err);
   // A Ctrl-C kills gnuplot too (one process group): the figure then fails, as interrupted.
   if (interrupted()) return interrupted_exit_code();
   if (!ok) {
@@ -249,7 +253,8 @@ int plot_command(const std::string& dir, std::string out, std::string scene_path
     return 3;
   }
   for (const std::string& w : written) std::printf("%s\n", w.c_str());
-  for (const std::string& w : skipped) std::fprintf(stderr, "snakesim plot: skipped %s\n", w.c_str());
+  for (const std::string& w : skipped)
+    std::fprintf(stderr, "snakesim plot: skipped %s\n", w.c_str());
   return 0;
 }
 
@@ -260,11 +265,16 @@ void add_figures_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("figures", "Reproduce the paper's Fig. 6 and Fig. 7 (and more)");
   cmd->add_option("--out", a->out, "Output folder")->required();
   cmd->add_option("--scene", a->scene, "Scene with obstacles")->capture_default_str();
-  cmd->add_option("--open-scene", a->open_scene, "The same snake on open ground")->capture_default_str();
+  cmd->add_option("--open-scene", a->open_scene, "The same snake on open ground")
+      ->capture_default_str();
   cmd->add_option("--duration", a->duration, "Simulated time [s] (default: the scenes')")
       ->check(kPositiveFinite);
-  cmd->add_option("--width", a->width, "Snapshot width [px]")->capture_default_str()->check(kPositiveInt);
-  cmd->add_option("--height", a->height, "Snapshot height [px]")->capture_default_str()->check(kPositiveInt);
+  cmd->add_option("--width", a->width, "Snapshot width [px]")
+      ->capture_default_str()
+      ->check(kPositiveInt);
+  cmd->add_option("--height", a->height, "Snapshot height [px]")
+      ->capture_default_str()
+      ->check(kPositiveInt);
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
   cmd->callback([a] { set_exit_code(figures_command(*a)); });
 }
@@ -273,10 +283,14 @@ void add_plot_command(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto scene = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("plot", "Plot a run's output folder (CG against t, CG path, contact timeline)");
-  cmd->add_option("dir", *dir, "Run output folder (with trajectory.csv and events.csv)")->required();
+  auto* cmd = app.add_subcommand(
+      "plot", "Plot a run's output folder (CG against t, CG path, contact timeline)");
+  cmd->add_option("dir", *dir, "Run output folder (with trajectory.csv and events.csv)")
+      ->required();
   cmd->add_option("--out", *out, "Where the plots go (default: DIR/plots)");
-  cmd->add_option("--scene", *scene, "The run's scene, to draw its obstacles (default: DIR/scene.json, else the scene summary.json names)");
+  cmd->add_option("--scene", *scene,
+                  "The run's scene, to draw its obstacles (default: DIR/scene.json, else the scene "
+                  "summary.json names)");
   cmd->callback([dir, out, scene] { set_exit_code(plot_command(*dir, *out, *scene)); });
 }
 

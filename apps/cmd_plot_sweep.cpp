@@ -14,13 +14,16 @@ void add_plot_sweep_command(CLI::App& app) {
     io::SweepPlotOptions opt;
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("plot-sweep", "Plot a sweep folder: a line with bars (one axis) or a heat map (two axes)");
+  auto* cmd = app.add_subcommand(
+      "plot-sweep", "Plot a sweep folder: a line with bars (one axis) or a heat map (two axes)");
   cmd->add_option("dir", a->dir, "Sweep output folder (with summary.csv)")->required();
   cmd->add_option("--out", a->out, "Folder for the figure (default: DIR)");
   cmd->add_option("--name", a->name, "File name without extension")->capture_default_str();
-  cmd->add_option("--metric", a->opt.metric, "distance or x_cg_end")->capture_default_str()
+  cmd->add_option("--metric", a->opt.metric, "distance or x_cg_end")
+      ->capture_default_str()
       ->check(CLI::IsMember({"distance", "x_cg_end"}));
-  cmd->add_option("--bars", a->opt.bars, "One axis: minmax or std over the repeats")->capture_default_str()
+  cmd->add_option("--bars", a->opt.bars, "One axis: minmax or std over the repeats")
+      ->capture_default_str()
       ->check(CLI::IsMember({"minmax", "std"}));
   cmd->add_option("--title", a->opt.title, "Title (default: the folder's name)");
   cmd->callback([a] {

@@ -22,7 +22,6 @@ namespace snake::app {
 
 namespace {
 
-
 struct RunArgs {
   std::string scene, out;
   double duration = -1.0, dt = -1.0, sample_rate = -1.0;
@@ -57,7 +56,8 @@ int run_command(const RunArgs& a) {
   if (a.duration > 0.0) scene.options.duration = a.duration;
   if (a.dt > 0.0) scene.options.dt = a.dt;
   if (a.dt > 0.0 && a.dt > io::pd_stability_dt(scene.model))
-    std::fprintf(stderr, "warning: --dt %g s is above the stability limit %.3g s of the PD joint "
+    std::fprintf(stderr,
+                 "warning: --dt %g s is above the stability limit %.3g s of the PD joint "
                  "control (README, \"Time step\"): expect the run to blow up\n",
                  a.dt, io::pd_stability_dt(scene.model));
   if (a.sample_rate > 0.0) scene.options.sample_rate = a.sample_rate;
@@ -127,7 +127,8 @@ int run_command(const RunArgs& a) {
     ro.fixed_target = a.camera_target.size() == 3
                           ? Vec3(a.camera_target[0], a.camera_target[1], a.camera_target[2])
                           : Vec3(scene.start.position.x(), scene.start.position.y(), 0.0);
-    if ((ro.fixed_eye - ro.fixed_target).norm() < 1e-6 && ro.camera == render::CameraPreset::Fixed) {
+    if ((ro.fixed_eye - ro.fixed_target).norm() < 1e-6 &&
+        ro.camera == render::CameraPreset::Fixed) {
       std::cerr << "snakesim run: --camera-position: must differ from --camera-target\n";
       return 2;
     }
@@ -155,8 +156,9 @@ int run_command(const RunArgs& a) {
   try {
     r = run_to_dir(scene, req, err, &g_interrupt, &totals);
   } catch (const std::bad_alloc&) {  // the writers clean up
-    std::cerr << "snakesim run: " << a.scene << ": out of memory for this scene (snake.links = "
-              << scene.model.n << ", " << scene.model.obstacles.size() << " obstacles)\n";
+    std::cerr << "snakesim run: " << a.scene
+              << ": out of memory for this scene (snake.links = " << scene.model.n << ", "
+              << scene.model.obstacles.size() << " obstacles)\n";
     return 3;
   } catch (const std::exception& e) {  // e.g. a size check of the engine (std::length_error)
     std::cerr << "snakesim run: " << a.scene << ": " << e.what() << "\n";
@@ -199,7 +201,8 @@ int run_command(const RunArgs& a) {
         return 3;  // ffmpeg failed (its presence was checked before the run)
       }
     } else if (!a.quiet) {
-      std::printf("  video: %s/video.mp4 (%d frames at %d fps)\n", a.out.c_str(), recorder->frames(), a.fps);
+      std::printf("  video: %s/video.mp4 (%d frames at %d fps)\n", a.out.c_str(),
+                  recorder->frames(), a.fps);
     }
   }
   if (!summary()) return 3;  // an output could not be written
@@ -209,10 +212,10 @@ int run_command(const RunArgs& a) {
                 r.steps, r.t_end, r.wall_seconds, r.steps ? 1e6 * r.wall_seconds / r.steps : 0.0);
     std::printf("  CG moved %.4f m (dx %.4f, dy %.4f), mean speed %.4f m/s\n", d.head<2>().norm(),
                 d.x(), d.y(), r.t_end > 0 ? d.head<2>().norm() / r.t_end : 0.0);
-    std::printf("  solver: mean %.2f, max %d iterations, max residual %.3g N s, %ld unconverged, "
-                "%ld fallback steps\n",
-                r.mean_iterations, r.max_iterations, r.max_residual, r.unconverged_steps,
-                r.fallback_steps);
+    std::printf(
+        "  solver: mean %.2f, max %d iterations, max residual %.3g N s, %ld unconverged, "
+        "%ld fallback steps\n",
+        r.mean_iterations, r.max_iterations, r.max_residual, r.unconverged_steps, r.fallback_steps);
     std::printf("  max penetration %.3g m, max joint gap %.3g m\n", r.max_penetration,
                 r.max_joint_gap);
   }
@@ -247,39 +250,55 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--duration", a->duration, "Simulated time [s] (default: the scene's)")
       ->check(kPositiveFinite);
   cmd->add_option("--dt", a->dt, "Time step [s] (default: the scene's)")->check(kPositiveFinite);
-  cmd->add_option("--sample-rate", a->sample_rate, "trajectory.csv rows per second [Hz] (default: the scene's)")
+  cmd->add_option("--sample-rate", a->sample_rate,
+                  "trajectory.csv rows per second [Hz] (default: the scene's)")
       ->check(kPositiveFinite);
   cmd->add_flag("--frames", a->frames, "Also write PNG frames to DIR/frames/");
   cmd->add_option("--fps", a->fps, "Frames per second")->capture_default_str()->check(kPositiveInt);
-  cmd->add_option("--width", a->width, "Frame width [px]")->capture_default_str()->check(kPositiveInt);
-  cmd->add_option("--height", a->height, "Frame height [px]")->capture_default_str()->check(kPositiveInt);
+  cmd->add_option("--width", a->width, "Frame width [px]")
+      ->capture_default_str()
+      ->check(kPositiveInt);
+  cmd->add_option("--height", a->height, "Frame height [px]")
+      ->capture_default_str()
+      ->check(kPositiveInt);
   cmd->add_option("--camera", a->camera, "Camera: follow, top, side, fixed")
       ->capture_default_str()
       ->check(CLI::IsMember({"follow", "top", "side", "fixed"}));  // checked even without --frames
-  cmd->add_option("--camera-position", a->camera_position,
-                  "--camera fixed: eye position X,Y,Z [m]")
-      ->delimiter(',')->expected(3)->check(kFinite);
+  cmd->add_option("--camera-position", a->camera_position, "--camera fixed: eye position X,Y,Z [m]")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(kFinite);
   cmd->add_option("--camera-target", a->camera_target,
                   "--camera fixed: looked-at point X,Y,Z [m] (default: the start position, z = 0)")
-      ->delimiter(',')->expected(3)->check(kFinite);
-  cmd->add_option("--follow-distance", a->follow_distance, "follow, side: eye distance from the CG [m]")
-      ->capture_default_str()->check(kPositiveFinite);
-  cmd->add_option("--follow-elevation", a->follow_elevation, "follow: eye elevation above the horizon [deg]")
-      ->capture_default_str()->check(CLI::Range(-89.0, 89.0));
-  cmd->add_option("--follow-azimuth", a->follow_azimuth, "follow: eye direction seen from the CG, from e_x [deg]")
-      ->capture_default_str()->check(kFinite);
+      ->delimiter(',')
+      ->expected(3)
+      ->check(kFinite);
+  cmd->add_option("--follow-distance", a->follow_distance,
+                  "follow, side: eye distance from the CG [m]")
+      ->capture_default_str()
+      ->check(kPositiveFinite);
+  cmd->add_option("--follow-elevation", a->follow_elevation,
+                  "follow: eye elevation above the horizon [deg]")
+      ->capture_default_str()
+      ->check(CLI::Range(-89.0, 89.0));
+  cmd->add_option("--follow-azimuth", a->follow_azimuth,
+                  "follow: eye direction seen from the CG, from e_x [deg]")
+      ->capture_default_str()
+      ->check(kFinite);
   cmd->add_flag("--video", a->video, "Also encode DIR/video.mp4 with ffmpeg (implies --frames)");
   cmd->add_flag("--quiet", a->quiet, "No progress bar and no summary");
   cmd->add_flag("--strict", a->strict, "Exit 3 when any step did not converge to solver.tolerance");
   cmd->add_flag("--show-forces", a->show_forces, "Frames: draw contact force arrows");
   cmd->add_flag("--no-timestamp", a->no_timestamp, "Frames: no time stamp overlay");
   cmd->add_option("--detector", a->detector, "Obstacle detection: fcl or brute")
-      ->capture_default_str()->check(CLI::IsMember({"fcl", "brute"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fcl", "brute"}));
   cmd->add_option("--outputs", a->outputs,
                   "Comma list of trajectory, events, joints, contacts, energy, or all "
                   "(summary.json and scene.json are always written)")
       ->capture_default_str();
-  cmd->add_flag("--velocities", a->velocities, "trajectory.csv also has every link's u (v in I, omega in B)");
+  cmd->add_flag("--velocities", a->velocities,
+                "trajectory.csv also has every link's u (v in I, omega in B)");
   cmd->callback([a] { set_exit_code(run_command(*a)); });
 }
 

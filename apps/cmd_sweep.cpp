@@ -146,8 +146,8 @@ JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int r
 // A job's output as an MPI message, and back.
 std::string encode(const JobOutput& o) {
   char head[96];
-  std::snprintf(head, sizeof head, "%ld\n%.17g\n%d\n%d\n", o.job, o.wall_seconds, o.interrupted ? 1 : 0,
-                o.rank);
+  std::snprintf(head, sizeof head, "%ld\n%.17g\n%d\n%d\n", o.job, o.wall_seconds,
+                o.interrupted ? 1 : 0, o.rank);
   return head + o.cells;
 }
 bool decode(const std::string& s, JobOutput& o) {
@@ -174,7 +174,8 @@ bool completed_status(const std::string& cells) {
 // Rank 0 (or the only process): hands out `todo`, runs jobs on `threads` threads, collects,
 // writes. Returns the exit code.
 int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int threads,
-               std::map<long, io::JobRecord> records, const std::vector<long>& todo, int setup_code) {
+               std::map<long, io::JobRecord> records, const std::vector<long>& todo,
+               int setup_code) {
   // Local threads and remote requests draw from one counter over `todo`: dynamic scheduling.
   std::atomic<size_t> next{0};
   auto take = [&]() -> long {
@@ -183,8 +184,10 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
     return k < todo.size() ? todo[k] : -1;
   };
   const Clock::time_point t0 = Clock::now();
-  SweepPool pool(threads, [&](long job) { return run_job(plan, a, job, 0); }, take);
-  SweepProgress progress(plan.jobs(), static_cast<long>(records.size()), !a.quiet && setup_code == 0);
+  SweepPool pool(
+      threads, [&](long job) { return run_job(plan, a, job, 0); }, take);
+  SweepProgress progress(plan.jobs(), static_cast<long>(records.size()),
+                         !a.quiet && setup_code == 0);
   long remote = 0, failed = 0;
   int byes = 0;
   bool interrupted = false, dirty = false, write_failed = false;
@@ -198,7 +201,8 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
     std::string e;
     bool ok = io::write_file_atomic(a.out + "/results.csv", io::results_csv(plan, records), e);
     ok = ok && io::write_file_atomic(a.out + "/timing.csv", io::timing_csv(records, plan), e);
-    if (with_summary) ok = ok && io::write_file_atomic(a.out + "/summary.csv", io::summary_csv(plan, records), e);
+    if (with_summary)
+      ok = ok && io::write_file_atomic(a.out + "/summary.csv", io::summary_csv(plan, records), e);
     if (!ok && !write_failed) {
       write_failed = true;
       write_error = e;
@@ -255,7 +259,8 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
     }
     outs.clear();
     const bool waiting_remote = size > 1 && byes < size - 1;
-    pool.collect(outs, waiting_remote ? std::chrono::microseconds(300) : std::chrono::microseconds(100000));
+    pool.collect(
+        outs, waiting_remote ? std::chrono::microseconds(300) : std::chrono::microseconds(100000));
     for (const JobOutput& o : outs) record(o);
     progress.update(static_cast<long>(records.size()), failed, seconds_since(t0));
     if (dirty && seconds_since(last_write) >= 1.0) {
@@ -282,9 +287,11 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
   }
   const bool incomplete = static_cast<long>(records.size()) < plan.jobs();
   if (!a.quiet)
-    std::printf("sweep: %ld of %ld runs in %s (%ld failed or invalid), %.3f s; %s/results.csv, summary.csv\n",
-                static_cast<long>(records.size()), plan.jobs(), a.out.c_str(), failed, seconds_since(t0),
-                a.out.c_str());
+    std::printf(
+        "sweep: %ld of %ld runs in %s (%ld failed or invalid), %.3f s; %s/results.csv, "
+        "summary.csv\n",
+        static_cast<long>(records.size()), plan.jobs(), a.out.c_str(), failed, seconds_since(t0),
+        a.out.c_str());
   if (interrupted || (incomplete && g_interrupt.load())) {
     std::cerr << "snakesim sweep: interrupted; " << records.size() << " of " << plan.jobs()
               << " runs are complete in " << a.out << "/results.csv (run the same command again to "
@@ -343,8 +350,8 @@ bool check_axes(const io::SweepPlan& plan, std::vector<std::string>& errors) {
     const std::string unknown = "--set " + plan.axes[k] + ": unknown field";
     for (const std::string& e : one.errors)
       if (e == unknown)
-        errors.push_back(plan.sweep_path + ": axes." + plan.axes[k] + ": not a field of the scene (" +
-                         plan.scene_path + ")");
+        errors.push_back(plan.sweep_path + ": axes." + plan.axes[k] +
+                         ": not a field of the scene (" + plan.scene_path + ")");
   }
   return errors.empty();
 }
@@ -365,7 +372,8 @@ int sweep_command(const SweepArgs& a) {
   const int launched = mpi::launcher_size();
   if (launched > 1 && !mpi::built_with_mpi()) {
     if (mpi::launcher_rank() == 0)
-      std::cerr << "snakesim sweep: started by mpirun/srun as " << launched << " processes, but this "
+      std::cerr << "snakesim sweep: started by mpirun/srun as " << launched
+                << " processes, but this "
                 << "snakesim was built without MPI (CMake found no MPI when it was built), so "
                 << "each process would run the whole sweep. Install libopenmpi-dev and rebuild, or "
                 << "run it without mpirun (-j N runs N threads).\n";
@@ -385,8 +393,9 @@ int sweep_command(const SweepArgs& a) {
     return code;
   };
   const int threads = a.jobs > 0 ? a.jobs
-                      : size > 1 ? 1
-                                 : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+                      : size > 1
+                          ? 1
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   io::SweepPlan plan;
   std::vector<std::string> errors;
   if (!io::load_sweep(a.sweep, sets, plan, errors) || !check_axes(plan, errors)) {
@@ -413,9 +422,10 @@ int sweep_command(const SweepArgs& a) {
     setup_code = 2;
   } else if (fs::exists(a.out + "/sweep.json", ec)) {
     if (read_text(a.out + "/sweep.json") != plan.resolved_json) {
-      std::cerr << "snakesim sweep: " << a.out << "/sweep.json: this folder holds a different sweep "
-                << "(another scene, set, axes, cases, seed, repeats or perturbation); use another --out "
-                << "or remove the folder\n";
+      std::cerr
+          << "snakesim sweep: " << a.out << "/sweep.json: this folder holds a different sweep "
+          << "(another scene, set, axes, cases, seed, repeats or perturbation); use another --out "
+          << "or remove the folder\n";
       setup_code = 2;
     } else {
       records = io::read_complete_rows(plan, read_text(a.out + "/results.csv"),
@@ -430,8 +440,9 @@ int sweep_command(const SweepArgs& a) {
     if (records.count(j) == 0) todo.push_back(j);
   if (setup_code == 0 && !a.quiet) {
     std::printf("sweep: %zu cases x %d repeats = %ld runs on %d worker%s (%d rank%s x %d thread%s)",
-                plan.cases.size(), plan.repeats, plan.jobs(), size * threads, size * threads > 1 ? "s" : "",
-                size, size > 1 ? "s" : "", threads, threads > 1 ? "s" : "");
+                plan.cases.size(), plan.repeats, plan.jobs(), size * threads,
+                size * threads > 1 ? "s" : "", size, size > 1 ? "s" : "", threads,
+                threads > 1 ? "s" : "");
     if (!records.empty()) std::printf("; %zu complete from an earlier run", records.size());
     std::printf("\n");
     std::fflush(stdout);
@@ -455,7 +466,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--keep-runs", a->keep_runs, "Also keep each run's folder in DIR/runs/");
   cmd->add_flag("--quiet", a->quiet, "No progress bar and no summary");
   cmd->add_option("--detector", a->detector, "Obstacle detection: fcl or brute")
-      ->capture_default_str()->check(CLI::IsMember({"fcl", "brute"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fcl", "brute"}));
   cmd->callback([a] { set_exit_code(sweep_command(*a)); });
 }
 

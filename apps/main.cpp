@@ -1,4 +1,5 @@
-// snakesim: the command line front end. Subcommands: run, validate, sweep, figures, plot, plot-sweep.
+// snakesim: the command line front end. Subcommands: run, validate, sweep, figures, plot,
+// plot-sweep.
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
     if (!known) {
       std::cerr << "snakesim: unknown command \"" << argv[1]
-                << "\" (expected run, validate, sweep, figures, plot or plot-sweep; see snakesim --help)\n";
+                << "\" (expected run, validate, sweep, figures, plot or plot-sweep; see snakesim "
+                   "--help)\n";
       return 2;
     }
   }

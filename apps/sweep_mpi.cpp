@@ -76,7 +76,8 @@ bool poll(int& source, int& tag, std::string& payload) {
   int count = 0;
   MPI_Get_count(&st, MPI_CHAR, &count);
   std::vector<char> buf(static_cast<size_t>(count) + 1);
-  MPI_Recv(buf.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(buf.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   source = st.MPI_SOURCE;
   tag = st.MPI_TAG;
   payload.assign(buf.data(), static_cast<size_t>(count));

@@ -16,7 +16,7 @@ namespace snake::app {
 
 struct JobOutput {
   long job = -1;
-  std::string cells;         // the outcome cells of results.csv (io::outcome_cells)
+  std::string cells;  // the outcome cells of results.csv (io::outcome_cells)
   double wall_seconds = 0.0;
   bool interrupted = false;  // not a result: the job runs again next time
   int rank = 0;

@@ -16,7 +16,10 @@ namespace snake::app {
 class SweepProgress {
  public:
   SweepProgress(long total, long already, bool enabled)
-      : total_(total), already_(already), enabled_(enabled), bar_(enabled && isatty(fileno(stderr))) {}
+      : total_(total),
+        already_(already),
+        enabled_(enabled),
+        bar_(enabled && isatty(fileno(stderr))) {}
 
   void update(long done, long failed, double wall, bool force = false) {
     if (!enabled_) return;
@@ -33,7 +36,8 @@ class SweepProgress {
     char eta[32] = "--", el[32];
     const long ran = done - already_;
     if (ran > 0 && done < total_)
-      io::format_duration(wall / static_cast<double>(ran) * static_cast<double>(total_ - done), eta, sizeof eta);
+      io::format_duration(wall / static_cast<double>(ran) * static_cast<double>(total_ - done), eta,
+                          sizeof eta);
     else if (done >= total_)
       std::snprintf(eta, sizeof eta, "0 s");
     io::format_duration(wall, el, sizeof el);
@@ -42,13 +46,15 @@ class SweepProgress {
     if (bar_) {
       constexpr int kWidth = 30;
       const int fill = total_ > 0 ? static_cast<int>(kWidth * done / total_) : kWidth;
-      n = std::snprintf(line, sizeof line, "\r[%s%s]", std::string(static_cast<size_t>(fill), '#').c_str(),
+      n = std::snprintf(line, sizeof line, "\r[%s%s]",
+                        std::string(static_cast<size_t>(fill), '#').c_str(),
                         std::string(static_cast<size_t>(kWidth - fill), '-').c_str());
     } else {
       n = std::snprintf(line, sizeof line, "sweep");
     }
-    n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n), "  %ld/%ld runs  %ld failed or invalid  elapsed %s  ETA %s",
-                       done, total_, failed, el, eta);
+    n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n),
+                       "  %ld/%ld runs  %ld failed or invalid  elapsed %s  ETA %s", done, total_,
+                       failed, el, eta);
     std::fprintf(stderr, "%s%s", line, bar_ ? "   " : "\n");
     std::fflush(stderr);
     drawn_ = bar_;

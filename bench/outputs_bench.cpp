@@ -1,9 +1,9 @@
 // What the outputs cost: 2 s of the paper scene run through engine::run() with the writers of
 // `snakesim run`: `--outputs trajectory` (arg 0: trajectory.csv and the ledger totals that
 // summary.json always has), the default outputs (arg 1), all of them with contacts.csv (arg 2),
-// and trajectory.csv without the step ledger (arg 3, what a run cost before it). The files go to a temporary folder (page cache, no fsync).
+// and trajectory.csv without the step ledger (arg 3, what a run cost before it). The files go to a
+// temporary folder (page cache, no fsync).
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -37,7 +37,8 @@ void BM_PaperRunOutputs(benchmark::State& st) {
   Options opt = s.options;
   opt.duration = 2.0;
   const std::string dir =
-      (std::filesystem::temp_directory_path() / ("snakesim_bench_" + std::to_string(::getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("snakesim_bench_" + std::to_string(::getpid())))
+          .string();
   std::filesystem::create_directories(dir);
   const int which = static_cast<int>(st.range(0));
   for (auto _ : st) {
@@ -63,6 +64,12 @@ void BM_PaperRunOutputs(benchmark::State& st) {
               : which == 2 ? "--outputs all"
                            : "trajectory, no step ledger (before the ledger)");
 }
-BENCHMARK(BM_PaperRunOutputs)->Arg(3)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperRunOutputs)
+    ->Arg(3)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace

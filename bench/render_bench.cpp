@@ -58,7 +58,8 @@ State bench_state(const Model& m) {
 double process_cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 RenderScene bench_scene(CameraPreset cam) {
@@ -80,7 +81,7 @@ void BM_Render(benchmark::State& st) {
   const RenderScene s = bench_scene(CameraPreset(st.range(0)));
   OsmesaRenderer r(1280, 720, int(st.range(1)));
   std::vector<std::uint8_t> rgb;
-  r.render(s, rgb);  // warm up
+  r.render(s, rgb);                                              // warm up
   if (const char* dir = std::getenv("SNAKESIM_BENCH_FRAMES")) {  // look at what is measured
     std::string err;
     write_png(std::string(dir) + "/bench_cam" + std::to_string(st.range(0)) + "_msaa" +
@@ -130,7 +131,8 @@ void BM_PngEncodeOnly(benchmark::State& st) {
 void BM_Pipeline(benchmark::State& st) {
   const RenderScene s = bench_scene(CameraPreset::Follow);
   OsmesaRenderer r(1280, 720, int(st.range(0)));
-  const std::string dir = (std::filesystem::temp_directory_path() / "snakesim_render_bench").string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "snakesim_render_bench").string();
   std::filesystem::remove_all(dir);
   long frames = 0;
   const double c0 = process_cpu_seconds();
@@ -146,14 +148,21 @@ void BM_Pipeline(benchmark::State& st) {
     if (!fw.finish(err)) st.SkipWithError(err.c_str());  // the last <= 3 frames drain untimed
   }
   st.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
-  st.counters["cpu_ms_per_frame"] = 1e3 * (process_cpu_seconds() - c0) / double(std::max(frames, 1L));
+  st.counters["cpu_ms_per_frame"] =
+      1e3 * (process_cpu_seconds() - c0) / double(std::max(frames, 1L));
   std::filesystem::remove_all(dir);
 }
 
 }  // namespace
 
 // Args: camera (0 follow, 1 top, 2 side), MSAA samples (0: FXAA, the default).
-BENCHMARK(BM_Render)->Args({0, 0})->Args({1, 0})->Args({0, 4})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Render)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 BENCHMARK(BM_PngEncodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_RenderPng)->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_Pipeline)->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
@@ -180,6 +189,14 @@ void BM_RenderParts(benchmark::State& st) {
 }
 }  // namespace
 BENCHMARK(BM_RenderParts)
-    ->Args({0, 0, 0, 0})->Args({0, 0, 0, 1})->Args({0, 1, 0, 1})->Args({0, 0, 1, 0})->Args({0, 1, 1, 0})
-    ->Args({4, 0, 0, 0})->Args({4, 0, 0, 1})->Args({4, 0, 1, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    ->Args({0, 0, 0, 0})
+    ->Args({0, 0, 0, 1})
+    ->Args({0, 1, 0, 1})
+    ->Args({0, 0, 1, 0})
+    ->Args({0, 1, 1, 0})
+    ->Args({4, 0, 0, 0})
+    ->Args({4, 0, 0, 1})
+    ->Args({4, 0, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);

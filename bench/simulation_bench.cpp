@@ -29,9 +29,9 @@ void BM_SimulationRun(benchmark::State& st) {
     st.ResumeTiming();
     benchmark::DoNotOptimize(sim.run(20.0));
   }
-  st.counters["us_per_step"] = benchmark::Counter(20000.0 * static_cast<double>(st.iterations()),
-                                                  benchmark::Counter::kIsRate |
-                                                      benchmark::Counter::kInvert);
+  st.counters["us_per_step"] =
+      benchmark::Counter(20000.0 * static_cast<double>(st.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SimulationRun)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 

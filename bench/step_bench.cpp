@@ -55,7 +55,8 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
   State s = initial_state(model, start);
   Workspace ws(model);
   StepReport rep;
-  for (long k = 0; k < std::lround(warmup / opt.dt); ++k) step(model, opt, opt.dt, det.get(), s, ws, rep);
+  for (long k = 0; k < std::lround(warmup / opt.dt); ++k)
+    step(model, opt, opt.dt, det.get(), s, ws, rep);
   double worst = 0.0, iters = 0.0, chords = 0.0, contacts = 0.0;
   long n = 0;
   StageTimes times;
@@ -76,7 +77,8 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
     // Share of the step per stage [%], from the stepper's own stage clock.
     double total = 0.0;
     for (double t : times.seconds) total += t;
-    const char* names[] = {"smooth%", "joints%", "detect%", "assembly%", "solve%", "endpoint%", "diag%"};
+    const char* names[] = {"smooth%", "joints%",   "detect%", "assembly%",
+                           "solve%",  "endpoint%", "diag%"};
     for (int k = 0; k < static_cast<int>(Stage::Count); ++k)
       st.counters[names[k]] = 100.0 * times.seconds[k] / std::max(total, 1e-300);
   }
@@ -95,7 +97,10 @@ void BM_PaperStepPaperActivation(benchmark::State& st) {
   sc.options.predictive_contacts = false;
   run_steps(st, sc.model, sc.options, 2.0);
 }
-BENCHMARK(BM_PaperStepPaperActivation)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repetitions(3);
+BENCHMARK(BM_PaperStepPaperActivation)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(20000)
+    ->Repetitions(3);
 
 void BM_OpenGroundStepLinks(benchmark::State& st) {
   io::Scene sc = paper_scene();
@@ -103,7 +108,13 @@ void BM_OpenGroundStepLinks(benchmark::State& st) {
   sc.model.n = static_cast<int>(st.range(0));
   run_steps(st, sc.model, sc.options, 1.0);
 }
-BENCHMARK(BM_OpenGroundStepLinks)->Arg(5)->Arg(11)->Arg(22)->Arg(44)->Arg(88)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenGroundStepLinks)
+    ->Arg(5)
+    ->Arg(11)
+    ->Arg(22)
+    ->Arg(44)
+    ->Arg(88)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_StepObstacles(benchmark::State& st) {
   io::Scene sc = paper_scene();

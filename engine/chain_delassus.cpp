@@ -1,14 +1,13 @@
 #include "engine/chain_delassus.hpp"
 
-#include "engine/dense_lu.hpp"
-
-#include <cassert>
-#include <new>
-
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <new>
 #include <type_traits>
 #include <utility>
+
+#include "engine/dense_lu.hpp"
 
 namespace snake {
 
@@ -23,11 +22,21 @@ using Mat6 = ChainDelassus::Mat6;
 template <class F>
 void by_link_rows(int k, F&& f) {
   switch (k) {
-    case 1: f(std::integral_constant<int, 3>{}); break;
-    case 2: f(std::integral_constant<int, 6>{}); break;
-    case 3: f(std::integral_constant<int, 9>{}); break;
-    case 4: f(std::integral_constant<int, 12>{}); break;
-    default: f(std::integral_constant<int, 0>{}); break;
+    case 1:
+      f(std::integral_constant<int, 3>{});
+      break;
+    case 2:
+      f(std::integral_constant<int, 6>{});
+      break;
+    case 3:
+      f(std::integral_constant<int, 9>{});
+      break;
+    case 4:
+      f(std::integral_constant<int, 12>{});
+      break;
+    default:
+      f(std::integral_constant<int, 0>{});
+      break;
   }
 }
 
@@ -205,17 +214,17 @@ void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Ei
 
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
 // the augmented system [K | D_b Y^T | rhs] is reduced by Gaussian elimination with partial
-// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_), then S = M^-1 - Y R(:,0:6)
-// and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A holds K in columns
-// [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on, so a
-// row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
+// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_), then S = M^-1
+// - Y R(:,0:6) and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A holds K in
+// columns [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on,
+// so a row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
 // keep rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
 // that is read back whole next stalls on store forwarding, on the critical path). The
-// multipliers and inverse pivots (multipliers_), the scaled U above the diagonal (in A; its diagonal is
-// taken as 1) and the row swaps (piv_) stay for resolve_newton.
+// multipliers and inverse pivots (multipliers_), the scaled U above the diagonal (in A; its
+// diagonal is taken as 1) and the row swaps (piv_) stay for resolve_newton.
 template <int NL>
-void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                   int i) {
+void ChainDelassus::eliminate_link(const NewtonBlocks& J,
+                                   const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
   constexpr int WF = NL > 0 ? padded(NL) + 8 : Eigen::Dynamic;
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
   using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
@@ -223,7 +232,8 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
   const LinkRows lr = link_rows<NL>(i);
   const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
   double* A = augmented_.data() + lr.offset;
-  double* Lm = multipliers_.data() + lr.mult_offset;  // nl x nl: multipliers below, inverse pivots on the diagonal
+  double* Lm = multipliers_.data() +
+               lr.mult_offset;  // nl x nl: multipliers below, inverse pivots on the diagonal
   int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   const double* T = local_delassus_.data() + lr.offset;
@@ -282,7 +292,8 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     Mat37& R = contact_solve_[kc];
-    for (int r = 0; r < 3; ++r) R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
+    for (int r = 0; r < 3; ++r)
+      R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
     S.noalias() -= Y3_[kc] * R.leftCols<6>();
     sv.noalias() += Y3_[kc] * R.col(6);
   }
@@ -290,8 +301,10 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const
   response_s_[i] = sv;
 }
 
-bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                 Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+bool ChainDelassus::solve_newton(const NewtonBlocks& J,
+                                 const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                                 Eigen::Ref<Eigen::VectorXd> d,
+                                 Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int nj = joints_->nj;
   // 1. Each link's contacts eliminated locally: K_i dLambda_i = rhs_i - D_b Y_i^T f_i with
   //    K_i = D_a + D_b W_i^T M^-1 W_i, so dLambda_i = z_i - Z_i f_i and
@@ -333,8 +346,8 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
   return contact_steps(d, dgamma);
 }
 
-// K_i^-1 rhs_i for link i with the LU that eliminate_link<NL> left, into R's last column (contact_solve_),
-// and s_i = Y R(:,6). Fixed sizes (NL > 0) let the short loops unroll.
+// K_i^-1 rhs_i for link i with the LU that eliminate_link<NL> left, into R's last column
+// (contact_solve_), and s_i = Y R(:,6). Fixed sizes (NL > 0) let the short loops unroll.
 template <int NL>
 void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
   const LinkRows lr = link_rows<NL>(i);
@@ -371,7 +384,8 @@ void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int
 }
 
 bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                   Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+                                   Eigen::Ref<Eigen::VectorXd> d,
+                                   Eigen::Ref<Eigen::VectorXd> dgamma) {
   if (!factored_) return false;
   const int nj = joints_->nj;
   // 1. K_i^-1 rhs_i with the stored LU of each link, and s_i.
@@ -389,7 +403,8 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   return contact_steps(d, dgamma);
 }
 
-bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
+                                  Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int nj = joints_->nj;
   // 3. The contact steps, link by link, and dgamma = W_i^T du_i with du_i = M^-1 (f_i + W_i d_i).
   for (int i = 0; i < n_; ++i) {
@@ -488,7 +503,8 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
         const ContactRows& ra = rows_[link_contacts_[k0 + a]];
         const ContactRows& rb = rows_[link_contacts_[k0 + b]];
         for (int r = 0; r < ra.nrows; ++r)
-          for (int c = 0; c < rb.nrows; ++c) G(ra.row + r, rb.row + c) += T[(3 * a + r) * w + 3 * b + c];
+          for (int c = 0; c < rb.nrows; ++c)
+            G(ra.row + r, rb.row + c) += T[(3 * a + r) * w + 3 * b + c];
       }
   }
   dense_valid_ = true;

@@ -4,11 +4,11 @@
 //   * gamma(Lambda) is one pass over the contacts plus one block-tridiagonal joint solve;
 //   * a Newton system (D_a + D_b G) d = rhs of the prox equations (60) is solved by eliminating
 //     each link's contact rows locally (a small LU, with partial pivoting, of
-//     K_i = D_a + D_b W_i^T M^-1 W_i), which leaves the link's response to joint forces, u_i = S_i f_i + s_i with S_i 6x6; the joint
-//     impulses then solve a block-tridiagonal 4x4 system (W_J^T S W_J) x = -W_J^T s, and the
-//     contact steps follow link by link. This is the same direction a dense LU of the m x m
-//     Newton matrix gives, without ever forming G (which is dense: a push on the tail moves
-//     the head).
+//     K_i = D_a + D_b W_i^T M^-1 W_i), which leaves the link's response to joint forces, u_i = S_i
+//     f_i + s_i with S_i 6x6; the joint impulses then solve a block-tridiagonal 4x4 system (W_J^T S
+//     W_J) x = -W_J^T s, and the contact steps follow link by link. This is the same direction a
+//     dense LU of the m x m Newton matrix gives, without ever forming G (which is dense: a push on
+//     the tail moves the head).
 // The dense G is built only on request, for the projected Gauss-Seidel fallback.
 #pragma once
 
@@ -88,9 +88,9 @@ class ChainDelassus final : public DelassusOperator {
   // contact is handled as a 3-row block; a frictionless contact's two tangent rows are
   // padding (zero directions, identity Newton rows).
   std::vector<int> link_start_, link_contacts_, cursor_;
-  std::vector<int> contact_link_;   // link of each contact
-  std::vector<Mat63> W3_, Y3_;      // w and M^-1 w of each contact's rows
-  Eigen::VectorXd c_;               // c = W^T u_free, by row
+  std::vector<int> contact_link_;  // link of each contact
+  std::vector<Mat63> W3_, Y3_;     // w and M^-1 w of each contact's rows
+  Eigen::VectorXd c_;              // c = W^T u_free, by row
 
   // Each link's local system is nl = 3 k rows (k contacts) of `width` = padded(nl) + 8 doubles:
   // columns [0, nl) the link's block, zeros up to padded(nl), then 7 right-hand columns and a
@@ -122,19 +122,19 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<int> row_offset_, mult_offset_;  // LinkRows::offset, mult_offset of each link
   // Per link: T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0], setup()'s local Delassus rows.
   std::vector<double> local_delassus_;
-  std::vector<double> W_rows_;      // scratch: W_i by rows (6 x nl)
+  std::vector<double> W_rows_;  // scratch: W_i by rows (6 x nl)
 
   // Newton scratch
-  std::vector<double> augmented_;   // per link: [K_i | D_b Y^T | rhs] reduced in place to U
-  std::vector<double> multipliers_; // per link: the multipliers and inverse pivots, nl x nl
-  std::vector<int> piv_;            // row swaps, 3 per contact (in link order)
-  std::vector<double> rhs_local_;   // a link's right-hand side when it has more contacts
-  bool factored_ = false;           // a Newton matrix of this problem is factored
+  std::vector<double> augmented_;     // per link: [K_i | D_b Y^T | rhs] reduced in place to U
+  std::vector<double> multipliers_;   // per link: the multipliers and inverse pivots, nl x nl
+  std::vector<int> piv_;              // row swaps, 3 per contact (in link order)
+  std::vector<double> rhs_local_;     // a link's right-hand side when it has more contacts
+  bool factored_ = false;             // a Newton matrix of this problem is factored
   std::vector<Mat37> contact_solve_;  // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve
   // Link i's response to the joint forces f_i on it: u_i = S_i f_i + s_i.
   std::vector<Mat6> response_S_;
   std::vector<Vec6> response_s_;
-  BlockThomas4 joint_thomas_;       // the joint impulses' block-tridiagonal system
+  BlockThomas4 joint_thomas_;                   // the joint impulses' block-tridiagonal system
   std::vector<Eigen::Vector4d> joint_impulse_;  // its right-hand side, then the joint impulses
 
   // gamma scratch; v_ = M_J^-1 W Lambda_v_ of the last evaluation

@@ -23,7 +23,7 @@ geometry::ContactWorld contact_world(const Model& model);
 struct ContactForce {
   int link = 0;
   int target = kGroundFront;
-  Vec3 point = Vec3::Zero();     // in I [m]
+  Vec3 point = Vec3::Zero();           // in I [m]
   Vec3 normal_force = Vec3::Zero();    // Lambda_N / dt along the normal, in I [N]
   Vec3 friction_force = Vec3::Zero();  // Lambda_T / dt, in I [N]
 };

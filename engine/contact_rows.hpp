@@ -5,9 +5,9 @@ namespace snake {
 
 /// One contact's rows in Lambda and gamma: the normal at `row`, the two tangents after it.
 struct ContactRows {
-  int row = 0;       // first row
-  int nrows = 1;     // 1 (normal only) or 3 (normal + 2 tangents)
-  double mu = 0.0;   // friction coefficient [-]; with s1, s2 < 1 the larger one
+  int row = 0;      // first row
+  int nrows = 1;    // 1 (normal only) or 3 (normal + 2 tangents)
+  double mu = 0.0;  // friction coefficient [-]; with s1, s2 < 1 the larger one
   // Friction ellipse: semi-axes mu s1 lambda_N and mu s2 lambda_N along the two tangent rows
   // (1, 1: the disk of isotropic Coulomb friction).
   double s1 = 1.0, s2 = 1.0;

@@ -4,7 +4,6 @@
 
 #include "engine/gait.hpp"
 
-
 namespace snake {
 
 JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next) {
@@ -19,15 +18,16 @@ JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkP
                         const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref) {
   const JointAngles a = joint_angles(P_i.R, P_next.R);
   JointTorques tq;
-  tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * omega_i(1);   // (61)
-  tq.tau_v = k.K_vp * (a.alpha_v - ref.v) + k.K_vd * omega_next(0); // (62)
+  tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * omega_i(1);     // (61)
+  tq.tau_v = k.K_vp * (a.alpha_v - ref.v) + k.K_vd * omega_next(0);  // (62)
   return tq;
 }
 
 JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,
                         const Vec3& omega_i, const Vec3& omega_next, int i, double t) {
   const JointReference r = gait_reference(model.gait, model.n - 1, i, t);
-  return pd_torques(model.control, P_i, P_next, omega_i, omega_next, JointCommand{r.alpha_h, r.alpha_v});
+  return pd_torques(model.control, P_i, P_next, omega_i, omega_next,
+                    JointCommand{r.alpha_h, r.alpha_v});
 }
 
 void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorXd& u,

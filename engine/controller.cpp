@@ -12,7 +12,8 @@ void GaitController::command(const ControlInput& in, JointCommand* out) {
     for (int j = 0; j < nj; ++j) out[j] = JointCommand{s.value(j), s.value(nj + j)};
     return;
   }
-  for (int j = 0; j < nj; ++j) out[j] = JointCommand{alpha_h_ref(gait, j, in.t), alpha_v_ref(gait, j, in.t)};
+  for (int j = 0; j < nj; ++j)
+    out[j] = JointCommand{alpha_h_ref(gait, j, in.t), alpha_v_ref(gait, j, in.t)};
 }
 
 }  // namespace snake

@@ -20,8 +20,10 @@ double DenseDelassus::diagonal_scale() const {
   return G_.rows() > 0 ? G_.diagonal().maxCoeff() : 0.0;
 }
 
-bool DenseDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                 Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+bool DenseDelassus::solve_newton(const NewtonBlocks& J,
+                                 const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                                 Eigen::Ref<Eigen::VectorXd> d,
+                                 Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int m = rows();
   J_.setZero();
   for (int k = 0; k < J.n_blocks; ++k) {
@@ -40,7 +42,8 @@ bool DenseDelassus::solve_newton(const NewtonBlocks& J, const Eigen::Ref<const E
 }
 
 bool DenseDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                   Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) {
+                                   Eigen::Ref<Eigen::VectorXd> d,
+                                   Eigen::Ref<Eigen::VectorXd> dgamma) {
   if (!factored_) return false;
   const int m = rows();
   d = rhs;

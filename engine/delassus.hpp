@@ -40,7 +40,8 @@ class DelassusOperator {
   /// Solves the last solve_newton's matrix for a new right-hand side (a chord step of the
   /// Newton method). Returns false when there is no such factor (nothing solved).
   virtual bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& /*rhs*/,
-                              Eigen::Ref<Eigen::VectorXd> /*d*/, Eigen::Ref<Eigen::VectorXd> /*dgamma*/) {
+                              Eigen::Ref<Eigen::VectorXd> /*d*/,
+                              Eigen::Ref<Eigen::VectorXd> /*dgamma*/) {
     return false;
   }
   /// A scale of G's diagonal (for the solver's proximal regularisation) [m/(N s)].
@@ -55,7 +56,8 @@ class DelassusOperator {
 class DenseDelassus final : public DelassusOperator {
  public:
   /// Keeps references: G and c must outlive the operator.
-  DenseDelassus(const Eigen::Ref<const Eigen::MatrixXd>& G, const Eigen::Ref<const Eigen::VectorXd>& c);
+  DenseDelassus(const Eigen::Ref<const Eigen::MatrixXd>& G,
+                const Eigen::Ref<const Eigen::VectorXd>& c);
   int rows() const override { return static_cast<int>(c_.size()); }
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
              Eigen::Ref<Eigen::VectorXd> gamma) override;

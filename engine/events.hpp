@@ -34,13 +34,13 @@ class EventTracker {
   struct Entry {
     ContactKey key = 0;  // pair_key of the contact
     int link = 0, target = 0;
-    char slipping = 0;   // the state carried to the next step
+    char slipping = 0;                            // the state carried to the next step
     char slip_now = 0, friction = 0, impact = 0;  // scratch of the step that closed it
   };
-  std::vector<Entry> closed_;      // closed after the previous step, in order of appearance
-  std::vector<Entry> next_;        // closed in this step
-  std::vector<int> ground_slot_;   // by ground key: index in closed_ (prev) or -1
-  std::vector<int> ground_next_;   // by ground key: index in next_ or -1
+  std::vector<Entry> closed_;     // closed after the previous step, in order of appearance
+  std::vector<Entry> next_;       // closed in this step
+  std::vector<int> ground_slot_;  // by ground key: index in closed_ (prev) or -1
+  std::vector<int> ground_next_;  // by ground key: index in next_ or -1
 };
 
 }  // namespace snake

@@ -32,7 +32,8 @@ TableSpan table_span(const GaitParams& gait, int n_joints, double t) {
   const std::size_t width = 2 * static_cast<std::size_t>(n_joints);
   TableSpan s;
   if (T.empty() || gait.table_values.size() != T.size() * width) return s;
-  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin());
+  const std::size_t hi =
+      static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin());
   if (hi == 0) {
     s.a = s.b = gait.table_values.data();
   } else if (hi == T.size()) {
@@ -46,7 +47,8 @@ TableSpan table_span(const GaitParams& gait, int n_joints, double t) {
 }
 
 JointReference gait_reference(const GaitParams& gait, int n_joints, int j, double t) {
-  if (gait.type != GaitParams::Type::Reference) return {alpha_h_ref(gait, j, t), alpha_v_ref(gait, j, t)};
+  if (gait.type != GaitParams::Type::Reference)
+    return {alpha_h_ref(gait, j, t), alpha_v_ref(gait, j, t)};
   const TableSpan s = table_span(gait, n_joints, t);
   return {s.value(j), s.value(n_joints + j)};
 }

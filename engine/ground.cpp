@@ -30,7 +30,7 @@ ContactPoint flat_contact(const Model& model, FrictionPoint fp, const LinkPose& 
   // rotational part (-R r_GS~)^T v = r_GS x (R^T v) = s (-(R^T v)_y, (R^T v)_x, 0)   (32), (35).
   const Mat3& R = P.R;
   auto lever = [&](int row) { return Vec3(-s * R(row, 1), s * R(row, 0), 0.0); };  // v = e_row
-  c.w_N << Vec3::UnitZ(), lever(2);  // (32)
+  c.w_N << Vec3::UnitZ(), lever(2);                                                // (32)
   Vec3 rot_x = lever(0), rot_y = lever(1);
   if (fp == FrictionPoint::ContactPoint) {
     // Touching point C = S - L_SC e_z^I: v_C = v_S + omega_I x (-L_SC e_z^I), omega_I = R omega_B,
@@ -57,7 +57,8 @@ ContactPoint flat_contact(const Model& model, FrictionPoint fp, const LinkPose& 
       c.t2 = Vec3(-cy, cx, 0.0);
     }  // a vertical link: no axis in the plane, e_x and e_y (a measure-zero case)
     c.mu = std::max(model.mu_along, model.mu_across);
-    if (c.mu > 0.0) c.friction_scale = Eigen::Vector2d(model.mu_along / c.mu, model.mu_across / c.mu);
+    if (c.mu > 0.0)
+      c.friction_scale = Eigen::Vector2d(model.mu_along / c.mu, model.mu_across / c.mu);
   }
   return c;
 }

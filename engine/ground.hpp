@@ -14,10 +14,11 @@ namespace snake {
 double ground_gap(const Model& model, const LinkPose& P, int link, bool front);
 
 /// The ground contact of one end sphere of link `link`: g_N (13), w_N (32), w_T (35)-(36) along
-/// e_x^I and e_y^I (the inclined plane: along its normal and tangents, Model::ground_frame), mu = mu_T. With FrictionPoint::ContactPoint the tangential directions
-/// take the velocity of the touching point S - L_SC e_z^I instead of the sphere centre.
-/// With Model::anisotropic the tangents are along and across the link's axis projected on the
-/// ground, mu is the larger of mu_along, mu_across and friction_scale the ellipse's axes.
+/// e_x^I and e_y^I (the inclined plane: along its normal and tangents, Model::ground_frame), mu =
+/// mu_T. With FrictionPoint::ContactPoint the tangential directions take the velocity of the
+/// touching point S - L_SC e_z^I instead of the sphere centre. With Model::anisotropic the tangents
+/// are along and across the link's axis projected on the ground, mu is the larger of mu_along,
+/// mu_across and friction_scale the ellipse's axes.
 ContactPoint ground_contact(const Model& model, FrictionPoint fp, const LinkPose& P, int link,
                             bool front);
 

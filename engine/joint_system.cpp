@@ -1,7 +1,7 @@
 #include "engine/joint_system.hpp"
 
-#include <cassert>
 #include <algorithm>
+#include <cassert>
 
 #include "engine/dense_lu.hpp"
 #include "engine/dynamics.hpp"
@@ -68,8 +68,8 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
 
 void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const {
   for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) = front(i).tr_times(v.data() + 6 * i) +
-                          rear(i).tr_times(v.data() + 6 * (i + 1));
+    b.segment<4>(4 * i) =
+        front(i).tr_times(v.data() + 6 * i) + rear(i).tr_times(v.data() + 6 * (i + 1));
 }
 
 void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const {
@@ -88,7 +88,8 @@ void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
 
 void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
   auto block = [&](int i) { return b.segment<4>(4 * i); };
-  thomas.solve(nj, [&](int i) -> Eigen::Vector4d { return block(i); }, block);
+  thomas.solve(
+      nj, [&](int i) -> Eigen::Vector4d { return block(i); }, block);
 }
 
 void JointSystem::remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& rhs,

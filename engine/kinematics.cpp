@@ -1,7 +1,7 @@
 #include "engine/kinematics.hpp"
 
-#include <cassert>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <vector>
 

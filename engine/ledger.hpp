@@ -37,31 +37,31 @@ const char* contact_mode_name(ContactMode m);  // "open", "stick", "slip"
 
 /// One active contact of a step.
 struct ContactImpulse {
-  ContactKey id = 0;          // contact_key (engine/stepper.hpp): same contact, same key
-  int link = 0;               // 0-based
-  int target = kGroundFront;  // as in ContactPoint
-  Vec3 point = Vec3::Zero();  // contact point at q_M, in I [m]
-  Vec3 normal = Vec3::UnitZ();  // unit normal at q_M, in I, towards the link
-  double Lambda_N = 0.0;      // normal impulse [N s]
+  ContactKey id = 0;             // contact_key (engine/stepper.hpp): same contact, same key
+  int link = 0;                  // 0-based
+  int target = kGroundFront;     // as in ContactPoint
+  Vec3 point = Vec3::Zero();     // contact point at q_M, in I [m]
+  Vec3 normal = Vec3::UnitZ();   // unit normal at q_M, in I, towards the link
+  double Lambda_N = 0.0;         // normal impulse [N s]
   Vec3 Lambda_T = Vec3::Zero();  // friction impulse t1 Lambda_T1 + t2 Lambda_T2, in I [N s]
-  double gap = 0.0;           // g(q_M) [m]
+  double gap = 0.0;              // g(q_M) [m]
   ContactMode mode = ContactMode::Open;
 };
 
 struct StepLedger {
   explicit StepLedger(const Model& model);
-  double t_A = 0.0, t_E = 0.0;   // the step [s]
-  double actuator_work = 0.0;    // [J], as above
-  double actuator_energy = 0.0;  // [J]
-  double friction_loss = 0.0;    // [J]
-  double impact_loss = 0.0;      // [J]
+  double t_A = 0.0, t_E = 0.0;           // the step [s]
+  double actuator_work = 0.0;            // [J], as above
+  double actuator_energy = 0.0;          // [J]
+  double friction_loss = 0.0;            // [J]
+  double impact_loss = 0.0;              // [J]
   std::vector<ContactImpulse> contacts;  // the active contacts of the step
 };
 
 /// Fills `out` from the workspace of the step just taken (from t_A, length dt). Allocates
 /// nothing unless the step had more active contacts than any before (like the Workspace).
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A,
-                 double dt, StepLedger& out);
+void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
+                 StepLedger& out);
 
 /// The part of a step [t_A, t_E] that falls into sample intervals: a sample at t_s takes the
 /// fraction of the step between the last sample (or t_A) and t_s, and the rest goes to the next

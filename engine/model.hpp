@@ -30,11 +30,11 @@ struct GaitParams {
   double omega_h = 60.0 * 3.14159265358979323846 / 180.0;  // angular frequency omega_h [rad/s]
   double delta_h = 50.0 * 3.14159265358979323846 / 180.0;  // phase offset delta_h [rad]
   double psi_h = 0.0;                                      // direction offset psi_h [rad]
-  double A_v = 0.0;      // vertical amplitude A_v [rad]
+  double A_v = 0.0;                                        // vertical amplitude A_v [rad]
   double omega_v = 60.0 * 3.14159265358979323846 / 180.0;  // vertical frequency omega_v [rad/s]
   double delta_v = 50.0 * 3.14159265358979323846 / 180.0;  // vertical phase offset delta_v [rad]
-  double psi_v = 0.0;    // vertical direction offset psi_v [rad]
-  double phi_v = 0.0;    // phase of the vertical wave relative to the horizontal one [rad]
+  double psi_v = 0.0;                                      // vertical direction offset psi_v [rad]
+  double phi_v = 0.0;      // phase of the vertical wave relative to the horizontal one [rad]
   double ramp_time = 0.0;  // amplitudes ramp linearly from 0 over this time; 0 = off [s]
   // Reference: rows of (t, alpha_h_1..alpha_h_{n-1}, alpha_v_1..alpha_v_{n-1}) [s, rad], t
   // strictly increasing; linear interpolation in t, the first row held before it, the last after.
@@ -57,7 +57,7 @@ struct LinkBody {
 /// `bodies` holds one LinkBody per link (beyond the paper). Every user of a link's
 /// parameters reads them through body(i).
 struct Model {
-  int n = 11;                // number of links n [-]
+  int n = 11;  // number of links n [-]
   // The uniform link: every link's body while `bodies` is empty, unused otherwise (the
   // paper's section VII values). Set it here; read any link's parameters through body(i).
   LinkBody link;
@@ -66,16 +66,14 @@ struct Model {
 
   bool uniform() const { return bodies.empty(); }
   /// The body of link i (0-based).
-  LinkBody body(int i) const {
-    return bodies.empty() ? link : bodies[static_cast<std::size_t>(i)];
-  }
+  LinkBody body(int i) const { return bodies.empty() ? link : bodies[static_cast<std::size_t>(i)]; }
   /// The largest capsule radius max_i L_SC,i [m].
   double max_radius() const;
   /// sum_i m_i [kg].
   double total_mass() const;
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // acceleration of gravity [m/s^2]
-  bool has_ground = true;    // ground plane present: z = 0, or the inclined plane below
-  double mu_T = 0.05;        // ground Coulomb friction coefficient mu_T [-]
+  bool has_ground = true;  // ground plane present: z = 0, or the inclined plane below
+  double mu_T = 0.05;      // ground Coulomb friction coefficient mu_T [-]
   // Inclined ground (beyond the paper): the plane through the origin with unit normal
   // ground_frame.col(2), tangents ground_frame.col(0), col(1) (the friction directions). It is
   // the identity (the paper's z = 0 plane, tangents e_x, e_y) unless ground_slope != 0; see
@@ -88,9 +86,9 @@ struct Model {
   // link's axis projected on the ground and mu_across lambda_N across it, with maximum
   // dissipation; mu_T is then unused.
   bool anisotropic = false;
-  double mu_along = 0.05;    // [-]
-  double mu_across = 0.05;   // [-]
-  std::vector<Obstacle> obstacles;  // nu obstacles, index j = 0..nu-1 (1-based in outputs)
+  double mu_along = 0.05;             // [-]
+  double mu_across = 0.05;            // [-]
+  std::vector<Obstacle> obstacles;    // nu obstacles, index j = 0..nu-1 (1-based in outputs)
   std::vector<TerrainPiece> terrain;  // static ground pieces, k = 0.. (terrain_K in outputs)
   ControlParams control;
   GaitParams gait;

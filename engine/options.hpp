@@ -10,14 +10,14 @@ enum class FrictionPoint {
 };
 
 struct Options {
-  double dt = 1e-3;            // time step Delta t [s]
-  double duration = 20.0;      // simulated time t_stop - t_start [s]
-  double sample_rate = 100.0;  // output samples per second [Hz]
-  double r_N = 2.0;            // prox parameter, ground normal law (60) [kg, > 0]
-  double r_H = 2.0;            // prox parameter, obstacle normal law (60) [kg]
-  double r_T = 0.5;            // prox parameter, friction law (60) [kg]
-  double tolerance = 1e-10;    // max-norm residual of the prox equations (60) [N s]
-  int max_iterations = 100;    // Newton iterations before the fallback takes over [-]
+  double dt = 1e-3;                    // time step Delta t [s]
+  double duration = 20.0;              // simulated time t_stop - t_start [s]
+  double sample_rate = 100.0;          // output samples per second [Hz]
+  double r_N = 2.0;                    // prox parameter, ground normal law (60) [kg, > 0]
+  double r_H = 2.0;                    // prox parameter, obstacle normal law (60) [kg]
+  double r_T = 0.5;                    // prox parameter, friction law (60) [kg]
+  double tolerance = 1e-10;            // max-norm residual of the prox equations (60) [N s]
+  int max_iterations = 100;            // Newton iterations before the fallback takes over [-]
   int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
   // Chord steps: once a full Newton step converged quadratically and no contact changed mode,
   // the next step solves with the same factored Newton matrix (about a third of the cost); it
@@ -33,8 +33,8 @@ struct Options {
   // by the next midpoint q_M + dt u_E but not beyond, and a penetration (from the curvature of
   // the surfaces over a step) is removed within a step instead of persisting. Impacts end
   // touching instead of up to v dt deep (the paper's activation misses a gap just above 0 at
-  // q_M; q_E and the next midpoint then travel v dt/2 each before the impact law acts). Off: the paper's activation g(q_M) <= activation_tol
-  // with the law on gamma_N.
+  // q_M; q_E and the next midpoint then travel v dt/2 each before the impact law acts). Off: the
+  // paper's activation g(q_M) <= activation_tol with the law on gamma_N.
   bool predictive_contacts = true;
   // The largest separating speed the removal of an existing penetration may add in a step
   // (predictive contacts): the normal law acts on gamma_N + max(g / dt, -max_correction_speed),
@@ -65,11 +65,12 @@ struct Options {
   // Evaluate the gyroscopic term -omega~ Theta omega at a predicted midpoint rate (second order)
   // rather than at omega_A (first order: a free spinning link's energy drifts ~3e-3 in 1 s).
   bool gyroscopic_predictor = false;
-  bool joint_projection = true;  // project q_E back onto g_J = 0 after each step
+  bool joint_projection = true;         // project q_E back onto g_J = 0 after each step
   int joint_projection_iterations = 3;  // Gauss-Newton iterations of that projection [-]
   FrictionPoint friction_point = FrictionPoint::SphereCentre;
   double stick_velocity = 1e-6;  // |gamma_T| below this counts as stick (events only) [m/s]
-  double impact_velocity = 1e-2; // closing with gamma_N below -this counts as impact (events) [m/s]
+  double impact_velocity =
+      1e-2;  // closing with gamma_N below -this counts as impact (events) [m/s]
   // A run stops (and says why) when any of these is exceeded:
   int stop_unconverged_steps = 200;  // unconverged solver steps in a row [-]
   double stop_joint_gap = 1e-2;      // max |g_J| at a step end [m]

@@ -7,11 +7,16 @@ namespace snake {
 
 const char* event_kind_name(EventKind k) {
   switch (k) {
-    case EventKind::ContactClose: return "contact_close";
-    case EventKind::ContactOpen: return "contact_open";
-    case EventKind::Stick: return "stick";
-    case EventKind::Slip: return "slip";
-    case EventKind::Impact: return "impact";
+    case EventKind::ContactClose:
+      return "contact_close";
+    case EventKind::ContactOpen:
+      return "contact_open";
+    case EventKind::Stick:
+      return "stick";
+    case EventKind::Slip:
+      return "slip";
+    case EventKind::Impact:
+      return "impact";
   }
   return "unknown";
 }
@@ -41,13 +46,20 @@ std::string target_name(int target) {
 
 const char* stop_reason_name(StopReason r) {
   switch (r) {
-    case StopReason::Completed: return "completed";
-    case StopReason::NonFinite: return "non_finite_state";
-    case StopReason::Unconverged: return "solver_unconverged";
-    case StopReason::JointGap: return "joint_gap_exceeded";
-    case StopReason::Penetration: return "penetration_exceeded";
-    case StopReason::Interrupted: return "interrupted";
-    case StopReason::WriteFailed: return "write_failed";
+    case StopReason::Completed:
+      return "completed";
+    case StopReason::NonFinite:
+      return "non_finite_state";
+    case StopReason::Unconverged:
+      return "solver_unconverged";
+    case StopReason::JointGap:
+      return "joint_gap_exceeded";
+    case StopReason::Penetration:
+      return "penetration_exceeded";
+    case StopReason::Interrupted:
+      return "interrupted";
+    case StopReason::WriteFailed:
+      return "write_failed";
   }
   return "unknown";
 }

@@ -15,16 +15,16 @@ namespace snake {
 
 /// What one Moreau step did (section VI), for diagnostics.
 struct StepReport {
-  double t = 0.0;           // time at the end of the step t_E [s]
-  bool converged = true;    // residual of (60) below Options::tolerance
+  double t = 0.0;              // time at the end of the step t_E [s]
+  bool converged = true;       // residual of (60) below Options::tolerance
   bool used_fallback = false;  // Newton stalled; projected Gauss-Seidel finished the job
-  int iterations = 0;       // Newton iterations (+ fallback sweeps)
-  int chord_steps = 0;      // of them, chord steps (engine/solver.hpp)
-  double residual = 0.0;    // max-norm residual of (60) at the returned impulses [N s]
-  int active_ground = 0;    // ground contacts in the active set I
-  int active_obstacle = 0;  // obstacle contacts in the active set H
-  double min_gap = 0.0;     // smallest gap of any contact at the step end (q_E) [m]
-  double joint_gap = 0.0;   // largest |g_J| (translational, norm) at the step end [m]
+  int iterations = 0;          // Newton iterations (+ fallback sweeps)
+  int chord_steps = 0;         // of them, chord steps (engine/solver.hpp)
+  double residual = 0.0;       // max-norm residual of (60) at the returned impulses [N s]
+  int active_ground = 0;       // ground contacts in the active set I
+  int active_obstacle = 0;     // obstacle contacts in the active set H
+  double min_gap = 0.0;        // smallest gap of any contact at the step end (q_E) [m]
+  double joint_gap = 0.0;      // largest |g_J| (translational, norm) at the step end [m]
   // The n - 1 joint commands of the step's controller, asked at its midpoint (kind says
   // whether references [rad] or torques [N m]), and the joint torques (tau_h, tau_v) applied
   // [N m]; they point into the stepper's workspace and stay valid until its next step.
@@ -43,33 +43,39 @@ inline constexpr int kTargetNameChars = 24;
 char* write_target_name(char* out, int target);
 
 struct Event {
-  double t = 0.0;     // time of the step in which it was detected (t_E) [s]
+  double t = 0.0;  // time of the step in which it was detected (t_E) [s]
   EventKind kind = EventKind::ContactClose;
-  int link = 0;       // 0-based; written 1-based
+  int link = 0;  // 0-based; written 1-based
   int target = kGroundFront;
 };
 
 /// Why a run ended. WriteFailed is never set by the engine: the caller sets it when an output
 /// could not be written (it raised the stop flag the run loop polls).
 enum class StopReason {
-  Completed, NonFinite, Unconverged, JointGap, Penetration, Interrupted, WriteFailed
+  Completed,
+  NonFinite,
+  Unconverged,
+  JointGap,
+  Penetration,
+  Interrupted,
+  WriteFailed
 };
 const char* stop_reason_name(StopReason r);  // "completed", "non_finite_state", ...
 
 struct RunResult {
   StopReason reason = StopReason::Completed;
-  std::string message;       // human readable reason when not completed
+  std::string message;  // human readable reason when not completed
   long steps = 0;
-  double t_end = 0.0;        // [s]
-  double wall_seconds = 0.0;  // the run loop, observers included [s]
-  double step_seconds = 0.0;  // the physics alone: the sum of the step() calls [s]
+  double t_end = 0.0;            // [s]
+  double wall_seconds = 0.0;     // the run loop, observers included [s]
+  double step_seconds = 0.0;     // the physics alone: the sum of the step() calls [s]
   double max_penetration = 0.0;  // largest -g over all step ends (0 if none) [m]
   double max_joint_gap = 0.0;    // largest |g_J| over all step ends [m]
   double max_residual = 0.0;     // largest residual of (60) over all steps [N s]
   double max_residual_t = 0.0;   // end time of the step with that residual [s]
   double mean_iterations = 0.0;
   int max_iterations = 0;
-  long unconverged_steps = 0;    // steps whose residual stayed above Options::tolerance
+  long unconverged_steps = 0;        // steps whose residual stayed above Options::tolerance
   long longest_unconverged_run = 0;  // most unconverged steps in a row
   long fallback_steps = 0;
   Vec3 cg_start = Vec3::Zero();

@@ -89,8 +89,8 @@ bool keep_going(const Options& opt, const StepReport& rep, double t_E, const Run
   if (tally.unconverged_run >= opt.stop_unconverged_steps) {
     res.reason = StopReason::Unconverged;
     res.message = "solver did not converge for " + std::to_string(tally.unconverged_run) +
-                  " steps in a row (residual " + std::to_string(rep.residual) + " N s at t = " +
-                  fmt_time(t_E) + ")";
+                  " steps in a row (residual " + std::to_string(rep.residual) +
+                  " N s at t = " + fmt_time(t_E) + ")";
     return false;
   }
   if (rep.joint_gap > opt.stop_joint_gap) {

@@ -44,7 +44,8 @@ bool anisotropic(const ContactRows& k) { return k.s1 != 1.0 || k.s2 != 1.0; }
 Eigen::Vector2d scaled_argument(const ContactRows& k, const Eigen::Vector2d& L_T,
                                 const Eigen::Vector2d& g_T) {
   if (!anisotropic(k)) return L_T - k.r_T * g_T;
-  return Eigen::Vector2d(L_T(0) / k.s1 - k.r_T * k.s1 * g_T(0), L_T(1) / k.s2 - k.r_T * k.s2 * g_T(1));
+  return Eigen::Vector2d(L_T(0) / k.s1 - k.r_T * k.s1 * g_T(0),
+                         L_T(1) / k.s2 - k.r_T * k.s2 * g_T(1));
 }
 
 unsigned char contact_mode(const ContactRows& k, const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -104,7 +105,8 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
     if (k.nrows == 3) {
       const Eigen::Vector2d L_T = Lambda.segment<2>(a + 1);
       if (anisotropic(k)) {
-        const Eigen::Vector2d p = prox_disk(scaled_argument(k, L_T, gamma.segment<2>(a + 1)), k.mu * L_N);
+        const Eigen::Vector2d p =
+            prox_disk(scaled_argument(k, L_T, gamma.segment<2>(a + 1)), k.mu * L_N);
         Phi.segment<2>(a + 1) = L_T - Eigen::Vector2d(k.s1 * p(0), k.s2 * p(1));  // on the ellipse
       } else {
         const Eigen::Vector2d y = L_T - k.r_T * gamma.segment<2>(a + 1);
@@ -142,7 +144,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   op.gamma(Lambda, gamma);
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
-  bool exact = true;  // gamma from op.gamma, not from the affine updates of the line search
+  bool exact = true;      // gamma from op.gamma, not from the affine updates of the line search
   bool chord_ok = false;  // a chord step may be tried next
   for (int it = 0; it <= max_iter; ++it) {
     if (r <= opt.tolerance) {
@@ -268,9 +270,8 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
 }
 
 void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
-                              const Eigen::Ref<const Eigen::VectorXd>& c,
-                              const ContactRows* blocks, int n_blocks,
-                              Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps) {
+                              const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
+                              int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps) {
   for (int s = 0; s < sweeps && !stopped(); ++s) {
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];

@@ -99,8 +99,9 @@ bool in_active(const StepOutput& out, ContactKey key) {
 
 // The previous step's impulses of a non-ground contact, or null.
 const WarmStartStore::Entry* find_warm(const WarmStartStore& ws, ContactKey key) {
-  auto it = std::lower_bound(ws.warm.begin(), ws.warm.end(), key,
-                             [](const WarmStartStore::Entry& w, ContactKey k) { return w.key < k; });
+  auto it =
+      std::lower_bound(ws.warm.begin(), ws.warm.end(), key,
+                       [](const WarmStartStore::Entry& w, ContactKey k) { return w.key < k; });
   return it != ws.warm.end() && it->key == key ? &*it : nullptr;
 }
 
@@ -144,9 +145,7 @@ struct StepInput {
   const Options& opt;
   double dt;
   ObstacleDetector* detector;  // null without obstacles and terrain
-  bool detects() const {
-    return detector && (!model.obstacles.empty() || !model.terrain.empty());
-  }
+  bool detects() const { return detector && (!model.obstacles.empty() || !model.terrain.empty()); }
 };
 
 // 1. midpoint: q_M = q_A + dt/2 F(q_A) u_A and the poses there.
@@ -168,7 +167,8 @@ void stage_smooth_forces(const StepInput& in, const State& state, Controller& co
   const double dt = in.dt;
   const double t_M = state.t + 0.5 * dt;
   out.joint_command_kind = controller.kind();
-  if (n > 1) controller.command(ControlInput{model, t_M, P_M.data(), state.u}, out.joint_command.data());
+  if (n > 1)
+    controller.command(ControlInput{model, t_M, P_M.data(), state.u}, out.joint_command.data());
   control_torques(model, P_M.data(), state.u, out.joint_command_kind, out.joint_command.data(),
                   s.tau_C, out.joint_torque.data());
   if (in.opt.gyroscopic_predictor) {
@@ -254,7 +254,8 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
         if (opt.predictive_contacts || ground_gap(model, ws.P_M[i], i, front) <= opt.activation_tol)
-          ws.ground_candidates.push_back(ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
+          ws.ground_candidates.push_back(
+              ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
       }
   for (const ContactPoint& cp : ws.ground_candidates)
     if (activates(cp)) ws.active.push_back(cp);
@@ -262,7 +263,8 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
     ws.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
     const double margin = std::max(opt.obstacle_margin, travel);
-    const double terrain_margin = std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
+    const double terrain_margin =
+        std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
     in.detector->detect(ws.P_M.data(), margin, terrain_margin, ws.candidates);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
@@ -301,10 +303,11 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Worksp
     ws.gap_offset.clear();
     if (opt.predictive_contacts)
       for (const ContactPoint& cp : ws.active)  // resting contacts (|g| <= tol) get none
-        ws.gap_offset.push_back(resting(opt, cp.g) ? 0.0
-                                    : std::max(cp.g / dt, -opt.max_correction_speed));
-    ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(), static_cast<int>(ws.active.size()),
-                      ws.u_free, opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
+        ws.gap_offset.push_back(
+            resting(opt, cp.g) ? 0.0 : std::max(cp.g / dt, -opt.max_correction_speed));
+    ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(),
+                      static_cast<int>(ws.active.size()), ws.u_free,
+                      opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
     clock.lap(Stage::Assembly);
     const SolveResult r = ws.solver.solve(ws.delassus, ws.rows.data(),
                                           static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
@@ -338,8 +341,7 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Worksp
 }
 
 // The step's impulses into the warm-start store, and the contact forces for display.
-void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm,
-                    StepScratch& s) {
+void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, StepScratch& s) {
   auto Lambda = out.Lambda.head(out.m);
   out.forces.clear();
   warm.warm_next.clear();
@@ -413,12 +415,12 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   StageClock clock(ws.stage_times);
   Controller& controller = ws.controller ? *ws.controller : ws.gait_controller;
 
-  stage_midpoint(in, state, ws, ws);                     // 1.
-  stage_smooth_forces(in, state, controller, ws, ws);    // 2.
+  stage_midpoint(in, state, ws, ws);                   // 1.
+  stage_smooth_forces(in, state, controller, ws, ws);  // 2.
   clock.lap(Stage::Smooth);
-  stage_joints(in, ws, ws);                              // 3.
+  stage_joints(in, ws, ws);  // 3.
   clock.lap(Stage::Joints);
-  stage_contacts(in, state, ws);                         // 4.
+  stage_contacts(in, state, ws);  // 4.
   clock.lap(Stage::Detection);
   const SolveResult sr = stage_contact_problem(in, clock, ws);  // 5., 6.
 
@@ -436,7 +438,7 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   report.active_obstacle = static_cast<int>(ws.active.size()) - n_ground;
 
   store_impulses(in, ws, ws, ws);
-  report.joint_gap = stage_end_point(in, state, ws);     // 7.
+  report.joint_gap = stage_end_point(in, state, ws);  // 7.
   clock.lap(Stage::EndPoint);
   report.min_gap = min_gap_at_end(in, ws, ws);
   clock.lap(Stage::Diagnostics);

@@ -1,7 +1,8 @@
 // The Moreau midpoint time-step of section VI, as named stages in this order (stepper.cpp has
 // one function per stage, engine/stage_clock.hpp times them under the same numbers):
 //   1. midpoint         q_M = q_A + dt/2 F(q_A) u_A
-//   2. smooth forces    h_M = h(q_M, u_A), tau_C(q_M, u_A, t_M), u_free = u_A + M^-1 (h_M + tau_C) dt
+//   2. smooth forces    h_M = h(q_M, u_A), tau_C(q_M, u_A, t_M), u_free = u_A + M^-1 (h_M + tau_C)
+//   dt
 //   3. joints           W_J at q_M, A = W_J^T M^-1 W_J (block tridiagonal), factored in O(n);
 //                       u_free made joint-consistent (u_free,J)
 //   4. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol
@@ -21,9 +22,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/chain_delassus.hpp"
 #include "engine/contact.hpp"
 #include "engine/controller.hpp"
-#include "engine/chain_delassus.hpp"
 #include "engine/joint_system.hpp"
 #include "engine/model.hpp"
 #include "engine/options.hpp"
@@ -37,22 +38,22 @@ namespace snake {
 /// The documented output of a step: what events, outputs, the ledger and the renderer read
 /// after step() returns (valid until the next step).
 struct StepOutput {
-  Eigen::VectorXd u_A;                   // 6n, the velocities at the step start
-  Eigen::VectorXd q_M;                   // 7n, the midpoint
-  std::vector<LinkPose> P_M;             // n poses at q_M, where the contacts below are
-  std::vector<ContactPoint> active;      // the active set I and H at q_M, ground first
-  std::vector<ContactKey> active_key;    // key of each active contact (see contact_key)
-  std::vector<ContactRows> rows;         // their rows in Lambda
-  int m = 0;                             // rows of the contact problem
-  Eigen::VectorXd Lambda, gamma;         // head(m): contact impulses [N s], velocities [m/s]
-  std::vector<ContactForce> forces;      // contact forces of the step (Lambda / dt), for display
+  Eigen::VectorXd u_A;                 // 6n, the velocities at the step start
+  Eigen::VectorXd q_M;                 // 7n, the midpoint
+  std::vector<LinkPose> P_M;           // n poses at q_M, where the contacts below are
+  std::vector<ContactPoint> active;    // the active set I and H at q_M, ground first
+  std::vector<ContactKey> active_key;  // key of each active contact (see contact_key)
+  std::vector<ContactRows> rows;       // their rows in Lambda
+  int m = 0;                           // rows of the contact problem
+  Eigen::VectorXd Lambda, gamma;       // head(m): contact impulses [N s], velocities [m/s]
+  std::vector<ContactForce> forces;    // contact forces of the step (Lambda / dt), for display
   // What the controller said at the midpoint (n-1) and the joint torques (tau_h, tau_v) it led
   // to [N m]; StepReport points into these.
   std::vector<JointCommand> joint_command;
   std::vector<JointCommand> joint_torque;
   Controller::Kind joint_command_kind = Controller::Kind::References;
-  Eigen::VectorXd u_E;                   // 6n, the velocities at the step end
-  std::vector<LinkPose> P_E;             // n poses at q_E
+  Eigen::VectorXd u_E;                     // 6n, the velocities at the step end
+  std::vector<LinkPose> P_E;               // n poses at q_E
   std::vector<ContactPoint> candidates_E;  // the candidate pairs' contacts at q_E (diagnostics)
 };
 
@@ -65,35 +66,35 @@ struct WarmStartStore {
     ContactKey key = 0;
     double Lambda[3] = {0.0, 0.0, 0.0};
   };
-  Eigen::VectorXd Lambda_prev;          // 3 per ground key
-  std::vector<long> Lambda_prev_step;   // step number that wrote each ground key (-1: never)
-  std::vector<Entry> warm, warm_next;   // the other contacts of the previous step, by key
-  long step_count = 0;                  // steps taken with this store
-  int n_ground_keys = 0;                // 2n
+  Eigen::VectorXd Lambda_prev;         // 3 per ground key
+  std::vector<long> Lambda_prev_step;  // step number that wrote each ground key (-1: never)
+  std::vector<Entry> warm, warm_next;  // the other contacts of the previous step, by key
+  long step_count = 0;                 // steps taken with this store
+  int n_ground_keys = 0;               // 2n
 };
 
 /// Pure scratch of one step, by the stage that fills it: nothing here is read after the step.
 struct StepScratch {
   // 1. midpoint
-  Eigen::VectorXd q_A;             // 7n: the step's start
+  Eigen::VectorXd q_A;  // 7n: the step's start
   // 2. smooth forces and control
-  Eigen::VectorXd h_M, tau_C;      // 6n [N, N m]
-  Eigen::VectorXd u_free;          // 6n, u_A + M^-1 (h_M + tau_C) dt (then joint-consistent)
+  Eigen::VectorXd h_M, tau_C;  // 6n [N, N m]
+  Eigen::VectorXd u_free;      // 6n, u_A + M^-1 (h_M + tau_C) dt (then joint-consistent)
   // 3. joints
-  JointSystem joints;              // W_J (40), (42) and the factor of W_J^T M^-1 W_J
-  Eigen::VectorXd joint_rhs;       // 4(n-1)
-  Eigen::VectorXd Lambda_J;        // 4(n-1)
+  JointSystem joints;         // W_J (40), (42) and the factor of W_J^T M^-1 W_J
+  Eigen::VectorXd joint_rhs;  // 4(n-1)
+  Eigen::VectorXd Lambda_J;   // 4(n-1)
   // 4. contacts
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin
-  std::vector<char> is_active;     // by ground key: in this step's active set
+  std::vector<char> is_active;                  // by ground key: in this step's active set
   // 5. contact problem
   std::vector<double> gap_offset;  // g / dt per active contact, 0 when resting (predictive only)
   ChainDelassus delassus;          // gamma = G Lambda + c on the chain
   ProxSolver solver;
   int row_capacity = 0;
   // 7. end point
-  Eigen::VectorXd delta;           // 6n, joint projection displacement
+  Eigen::VectorXd delta;  // 6n, joint projection displacement
 };
 
 /// Everything step() works on: the output, the warm start and the scratch, sized once for a

@@ -16,11 +16,11 @@ namespace snake::geometry {
 
 struct AnalyticObstacle {
   Obstacle::Shape shape = Obstacle::Shape::Cylinder;
-  VerticalCylinder cylinder;  // Shape::Cylinder
-  BoxShape box;               // Shape::Box
+  VerticalCylinder cylinder;                         // Shape::Cylinder
+  BoxShape box;                                      // Shape::Box
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  // ground-plane bounding circle centre [m]
-  double radius = 0.0;        // its radius (cylinder: L_H; box: half diagonal in xy) [m]
-  double mu = 0.0;            // friction with the links [-]
+  double radius = 0.0;  // its radius (cylinder: L_H; box: half diagonal in xy) [m]
+  double mu = 0.0;      // friction with the links [-]
 };
 
 /// Whether `o` has an analytic contact (cylinders and boxes; meshes do not).

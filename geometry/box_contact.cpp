@@ -1,7 +1,6 @@
 #include "geometry/box_contact.hpp"
 
 #include <Eigen/Geometry>  // cross(): declared in Core, defined in Geometry
-
 #include <algorithm>
 #include <cmath>
 
@@ -82,7 +81,8 @@ bool nearest_is_distinct(double t, double g, double g_rear, double g_front) {
 }
 
 void append_link_features(const ContactPoint& nearest, bool keep_nearest, const ContactPoint& rear,
-                          const ContactPoint& front, double margin, std::vector<ContactPoint>& out) {
+                          const ContactPoint& front, double margin,
+                          std::vector<ContactPoint>& out) {
   if (keep_nearest && nearest.g <= margin) out.push_back(nearest);
   if (rear.g <= margin) out.push_back(rear);
   if (front.g <= margin) out.push_back(front);

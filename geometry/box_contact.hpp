@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "geometry/contact_point.hpp"
+#include "geometry/cylinder_contact.hpp"
 #include "geometry/pose.hpp"
 #include "geometry/shapes.hpp"
-#include "geometry/cylinder_contact.hpp"
 
 namespace snake::geometry {
 

@@ -1,8 +1,7 @@
 #include "geometry/brute_force_detector.hpp"
 
-#include <cassert>
 #include <Eigen/Geometry>  // cross(): declared in Core, defined in Geometry
-
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>

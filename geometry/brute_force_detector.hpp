@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "geometry/detector.hpp"
 #include "geometry/analytic_obstacle.hpp"
+#include "geometry/detector.hpp"
 
 namespace snake::geometry {
 

@@ -1,7 +1,6 @@
 #include "geometry/cylinder_contact.hpp"
 
 #include <Eigen/Geometry>  // cross(): declared in Core, defined in Geometry
-
 #include <cmath>
 
 #include "geometry/contact_frame.hpp"
@@ -33,9 +32,9 @@ Branch classify(const LinkPose& P, const LinkShape& L, const VerticalCylinder& H
     b.feature = e.z() >= 0.0 ? CylinderFeature::SphereRear : CylinderFeature::SphereFront;
     return b;
   }
-  b.n_ij = cross / b.s;                         // (5)
-  b.d_ij = r_GH.dot(b.n_ij);                    // (6)
-  const Vec3 m = b.n_ij.cross(ez_I);            // unit, = A_xy e_z^B / s
+  b.n_ij = cross / b.s;               // (5)
+  b.d_ij = r_GH.dot(b.n_ij);          // (6)
+  const Vec3 m = b.n_ij.cross(ez_I);  // unit, = A_xy e_z^B / s
   b.a = r_GH.dot(m);
   // The foot of H on the projected axis is r_G,xy - a m = A_xy (r_G + lambda e_z^B).
   b.lambda = -b.a / b.s;
@@ -64,8 +63,8 @@ ContactPoint cylinder_contact(const LinkPose& P, const LinkShape& L, const Verti
   c.link = link_index;
   c.target = target;
   c.mu = mu;
-  Vec3 normal;      // unit, horizontal, obstacle -> link
-  Vec3 p_axis;      // nearest point on the link's axis segment [m]
+  Vec3 normal;  // unit, horizontal, obstacle -> link
+  Vec3 p_axis;  // nearest point on the link's axis segment [m]
   if (b.feature == CylinderFeature::Cylinder) {
     // 1) Cylinder-cylinder contact.
     const double sign_d = b.d_ij >= 0.0 ? 1.0 : -1.0;  // sign(d_ij), sign(0) := +1

@@ -1,26 +1,26 @@
 // The only translation unit that includes FCL.
 #include "geometry/fcl_detector.hpp"
 
-#include <cassert>
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/math/bv/AABB.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
+#include <fcl/math/bv/AABB.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 
+#include "geometry/analytic_obstacle.hpp"
 #include "geometry/box_contact.hpp"
 #include "geometry/contact_frame.hpp"
 #include "geometry/convex_min.hpp"
-#include "geometry/analytic_obstacle.hpp"
 #include "geometry/cylinder_contact.hpp"
 #include "geometry/terrain_contact.hpp"
 
@@ -66,9 +66,9 @@ struct FclDetector::Impl {
   // inflated AABB descends to find the triangles near it.
   struct TerrainEntry {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
-    std::vector<Vec3> vertices;                // copies: the ContactWorld's views may not last
+    std::vector<Vec3> vertices;  // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
-    std::vector<std::uint8_t> flat;            // flat_edges of the triangles
+    std::vector<std::uint8_t> flat;  // flat_edges of the triangles
     TriangleSurface surface;
     double mu = 0.0;
   };
@@ -78,9 +78,9 @@ struct FclDetector::Impl {
   std::vector<TerrainEntry> terrain;
   std::vector<std::unique_ptr<Object>> terrain_objects;
   fcl::DynamicAABBTreeCollisionManagerd terrain_manager;  // 3D AABBs, static, built once
-  std::vector<int> terrain_candidates;  // piece indices of the current link
-  std::vector<int> triangles;           // triangle indices of the current link and piece
-  std::vector<int> stack;               // BVH descent
+  std::vector<int> terrain_candidates;                    // piece indices of the current link
+  std::vector<int> triangles;  // triangle indices of the current link and piece
+  std::vector<int> stack;      // BVH descent
   TerrainScratch scratch;
   int last_triangles = 0;
   bool has_ground = false;  // ContactWorld::has_ground: the plane's rows are not repeated
@@ -89,8 +89,8 @@ struct FclDetector::Impl {
   std::vector<std::unique_ptr<Object>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::vector<std::shared_ptr<fcl::Capsuled>> capsules;  // one per link
-  std::unique_ptr<Object> query;  // the link being tested
-  std::vector<int> candidates;    // obstacle indices of the current link
+  std::unique_ptr<Object> query;                         // the link being tested
+  std::vector<int> candidates;                           // obstacle indices of the current link
   int last_candidates = 0;
   long fallbacks = 0;
 
@@ -114,8 +114,7 @@ struct FclDetector::Impl {
                       double margin, std::vector<ContactPoint>& out);
   void terrain_link(const LinkPose& P, int i, double margin, const int* pieces, int n_pieces,
                     std::vector<ContactPoint>& out);
-  void mesh_contact(const LinkPose& P, int i, int j, double margin,
-                    std::vector<ContactPoint>& out);
+  void mesh_contact(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
   // The narrow phase of link i against obstacle j.
   void narrow(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
   static double mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad);
@@ -183,8 +182,10 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
         e.geometry = std::make_shared<fcl::Boxd>(2.0 * box.half);
         e.tf.linear() = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
         e.tf.translation() = box.center;
-        const double ex = std::abs(box.cos_yaw) * box.half.x() + std::abs(box.sin_yaw) * box.half.y();
-        const double ey = std::abs(box.sin_yaw) * box.half.x() + std::abs(box.cos_yaw) * box.half.y();
+        const double ex =
+            std::abs(box.cos_yaw) * box.half.x() + std::abs(box.sin_yaw) * box.half.y();
+        const double ey =
+            std::abs(box.sin_yaw) * box.half.x() + std::abs(box.cos_yaw) * box.half.y();
         lo = box.center - Vec3(ex, ey, box.half.z());
         hi = box.center + Vec3(ex, ey, box.half.z());
         break;
@@ -204,8 +205,8 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
                                           " has a triangle index out of range");
           faces->insert(faces->end(), {3, t(0), t(1), t(2)});
         }
-        e.geometry = std::make_shared<fcl::Convexd>(
-            verts, static_cast<int>(o.mesh_triangles.size()), faces);
+        e.geometry =
+            std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.mesh_triangles.size()), faces);
         e.tf.linear() = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
         e.tf.translation() = Vec3(o.center.x(), o.center.y(), 0.0);
         for (const Eigen::Vector3i& t : o.mesh_triangles) {
@@ -422,7 +423,7 @@ void FclDetector::detect(const LinkPose* poses, double margin, double terrain_ma
     const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
     m.query->setTransform(P.R, P.r_G);
     Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
-    lo.z() = hi.z() = 0.0;  // 2D broad phase
+    lo.z() = hi.z() = 0.0;              // 2D broad phase
     if (!finite_box(lo, hi)) continue;  // a non-finite pose: nothing to ask FCL (see above)
     m.query->set_aabb(lo, hi);
     m.candidates.clear();

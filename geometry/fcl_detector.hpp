@@ -43,11 +43,12 @@ namespace snake::geometry {
 ///    (a lower bound of the penetration depth), continuous through g = 0.
 ///    fallback_count() counts these.
 ///    As for boxes the two end spheres are contacts too (features 1, 2), with the exact
-///    sphere-to-convex gap sd(S_R) - L_SC, sd(S_F) - L_SC and normal grad sd (append_link_features).
+///    sphere-to-convex gap sd(S_R) - L_SC, sd(S_F) - L_SC and normal grad sd
+///    (append_link_features).
 ///
-/// Terrain (ContactWorld::terrain): each piece is an fcl::BVHModel<AABB> of its triangles in a second
-/// DynamicAABBTreeCollisionManager (3D AABBs), built once. Each call, every link queries it with
-/// the same inflated capsule AABB, then descends each candidate piece's BVH to the triangles
+/// Terrain (ContactWorld::terrain): each piece is an fcl::BVHModel<AABB> of its triangles in a
+/// second DynamicAABBTreeCollisionManager (3D AABBs), built once. Each call, every link queries it
+/// with the same inflated capsule AABB, then descends each candidate piece's BVH to the triangles
 /// whose AABB meets it; terrain_contacts (geometry/terrain_contact.hpp) gives the analytic
 /// contacts of the end spheres and the cylinder side (targets terrain_target(k)). A link's
 /// terrain contacts follow its obstacle contacts. Far pieces and triangles cost one tree

@@ -33,19 +33,19 @@ struct Obstacle {
 struct TerrainPiece {
   enum class Type { Mesh, Heightfield, Box };
   Type type = Type::Box;
-  std::string file;                                   // mesh / heightfield file (absolute path)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero(); // mesh: translation [m]
-  double yaw = 0.0;                                   // mesh / box: rotation about e_z^I [rad]
-  double scale = 1.0;                                 // mesh: scale factor [-]
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();   // heightfield: (x, y) of sample (0, 0) [m]
-  double cell = 0.02;                                 // heightfield: sample spacing [m]
-  int rows = 0, cols = 0;                             // heightfield: samples
-  std::vector<double> heights;                        // heightfield: row-major, rows x cols [m]
-  Eigen::Vector2d center = Eigen::Vector2d::Zero();   // box: centre in the ground plane [m]
-  Eigen::Vector3d size = Eigen::Vector3d::Ones();     // box: full extents, standing on z = 0 [m]
-  double friction = 0.05;                             // mu between link and piece [-]
-  std::vector<Eigen::Vector3d> vertices;              // in I [m]
-  std::vector<Eigen::Vector3i> triangles;             // counter-clockwise seen from outside
+  std::string file;                                    // mesh / heightfield file (absolute path)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // mesh: translation [m]
+  double yaw = 0.0;                                    // mesh / box: rotation about e_z^I [rad]
+  double scale = 1.0;                                  // mesh: scale factor [-]
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();    // heightfield: (x, y) of sample (0, 0) [m]
+  double cell = 0.02;                                  // heightfield: sample spacing [m]
+  int rows = 0, cols = 0;                              // heightfield: samples
+  std::vector<double> heights;                         // heightfield: row-major, rows x cols [m]
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();    // box: centre in the ground plane [m]
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();      // box: full extents, standing on z = 0 [m]
+  double friction = 0.05;                              // mu between link and piece [-]
+  std::vector<Eigen::Vector3d> vertices;               // in I [m]
+  std::vector<Eigen::Vector3i> triangles;              // counter-clockwise seen from outside
 };
 
 }  // namespace snake

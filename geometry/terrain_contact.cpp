@@ -112,7 +112,7 @@ void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, con
 namespace {
 
 struct Feature {
-  double d = INFINITY;  // distance of the axis point to the triangle [m]
+  double d = INFINITY;                      // distance of the axis point to the triangle [m]
   Vec3 x = Vec3::Zero(), q = Vec3::Zero();  // axis point, triangle point
 };
 
@@ -179,8 +179,8 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
     // Bounding sphere of the triangle against the axis: a triangle all of whose points are
     // farther than L_SC + margin gives no contact (the same result, much cheaper).
     const Vec3 centre = (a + b + cc) / 3.0;
-    const double rho = std::sqrt(std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(),
-                                           (cc - centre).squaredNorm()}));
+    const double rho = std::sqrt(std::max(
+        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (cc - centre).squaredNorm()}));
     const double s_c = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
     if ((A + s_c * D - centre).norm() - rho > link.L_SC + margin) continue;
     Feature f[3];
@@ -229,8 +229,8 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       // row as another contact only next to it: two apart (a link across two vertices of a bump,
       // a seesaw) differ in the moment, and merging them would let the link turn about the kept
       // one into the other.
-      merged = (o.feature == c.feature && c.feature != 0) ||
-               (o.point - c.point).norm() < merge_distance;
+      merged =
+          (o.feature == c.feature && c.feature != 0) || (o.point - c.point).norm() < merge_distance;
     }
     if (!merged) kept.push_back(c);
   }

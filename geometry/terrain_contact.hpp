@@ -42,8 +42,8 @@
 #include <vector>
 
 #include "geometry/contact_point.hpp"
-#include "geometry/pose.hpp"
 #include "geometry/cylinder_contact.hpp"
+#include "geometry/pose.hpp"
 
 namespace snake::geometry {
 
@@ -100,8 +100,9 @@ struct TerrainScratch {
 /// inclined plane's normal) an end sphere's terrain contact is left out when the ground's own
 /// contact of that sphere is the same row: normal within kTerrainNormalAngle of the plane's
 /// and a gap not below the ground gap (terrain lying on the ground, e.g. a heightfield's
-/// zero heights, would otherwise duplicate the ground's rows and make the problem singular); appended to `out` in
-/// the order feature 1, 2, 0 (spheres first), each by increasing gap. ContactPoint::element is the triangle.
+/// zero heights, would otherwise duplicate the ground's rows and make the problem singular);
+/// appended to `out` in the order feature 1, 2, 0 (spheres first), each by increasing gap.
+/// ContactPoint::element is the triangle.
 void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
                       const int* tri_ids, int n_ids, int link_index, int target, double mu,
                       double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,

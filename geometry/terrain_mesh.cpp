@@ -1,8 +1,8 @@
 #include "geometry/terrain_mesh.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
 
 namespace snake::geometry {
 
@@ -54,11 +54,13 @@ void place_mesh(TerrainPiece& p) {
 double heightfield_height(const TerrainPiece& p, double x, double y) {
   const double u = (x - p.origin.x()) / p.cell, v = (y - p.origin.y()) / p.cell;
   if (!(u >= 0.0 && v >= 0.0 && u <= p.cols - 1 && v <= p.rows - 1)) return NAN;
-  const int c = std::min(static_cast<int>(u), p.cols - 2), r = std::min(static_cast<int>(v), p.rows - 2);
+  const int c = std::min(static_cast<int>(u), p.cols - 2),
+            r = std::min(static_cast<int>(v), p.rows - 2);
   const double fu = u - c, fv = v - r;
   auto H = [&](int cc, int rr) { return p.heights[static_cast<std::size_t>(rr) * p.cols + cc]; };
   // Lower triangle (v00, v10, v11) where fu >= fv, upper (v00, v11, v01) otherwise.
-  if (fu >= fv) return H(c, r) + fu * (H(c + 1, r) - H(c, r)) + fv * (H(c + 1, r + 1) - H(c + 1, r));
+  if (fu >= fv)
+    return H(c, r) + fu * (H(c + 1, r) - H(c, r)) + fv * (H(c + 1, r + 1) - H(c + 1, r));
   return H(c, r) + fv * (H(c, r + 1) - H(c, r)) + fu * (H(c + 1, r + 1) - H(c, r + 1));
 }
 

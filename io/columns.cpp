@@ -53,9 +53,8 @@ json columns_json(const Model& model, const OutputSelection& outputs, bool veloc
     json c = json::array();
     col(c, "t", "s", "time of the sample");
     for (int jn = 1; jn < n; ++jn) {
-      const std::string k = std::to_string(jn),
-                        l = " of joint " + k + " (between links " + k + " and " +
-                            std::to_string(jn + 1) + ")";
+      const std::string k = std::to_string(jn), l = " of joint " + k + " (between links " + k +
+                                                    " and " + std::to_string(jn + 1) + ")";
       col(c, "alpha_h_" + k, "rad", "measured horizontal cardan angle" + l + " (eq. 53)");
       col(c, "alpha_v_" + k, "rad", "measured vertical cardan angle" + l + " (eq. 53)");
       col(c, "alpha_h_ref_" + k, "rad", "the gait's horizontal reference" + l + " at t (eq. 63)");
@@ -71,12 +70,16 @@ json columns_json(const Model& model, const OutputSelection& outputs, bool veloc
     col(c, "link", "", "link, 1-based (1 = tail)");
     col(c, "target", "", "ground_front, ground_rear or obstacle_J (1-based)");
     for (const char* a : {"x", "y", "z"})
-      col(c, a, "m", std::string(a) + " of the contact point in I (the contact's last step in the interval)");
+      col(c, a, "m",
+          std::string(a) + " of the contact point in I (the contact's last step in the interval)");
     for (const char* a : {"nx", "ny", "nz"})
-      col(c, a, "1", std::string("component of the unit normal (towards the link) of the summed normal impulse"));
+      col(c, a, "1",
+          std::string(
+              "component of the unit normal (towards the link) of the summed normal impulse"));
     col(c, "fn", "N", "normal impulse summed over the interval, divided by its length");
     for (const char* a : {"ft_x", "ft_y", "ft_z"})
-      col(c, a, "N", std::string("friction impulse summed over the interval, divided by its length, in I"));
+      col(c, a, "N",
+          std::string("friction impulse summed over the interval, divided by its length, in I"));
     col(c, "gap", "m", "gap g(q_M) of the contact's last step in the interval");
     col(c, "mode", "", "stick, slip or open (no normal impulse) in the contact's last step");
     j["contacts.csv"] = c;
@@ -87,11 +90,13 @@ json columns_json(const Model& model, const OutputSelection& outputs, bool veloc
     col(c, "kinetic", "J", "kinetic energy 1/2 u^T M u");
     col(c, "potential", "J", "potential energy of gravity -sum_i m_i g . r_Gi");
     col(c, "actuator_work", "J", "net work of the joint torques from t = 0: sum dt u_mid^T tau_C");
-    col(c, "actuator_energy", "J", "sum dt sum_j |tau_j rate_j| from t = 0 (both axes of every joint)");
+    col(c, "actuator_energy", "J",
+        "sum dt sum_j |tau_j rate_j| from t = 0 (both axes of every joint)");
     col(c, "friction_loss", "J", "-sum Lambda_T . gamma_T,mid from t = 0 (contact friction)");
     col(c, "impact_loss", "J", "-sum Lambda_N gamma_N,mid from t = 0 (normal impulses)");
     col(c, "balance_error", "J",
-        "kinetic + potential - (kinetic + potential at t = 0) - actuator_work + friction_loss + impact_loss");
+        "kinetic + potential - (kinetic + potential at t = 0) - actuator_work + friction_loss + "
+        "impact_loss");
     j["energy.csv"] = c;
   }
   return j;

@@ -93,13 +93,13 @@ bool load_gait_table(const std::string& path, const std::string& name, int n_joi
       continue;
     }
     if (f.size() < width)
-      return fail(line_no, end_column,
-                  "too few columns: " + std::to_string(f.size()) + ", expected " +
-                      std::to_string(width));
+      return fail(
+          line_no, end_column,
+          "too few columns: " + std::to_string(f.size()) + ", expected " + std::to_string(width));
     if (f.size() > width)
-      return fail(line_no, f[width].column,
-                  "too many columns: " + std::to_string(f.size()) + ", expected " +
-                      std::to_string(width));
+      return fail(
+          line_no, f[width].column,
+          "too many columns: " + std::to_string(f.size()) + ", expected " + std::to_string(width));
     for (std::size_t k = 0; k < width; ++k) {
       double x = 0.0;
       if (!parse_number(f[k].text, x))

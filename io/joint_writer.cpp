@@ -13,8 +13,8 @@ void JointWriter::on_start(const Model& model, const Options&, const State&) {
   std::string h = "t";
   for (int j = 1; j < model.n; ++j) {
     const std::string k = std::to_string(j);
-    h += ",alpha_h_" + k + ",alpha_v_" + k + ",alpha_h_ref_" + k + ",alpha_v_ref_" + k +
-         ",tau_h_" + k + ",tau_v_" + k;
+    h += ",alpha_h_" + k + ",alpha_v_" + k + ",alpha_h_ref_" + k + ",alpha_v_ref_" + k + ",tau_h_" +
+         k + ",tau_v_" + k;
   }
   h += "\n";
   file_.write(h);
@@ -33,8 +33,9 @@ void JointWriter::on_sample(const Model& model, const State& s, const std::vecto
     const JointAngles a = joint_angles(P_i.R, P_n.R);
     const JointTorques tq = pd_torques(model, P_i, P_n, s.u.segment<3>(6 * i + 3),
                                        s.u.segment<3>(6 * (i + 1) + 3), i, s.t);
-    const double v[6] = {a.alpha_h, a.alpha_v, alpha_h_ref(model.gait, i, s.t),
-                         alpha_v_ref(model.gait, i, s.t), tq.tau_h, tq.tau_v};
+    const double v[6] = {
+        a.alpha_h, a.alpha_v, alpha_h_ref(model.gait, i, s.t), alpha_v_ref(model.gait, i, s.t),
+        tq.tau_h,  tq.tau_v};
     for (double x : v) line_.field(x);
   }
   line_.put('\n');

@@ -104,8 +104,9 @@ void EnergyWriter::on_start(const Model& model, const Options&, const State& s) 
   std::fill(pending_, pending_ + 4, 0.0);
   line_.reserve(8, 1);
   if (file_.open(path_, error_))
-    file_.write("t,kinetic,potential,actuator_work,actuator_energy,friction_loss,impact_loss,"
-                "balance_error\n");
+    file_.write(
+        "t,kinetic,potential,actuator_work,actuator_energy,friction_loss,impact_loss,"
+        "balance_error\n");
 }
 
 void EnergyWriter::add(double fraction) {

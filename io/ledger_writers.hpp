@@ -4,7 +4,6 @@
 #pragma once
 
 #include <atomic>
-
 #include <string>
 #include <vector>
 
@@ -19,13 +18,13 @@ namespace snake::io {
 /// and friction impulse P_T summed over an interval of length T [s], and its last step in the
 /// interval (`last`: link, target, point, gap, mode). Shared with sim/simulation.hpp.
 struct ContactRow {
-  int link = 0;                  // 0-based (written 1-based)
-  int target = kGroundFront;     // written as target_name(target)
-  Vec3 point = Vec3::Zero();     // x, y, z: the last step's contact point at q_M, in I [m]
-  Vec3 normal = Vec3::UnitZ();   // nx, ny, nz: P_N / |P_N|, the last step's normal if P_N = 0
-  double fn = 0.0;               // |P_N| / T [N]
-  Vec3 ft = Vec3::Zero();        // ft_x, ft_y, ft_z: P_T / T, in I [N]
-  double gap = 0.0;              // the last step's gap at q_M [m]
+  int link = 0;                 // 0-based (written 1-based)
+  int target = kGroundFront;    // written as target_name(target)
+  Vec3 point = Vec3::Zero();    // x, y, z: the last step's contact point at q_M, in I [m]
+  Vec3 normal = Vec3::UnitZ();  // nx, ny, nz: P_N / |P_N|, the last step's normal if P_N = 0
+  double fn = 0.0;              // |P_N| / T [N]
+  Vec3 ft = Vec3::Zero();       // ft_x, ft_y, ft_z: P_T / T, in I [N]
+  double gap = 0.0;             // the last step's gap at q_M [m]
   ContactMode mode = ContactMode::Open;
 };
 ContactRow contact_row(const ContactImpulse& last, const Vec3& P_N, const Vec3& P_T, double T);
@@ -54,7 +53,7 @@ class ContactWriter : public RunObserver {
   struct Sum {
     ContactKey id = 0;
     Vec3 P_N = Vec3::Zero(), P_T = Vec3::Zero();  // summed impulses in I [N s]
-    ContactImpulse last;                           // the contact's last step in the interval
+    ContactImpulse last;                          // the contact's last step in the interval
   };
   void add(double fraction);
   std::string path_;

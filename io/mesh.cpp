@@ -1,24 +1,24 @@
 // Triangle meshes through assimp: every mesh of the file, node transforms applied, one TriMesh.
 #include "io/mesh.hpp"
 
-#include <Eigen/Geometry>
-#include <algorithm>
-#include "io/scene_limits.hpp"
-
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
+
+#include "io/scene_limits.hpp"
 
 namespace snake::io {
 namespace {
 
 // Appends the meshes of `node` and its children, with `parent` the accumulated transform.
-void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-                 double scale, TriMesh& out) {
+void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
+                 TriMesh& out) {
   const aiMatrix4x4 T = parent * node.mTransformation;
   // Normals transform with the inverse transpose of the linear part.
   aiMatrix3x3 N(T);

@@ -1,12 +1,11 @@
 // obstacle_field: random and rows generators (io/obstacle_field.hpp).
 #include "io/obstacle_field.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <unordered_map>
@@ -44,7 +43,8 @@ class SpecReader {
   void number(const std::string& key, double& out, double min, bool strict) {
     const json* v = get(key);
     if (v == nullptr) return;
-    if (!v->is_number() || !std::isfinite(v->get<double>())) return fail(key, "must be a finite number");
+    if (!v->is_number() || !std::isfinite(v->get<double>()))
+      return fail(key, "must be a finite number");
     const double x = v->get<double>();
     if (strict && !(x > min)) return fail(key, "must be > " + num(min));
     if (!strict && !(x >= min)) return fail(key, "must be >= " + num(min));
@@ -53,13 +53,13 @@ class SpecReader {
   void integer(const std::string& key, std::int64_t& out, std::int64_t min, std::int64_t max) {
     const json* v = get(key);
     if (v == nullptr) return;
-    const bool integral = v->is_number_integer() ||
-                          (v->is_number_float() && std::isfinite(v->get<double>()) &&
-                           v->get<double>() == std::floor(v->get<double>()) &&
-                           std::abs(v->get<double>()) < 9e15);
+    const bool integral =
+        v->is_number_integer() ||
+        (v->is_number_float() && std::isfinite(v->get<double>()) &&
+         v->get<double>() == std::floor(v->get<double>()) && std::abs(v->get<double>()) < 9e15);
     if (!integral) return fail(key, "must be an integer");
-    const double x = v->is_number_unsigned() ? static_cast<double>(v->get<std::uint64_t>())
-                                             : v->get<double>();
+    const double x =
+        v->is_number_unsigned() ? static_cast<double>(v->get<std::uint64_t>()) : v->get<double>();
     if (x < static_cast<double>(min)) return fail(key, "must be >= " + std::to_string(min));
     if (x > static_cast<double>(max)) return fail(key, "must be <= " + std::to_string(max));
     out = v->is_number_unsigned() ? static_cast<std::int64_t>(v->get<std::uint64_t>())
@@ -121,7 +121,8 @@ class SpacingGrid {
  public:
   SpacingGrid(double cell, double extent)
       : cell_(std::max({cell, extent * 0x1.0p-40, std::numeric_limits<double>::min()})) {}
-  bool free(const std::vector<Obstacle>& placed, const V2& c, double rad, double min_spacing) const {
+  bool free(const std::vector<Obstacle>& placed, const V2& c, double rad,
+            double min_spacing) const {
     const std::int64_t ix = index(c.x()), iy = index(c.y());
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
@@ -177,8 +178,8 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
   const double area = (hi - lo).prod();
   const double wanted = std::floor(density * area + 0.5);
   if (wanted > static_cast<double>(kMaxFieldObstacles)) {
-    r.fail("density", "density * region area = " + SpecReader::num(wanted) + " obstacles, more than " +
-                          std::to_string(kMaxFieldObstacles));
+    r.fail("density", "density * region area = " + SpecReader::num(wanted) +
+                          " obstacles, more than " + std::to_string(kMaxFieldObstacles));
     return false;
   }
   const long count = static_cast<long>(wanted);
@@ -199,7 +200,8 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
   SpacingGrid grid(2.0 * r_hi + min_spacing, (hi - lo).maxCoeff());
   for (long k = 0; k < max_tries && static_cast<long>(placed.size()) < count; ++k) {
     // Three draws a candidate, whatever happens to it.
-    const V2 c(lo.x() + (hi.x() - lo.x()) * uniform01(g), lo.y() + (hi.y() - lo.y()) * uniform01(g));
+    const V2 c(lo.x() + (hi.x() - lo.x()) * uniform01(g),
+               lo.y() + (hi.y() - lo.y()) * uniform01(g));
     const double rad = r_lo + (r_hi - r_lo) * uniform01(g);
     if (point_segment_distance(c, tail, head) - r_link - rad < keep_clear) continue;
     if (!grid.free(placed, c, rad, min_spacing)) continue;
@@ -212,8 +214,9 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
     placed.push_back(o);
   }
   if (static_cast<long>(placed.size()) < count) {
-    r.fail("density", "only " + std::to_string(placed.size()) + " of " + std::to_string(count) +
-                          " obstacles fit in the region with this min_spacing, radius and keep_clear");
+    r.fail("density",
+           "only " + std::to_string(placed.size()) + " of " + std::to_string(count) +
+               " obstacles fit in the region with this min_spacing, radius and keep_clear");
     return false;
   }
   out.insert(out.end(), placed.begin(), placed.end());

@@ -110,8 +110,7 @@ bool OutputFile::flush() {
 bool OutputFile::write(std::string_view record) {
   if (fd_ < 0 || failed()) return false;
   if (!buf_.empty() &&
-      (buf_.size() + record.size() > kBufferBytes || ends_.size() == ends_.capacity()) &&
-      !flush())
+      (buf_.size() + record.size() > kBufferBytes || ends_.size() == ends_.capacity()) && !flush())
     return false;
   buf_.append(record.data(), record.size());
   ends_.push_back(buf_.size());  // within the reserved capacity: flushed above when full
@@ -213,8 +212,9 @@ bool FolderLock::acquire(const std::string& dir, std::string& error) {
     const int err = errno;
     ::close(fd);
     error = err == EWOULDBLOCK
-                ? dir + ": another snakesim is writing into this output folder (it is locked); "
-                        "wait for it to end or choose another --out"
+                ? dir +
+                      ": another snakesim is writing into this output folder (it is locked); "
+                      "wait for it to end or choose another --out"
                 : dir + ": cannot lock the output folder: " + errno_text(err);
     return false;
   }

@@ -75,9 +75,9 @@ class OutputFile {
   int fd_ = -1;
   std::string path_, tmp_;
   std::string buf_;
-  std::vector<std::size_t> ends_;   // end offsets of the records in buf_
-  std::uint64_t on_disk_ = 0;       // bytes written to the file, all complete records
-  std::uint64_t complete_ = 0;      // bytes of complete records on disk after a failure
+  std::vector<std::size_t> ends_;  // end offsets of the records in buf_
+  std::uint64_t on_disk_ = 0;      // bytes written to the file, all complete records
+  std::uint64_t complete_ = 0;     // bytes of complete records on disk after a failure
   int errno_ = 0;
   std::string error_;
   std::atomic<bool>* failure_flag_ = nullptr;

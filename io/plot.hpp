@@ -35,8 +35,8 @@ struct CgPathRun {
 /// polygon of its real outline (boxes: the rotated rectangle; meshes: the convex hull of the
 /// vertices projected on the ground).
 struct PlotCircle {
-  double x = 0.0, y = 0.0;  // centre [m] in I (the label sits above it)
-  double r = 0.0;           // radius [m]; for a polygon, the largest distance of a vertex
+  double x = 0.0, y = 0.0;      // centre [m] in I (the label sits above it)
+  double r = 0.0;               // radius [m]; for a polygon, the largest distance of a vertex
   std::vector<double> polygon;  // x0, y0, x1, y1, ... [m] in I, counter-clockwise; empty: circle
 };
 
@@ -46,9 +46,9 @@ struct PlotCircle {
 struct PlotTerrain {
   double x0 = 0.0, y0 = 0.0, cell = 0.0;  // [m]
   int rows = 0, cols = 0;
-  std::vector<double> heights;             // rows x cols, row-major [m]
+  std::vector<double> heights;                                   // rows x cols, row-major [m]
   std::vector<std::vector<std::pair<double, double>>> polygons;  // corners (x, y) [m]
-  std::vector<double> polygon_heights;     // one per polygon [m]
+  std::vector<double> polygon_heights;                           // one per polygon [m]
 };
 
 /// The CG paths of several runs in the (x, y) plane, equal scale on both axes, one line per

@@ -64,7 +64,6 @@ struct ContactInterval {
 std::vector<ContactInterval> contact_intervals(const std::vector<ContactEvent>& events,
                                                double t_end);
 
-
 /// A CSV file read whole: the header's names and every row's fields (no quoting: our CSVs
 /// have none).
 struct CsvTable {

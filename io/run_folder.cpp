@@ -23,12 +23,18 @@ bool parse_outputs(const std::string& list, OutputSelection& out, std::string& e
   bool all = false;
   while (std::getline(ss, item, ',')) {
     ++count;
-    if (item == "all") all = true;
-    else if (item == "trajectory") o.trajectory = true;
-    else if (item == "events") o.events = true;
-    else if (item == "joints") o.joints = true;
-    else if (item == "contacts") o.contacts = true;
-    else if (item == "energy") o.energy = true;
+    if (item == "all")
+      all = true;
+    else if (item == "trajectory")
+      o.trajectory = true;
+    else if (item == "events")
+      o.events = true;
+    else if (item == "joints")
+      o.joints = true;
+    else if (item == "contacts")
+      o.contacts = true;
+    else if (item == "energy")
+      o.energy = true;
     else {
       error = "--outputs: unknown output \"" + item +
               "\" (expected a comma list of trajectory, events, joints, contacts, energy, or all)";
@@ -50,8 +56,8 @@ bool parse_outputs(const std::string& list, OutputSelection& out, std::string& e
 
 const std::vector<std::string>& owned_outputs() {
   static const std::vector<std::string> names = {
-      "trajectory.csv", "events.csv",  "summary.json", "scene.json", "joints.csv",
-      "contacts.csv",   "energy.csv",  "columns.json", "frames",     "video.mp4"};
+      "trajectory.csv", "events.csv", "summary.json", "scene.json", "joints.csv",
+      "contacts.csv",   "energy.csv", "columns.json", "frames",     "video.mp4"};
   return names;
 }
 
@@ -61,8 +67,10 @@ bool remove_owned_outputs(const std::string& dir, std::string& error) {
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(p, ec);
     if (ec || !fs::exists(st)) continue;
-    if (fs::is_directory(st)) fs::remove_all(p, ec);  // frames/: a real directory, not a link
-    else fs::remove(p, ec);                           // files and links (never followed)
+    if (fs::is_directory(st))
+      fs::remove_all(p, ec);  // frames/: a real directory, not a link
+    else
+      fs::remove(p, ec);  // files and links (never followed)
     if (ec) {
       error = p.string() + ": cannot remove the output of an earlier run: " + ec.message();
       return false;
@@ -101,8 +109,8 @@ nlohmann::json run_summary(const Scene& scene, const RunResult& r, const LedgerT
   // Propulsion: every source's impulse along the direction of travel (the unit horizontal
   // CG displacement), and its share of all horizontal impulse the snake received (the sum of
   // the magnitudes of every contact's horizontal impulse in every step, over all sources).
-  const Eigen::Vector2d e = horizontal > 0.0 ? Eigen::Vector2d(d.head<2>() / horizontal)
-                                             : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d e =
+      horizontal > 0.0 ? Eigen::Vector2d(d.head<2>() / horizontal) : Eigen::Vector2d::Zero();
   double gross = 0.0, forward = 0.0;
   for (double h : L.horizontal_impulse) gross += h;
   for (const Vec3& P : L.impulse) forward += std::max(0.0, P.head<2>().dot(e));
@@ -132,9 +140,9 @@ std::string join_command_line(int argc, const char* const* argv) {
   for (int k = 0; k < argc; ++k) {
     const std::string a = argv[k];
     if (k > 0) s += ' ';
-    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMN"
-                                                         "OPQRSTUVWXYZ0123456789_-+=/.,:@%") ==
-                                         std::string::npos;
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMN"
+                                         "OPQRSTUVWXYZ0123456789_-+=/.,:@%") == std::string::npos;
     if (plain) {
       s += a;
     } else {

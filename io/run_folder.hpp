@@ -2,10 +2,9 @@
 // files it owns, and what it says about itself (summary.json beyond the run's result).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/ledger.hpp"
 #include "engine/run.hpp"

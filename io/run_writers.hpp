@@ -25,7 +25,10 @@ class TrajectoryWriter : public RunObserver {
   void on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) override;
   void on_finish(const Model&, const State&, const RunResult&) override;
   /// Raised when the file cannot be created or written (io/output_file.hpp).
-  void set_failure_flag(std::atomic<bool>* f) { file_.set_failure_flag(f); flag_ = f; }
+  void set_failure_flag(std::atomic<bool>* f) {
+    file_.set_failure_flag(f);
+    flag_ = f;
+  }
   const std::string& error() const { return error_; }
   int error_number() const { return file_.error_number(); }
   long rows() const { return rows_; }
@@ -48,7 +51,10 @@ class EventWriter : public RunObserver {
   void on_start(const Model&, const Options&, const State&) override;
   void on_event(const Event& e) override;
   void on_finish(const Model&, const State&, const RunResult&) override;
-  void set_failure_flag(std::atomic<bool>* f) { file_.set_failure_flag(f); flag_ = f; }
+  void set_failure_flag(std::atomic<bool>* f) {
+    file_.set_failure_flag(f);
+    flag_ = f;
+  }
   const std::string& error() const { return error_; }
   int error_number() const { return file_.error_number(); }
   long count() const { return count_; }
@@ -76,6 +82,7 @@ struct WriteFailure {
   std::string message;
 };
 std::string summary_json(const Model& model, const Options& opt, const RunResult& r,
-                         const std::string& scene_path, const WriteFailure* write_failure = nullptr);
+                         const std::string& scene_path,
+                         const WriteFailure* write_failure = nullptr);
 
 }  // namespace snake::io

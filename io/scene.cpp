@@ -5,16 +5,15 @@
 // "<file>: empty file", "<file>: line L, column C: invalid JSON: ...".
 #include "io/scene.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -23,8 +22,8 @@
 #include "io/gait_table.hpp"
 #include "io/mesh.hpp"
 #include "io/obstacle_field.hpp"
-#include "io/scene_terrain.hpp"
 #include "io/scene_limits.hpp"
+#include "io/scene_terrain.hpp"
 
 namespace snake::io {
 namespace {
@@ -34,7 +33,6 @@ namespace {
 // memory before these bounds).
 // The other limits (coordinates, counts, work, sample rate, iterations): io/scene_limits.hpp.
 constexpr int kMaxLinks = 10000;
-
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
@@ -114,8 +112,8 @@ class ObjectReader {
     if (v == nullptr || v->is_number()) return number(key, out, bound);
     if (n <= 0 && v->is_array()) return true;  // snake.links is invalid (reported already)
     if (!v->is_array())
-      return fail(key, "must be a number or an array of " + std::to_string(n) +
-                           " numbers (one per link)");
+      return fail(
+          key, "must be a number or an array of " + std::to_string(n) + " numbers (one per link)");
     if (v->size() != static_cast<size_t>(n))
       return fail(key, "must have " + std::to_string(n) +
                            " elements (one per link, snake.links), not " +
@@ -289,15 +287,15 @@ V2 rotate(double yaw, const V2& v) {
 // Cylinders are infinitely tall (paper, section II-A) and boxes are treated as vertical prisms
 // of unlimited height (conservative). Meshes: exact footprint of all triangles, skipped when
 // the mesh's z range misses the band.
-double footprint_distance(const Obstacle& ob, const V2& a, const V2& b, double z_lo,
-                          double z_hi) {
+double footprint_distance(const Obstacle& ob, const V2& a, const V2& b, double z_lo, double z_hi) {
   switch (ob.shape) {
     case Obstacle::Shape::Cylinder:
       return std::max(0.0, point_segment_distance(ob.center, a, b) - ob.radius);
     case Obstacle::Shape::Box: {
       const V2 h = 0.5 * ob.size.head<2>();
       std::vector<V2> poly;
-      for (const V2& c : {V2(-h.x(), -h.y()), V2(h.x(), -h.y()), V2(h.x(), h.y()), V2(-h.x(), h.y())})
+      for (const V2& c :
+           {V2(-h.x(), -h.y()), V2(h.x(), -h.y()), V2(h.x(), h.y()), V2(-h.x(), h.y())})
         poly.push_back(ob.center + rotate(ob.yaw, c));
       return segment_polygon_distance(a, b, poly);
     }
@@ -463,8 +461,7 @@ void check_start_overlap(const Model& model, const StartParams& start,
       const V2 c = start.position + s_link[static_cast<size_t>(i)] * h;
       const V2 a = c - body.L_GS * h, b = c + body.L_GS * h;
       if (footprint_distance(model.obstacles[j], a, b, z_lo, z_hi) < body.L_SC) {
-        err.add("obstacles[" + std::to_string(j) + "].center",
-                "snake starts inside this obstacle");
+        err.add("obstacles[" + std::to_string(j) + "].center", "snake starts inside this obstacle");
         break;
       }
     }
@@ -568,10 +565,12 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
     // Each body key: a number (every link) or an array of n (per-link bodies, beyond the paper).
     std::vector<double> L, L_SC, L_GS, m, Theta1, Theta3;
     const int n = links_ok ? model.n : 0;
-    geometry_ok = s.number_or_links("link_length", model.link.L, L, n, Bound::Positive) && geometry_ok;
-    geometry_ok = s.number_or_links("radius", model.link.L_SC, L_SC, n, Bound::Positive) && geometry_ok;
     geometry_ok =
-        s.number_or_links("half_length", model.link.L_GS, L_GS, n, Bound::NonNegative) && geometry_ok;
+        s.number_or_links("link_length", model.link.L, L, n, Bound::Positive) && geometry_ok;
+    geometry_ok =
+        s.number_or_links("radius", model.link.L_SC, L_SC, n, Bound::Positive) && geometry_ok;
+    geometry_ok = s.number_or_links("half_length", model.link.L_GS, L_GS, n, Bound::NonNegative) &&
+                  geometry_ok;
     geometry_ok = s.number_or_links("mass", model.link.m, m, n, Bound::Positive) && geometry_ok;
     s.number_or_links("inertia_transverse", model.link.Theta1, Theta1, n, Bound::Positive);
     s.number_or_links("inertia_axial", model.link.Theta3, Theta3, n, Bound::Positive);
@@ -624,7 +623,8 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
       set_ground_slope(model, slope * kDegToRad, downhill * kDegToRad);
       // Anisotropic friction: friction_along and friction_across, both or neither, not with
       // friction (the ellipse's semi-axes; each > 0).
-      const bool along = g.get("friction_along") != nullptr, across = g.get("friction_across") != nullptr;
+      const bool along = g.get("friction_along") != nullptr,
+                 across = g.get("friction_across") != nullptr;
       if (along || across) {
         const bool ok_a = g.number("friction_along", model.mu_along, Bound::Positive);
         const bool ok_c = g.number("friction_across", model.mu_across, Bound::Positive);
@@ -699,8 +699,8 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
       // Invalid obstacles stay in the list (flagged), so index j is the file's index.
       model.obstacles.resize(ov->size());
       for (size_t j = 0; j < ov->size(); ++j)
-        valid.push_back(read_obstacle((*ov)[j], "obstacles[" + std::to_string(j) + "]",
-                                      base_dir, err, model.obstacles[j]));
+        valid.push_back(read_obstacle((*ov)[j], "obstacles[" + std::to_string(j) + "]", base_dir,
+                                      err, model.obstacles[j]));
     }
   }
   // obstacle_field: generated cylinders appended to the obstacles (io/obstacle_field.hpp); it
@@ -759,8 +759,7 @@ struct DuplicateKeys {
       case json::parse_event_t::key:
         if (!stack.empty() && parsed.is_string()) {
           stack.back().key = parsed.get<std::string>();
-          if (!stack.back().keys.insert(stack.back().key).second)
-            found.push_back(path_of_key());
+          if (!stack.back().keys.insert(stack.back().key).second) found.push_back(path_of_key());
         }
         break;
       case json::parse_event_t::value:

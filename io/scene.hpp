@@ -39,9 +39,10 @@ struct SceneLoad {
 /// Reads and validates a scene file. Every field has the paper's value as default except
 /// `obstacles` (none) and `start` (origin, heading 0, at rest). Unknown fields are errors.
 /// `ground` absent, or an object, is the paper's ground (z = 0, friction 0.05 unless given);
-/// `null` means no ground at all (contract). *_deg keys are converted to radians. Mesh obstacles are loaded
-/// (relative paths against the scene file's folder) into Obstacle::mesh_vertices/triangles.
-/// Every problem found is reported, not only the first; file-level problems have no field:
+/// `null` means no ground at all (contract). *_deg keys are converted to radians. Mesh obstacles
+/// are loaded (relative paths against the scene file's folder) into
+/// Obstacle::mesh_vertices/triangles. Every problem found is reported, not only the first;
+/// file-level problems have no field:
 /// "<file>: cannot open file", "<file>: empty file",
 /// "<file>: line L, column C: invalid JSON: <parser message>",
 /// "<file>: the scene must be a JSON object". A snake starting below the ground or inside an

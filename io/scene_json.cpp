@@ -15,9 +15,12 @@ json array_of(const V& v) {
 
 const char* shape_name(Obstacle::Shape s) {
   switch (s) {
-    case Obstacle::Shape::Cylinder: return "cylinder";
-    case Obstacle::Shape::Box: return "box";
-    case Obstacle::Shape::Mesh: return "mesh";
+    case Obstacle::Shape::Cylinder:
+      return "cylinder";
+    case Obstacle::Shape::Box:
+      return "box";
+    case Obstacle::Shape::Mesh:
+      return "mesh";
   }
   return "cylinder";
 }
@@ -144,14 +147,15 @@ json scene_to_json(const Scene& scene) {
                      {"stop_unconverged_steps", o.stop_unconverged_steps},
                      {"stop_joint_gap", o.stop_joint_gap},
                      {"stop_penetration", o.stop_penetration}};
-  j["solver"] = {{"r_N", o.r_N},
-                 {"r_H", o.r_H},
-                 {"r_T", o.r_T},
-                 {"tolerance", o.tolerance},
-                 {"max_iterations", o.max_iterations},
-                 {"max_fallback_iterations", o.max_fallback_iterations},
-                 {"friction_point", o.friction_point == FrictionPoint::ContactPoint ? "contact_point"
-                                                                                    : "sphere_centre"}};
+  j["solver"] = {
+      {"r_N", o.r_N},
+      {"r_H", o.r_H},
+      {"r_T", o.r_T},
+      {"tolerance", o.tolerance},
+      {"max_iterations", o.max_iterations},
+      {"max_fallback_iterations", o.max_fallback_iterations},
+      {"friction_point",
+       o.friction_point == FrictionPoint::ContactPoint ? "contact_point" : "sphere_centre"}};
   return j;
 }
 

@@ -42,8 +42,8 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
         "must be <= " + std::to_string(kMaxFallbackIterations) +
             " (Gauss-Seidel sweeps per step; more could keep one step busy for hours)");
   if (o.max_iterations > kMaxNewtonIterations)
-    add("solver.max_iterations", "must be <= " + std::to_string(kMaxNewtonIterations) +
-                                     " (Newton iterations per step)");
+    add("solver.max_iterations",
+        "must be <= " + std::to_string(kMaxNewtonIterations) + " (Newton iterations per step)");
 
   // Geometry: every length and position.
   double length = 0.0;  // the straight snake, joint to joint
@@ -74,11 +74,14 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
       for (int k = 0; k < 3; ++k) coordinate(f + ".size", ob.size(k));
     if (ob.shape == Obstacle::Shape::Mesh) {
       double reach = 0.0;
-      for (const Eigen::Vector3d& v : ob.mesh_vertices) reach = std::max(reach, v.cwiseAbs().maxCoeff());
-      if (!(reach <= kMaxCoordinate)) add(f + ".scale", "the scaled mesh " + coord + " (reaches " + num(reach) + " m)");
+      for (const Eigen::Vector3d& v : ob.mesh_vertices)
+        reach = std::max(reach, v.cwiseAbs().maxCoeff());
+      if (!(reach <= kMaxCoordinate))
+        add(f + ".scale", "the scaled mesh " + coord + " (reaches " + num(reach) + " m)");
       if (ob.mesh_triangles.size() > kMaxMeshTriangles)
         add(f + ".file", "mesh has " + std::to_string(ob.mesh_triangles.size()) +
-                             " triangles, more than the limit of " + std::to_string(kMaxMeshTriangles));
+                             " triangles, more than the limit of " +
+                             std::to_string(kMaxMeshTriangles));
       mesh_triangles += ob.mesh_triangles.size();
     }
   }
@@ -93,8 +96,9 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
                          num(kMaxLinkObstaclePairs) +
                          " (the engine keeps contact state for every link-obstacle pair)");
   if (n * static_cast<double>(mesh_triangles) > kMaxLinkMeshTrianglePairs)
-    add("obstacles", "snake.links x mesh triangles = " + num(n * static_cast<double>(mesh_triangles)) +
-                         ", more than the limit of " + num(kMaxLinkMeshTrianglePairs));
+    add("obstacles",
+        "snake.links x mesh triangles = " + num(n * static_cast<double>(mesh_triangles)) +
+            ", more than the limit of " + num(kMaxLinkMeshTrianglePairs));
   return out;
 }
 

@@ -1,10 +1,9 @@
 // --set KEY.PATH=VALUE: edits of the scene's JSON before it is read (io/scene_override.hpp).
 #include "io/scene_override.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
+#include <nlohmann/json.hpp>
 
 namespace snake::io {
 namespace {
@@ -67,8 +66,8 @@ bool set_path(json& root, const std::string& path, const json& value, std::strin
       where += (where.empty() ? "" : ".") + key;
     } else if (node->is_array()) {
       if (!is_index(key)) {
-        error = (where.empty() ? std::string("the scene") : where) + " is an array: expected an index, got \"" +
-                key + "\"";
+        error = (where.empty() ? std::string("the scene") : where) +
+                " is an array: expected an index, got \"" + key + "\"";
         return false;
       }
       const size_t i = std::stoul(key);
@@ -94,7 +93,8 @@ void apply_overrides(json& root, const std::vector<SceneOverride>& overrides,
                      std::vector<std::string>& errors) {
   for (const SceneOverride& o : overrides) {
     std::string e;
-    if (!set_path(root, o.path, override_value(o.value), e)) errors.push_back("--set " + o.path + ": " + e);
+    if (!set_path(root, o.path, override_value(o.value), e))
+      errors.push_back("--set " + o.path + ": " + e);
   }
 }
 

@@ -38,7 +38,8 @@ struct PieceReader {
   bool number(const std::string& key, double& out, bool positive, bool required = false) {
     const json* v = get(key);
     if (!v) return required ? fail(key, "required field missing") : true;
-    if (!v->is_number() || !std::isfinite(v->get<double>())) return fail(key, "must be a finite number");
+    if (!v->is_number() || !std::isfinite(v->get<double>()))
+      return fail(key, "must be a finite number");
     const double x = v->get<double>();
     if (positive && !(x > 0.0)) return fail(key, "must be > 0");
     if (!positive && key == "friction" && !(x >= 0.0)) return fail(key, "must be >= 0");
@@ -110,7 +111,8 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
     r.finish();
     if (!ok) return false;
     std::string error;
-    if (!read_heightfield_csv(p.file, p.heights, p.rows, p.cols, error)) return r.fail("file", error);
+    if (!read_heightfield_csv(p.file, p.heights, p.rows, p.cols, error))
+      return r.fail("file", error);
     if (2.0 * (p.rows - 1.0) * (p.cols - 1.0) > kMaxTerrainTriangles)
       return r.fail("file", "heightfield too large (more than " +
                                 std::to_string(kMaxTerrainTriangles) + " triangles)");

@@ -17,8 +17,8 @@ using FieldErrors = std::vector<std::pair<std::string, std::string>>;
 /// Reads `value` (the `terrain` array) into `out`. Relative files resolve against `base_dir`;
 /// a piece without `friction` gets `default_friction` (the ground's). Heightfield CSV: heights
 /// in m, no header, one row per line, every row of the same length (at least 2 x 2).
-void read_terrain(const nlohmann::json& value, const std::string& base_dir,
-                  double default_friction, std::vector<TerrainPiece>& out, FieldErrors& errors);
+void read_terrain(const nlohmann::json& value, const std::string& base_dir, double default_friction,
+                  std::vector<TerrainPiece>& out, FieldErrors& errors);
 
 /// Reads a heightfield CSV; on failure returns false with `error` naming the line.
 bool read_heightfield_csv(const std::string& path, std::vector<double>& heights, int& rows,

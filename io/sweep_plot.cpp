@@ -1,7 +1,6 @@
 // plot-sweep: summary.csv to a line with bars or a heat map (io/sweep_plot.hpp).
 #include "io/sweep_plot.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -77,8 +76,8 @@ std::string read_text(const std::string& path, bool& ok) {
 
 }  // namespace
 
-bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir, const std::string& basename,
-                const SweepPlotOptions& opt, std::string& error) {
+bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
+                const std::string& basename, const SweepPlotOptions& opt, std::string& error) {
   if (opt.metric != "distance" && opt.metric != "x_cg_end") {
     error = "--metric: expected distance or x_cg_end, got " + opt.metric;
     return false;
@@ -123,7 +122,8 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir, const 
       return false;
     }
     for (size_t a = 0; a < n_axes; ++a)
-      if (axes[a].index(f[a]) == static_cast<int>(axes[a].labels.size())) axes[a].labels.push_back(f[a]);
+      if (axes[a].index(f[a]) == static_cast<int>(axes[a].labels.size()))
+        axes[a].labels.push_back(f[a]);
     rows.push_back(std::move(f));
   }
   if (rows.empty()) {
@@ -142,45 +142,56 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir, const 
           "_min," + opt.metric + "_max\n";
     for (const auto& f : rows) {
       const double x = axes[0].x[static_cast<size_t>(axes[0].index(f[0]))];
-      const std::string r = num(x) + "," + f[n_axes] + "," + num(value(f[m])) + "," + num(value(f[m + 1])) +
-                            "," + num(value(f[m + 2])) + "," + num(value(f[m + 3]));
+      const std::string r = num(x) + "," + f[n_axes] + "," + num(value(f[m])) + "," +
+                            num(value(f[m + 1])) + "," + num(value(f[m + 2])) + "," +
+                            num(value(f[m + 3]));
       csv += f[0].find(',') == std::string::npos ? f[0] : "\"" + f[0] + "\"";
       csv += "," + r + "\n";
-      block += num(x) + " " + num(value(f[m])) + " " + num(value(f[m + 1])) + " " + num(value(f[m + 2])) +
-               " " + num(value(f[m + 3])) + "\n";
+      block += num(x) + " " + num(value(f[m])) + " " + num(value(f[m + 1])) + " " +
+               num(value(f[m + 2])) + " " + num(value(f[m + 3])) + "\n";
     }
   } else {
     csv = header[0] + "," + header[1] + ",x,y,repeats," + opt.metric + "_mean\n";
     for (const auto& f : rows) {
       const double x = axes[0].x[static_cast<size_t>(axes[0].index(f[0]))];
       const double y = axes[1].x[static_cast<size_t>(axes[1].index(f[1]))];
-      csv += f[0] + "," + f[1] + "," + num(x) + "," + num(y) + "," + f[n_axes] + "," + num(value(f[m])) + "\n";
+      csv += f[0] + "," + f[1] + "," + num(x) + "," + num(y) + "," + f[n_axes] + "," +
+             num(value(f[m])) + "\n";
       block += num(x) + " " + num(y) + " " + num(value(f[m])) + "\n";
     }
   }
-  const std::string title = opt.title.empty() ? fs::path(sweep_dir).lexically_normal().filename().string()
-                                              : opt.title;
+  const std::string title =
+      opt.title.empty() ? fs::path(sweep_dir).lexically_normal().filename().string() : opt.title;
   std::string body = "reset\n$d << EOD\n" + block + "EOD\n";
   body += "set title " + gnuplot_quote(title) + "\nset grid\n";
   if (n_axes == 1) {
-    body += "set xlabel " + gnuplot_quote(axes[0].key) + "\nset ylabel " + gnuplot_quote(ylabel) + "\n";
+    body +=
+        "set xlabel " + gnuplot_quote(axes[0].key) + "\nset ylabel " + gnuplot_quote(ylabel) + "\n";
     body += axes[0].tics("xtics");
     const double lo = axes[0].x.front(), hi = axes[0].x.back();
     const double pad = axes[0].x.size() > 1 ? 0.05 * (hi - lo) : 0.5;
-    body += "set xrange [" + num(std::min(lo, hi) - pad) + ":" + num(std::max(lo, hi) + pad) + "]\n";
+    body +=
+        "set xrange [" + num(std::min(lo, hi) - pad) + ":" + num(std::max(lo, hi) + pad) + "]\n";
     body += "set key top left\n";
     if (opt.bars == "minmax")
-      body += "plot $d using 1:2:4:5 with yerrorlines lw 2 pt 7 lc rgb '#1f4e99' title 'mean, bars: min-max over repeats'\n";
+      body +=
+          "plot $d using 1:2:4:5 with yerrorlines lw 2 pt 7 lc rgb '#1f4e99' title 'mean, bars: "
+          "min-max over repeats'\n";
     else
-      body += "plot $d using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#1f4e99' title 'mean, bars: +- std over repeats'\n";
+      body +=
+          "plot $d using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#1f4e99' title 'mean, bars: +- "
+          "std over repeats'\n";
   } else {
-    body += "set xlabel " + gnuplot_quote(axes[0].key) + "\nset ylabel " + gnuplot_quote(axes[1].key) + "\n";
+    body += "set xlabel " + gnuplot_quote(axes[0].key) + "\nset ylabel " +
+            gnuplot_quote(axes[1].key) + "\n";
     body += "set cblabel " + gnuplot_quote("mean " + ylabel) + "\n";
     body += axes[0].tics("xtics") + axes[1].tics("ytics");
-    body += "set palette defined (0 '#440154', 1 '#31688e', 2 '#35b779', 3 '#fde725')\nunset grid\n";
+    body +=
+        "set palette defined (0 '#440154', 1 '#31688e', 2 '#35b779', 3 '#fde725')\nunset grid\n";
     body += "set autoscale fix\n";
-    body += "plot $d using 1:2:3 with image notitle, $d using 1:2:(sprintf('%.2f', $3)) with labels "
-            "tc rgb 'white' notitle\n";
+    body +=
+        "plot $d using 1:2:3 with image notitle, $d using 1:2:(sprintf('%.2f', $3)) with labels "
+        "tc rgb 'white' notitle\n";
   }
   // Files: every one under a temporary name first.
   std::error_code ec;

@@ -17,7 +17,7 @@ struct SweepPlotOptions {
   std::string title;                // "" : the sweep folder's name
 };
 
-bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir, const std::string& basename,
-                const SweepPlotOptions& options, std::string& error);
+bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
+                const std::string& basename, const SweepPlotOptions& options, std::string& error);
 
 }  // namespace snake::io

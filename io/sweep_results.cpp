@@ -19,9 +19,12 @@ std::string quote(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
-    if (c == '"') q += "\"\"";
-    else if (c == '\n' || c == '\r') q += ' ';
-    else q += c;
+    if (c == '"')
+      q += "\"\"";
+    else if (c == '\n' || c == '\r')
+      q += ' ';
+    else
+      q += c;
   }
   return q + "\"";
 }
@@ -70,15 +73,18 @@ std::string results_header(const SweepPlan& plan) {
 }
 
 std::string outcome_cells(const CaseOutcome& o) {
-  return quote(o.status) + "," + quote(o.stop_reason) + "," + num(o.x_cg_end) + "," + num(o.y_cg_end) +
-         "," + num(o.distance) + "," + num(o.mean_speed) + "," + num(o.cost_of_transport) + "," +
-         num(o.max_penetration) + "," + std::to_string(o.unconverged_steps) + "," +
-         std::to_string(o.steps) + "," + quote(o.message);
+  return quote(o.status) + "," + quote(o.stop_reason) + "," + num(o.x_cg_end) + "," +
+         num(o.y_cg_end) + "," + num(o.distance) + "," + num(o.mean_speed) + "," +
+         num(o.cost_of_transport) + "," + num(o.max_penetration) + "," +
+         std::to_string(o.unconverged_steps) + "," + std::to_string(o.steps) + "," +
+         quote(o.message);
 }
 
-std::string result_row(const SweepPlan& plan, long case_index, int repeat, const std::string& cells) {
+std::string result_row(const SweepPlan& plan, long case_index, int repeat,
+                       const std::string& cells) {
   std::string row = std::to_string(case_index) + "," + std::to_string(repeat) + ",";
-  for (const std::string& v : plan.cases[static_cast<size_t>(case_index)]) row += axis_cell(v) + ",";
+  for (const std::string& v : plan.cases[static_cast<size_t>(case_index)])
+    row += axis_cell(v) + ",";
   return row + cells;
 }
 
@@ -103,8 +109,9 @@ std::string timing_csv(const std::map<long, JobRecord>& records, const SweepPlan
 std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& records) {
   std::string out;
   for (const std::string& a : plan.axes) out += quote(a) + ",";
-  out += "repeats,distance_mean,distance_std,distance_min,distance_max,"
-         "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max\n";
+  out +=
+      "repeats,distance_mean,distance_std,distance_min,distance_max,"
+      "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max\n";
   const size_t first = 2 + plan.axes.size();  // index of status
   for (long c = 0; c < static_cast<long>(plan.cases.size()); ++c) {
     std::vector<double> dist, xend;
@@ -214,7 +221,8 @@ std::map<long, JobRecord> read_complete_rows(const SweepPlan& plan, const std::s
     const std::vector<std::string> f = split_csv(timing_text.substr(at + 1, nl - at - 1));
     at = nl;
     if (f.size() != 4) continue;
-    const long c = std::strtol(f[0].c_str(), nullptr, 10), r = std::strtol(f[1].c_str(), nullptr, 10);
+    const long c = std::strtol(f[0].c_str(), nullptr, 10),
+               r = std::strtol(f[1].c_str(), nullptr, 10);
     auto it = out.find(c * plan.repeats + r);
     if (it == out.end() || r < 0 || r >= plan.repeats) continue;
     it->second.wall_seconds = std::strtod(f[2].c_str(), nullptr);

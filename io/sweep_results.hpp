@@ -16,13 +16,13 @@ namespace snake::io {
 
 /// What one run of a case produced (a results.csv row after the axis columns).
 struct CaseOutcome {
-  std::string status = "ok";  // ok | unconverged | failed | invalid | error
+  std::string status = "ok";              // ok | unconverged | failed | invalid | error
   std::string stop_reason = "completed";  // stop_reason_name(), or invalid_scene, exception
   double x_cg_end = 0.0, y_cg_end = 0.0;  // [m]
-  double distance = 0.0;      // horizontal CG displacement [m]
-  double mean_speed = 0.0;    // distance / t_end [m/s]
+  double distance = 0.0;                  // horizontal CG displacement [m]
+  double mean_speed = 0.0;                // distance / t_end [m/s]
   double cost_of_transport = std::numeric_limits<double>::quiet_NaN();  // [-]
-  double max_penetration = 0.0;  // [m]
+  double max_penetration = 0.0;                                         // [m]
   long unconverged_steps = 0;
   long steps = 0;
   std::string message;  // why it failed, else empty
@@ -35,7 +35,7 @@ CaseOutcome invalid_outcome(const std::vector<std::string>& errors);
 
 /// One job's record as the coordinator keeps it.
 struct JobRecord {
-  std::string row;      // the results.csv line, no newline
+  std::string row;  // the results.csv line, no newline
   double wall_seconds = 0.0;
   int rank = 0;
   bool has_timing = false;
@@ -48,7 +48,8 @@ std::string results_header(const SweepPlan& plan);
 /// digits, nan for missing ones.
 std::string outcome_cells(const CaseOutcome& o);
 /// The whole row of job (case, repeat) from its outcome cells.
-std::string result_row(const SweepPlan& plan, long case_index, int repeat, const std::string& cells);
+std::string result_row(const SweepPlan& plan, long case_index, int repeat,
+                       const std::string& cells);
 
 /// results.csv, timing.csv and summary.csv of the records held (jobs by index case * repeats
 /// + repeat, sorted). summary.csv has one row per case whose repeats are all recorded: its

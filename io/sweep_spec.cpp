@@ -1,13 +1,12 @@
 // Sweep files: parsing, case expansion, per-case scenes (io/sweep_spec.hpp).
 #include "io/sweep_spec.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
@@ -58,7 +57,8 @@ bool read_axis(const std::string& key, const ojson& v, bool random, Axis& a,
     return true;
   }
   if (!v.is_object()) {
-    errors.push_back(field + "must be an array of values or {\"from\", \"to\", \"steps\", \"log\"}");
+    errors.push_back(field +
+                     "must be an array of values or {\"from\", \"to\", \"steps\", \"log\"}");
     return false;
   }
   a.range = true;
@@ -88,7 +88,8 @@ bool read_axis(const std::string& key, const ojson& v, bool random, Axis& a,
   if (v.contains("steps")) {
     const ojson& s = v["steps"];
     if (!s.is_number_integer() || s.get<long long>() < 1 || s.get<long long>() > kMaxSweepCases) {
-      errors.push_back(field + "steps: must be an integer from 1 to " + std::to_string(kMaxSweepCases));
+      errors.push_back(field + "steps: must be an integer from 1 to " +
+                       std::to_string(kMaxSweepCases));
       ok = false;
     } else {
       a.steps = static_cast<long>(s.get<long long>());
@@ -106,7 +107,8 @@ bool read_axis(const std::string& key, const ojson& v, bool random, Axis& a,
   }
   if (!random) {
     for (long k = 0; k < a.steps; ++k) {
-      const double s = a.steps == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(a.steps - 1);
+      const double s =
+          a.steps == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(a.steps - 1);
       double x = a.log ? a.from * std::pow(a.to / a.from, s) : a.from + s * (a.to - a.from);
       if (k == a.steps - 1 && a.steps > 1) x = a.to;  // the end point exactly
       if (k == 0) x = a.from;
@@ -148,15 +150,16 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
   } catch (const ojson::exception& e) {
     std::string what = e.what();
     const size_t p = what.find("] ");
-    errors.push_back(path + ": invalid JSON: " + (p == std::string::npos ? what : what.substr(p + 2)));
+    errors.push_back(path +
+                     ": invalid JSON: " + (p == std::string::npos ? what : what.substr(p + 2)));
     return false;
   }
   if (!root.is_object()) {
     errors.push_back(path + ": the sweep must be a JSON object");
     return false;
   }
-  static const std::set<std::string> known = {"description", "scene", "set", "axes", "mode",
-                                              "samples", "seed", "repeats", "perturb"};
+  static const std::set<std::string> known = {"description", "scene", "set",     "axes",   "mode",
+                                              "samples",     "seed",  "repeats", "perturb"};
   for (auto it = root.begin(); it != root.end(); ++it)
     if (known.count(it.key()) == 0) errors.push_back(path + ": " + it.key() + ": unknown field");
 
@@ -197,7 +200,8 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
   };
   const long long samples = integer("samples", 0, kMaxSweepCases, 0);
   if (random && samples < 1) errors.push_back(path + ": samples: must be >= 1 in random mode");
-  plan.seed = static_cast<std::uint64_t>(integer("seed", 0, std::numeric_limits<long long>::max(), 1));
+  plan.seed =
+      static_cast<std::uint64_t>(integer("seed", 0, std::numeric_limits<long long>::max(), 1));
   plan.repeats = static_cast<int>(integer("repeats", 1, 10000, 1));
 
   // perturb
@@ -235,7 +239,8 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
     }
   }
   for (const SceneOverride& o : cli_set) set[o.path] = ojson::parse(override_value(o.value).dump());
-  for (auto it = set.begin(); it != set.end(); ++it) plan.set.push_back({it.key(), it.value().dump()});
+  for (auto it = set.begin(); it != set.end(); ++it)
+    plan.set.push_back({it.key(), it.value().dump()});
 
   // axes
   std::vector<Axis> axes;
@@ -284,7 +289,8 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
           if (k >= a.values.size()) k = a.values.size() - 1;
           values.push_back(a.values[k].dump());
         } else {
-          const double x = a.log ? a.from * std::pow(a.to / a.from, u) : a.from + u * (a.to - a.from);
+          const double x =
+              a.log ? a.from * std::pow(a.to / a.from, u) : a.from + u * (a.to - a.from);
           values.push_back(ojson(x).dump());
         }
       }
@@ -310,7 +316,8 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
   r["samples"] = samples;
   r["seed"] = plan.seed;
   r["repeats"] = plan.repeats;
-  r["perturb"] = {{"position_m", plan.perturb_position}, {"heading_deg", plan.perturb_heading_deg},
+  r["perturb"] = {{"position_m", plan.perturb_position},
+                  {"heading_deg", plan.perturb_heading_deg},
                   {"obstacle_seed", plan.perturb_obstacle_seed}};
   ojson cases = ojson::array();
   for (const auto& values : plan.cases) {
@@ -349,7 +356,8 @@ SceneLoad case_scene(const SweepPlan& plan, long case_index, int repeat) {
     for (std::string& e : axis_errors) e = "axes." + e.substr(6);  // "--set K: m" -> "axes.K: m"
     errors.insert(errors.end(), axis_errors.begin(), axis_errors.end());
     if (repeat <= 0) return;
-    if (plan.perturb_obstacle_seed && root.contains("obstacle_field") && root["obstacle_field"].is_object()) {
+    if (plan.perturb_obstacle_seed && root.contains("obstacle_field") &&
+        root["obstacle_field"].is_object()) {
       json& seed = root["obstacle_field"]["seed"];
       if (seed.is_null()) seed = 1;
       if (seed.is_number_integer()) seed = seed.get<long long>() + repeat;

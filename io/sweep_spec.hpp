@@ -28,19 +28,19 @@
 namespace snake::io {
 
 struct SweepPlan {
-  std::string sweep_path;           // as given
-  std::string scene_path;           // absolute, normalised
-  std::string scene_text;           // the base scene file's text
-  std::vector<SceneOverride> set;   // the file's `set`, then the command line's --set
-  std::vector<std::string> axes;    // axis keys, in the file's order
+  std::string sweep_path;                       // as given
+  std::string scene_path;                       // absolute, normalised
+  std::string scene_text;                       // the base scene file's text
+  std::vector<SceneOverride> set;               // the file's `set`, then the command line's --set
+  std::vector<std::string> axes;                // axis keys, in the file's order
   std::vector<std::vector<std::string>> cases;  // per case, the JSON text of each axis value
   int repeats = 1;
-  double perturb_position = 1e-3;   // [m]
-  double perturb_heading_deg = 0.1; // [deg]
+  double perturb_position = 1e-3;      // [m]
+  double perturb_heading_deg = 0.1;    // [deg]
   bool perturb_obstacle_seed = false;  // repeat r also adds r to obstacle_field.seed
   std::uint64_t seed = 1;
   std::string mode = "grid";
-  std::string resolved_json;        // the resolved sweep.json (text, 2-space indent)
+  std::string resolved_json;  // the resolved sweep.json (text, 2-space indent)
 
   long jobs() const { return static_cast<long>(cases.size()) * repeats; }
 };

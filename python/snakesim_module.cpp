@@ -49,8 +49,9 @@ py::dict contacts_dict(const Simulation& sim) {
     link.mutable_data()[k] = r.link + 1;
     target.append(snake::target_name(r.target));
     mode.append(snake::contact_mode_name(r.mode));
-    const double v[11] = {r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(),
-                          r.normal.z(), r.fn, r.ft.x(), r.ft.y(), r.ft.z(), r.gap};
+    const double v[11] = {r.point.x(),  r.point.y(),  r.point.z(), r.normal.x(),
+                          r.normal.y(), r.normal.z(), r.fn,        r.ft.x(),
+                          r.ft.y(),     r.ft.z(),     r.gap};
     for (int c = 0; c < 11; ++c) cols[static_cast<std::size_t>(c)].mutable_data()[k] = v[c];
   }
   py::dict d;
@@ -145,7 +146,8 @@ PYBIND11_MODULE(snakesim, m) {
       .def_property_readonly("time", &Simulation::time, "t [s]")
       .def_property_readonly("next_midpoint", &Simulation::next_midpoint,
                              "t_M of the next step [s]: where the built-in gaits are evaluated")
-      .def_property_readonly("dt", [](const Simulation& s) { return s.options().dt; }, "dt [s]")
+      .def_property_readonly(
+          "dt", [](const Simulation& s) { return s.options().dt; }, "dt [s]")
       .def_property_readonly("steps", &Simulation::steps)
       .def_property_readonly("links", [](const Simulation& s) { return s.model().n; })
       .def_property_readonly(

@@ -23,7 +23,8 @@ class FrameRecorder : public RunObserver {
 
   double sample_rate() const override { return fps_; }
   void on_start(const Model& model, const Options& options, const State& state) override;
-  void on_sample(const Model& model, const State& state, const std::vector<ContactForce>& forces) override;
+  void on_sample(const Model& model, const State& state,
+                 const std::vector<ContactForce>& forces) override;
   void on_finish(const Model& model, const State& state, const RunResult& result) override;
 
   /// Waits for the PNG worker (also done by on_finish). False if any frame failed; see error().

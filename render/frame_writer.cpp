@@ -11,23 +11,27 @@
 namespace snake::render {
 
 namespace {
-bool write_frame_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb,
-                std::string& err) {
+bool write_frame_png(const std::string& path, int width, int height,
+                     const std::vector<std::uint8_t>& rgb, std::string& err) {
   return write_png(path, width, height, rgb, err);
 }
 }  // namespace
 
 FrameWriter::FrameWriter(std::string frames_dir, int width, int height, int queue_depth,
                          Encoder encode)
-    : dir_(std::move(frames_dir)), width_(width), height_(height),
+    : dir_(std::move(frames_dir)),
+      width_(width),
+      height_(height),
       encode_(encode != nullptr ? encode : &write_frame_png) {
-  if (width <= 0 || height <= 0) throw std::runtime_error("FrameWriter: frame size must be positive");
+  if (width <= 0 || height <= 0)
+    throw std::runtime_error("FrameWriter: frame size must be positive");
   std::error_code ec;
   if (std::filesystem::is_symlink(std::filesystem::symlink_status(dir_, ec)))
     throw std::runtime_error(dir_ + ": is a symbolic link; frames are never written through one");
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_))
-    throw std::runtime_error(dir_ + ": cannot create the frames directory" + (ec ? ": " + ec.message() : ""));
+    throw std::runtime_error(dir_ + ": cannot create the frames directory" +
+                             (ec ? ": " + ec.message() : ""));
   const int depth = std::max(1, queue_depth);
   for (int i = 0; i < depth; ++i) free_.emplace_back();
   thread_ = std::thread([this] {

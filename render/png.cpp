@@ -3,13 +3,13 @@
 // is clobbered.
 #include "render/png.hpp"
 
-#include "io/png_header.hpp"
-
 #include <png.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include "io/png_header.hpp"
 
 namespace snake::render {
 namespace {
@@ -56,7 +56,8 @@ bool decode(DecodeJob* job) {
   const std::size_t stride = png_get_rowbytes(p, info);
   if (stride != std::size_t(job->width) * 3u) png_error(p, "unexpected row size after conversion");
   job->rgb->assign(stride * std::size_t(job->height), 0);
-  for (int y = 0; y < job->height; ++y) png_read_row(p, job->rgb->data() + std::size_t(y) * stride, nullptr);
+  for (int y = 0; y < job->height; ++y)
+    png_read_row(p, job->rgb->data() + std::size_t(y) * stride, nullptr);
   png_read_end(p, nullptr);
   png_destroy_read_struct(&p, &info, nullptr);
   return true;

@@ -11,10 +11,9 @@
 #include <cstring>
 #include <memory>
 
-#include "render/png.hpp"
-
 #include "io/output_file.hpp"
 #include "io/png_header.hpp"
+#include "render/png.hpp"
 
 namespace snake::render {
 namespace {
@@ -53,7 +52,8 @@ std::size_t close_chunk(std::vector<std::uint8_t>& out, std::size_t at, std::siz
   return at + 12 + len;
 }
 
-bool encode(int width, int height, const std::uint8_t* rgb, std::vector<std::uint8_t>& out, std::string& err) {
+bool encode(int width, int height, const std::uint8_t* rgb, std::vector<std::uint8_t>& out,
+            std::string& err) {
   if (width <= 0 || height <= 0) {
     err = "image size must be positive";
     return false;
@@ -82,12 +82,13 @@ bool encode(int width, int height, const std::uint8_t* rgb, std::vector<std::uin
   std::memcpy(ihdr + 4, "IHDR", 4);
   put32(ihdr + 8, std::uint32_t(width));
   put32(ihdr + 12, std::uint32_t(height));
-  ihdr[16] = 8;  // bits per sample
-  ihdr[17] = 2;  // colour type RGB
+  ihdr[16] = 8;                        // bits per sample
+  ihdr[17] = 2;                        // colour type RGB
   ihdr[18] = ihdr[19] = ihdr[20] = 0;  // deflate, adaptive filtering, no interlace
   at = close_chunk(out, at, 13);
   std::memcpy(out.data() + at + 4, "IDAT", 4);
-  const std::size_t z = libdeflate_zlib_compress(s.deflate.c, s.rows.data(), s.rows.size(), out.data() + at + 8, bound);
+  const std::size_t z = libdeflate_zlib_compress(s.deflate.c, s.rows.data(), s.rows.size(),
+                                                 out.data() + at + 8, bound);
   if (z == 0) {
     err = "deflate output did not fit";  // cannot happen with the bound
     return false;

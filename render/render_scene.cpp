@@ -1,8 +1,6 @@
 // (model, state, forces) -> RenderScene: primitives, ground, lights, camera, overlays.
 #include "render/render_scene.hpp"
 
-#include "render/text_overlay.hpp"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <mutex>
 
 #include "engine/kinematics.hpp"
+#include "render/text_overlay.hpp"
 
 namespace snake::render {
 namespace {
@@ -88,10 +87,14 @@ bool camera_from_name(const std::string& name, CameraPreset& out) {
 
 const char* camera_name(CameraPreset preset) {
   switch (preset) {
-    case CameraPreset::Follow: return "follow";
-    case CameraPreset::Top: return "top";
-    case CameraPreset::Side: return "side";
-    case CameraPreset::Fixed: return "fixed";
+    case CameraPreset::Follow:
+      return "follow";
+    case CameraPreset::Top:
+      return "top";
+    case CameraPreset::Side:
+      return "side";
+    case CameraPreset::Fixed:
+      return "fixed";
   }
   return "follow";
 }
@@ -112,8 +115,8 @@ std::string format_timestamp(double t) {
 void add_scale_overlay(const Camera& c, int width, int height, RenderScene& s) {
   if (!c.orthographic || width <= 0 || height <= 0) return;
   const double mpp = 2.0 * c.ortho_half_height / height;  // metres per pixel
-  const int ts = std::max(1, height / 240);                // text scale
-  double step = 0.1;                                       // tick spacing [m], >= 10 glyphs
+  const int ts = std::max(1, height / 240);               // text scale
+  double step = 0.1;                                      // tick spacing [m], >= 10 glyphs
   for (double cand : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
     step = cand;
     if (cand / mpp >= 60.0 * ts) break;
@@ -189,7 +192,8 @@ Camera make_camera(const RenderOptions& options, const Eigen::Vector3d& cg) {
       c.target = options.fixed_target;
       // Looking straight down: any horizontal up vector will do.
       const Eigen::Vector3d f = c.target - c.eye;
-      c.up = f.head<2>().norm() > 1e-9 * f.norm() ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
+      c.up = f.head<2>().norm() > 1e-9 * f.norm() ? Eigen::Vector3d::UnitZ()
+                                                  : Eigen::Vector3d::UnitY();
       c.fov_y_deg = 40.0;
       break;
     }
@@ -199,7 +203,8 @@ Camera make_camera(const RenderOptions& options, const Eigen::Vector3d& cg) {
       if (options.top_view) {
         const ViewRect& r = *options.top_view;
         centre = Eigen::Vector3d(0.5 * (r.x_min + r.x_max), 0.5 * (r.y_min + r.y_max), 0.0);
-        half_h = std::max(0.5 * std::abs(r.y_max - r.y_min), 0.5 * std::abs(r.x_max - r.x_min) / aspect);
+        half_h =
+            std::max(0.5 * std::abs(r.y_max - r.y_min), 0.5 * std::abs(r.x_max - r.x_min) / aspect);
       }
       c.orthographic = true;
       c.ortho_half_height = half_h;
@@ -253,8 +258,8 @@ Eigen::Matrix4d projection_matrix(const Camera& camera, double aspect) {
 
 bool project_to_pixel(const Camera& camera, int width, int height, const Eigen::Vector3d& p,
                       double& px, double& py) {
-  const Eigen::Matrix4d m = projection_matrix(camera, double(width) / double(height)) *
-                            view_matrix(camera);
+  const Eigen::Matrix4d m =
+      projection_matrix(camera, double(width) / double(height)) * view_matrix(camera);
   const Eigen::Vector4d c = m * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
   if (c.w() <= 0.0) return false;
   const double x = c.x() / c.w(), y = c.y() / c.w();
@@ -327,7 +332,8 @@ RenderScene build_render_scene(const Model& model, const State& state,
   std::vector<char> touched(model.obstacles.size(), 0);
   if (options.tint_touched)
     for (const auto& f : forces)
-      if (f.target >= 0 && std::size_t(f.target) < touched.size()) touched[std::size_t(f.target)] = 1;
+      if (f.target >= 0 && std::size_t(f.target) < touched.size())
+        touched[std::size_t(f.target)] = 1;
   double base_z = model.has_ground ? 0.0 : cg.z() - 0.5 * kObstacleDisplayHeight;
   if (model.has_ground && model.ground_slope != 0.0) {
     // On an inclined plane the obstacles stand from below its lowest point near the snake.
@@ -360,8 +366,10 @@ RenderScene build_render_scene(const Model& model, const State& state,
       }
       case Obstacle::Shape::Mesh: {
         MeshInstance m;
-        if (resources && j < resources->obstacle_meshes.size()) m.mesh = resources->obstacle_meshes[j];
-        else m.mesh = convert_mesh(o);
+        if (resources && j < resources->obstacle_meshes.size())
+          m.mesh = resources->obstacle_meshes[j];
+        else
+          m.mesh = convert_mesh(o);
         if (!m.mesh) break;
         m.position = Eigen::Vector3d(o.center.x(), o.center.y(), model.has_ground ? 0.0 : base_z);
         m.rotation = yaw_rotation(o.yaw);
@@ -376,8 +384,10 @@ RenderScene build_render_scene(const Model& model, const State& state,
   // Terrain pieces: static triangle meshes in I, shaded and shadowed like the obstacles.
   for (std::size_t k = 0; k < model.terrain.size(); ++k) {
     MeshInstance m;
-    if (resources && k < resources->terrain_meshes.size()) m.mesh = resources->terrain_meshes[k];
-    else m.mesh = convert_terrain(model.terrain[k]);
+    if (resources && k < resources->terrain_meshes.size())
+      m.mesh = resources->terrain_meshes[k];
+    else
+      m.mesh = convert_terrain(model.terrain[k]);
     if (!m.mesh) continue;
     m.color = pal.terrain;
     m.terrain = int(k);

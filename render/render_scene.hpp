@@ -38,24 +38,24 @@ struct ViewRect {
 };
 
 struct RenderOptions {
-  int width = 1280;   // image width [px]
-  int height = 720;   // image height [px]
+  int width = 1280;  // image width [px]
+  int height = 720;  // image height [px]
   CameraPreset camera = CameraPreset::Follow;
-  bool show_forces = false;      // contact force arrows
-  bool tint_touched = true;      // obstacles touched by a link are tinted
-  bool show_timestamp = true;    // "t = 1.23 s" in the top-left corner
+  bool show_forces = false;    // contact force arrows
+  bool tint_touched = true;    // obstacles touched by a link are tinted
+  bool show_timestamp = true;  // "t = 1.23 s" in the top-left corner
   // Top view only: show exactly this rectangle (grown to the image's aspect ratio) instead of
   // following the CG, so several snapshots share one frame.
   std::optional<ViewRect> top_view;
-  double top_half_height = 1.6;  // Top view following the CG: half the visible height [m]
-  double follow_distance = 4.6;  // Follow / Side: eye distance from the CG [m]
+  double top_half_height = 1.6;        // Top view following the CG: half the visible height [m]
+  double follow_distance = 4.6;        // Follow / Side: eye distance from the CG [m]
   double follow_elevation_deg = 35.0;  // Follow: eye elevation above the horizon [deg]
   double follow_azimuth_deg = -62.0;   // Follow: eye direction from the CG, from e_x [deg]
   Eigen::Vector3d fixed_eye = Eigen::Vector3d(0.0, -6.0, 3.0);  // Fixed: eye position in I [m]
-  Eigen::Vector3d fixed_target = Eigen::Vector3d::Zero();      // Fixed: looked-at point [m]
-  bool show_scale = true;        // Top view: axis ticks in metres and a scale bar
-  double force_scale = 0.004;    // arrow length per newton [m/N]
-  double max_arrow_length = 0.6; // arrows are clamped to this length [m]
+  Eigen::Vector3d fixed_target = Eigen::Vector3d::Zero();       // Fixed: looked-at point [m]
+  bool show_scale = true;         // Top view: axis ticks in metres and a scale bar
+  double force_scale = 0.004;     // arrow length per newton [m/N]
+  double max_arrow_length = 0.6;  // arrows are clamped to this length [m]
   // Optional render mesh for every link (OBJ/STL via io::load_mesh), in the link frame B_i:
   // z along the link axis, origin at G_i. Empty: capsules (the default).
   std::string link_mesh;
@@ -68,7 +68,7 @@ struct Capsule {
   Eigen::Vector3d a, b;  // segment end points S_R, S_F in I [m]
   double radius = 0.0;   // [m]
   Color color;
-  int link = -1;         // link index i (0-based), -1 for other capsules
+  int link = -1;  // link index i (0-based), -1 for other capsules
 };
 
 struct Sphere {
@@ -83,7 +83,7 @@ struct Cylinder {
   double radius = 0.0;   // [m]
   double height = 0.0;   // [m]
   Color color;
-  int obstacle = -1;     // obstacle index j, -1 for none
+  int obstacle = -1;  // obstacle index j, -1 for none
 };
 
 struct Box {
@@ -109,7 +109,7 @@ struct MeshInstance {
   Color color;
   int obstacle = -1;  // obstacle index j, -1 for a link mesh
   int link = -1;
-  int terrain = -1;   // terrain piece k, -1 for none
+  int terrain = -1;  // terrain piece k, -1 for none
 };
 
 /// An arrow from `tail` to `head` (shaft and cone).
@@ -121,11 +121,11 @@ struct Arrow {
 
 /// The ground plane z = 0 with grid lines every `grid_spacing`, drawn around `center`.
 struct Ground {
-  bool enabled = false;           // Model::has_ground
-  double z = 0.0;                 // [m]
+  bool enabled = false;                              // Model::has_ground
+  double z = 0.0;                                    // [m]
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  // [m]
-  double half_extent = 40.0;      // the plane is a square of this half size [m]
-  double grid_spacing = 0.5;      // [m]
+  double half_extent = 40.0;                         // the plane is a square of this half size [m]
+  double grid_spacing = 0.5;                         // [m]
   Color color{0.80f, 0.80f, 0.78f};
   Color line_color{0.55f, 0.56f, 0.58f};
 };
@@ -134,7 +134,7 @@ struct Lights {
   // Unit vector from the scene towards the sun (I frame).
   Eigen::Vector3d sun_direction = Eigen::Vector3d(-0.45, -0.55, 0.70).normalized();
   Color sun_color{1.0f, 0.97f, 0.90f};  // linear intensity (multiplies the linear albedo)
-  Color ambient{0.32f, 0.34f, 0.38f};    // linear intensity
+  Color ambient{0.32f, 0.34f, 0.38f};   // linear intensity
   bool shadows = true;
 };
 
@@ -143,10 +143,10 @@ struct Camera {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   bool orthographic = false;
-  double fov_y_deg = 40.0;    // perspective: vertical field of view [deg]
+  double fov_y_deg = 40.0;         // perspective: vertical field of view [deg]
   double ortho_half_height = 2.0;  // orthographic: half the visible height [m]
-  double near_plane = 0.05;   // [m]
-  double far_plane = 200.0;   // [m]
+  double near_plane = 0.05;        // [m]
+  double far_plane = 200.0;        // [m]
 };
 
 struct TextOverlay {
@@ -155,7 +155,7 @@ struct TextOverlay {
   int scale = 2;     // pixel size of one font cell [px]
   Color color{1.0f, 1.0f, 1.0f};
   Color shadow{0.0f, 0.0f, 0.0f};  // a one-cell drop shadow for legibility
-  float backdrop = 0.45f;  // the box behind the text is darkened by this fraction [0, 1]
+  float backdrop = 0.45f;          // the box behind the text is darkened by this fraction [0, 1]
 };
 
 /// A filled rectangle over the image (ticks, scale bar) [px from the image's top-left].
@@ -165,13 +165,13 @@ struct OverlayRect {
 };
 
 struct RenderScene {
-  int width = 1280, height = 720;  // [px]
-  std::vector<Capsule> capsules;     // the links, i = 0..n-1 in order
-  std::vector<Sphere> spheres;       // joints
-  std::vector<Cylinder> cylinders;   // cylinder obstacles (finite height for display)
+  int width = 1280, height = 720;   // [px]
+  std::vector<Capsule> capsules;    // the links, i = 0..n-1 in order
+  std::vector<Sphere> spheres;      // joints
+  std::vector<Cylinder> cylinders;  // cylinder obstacles (finite height for display)
   std::vector<Box> boxes;
   std::vector<MeshInstance> meshes;
-  std::vector<Arrow> arrows;         // contact forces (overlay)
+  std::vector<Arrow> arrows;  // contact forces (overlay)
   Ground ground;
   Lights lights;
   Camera camera;
@@ -184,13 +184,13 @@ struct RenderScene {
 
 /// Colours used by the builder (exposed for tests).
 struct Palette {
-  Color link_a{0.93f, 0.52f, 0.13f};    // odd-numbered links (i = 1, 3, ...; index 0, 2, ...)
-  Color link_b{0.22f, 0.24f, 0.28f};    // even-numbered links
-  Color head{0.80f, 0.10f, 0.10f};      // link n
+  Color link_a{0.93f, 0.52f, 0.13f};  // odd-numbered links (i = 1, 3, ...; index 0, 2, ...)
+  Color link_b{0.22f, 0.24f, 0.28f};  // even-numbered links
+  Color head{0.80f, 0.10f, 0.10f};    // link n
   Color joint{0.12f, 0.12f, 0.13f};
   Color obstacle{0.42f, 0.55f, 0.70f};
   Color obstacle_touched{0.25f, 0.80f, 0.35f};
-  Color terrain{0.66f, 0.60f, 0.50f};   // terrain pieces (Model::terrain)
+  Color terrain{0.66f, 0.60f, 0.50f};  // terrain pieces (Model::terrain)
   Color force_normal{0.85f, 0.15f, 0.65f};
 };
 const Palette& palette();
@@ -202,8 +202,8 @@ inline constexpr double kObstacleDisplayHeight = 0.5;
 /// obstacles' triangle lists converted once, and the optional link mesh.
 struct SceneResources {
   std::vector<std::shared_ptr<const MeshData>> obstacle_meshes;  // per obstacle j; null if none
-  std::shared_ptr<const MeshData> link_mesh;  // replaces the capsules when set
-  std::vector<std::shared_ptr<const MeshData>> terrain_meshes;  // per terrain piece k
+  std::shared_ptr<const MeshData> link_mesh;                     // replaces the capsules when set
+  std::vector<std::shared_ptr<const MeshData>> terrain_meshes;   // per terrain piece k
 };
 /// Converts Obstacle::mesh_vertices / mesh_triangles of every mesh obstacle.
 SceneResources make_scene_resources(const Model& model,

@@ -18,22 +18,23 @@ struct PixelRect {
 /// `model` and seen through `view_proj`, with every corner also shifted by +-`stretch` (world
 /// space; the capsule's hemispheres). Grown by `margin` pixels and clipped to the viewport.
 /// A box reaching behind the eye gives the whole viewport. Returns false if nothing is visible.
-bool screen_rect(const Eigen::Matrix4f& view_proj, const Eigen::Matrix4f& model, const Eigen::Vector3f& lo,
-                 const Eigen::Vector3f& hi, const Eigen::Vector3f& stretch, int width, int height, int margin,
-                 PixelRect& out);
+bool screen_rect(const Eigen::Matrix4f& view_proj, const Eigen::Matrix4f& model,
+                 const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                 const Eigen::Vector3f& stretch, int width, int height, int margin, PixelRect& out);
 
 /// Box on the ground plane z = `ground_z` (flat: lo.z = hi.z = ground_z) that holds the shadow,
 /// cast along -`to_sun` (unit, to_sun.z > 0), of the box [lo, hi] placed by `model` and
 /// shifted by +-`stretch`, grown by `margin` metres. Parts below the ground cast nothing.
-void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
-                       const Eigen::Vector3f& stretch, const Eigen::Vector3f& to_sun, float ground_z, float margin,
+void ground_shadow_box(const Eigen::Matrix4f& model, const Eigen::Vector3f& lo,
+                       const Eigen::Vector3f& hi, const Eigen::Vector3f& stretch,
+                       const Eigen::Vector3f& to_sun, float ground_z, float margin,
                        Eigen::Vector3f& out_lo, Eigen::Vector3f& out_hi);
 
 /// True if the square |x - cx|, |y - cy| <= half_extent of the plane z = `ground_z` covers the
 /// whole viewport of `view_proj` between its near and far planes (then no sky can show): the
 /// rays through the four corners all hit it, and the covered part of the screen is convex.
-bool ground_covers_view(const Eigen::Matrix4d& view_proj, const Eigen::Vector2d& centre, double half_extent,
-                        double ground_z);
+bool ground_covers_view(const Eigen::Matrix4d& view_proj, const Eigen::Vector2d& centre,
+                        double half_extent, double ground_z);
 
 /// Merges rectangles in place while the union of two costs no more pixels than the two apart
 /// plus `slack` (the fixed cost of one more draw, in pixels). Overlaps may remain.

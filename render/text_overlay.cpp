@@ -69,8 +69,8 @@ std::uint8_t to_byte(float v) {
   return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
 }
 
-void draw_pass(std::vector<std::uint8_t>& rgb, int width, int height, const TextOverlay& o,
-               int dx, int dy, const Color& color) {
+void draw_pass(std::vector<std::uint8_t>& rgb, int width, int height, const TextOverlay& o, int dx,
+               int dy, const Color& color) {
   const std::uint8_t r = to_byte(color.x()), g = to_byte(color.y()), b = to_byte(color.z());
   const int s = std::max(1, o.scale);
   int pen = o.x + dx;
@@ -124,7 +124,8 @@ void draw_text(std::vector<std::uint8_t>& rgb, int width, int height, const Text
 
 void draw_rect(std::vector<std::uint8_t>& rgb, int width, int height, const OverlayRect& r) {
   if (rgb.size() < std::size_t(width) * std::size_t(height) * 3u) return;
-  const std::uint8_t cr = to_byte(r.color.x()), cg = to_byte(r.color.y()), cb = to_byte(r.color.z());
+  const std::uint8_t cr = to_byte(r.color.x()), cg = to_byte(r.color.y()),
+                     cb = to_byte(r.color.z());
   for (int y = std::max(0, r.y); y < std::min(height, r.y + r.h); ++y)
     for (int x = std::max(0, r.x); x < std::min(width, r.x + r.w); ++x) {
       std::uint8_t* p = &rgb[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3u];

@@ -58,11 +58,28 @@ bool encode_video(const std::string& frames_dir, double fps, const std::string& 
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.9g", fps);
   // Odd sizes cannot be yuv420p: pad to even with one black row / column.
-  std::vector<std::string> args = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error",
-                                   "-framerate", rate, "-i", pattern,
-                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                   "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
-                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", tmp};
+  std::vector<std::string> args = {"ffmpeg",
+                                   "-nostdin",
+                                   "-y",
+                                   "-loglevel",
+                                   "error",
+                                   "-framerate",
+                                   rate,
+                                   "-i",
+                                   pattern,
+                                   "-vf",
+                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v",
+                                   "libx264",
+                                   "-preset",
+                                   "veryfast",
+                                   "-crf",
+                                   "20",
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-movflags",
+                                   "+faststart",
+                                   tmp};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -127,9 +144,9 @@ bool encode_video(const std::string& frames_dir, double fps, const std::string& 
   while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
   if (!ok) {
     fs::remove(tmp, ec);  // (also when ffmpeg failed before writing: our reserved empty file)
-    message = "ffmpeg failed encoding " + out_path + (WIFEXITED(status)
-                  ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")"
-                  : std::string(" (killed by a signal)")) +
+    message = "ffmpeg failed encoding " + out_path +
+              (WIFEXITED(status) ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")"
+                                 : std::string(" (killed by a signal)")) +
               (output.empty() ? "" : ": " + output);
     return false;
   }

@@ -7,14 +7,13 @@
 // programs that link snakesim::snakesim (examples/cpp/).
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "engine/contact.hpp"
 #include "engine/controller.hpp"
@@ -65,9 +64,7 @@ class Simulation {
   const State& state() const { return state_; }
   double time() const { return state_.t; }
   /// The end of the next full step, t_0 + (k + 1) dt [s].
-  double next_step_end() const {
-    return t0_ + static_cast<double>(grid_ + 1) * scene_.options.dt;
-  }
+  double next_step_end() const { return t0_ + static_cast<double>(grid_ + 1) * scene_.options.dt; }
   /// The midpoint t_A + dt/2 of the next full step, where controllers and gaits are evaluated [s].
   double next_midpoint() const { return state_.t + 0.5 * (next_step_end() - state_.t); }
   long steps() const { return result_.steps; }

@@ -2,9 +2,8 @@
 // --video without ffmpeg exits 2 before simulating; --camera is checked without --frames;
 // figures --duration must be a finite number > 0; a scene without `ground` runs on the paper's
 // ground; tools/test.sh sets the options it relies on and checks every ctest run's count.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -79,8 +78,10 @@ Proc spawn_wait(const std::string& program, const std::vector<std::string>& args
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, (base + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (base + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, (base + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (base + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   pid_t pid = -1;
   Proc p;
   const int rc = posix_spawn(&pid, program.c_str(), &fa, nullptr, argv.data(), envp.data());
@@ -107,18 +108,19 @@ TEST(CliExitCodes, CommandLineErrorsExit2WithAShortMessage) {
   Tmp t;
   const std::string out = (t.path / "out").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"run", kOpen, "--out", out, "--width", "0"}, "--width"},          // was 105
-      {{"run", kOpen, "--out", out, "--fps", "2.5"}, "--fps"},            // was 105
-      {{"run", kOpen}, "--out"},                                          // was 106
-      {{"run", kOpen, "--out", out, "surplus"}, "surplus"},               // was 109
-      {{"run", kOpen, "--out", out, "--camera", "bogus"}, "--camera"},    // was accepted
+      {{"run", kOpen, "--out", out, "--width", "0"}, "--width"},        // was 105
+      {{"run", kOpen, "--out", out, "--fps", "2.5"}, "--fps"},          // was 105
+      {{"run", kOpen}, "--out"},                                        // was 106
+      {{"run", kOpen, "--out", out, "surplus"}, "surplus"},             // was 109
+      {{"run", kOpen, "--out", out, "--camera", "bogus"}, "--camera"},  // was accepted
       {{"run", kOpen, "--out", out, "--dt", "nan"}, "--dt"},
-      {{"figures", "--out", out, "--duration", "-1"}, "--duration"},      // was a 20 s run
-      {{"figures", "--out", out, "--duration", "nan"}, "--duration"},     // was a 20 s run
+      {{"figures", "--out", out, "--duration", "-1"}, "--duration"},   // was a 20 s run
+      {{"figures", "--out", out, "--duration", "nan"}, "--duration"},  // was a 20 s run
       {{"figures", "--out", out, "--width", "0"}, "--width"},
       {{"run", kOpen, "--out", out, "--camera-position", "1,2,3"}, "--camera fixed"},
       {{"run", kOpen, "--out", out, "--camera", "fixed"}, "--camera-position"},
-      {{"run", kOpen, "--out", out, "--camera", "fixed", "--camera-position", "1,2"}, "--camera-position"},
+      {{"run", kOpen, "--out", out, "--camera", "fixed", "--camera-position", "1,2"},
+       "--camera-position"},
       {{"run", kOpen, "--out", out, "--follow-elevation", "95"}, "--follow-elevation"},
       {{"validate"}, "scene"},
       {{"plot", (t.path / "no_such_run").string()}, "no_such_run"},
@@ -158,8 +160,10 @@ TEST(CliValidate, WarningsGoToStderrAndExit0) {
                                                        "dt": 0.003}})");
   const Proc p = snakesim({"validate", scene});
   EXPECT_EQ(p.code, 0) << describe(p);
-  EXPECT_NE(p.err.find("warning: " + scene + ": simulation.gravity: "), std::string::npos) << describe(p);
-  EXPECT_NE(p.err.find("warning: " + scene + ": simulation.dt: "), std::string::npos) << describe(p);
+  EXPECT_NE(p.err.find("warning: " + scene + ": simulation.gravity: "), std::string::npos)
+      << describe(p);
+  EXPECT_NE(p.err.find("warning: " + scene + ": simulation.dt: "), std::string::npos)
+      << describe(p);
   const Proc dup = snakesim({"validate", t.write("dup.json", R"({"ground": {}, "ground": null})")});
   EXPECT_EQ(dup.code, 2) << describe(dup);
   EXPECT_NE(dup.err.find("ground: given more than once"), std::string::npos) << describe(dup);
@@ -192,8 +196,8 @@ TEST(CliGround, SceneWithoutGroundStaysOnThePapersGround) {
   // Before: the snake fell 19.5 m in 2 s with status ok. On the ground its CG stays at L_SC.
   EXPECT_NEAR(s["cg_end"][2].get<double>(), 0.0795, 2e-3) << s.dump();
   const std::string null_scene = t.write("null_ground.json", R"({"ground": null})");
-  const Proc q = snakesim({"run", null_scene, "--out", (t.path / "fall").string(), "--duration",
-                           "0.5", "--quiet"});
+  const Proc q = snakesim(
+      {"run", null_scene, "--out", (t.path / "fall").string(), "--duration", "0.5", "--quiet"});
   ASSERT_EQ(q.code, 0) << describe(q);
   const nlohmann::json f = nlohmann::json::parse(read_file(t.path / "fall" / "summary.json"));
   EXPECT_NEAR(f["cg_end"][2].get<double>(), 0.0795 - 0.5 * 9.81 * 0.25, 1e-2) << f.dump();

@@ -1,9 +1,8 @@
 // Issue 18, end to end: outputs that survive hostile conditions. Each test spawns the built
 // snakesim (through bash where it needs closed descriptors, a file size limit or a mount) and
 // checks the exit code, the files left in the output folder and the time to stop.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -90,7 +89,8 @@ struct Proc {
 };
 
 // Starts `bash -c script` with stdout/stderr to files; stdin /dev/null.
-pid_t spawn_bash(const std::string& script, const std::string& out_file, const std::string& err_file) {
+pid_t spawn_bash(const std::string& script, const std::string& out_file,
+                 const std::string& err_file) {
   std::vector<std::string> argv_s{"/bin/bash", "-c", script};
   std::vector<char*> argv;
   for (std::string& a : argv_s) argv.push_back(a.data());
@@ -283,10 +283,12 @@ TEST(CliReliability, SecondRunIntoALockedFolderFailsAtOnce) {
   EXPECT_TRUE(pid_named) << joined(files_in(out));
 
   const Proc second = bash("exec \"$EXE\" run " + sq(kScenes + "/open_ground.json") + " --out " +
-                           sq(out.string()) + " --duration 0.1 --quiet", 30.0);
+                               sq(out.string()) + " --duration 0.1 --quiet",
+                           30.0);
   EXPECT_EQ(second.code, 2) << describe(second);
   EXPECT_NE(second.err.find("another snakesim is writing into this output folder"),
-            std::string::npos) << describe(second);
+            std::string::npos)
+      << describe(second);
   EXPECT_NE(second.err.find(out.string()), std::string::npos) << describe(second);
   EXPECT_LT(second.seconds, 5.0);
 
@@ -323,7 +325,8 @@ void expect_write_failed(const Proc& p, const fs::path& out, int expected_errno,
   EXPECT_EQ(s["write_error"].value("file", ""), (written_dir / "trajectory.csv").string());
   EXPECT_EQ(s["write_error"].value("errno", 0), expected_errno) << s.dump(2);
   EXPECT_NE(s["write_error"].value("message", "").find(std::strerror(expected_errno)),
-            std::string::npos) << s.dump(2);
+            std::string::npos)
+      << s.dump(2);
   // Stopped at once: far before the end of the scene.
   EXPECT_LT(s.value("t_end", 1e9), 0.5 * duration) << s.dump(2);
   expect_complete_trajectory((out / "trajectory.csv").string(), 11, 10);
@@ -336,9 +339,9 @@ TEST(CliReliability, FileSizeLimitStopsTheRunWithWriteFailed) {
   const fs::path out = dir.path / "out";
   // 300 KiB per file: trajectory.csv (about 1.7 kB a row at 100 Hz) hits it after ~1.8 s of
   // a 60 s run; writes beyond it fail with EFBIG (SIGXFSZ ignored).
-  const Proc p = bash("trap '' XFSZ; ulimit -f 300; exec \"$EXE\" run " +
-                      sq(kScenes + "/paper.json") + " --out " + sq(out.string()) +
-                      " --duration 60 --quiet");
+  const Proc p =
+      bash("trap '' XFSZ; ulimit -f 300; exec \"$EXE\" run " + sq(kScenes + "/paper.json") +
+           " --out " + sq(out.string()) + " --duration 60 --quiet");
   expect_write_failed(p, out, EFBIG, 60.0, out, false);
 }
 
@@ -396,8 +399,8 @@ TEST(CliReliability, UnusableOutFolderIsFoundBeforeTheFirstStep) {
                                    {"/proc/self", "a folder that takes no files"}};
   for (const Case& c : cases) {
     // 600 s of simulated time would take minutes: the failure must come first.
-    const Proc p = bash("exec \"$EXE\" run " + sq(scene) + " --out " + sq(c.out) +
-                        " --duration 600 --quiet", 60.0);
+    const Proc p = bash(
+        "exec \"$EXE\" run " + sq(scene) + " --out " + sq(c.out) + " --duration 600 --quiet", 60.0);
     EXPECT_EQ(p.code, 2) << c.why << "\n" << describe(p);
     EXPECT_NE(p.err.find(c.out), std::string::npos) << c.why << "\n" << describe(p);
     EXPECT_LT(p.seconds, 5.0) << c.why;
@@ -415,7 +418,8 @@ TEST(CliReliability, ValidatorLimitsExit2NamingTheField) {
   const std::vector<Case> cases = {
       {R"({"obstacles": [{"center": [1e160, 0], "radius": 0.2}, {"center": [1e161, 1], "radius": 0.2}]})",
        "obstacles[0].center: must be within +-1e+06 m"},
-      {R"({"simulation": {"sample_rate": 1e300}})", "simulation.sample_rate: must be <= 1 / simulation.dt"},
+      {R"({"simulation": {"sample_rate": 1e300}})",
+       "simulation.sample_rate: must be <= 1 / simulation.dt"},
       {R"({"solver": {"max_fallback_iterations": 2147483647, "tolerance": 1e-300}})",
        "solver.max_fallback_iterations: must be <= 100000"},
   };
@@ -423,7 +427,8 @@ TEST(CliReliability, ValidatorLimitsExit2NamingTheField) {
     const std::string scene = dir.write("s.json", c.scene);
     for (const char* cmd : {"validate", "run"}) {
       const fs::path out = dir.path / "out";
-      const std::string args = std::string(cmd) == "run" ? " --out " + sq(out.string()) + " --quiet" : "";
+      const std::string args =
+          std::string(cmd) == "run" ? " --out " + sq(out.string()) + " --quiet" : "";
       const Proc p = bash("exec \"$EXE\" " + std::string(cmd) + " " + sq(scene) + args, 30.0);
       EXPECT_EQ(p.code, 2) << cmd << " " << c.scene << "\n" << describe(p);
       EXPECT_NE(p.err.find(scene + ": " + c.expected), std::string::npos) << describe(p);
@@ -433,13 +438,16 @@ TEST(CliReliability, ValidatorLimitsExit2NamingTheField) {
   }
   // The command line's overrides are held to the same limits.
   const Proc p = bash("exec \"$EXE\" run " + sq(kScenes + "/paper.json") + " --out " +
-                      sq(dir.file("o2")) + " --sample-rate 1e300 --quiet", 30.0);
+                          sq(dir.file("o2")) + " --sample-rate 1e300 --quiet",
+                      30.0);
   EXPECT_EQ(p.code, 2) << describe(p);
   EXPECT_NE(p.err.find("simulation.sample_rate: must be <= 1 / simulation.dt = 1000 Hz"),
-            std::string::npos) << describe(p);
+            std::string::npos)
+      << describe(p);
   // --dt 0.02 makes the paper's 100 Hz more than one row per step.
   const Proc q = bash("exec \"$EXE\" run " + sq(kScenes + "/paper.json") + " --out " +
-                      sq(dir.file("o3")) + " --dt 0.02 --quiet --duration 0.1", 30.0);
+                          sq(dir.file("o3")) + " --dt 0.02 --quiet --duration 0.1",
+                      30.0);
   EXPECT_EQ(q.code, 2) << describe(q);
   EXPECT_NE(q.err.find("must be <= 1 / simulation.dt = 50 Hz"), std::string::npos) << describe(q);
 }
@@ -448,7 +456,8 @@ TEST(CliReliability, ValidateDevZeroStopsAtTheSizeLimit) {
   const Proc p = bash("exec \"$EXE\" validate /dev/zero", 60.0);
   EXPECT_EQ(p.code, 2) << describe(p);
   EXPECT_NE(p.err.find("/dev/zero: file is larger than the limit of 64 MB for scene files"),
-            std::string::npos) << describe(p);
+            std::string::npos)
+      << describe(p);
   EXPECT_LT(p.seconds, 20.0);
 }
 
@@ -457,12 +466,13 @@ TEST(CliReliability, SigtermInsideALongFallbackStopsAtOnce) {
   // Every step runs Newton and then up to 1e5 Gauss-Seidel sweeps (the tolerance cannot be
   // met): seconds per step, and SIGTERM must still end the run within a fraction of one.
   const std::string scene = dir.write(
-      "slow.json", R"({"ground": {}, "solver": {"max_fallback_iterations": 100000, "tolerance": 1e-300},
+      "slow.json",
+      R"({"ground": {}, "solver": {"max_fallback_iterations": 100000, "tolerance": 1e-300},
                        "simulation": {"duration": 600, "stop_unconverged_steps": 1000000}})");
   const fs::path out = dir.path / "out";
-  const pid_t pid = spawn_bash("exec " + sq(kExe) + " run " + sq(scene) + " --out " +
-                                   sq(out.string()) + " --quiet",
-                               dir.file("o"), dir.file("e"));
+  const pid_t pid = spawn_bash(
+      "exec " + sq(kExe) + " run " + sq(scene) + " --out " + sq(out.string()) + " --quiet",
+      dir.file("o"), dir.file("e"));
   ASSERT_TRUE(wait_for_temporary(out, 30.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
@@ -488,7 +498,8 @@ TEST(CliReliability, FrameSizesBeyondTheRenderersLimitsExit2BeforeRunning) {
            {"--width 12000 --height 12000", "more than the budget of 2048 MB"}}) {
     const fs::path out = dir.path / "out";
     const Proc p = bash("exec \"$EXE\" run " + sq(kScenes + "/paper.json") + " --out " +
-                        sq(out.string()) + " --frames --duration 600 --quiet " + c.size, 60.0);
+                            sq(out.string()) + " --frames --duration 600 --quiet " + c.size,
+                        60.0);
     EXPECT_EQ(p.code, 2) << c.size << "\n" << describe(p);
     EXPECT_NE(p.err.find(c.expected), std::string::npos) << c.size << "\n" << describe(p);
     EXPECT_LT(p.seconds, 10.0) << c.size;
@@ -514,16 +525,17 @@ void interrupt_video(bool whole_group) {
   TempDir dir;
   const std::string bin = fake_ffmpeg(dir);
   const fs::path out = dir.path / "out";
-  const pid_t pid = spawn_bash("PATH=" + sq(bin) + ":\"$PATH\" exec " + sq(kExe) + " run " +
-                                   sq(kScenes + "/open_ground.json") + " --out " +
-                                   sq(out.string()) + " --video --duration 0.2 --fps 10 " +
-                                   "--width 64 --height 48 --quiet",
-                               dir.file("o"), dir.file("e"));
+  const pid_t pid =
+      spawn_bash("PATH=" + sq(bin) + ":\"$PATH\" exec " + sq(kExe) + " run " +
+                     sq(kScenes + "/open_ground.json") + " --out " + sq(out.string()) +
+                     " --video --duration 0.2 --fps 10 " + "--width 64 --height 48 --quiet",
+                 dir.file("o"), dir.file("e"));
   // Wait for the encoding to start (its temporary exists).
   const auto t0 = Clock::now();
   bool encoding = false;
   while (!encoding && Clock::now() - t0 < std::chrono::seconds(60)) {
-    for (const std::string& f : files_in(out)) encoding = encoding || f.rfind("video.mp4.tmp", 0) == 0;
+    for (const std::string& f : files_in(out))
+      encoding = encoding || f.rfind("video.mp4.tmp", 0) == 0;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_TRUE(encoding) << joined(files_in(out)) << read_file(dir.file("e"));
@@ -532,7 +544,8 @@ void interrupt_video(bool whole_group) {
   double s = 0.0;
   EXPECT_EQ(wait_for(pid, 20.0, &s), 130) << read_file(dir.file("e"));
   EXPECT_LT(s, 2.0);
-  EXPECT_NE(read_file(dir.file("e")).find("interrupted"), std::string::npos) << read_file(dir.file("e"));
+  EXPECT_NE(read_file(dir.file("e")).find("interrupted"), std::string::npos)
+      << read_file(dir.file("e"));
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_00000.png")) << joined(files_in(out));
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_00002.png")) << joined(files_in(out));
   EXPECT_FALSE(fs::exists(out / "video.mp4"));

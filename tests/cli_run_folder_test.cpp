@@ -2,7 +2,6 @@
 // command line, scene path, distances, energy, propulsion), --outputs and --velocities choose
 // what is written, and a run leaves nothing of an earlier run's outputs behind.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,9 +74,11 @@ TEST(RunFolder, ExplainsItselfAndDescribesEveryColumn) {
   const fs::path out = d.path / "out";
   const std::string scene = kScenes + "/paper.json";
   ASSERT_EQ(snakesim({"run", scene, "--out", out.string(), "--duration", "0.3", "--quiet"},
-                     d.path / "log"), 0) << read_file(d.path / "log");
-  for (const char* f : {"trajectory.csv", "events.csv", "joints.csv", "energy.csv",
-                        "summary.json", "scene.json", "columns.json"})
+                     d.path / "log"),
+            0)
+      << read_file(d.path / "log");
+  for (const char* f : {"trajectory.csv", "events.csv", "joints.csv", "energy.csv", "summary.json",
+                        "scene.json", "columns.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_FALSE(fs::exists(out / "contacts.csv"));  // not in the default outputs
   const json s = read_json(out / "summary.json");
@@ -93,7 +94,8 @@ TEST(RunFolder, ExplainsItselfAndDescribesEveryColumn) {
   EXPECT_NEAR(s.value("distance_3d", -1.0), std::sqrt(dx * dx + dy * dy + dz * dz), 1e-15);
   EXPECT_GT(s.value("wall_seconds", 0.0), 0.0);
   EXPECT_GT(s.value("step_microseconds", 0.0), 0.0);
-  EXPECT_LT(s.value("step_microseconds", 0.0) * 1e-6 * s.value("steps", 0.0), s.value("wall_seconds", 0.0));
+  EXPECT_LT(s.value("step_microseconds", 0.0) * 1e-6 * s.value("steps", 0.0),
+            s.value("wall_seconds", 0.0));
   const json& e = s["energy"];
   for (const char* k : {"kinetic_start", "kinetic_end", "potential_start", "potential_end",
                         "actuator_work", "actuator_energy", "friction_loss", "impact_loss",
@@ -131,7 +133,8 @@ TEST(RunFolder, ExplainsItselfAndDescribesEveryColumn) {
   EXPECT_DOUBLE_EQ(sc["solver"].value("max_fallback_iterations", 0.0), 5000.0);  // a default
   const fs::path again = d.path / "again";
   ASSERT_EQ(snakesim({"run", (out / "scene.json").string(), "--out", again.string(), "--quiet"},
-                     d.path / "log"), 0);
+                     d.path / "log"),
+            0);
   EXPECT_EQ(read_file(again / "trajectory.csv"), read_file(out / "trajectory.csv"));
 }
 
@@ -140,29 +143,38 @@ TEST(RunFolder, OutputsChooseTheCsvsAndVelocitiesAddU) {
   const std::string scene = kScenes + "/open_ground.json";
   const fs::path only = d.path / "only", all = d.path / "all", vel = d.path / "vel";
   ASSERT_EQ(snakesim({"run", scene, "--out", only.string(), "--duration", "0.1", "--quiet",
-                      "--outputs", "trajectory"}, d.path / "log"), 0);
+                      "--outputs", "trajectory"},
+                     d.path / "log"),
+            0);
   for (const char* f : {"events.csv", "joints.csv", "energy.csv", "contacts.csv"})
     EXPECT_FALSE(fs::exists(only / f)) << f;
   for (const char* f : {"trajectory.csv", "summary.json", "scene.json", "columns.json"})
     EXPECT_TRUE(fs::exists(only / f)) << f;
   ASSERT_EQ(snakesim({"run", scene, "--out", all.string(), "--duration", "0.1", "--quiet",
-                      "--outputs", "all"}, d.path / "log"), 0);
+                      "--outputs", "all"},
+                     d.path / "log"),
+            0);
   for (const char* f : {"trajectory.csv", "events.csv", "joints.csv", "energy.csv", "contacts.csv"})
     EXPECT_TRUE(fs::exists(all / f)) << f;
-  EXPECT_EQ(first_line(all / "contacts.csv"), "t,link,target,x,y,z,nx,ny,nz,fn,ft_x,ft_y,ft_z,gap,mode");
+  EXPECT_EQ(first_line(all / "contacts.csv"),
+            "t,link,target,x,y,z,nx,ny,nz,fn,ft_x,ft_y,ft_z,gap,mode");
   EXPECT_GE(count_lines(all / "contacts.csv"), 10 * 22);  // 22 ground contacts a sample
   EXPECT_EQ(read_file(all / "trajectory.csv"), read_file(only / "trajectory.csv"));
   // Bad lists: exit 2, naming the option.
   for (const char* bad : {"trajectory,forces", "", "all,events"}) {
     const fs::path o = d.path / "bad";
-    EXPECT_EQ(snakesim({"run", scene, "--out", o.string(), "--quiet", "--outputs", bad},
-                       d.path / "log"), 2) << bad;
+    EXPECT_EQ(
+        snakesim({"run", scene, "--out", o.string(), "--quiet", "--outputs", bad}, d.path / "log"),
+        2)
+        << bad;
     EXPECT_NE(read_file(d.path / "log").find("--outputs"), std::string::npos);
     EXPECT_FALSE(fs::exists(o / "trajectory.csv"));
   }
   // --velocities: the same columns first, then 6 per link.
   ASSERT_EQ(snakesim({"run", scene, "--out", vel.string(), "--duration", "0.1", "--quiet",
-                      "--outputs", "trajectory", "--velocities"}, d.path / "log"), 0);
+                      "--outputs", "trajectory", "--velocities"},
+                     d.path / "log"),
+            0);
   const std::vector<std::string> h0 = split(first_line(only / "trajectory.csv"), ',');
   const std::vector<std::string> h1 = split(first_line(vel / "trajectory.csv"), ',');
   ASSERT_EQ(h1.size(), h0.size() + 66);
@@ -177,24 +189,29 @@ TEST(RunFolder, RerunLeavesNothingOfTheEarlierRun) {
   const std::string scene = kScenes + "/open_ground.json";
   ASSERT_EQ(snakesim({"run", scene, "--out", out.string(), "--duration", "0.3", "--quiet",
                       "--outputs", "all", "--frames", "--width", "64", "--height", "36"},
-                     d.path / "log"), 0) << read_file(d.path / "log");
+                     d.path / "log"),
+            0)
+      << read_file(d.path / "log");
   ASSERT_TRUE(fs::exists(out / "frames" / "frame_00009.png"));
   std::ofstream(out / "video.mp4") << "an earlier run's video";
   std::ofstream(out / "notes.txt") << "the user's own file";
   // Fewer frames, fewer outputs, no --video: nothing of the first run survives.
   ASSERT_EQ(snakesim({"run", scene, "--out", out.string(), "--duration", "0.1", "--quiet",
                       "--outputs", "trajectory", "--frames", "--width", "64", "--height", "36"},
-                     d.path / "log"), 0) << read_file(d.path / "log");
+                     d.path / "log"),
+            0)
+      << read_file(d.path / "log");
   long frames = 0;
   for (const auto& e : fs::directory_iterator(out / "frames")) frames += e.is_regular_file();
   EXPECT_EQ(frames, 4);  // t = 0, 1/30, 2/30, 3/30
   for (const char* f : {"events.csv", "joints.csv", "energy.csv", "contacts.csv", "video.mp4"})
     EXPECT_FALSE(fs::exists(out / f)) << f;
   EXPECT_EQ(count_lines(out / "trajectory.csv"), 12);  // header and t = 0, 0.01, ..., 0.1
-  EXPECT_TRUE(fs::exists(out / "notes.txt"));  // not an output: left alone
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));          // not an output: left alone
   // A run without frames after one with them.
   ASSERT_EQ(snakesim({"run", scene, "--out", out.string(), "--duration", "0.1", "--quiet"},
-                     d.path / "log"), 0);
+                     d.path / "log"),
+            0);
   EXPECT_FALSE(fs::exists(out / "frames"));
 }
 
@@ -205,10 +222,12 @@ TEST(RunFolder, PlotMakesEveryFigureFromTheFolderAlone) {
   TempDir d;
   const fs::path out = d.path / "out";
   ASSERT_EQ(snakesim({"run", kScenes + "/paper.json", "--out", out.string(), "--duration", "1.0",
-                      "--quiet", "--outputs", "all"}, d.path / "log"), 0);
+                      "--quiet", "--outputs", "all"},
+                     d.path / "log"),
+            0);
   ASSERT_EQ(snakesim({"plot", out.string()}, d.path / "log"), 0) << read_file(d.path / "log");
-  for (const char* f : {"cg", "cg_path", "contacts", "joint_angles", "propulsion",
-                        "propulsion_impulse", "energy"})
+  for (const char* f :
+       {"cg", "cg_path", "contacts", "joint_angles", "propulsion", "propulsion_impulse", "energy"})
     for (const char* ext : {".png", ".svg", ".pdf", ".csv"})
       EXPECT_GT(fs::file_size(out / "plots" / (std::string(f) + ext)), 100u) << f << ext;
   EXPECT_EQ(read_file(out / "plots" / "propulsion.pdf").substr(0, 5), "%PDF-");
@@ -233,14 +252,17 @@ TEST(RunFolder, PlotDrawsTheTerrainOfTheRun) {
   TempDir d;
   const fs::path out = d.path / "out";
   ASSERT_EQ(snakesim({"run", kScenes + "/rubble.json", "--out", out.string(), "--duration", "0.05",
-                      "--quiet"}, d.path / "log"), 0) << read_file(d.path / "log");
+                      "--quiet"},
+                     d.path / "log"),
+            0)
+      << read_file(d.path / "log");
   const nlohmann::json scene = nlohmann::json::parse(read_file(out / "scene.json"));
   ASSERT_EQ(scene["terrain"].size(), 1u);
   EXPECT_EQ(scene["terrain"][0]["type"], "heightfield");
   ASSERT_EQ(snakesim({"plot", out.string()}, d.path / "log"), 0) << read_file(d.path / "log");
   const std::string svg = read_file(out / "plots" / "cg_path.svg");
   EXPECT_NE(svg.find("terrain height [m]"), std::string::npos);  // the colour bar
-  EXPECT_NE(svg.find("<image"), std::string::npos);               // the heightfield
+  EXPECT_NE(svg.find("<image"), std::string::npos);              // the heightfield
   EXPECT_NE(svg.find("0.045<"), std::string::npos);  // colour bar up to the tallest stone, 4.9 cm
 }
 

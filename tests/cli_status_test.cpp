@@ -3,7 +3,6 @@
 // residual and its time; a warning on stderr; exit 0, or 3 with --strict. A run that converged
 // everywhere says "ok" and prints no warning.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -98,7 +97,8 @@ TEST(CliStatus, StrictTurnsUnconvergedIntoExitThree) {
 
 TEST(CliStatus, ConvergedRunIsOkWithoutWarningEvenWithStrict) {
   Dir d;
-  const Outcome o = run_scene(d, R"({ "ground": {}, "simulation": { "duration": 0.3 } })", "--strict");
+  const Outcome o =
+      run_scene(d, R"({ "ground": {}, "simulation": { "duration": 0.3 } })", "--strict");
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(o.summary.value("status", ""), "ok") << o.summary.dump(2);
   EXPECT_EQ(o.summary["solver"].value("unconverged_steps", -1L), 0);

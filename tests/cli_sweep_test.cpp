@@ -1,9 +1,8 @@
 // End to end: `--set` on run and validate, and `snakesim sweep` (spawned from SNAKESIM_EXE):
 // the same bytes for -j 1 and -j 2, the files it writes, failing cases as rows, resuming,
 // a folder holding another sweep, SIGINT leaving complete rows, and bad sweep files.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -56,7 +55,8 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log,
   std::vector<std::string> env_s;
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string x = *e;
-    if (x.rfind("OMPI_", 0) != 0 && x.rfind("PMI", 0) != 0 && x.rfind("SLURM_", 0) != 0) env_s.push_back(x);
+    if (x.rfind("OMPI_", 0) != 0 && x.rfind("PMI", 0) != 0 && x.rfind("SLURM_", 0) != 0)
+      env_s.push_back(x);
   }
   std::vector<char*> envp;
   for (std::string& e : env_s) envp.push_back(e.data());
@@ -92,8 +92,8 @@ Proc run(const std::vector<std::string>& args, const std::string& exe = kExe) {
 std::string sweep_file(const Dir& d, const std::string& name, double duration, int repeats,
                        const std::string& axes) {
   return d.write(name, R"({"scene": ")" + kPaper + R"(", "set": {"simulation.duration": )" +
-                           std::to_string(duration) + R"(}, "axes": )" + axes +
-                           R"(, "repeats": )" + std::to_string(repeats) + "}");
+                           std::to_string(duration) + R"(}, "axes": )" + axes + R"(, "repeats": )" +
+                           std::to_string(repeats) + "}");
 }
 
 TEST(CliSet, RunAndValidateTakeSetAndNameItInErrors) {
@@ -101,11 +101,13 @@ TEST(CliSet, RunAndValidateTakeSetAndNameItInErrors) {
   Proc bad = run({"validate", kPaper, "--set", "snake.radius=-1", "--set", "gait.amplitude_deg=x"});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("--set snake.radius: must be > 0"), std::string::npos) << bad.out;
-  EXPECT_NE(bad.out.find("--set gait.amplitude_deg: must be a number"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("--set gait.amplitude_deg: must be a number"), std::string::npos)
+      << bad.out;
   Proc noeq = run({"run", kPaper, "--out", d.file("x"), "--set", "simulation.duration"});
   EXPECT_EQ(noeq.code, 2) << noeq.out;
-  Proc ok = run({"run", kPaper, "--out", d.file("r"), "--quiet", "--set", "simulation.duration=0.25",
-                 "--set", "obstacle_field={\"type\": \"rows\", \"x0\": 8, \"count\": 3}"});
+  Proc ok =
+      run({"run", kPaper, "--out", d.file("r"), "--quiet", "--set", "simulation.duration=0.25",
+           "--set", "obstacle_field={\"type\": \"rows\", \"x0\": 8, \"count\": 3}"});
   ASSERT_EQ(ok.code, 0) << ok.out;
   const auto s = nlohmann::json::parse(read_file(d.file("r/summary.json")));
   EXPECT_DOUBLE_EQ(s["t_end"].get<double>(), 0.25);
@@ -114,20 +116,22 @@ TEST(CliSet, RunAndValidateTakeSetAndNameItInErrors) {
 
 TEST(CliSweep, SameBytesForOneAndTwoThreadsFailingCasesAreRows) {
   Dir d;
-  const std::string sw = sweep_file(d, "s.json", 0.4, 2,
-                                    R"({"gait.amplitude_deg": [25, 35, -5e400], "ground.friction": [0.05, -1]})");
+  const std::string sw =
+      sweep_file(d, "s.json", 0.4, 2,
+                 R"({"gait.amplitude_deg": [25, 35, -5e400], "ground.friction": [0.05, -1]})");
   // -5e400 is no valid JSON number: the whole file is rejected
   Proc invalid_json = run({"sweep", sw, "--out", d.file("bad"), "--quiet"});
   EXPECT_EQ(invalid_json.code, 2) << invalid_json.out;
-  const std::string good = sweep_file(d, "g.json", 0.4, 2,
-                                      R"({"gait.amplitude_deg": [25, 35], "ground.friction": [0.05, -1]})");
+  const std::string good = sweep_file(
+      d, "g.json", 0.4, 2, R"({"gait.amplitude_deg": [25, 35], "ground.friction": [0.05, -1]})");
   Proc a = run({"sweep", good, "--out", d.file("a"), "-j", "1"});
   ASSERT_EQ(a.code, 0) << a.out;
   EXPECT_NE(a.out.find("8/8 runs"), std::string::npos) << a.out;  // the progress line
   Proc b = run({"sweep", good, "--out", d.file("b"), "-j", "2", "--quiet", "--keep-runs"});
   ASSERT_EQ(b.code, 0) << b.out;
   for (const char* f : {"results.csv", "summary.csv"})
-    EXPECT_EQ(read_file(d.file(std::string("a/") + f)), read_file(d.file(std::string("b/") + f))) << f;
+    EXPECT_EQ(read_file(d.file(std::string("a/") + f)), read_file(d.file(std::string("b/") + f)))
+        << f;
   EXPECT_EQ(read_file(d.file("a/sweep.json")), read_file(d.file("b/sweep.json")));
   EXPECT_FALSE(fs::exists(d.file("a/runs")));
   EXPECT_TRUE(fs::exists(d.file("b/runs/case_000002_r1/trajectory.csv")));
@@ -157,9 +161,11 @@ TEST(CliSweep, SameBytesForOneAndTwoThreadsFailingCasesAreRows) {
     for (const char* ext : {".png", ".svg", ".pdf"})
       EXPECT_GT(fs::file_size(d.file(std::string("a/sweep_plot") + ext)), 1000u) << ext;
     const std::string csv = read_file(d.file("a/sweep_plot.csv"));
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "gait.amplitude_deg,ground.friction,x,y,repeats,distance_mean");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')),
+              "gait.amplitude_deg,ground.friction,x,y,repeats,distance_mean");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);  // header + 4 cases
-    EXPECT_NE(csv.find("\n25,-1,25,1,0,NaN\n"), std::string::npos) << csv;  // the invalid case: no data
+    EXPECT_NE(csv.find("\n25,-1,25,1,0,NaN\n"), std::string::npos)
+        << csv;  // the invalid case: no data
     Proc none = run({"plot-sweep", d.file("nothing_here")});
     EXPECT_EQ(none.code, 2) << none.out;
     EXPECT_NE(none.out.find("summary.csv: cannot open file"), std::string::npos) << none.out;
@@ -207,7 +213,8 @@ TEST(CliSweep, CostOfTransportIsTheRunsLedger) {
                      "simulation.duration=1", "--set", "gait.amplitude_deg=30"});
   ASSERT_EQ(single.code, 0) << single.out;
   const double expected =
-      nlohmann::json::parse(read_file(d.file("run/summary.json")))["cost_of_transport"].get<double>();
+      nlohmann::json::parse(read_file(d.file("run/summary.json")))["cost_of_transport"]
+          .get<double>();
   const double cot0 = std::strtod(cell(results, "0,0,", "cost_of_transport").c_str(), nullptr);
   ASSERT_TRUE(std::isfinite(cot0)) << results;
   EXPECT_GT(cot0, 0.01);
@@ -230,8 +237,9 @@ TEST(CliSweep, CostOfTransportIsTheRunsLedger) {
 // cases after it still run and the sweep exits 0.
 TEST(CliSweep, AWriteFailureStopsOnlyItsCase) {
   Dir d;
-  const std::string sw = d.write("w.json", R"({"scene": ")" + kPaper +
-                                               R"(", "axes": {"simulation.duration": [3, 0.3, 0.2]}})");
+  const std::string sw =
+      d.write("w.json",
+              R"({"scene": ")" + kPaper + R"(", "axes": {"simulation.duration": [3, 0.3, 0.2]}})");
   const std::string out = d.file("w");
   Proc p = run({"-c", "trap '' XFSZ; ulimit -f 100; exec \"$0\" \"$@\"", kExe, "sweep", sw, "--out",
                 out, "-j", "1", "--quiet", "--keep-runs"},
@@ -240,7 +248,8 @@ TEST(CliSweep, AWriteFailureStopsOnlyItsCase) {
   const std::string results = read_file(out + "/results.csv");
   EXPECT_EQ(cell(results, "0,0,", "status"), "error") << results;
   EXPECT_EQ(cell(results, "0,0,", "stop_reason"), "write_failed") << results;
-  EXPECT_NE(results.find("case_000000_r0/trajectory.csv: write failed: File too large"), std::string::npos)
+  EXPECT_NE(results.find("case_000000_r0/trajectory.csv: write failed: File too large"),
+            std::string::npos)
       << results;
   for (const char* c : {"1,0,", "2,0,"}) {
     EXPECT_EQ(cell(results, c, "status"), "ok") << results;
@@ -251,10 +260,11 @@ TEST(CliSweep, AWriteFailureStopsOnlyItsCase) {
 
 TEST(CliSweep, BadSweepFilesExit2) {
   Dir d;
-  Proc typo = run({"sweep", sweep_file(d, "t.json", 0.1, 1, R"({"gait.amplitud_deg": [20]})"), "--out",
-                   d.file("t")});
+  Proc typo = run({"sweep", sweep_file(d, "t.json", 0.1, 1, R"({"gait.amplitud_deg": [20]})"),
+                   "--out", d.file("t")});
   EXPECT_EQ(typo.code, 2);
-  EXPECT_NE(typo.out.find("t.json: axes.gait.amplitud_deg: not a field of the scene"), std::string::npos)
+  EXPECT_NE(typo.out.find("t.json: axes.gait.amplitud_deg: not a field of the scene"),
+            std::string::npos)
       << typo.out;
   Proc base = run({"sweep", sweep_file(d, "b.json", -1, 1, "{}"), "--out", d.file("b")});
   EXPECT_EQ(base.code, 2);
@@ -266,12 +276,14 @@ TEST(CliSweep, BadSweepFilesExit2) {
 
 TEST(CliSweep, SigintLeavesCompleteRowsAndRerunFinishes) {
   Dir d;
-  const std::string sw = sweep_file(d, "s.json", 2.0, 1, R"({"gait.amplitude_deg": [20, 24, 28, 32, 36, 40, 44, 48]})");
+  const std::string sw = sweep_file(d, "s.json", 2.0, 1,
+                                    R"({"gait.amplitude_deg": [20, 24, 28, 32, 36, 40, 44, 48]})");
   const std::string out = d.file("o");
   const pid_t pid = spawn({"sweep", sw, "--out", out, "-j", "1", "--quiet"}, d.file("log"));
   // results.csv appears after the first rows (rewritten at most once a second)
   const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out + "/results.csv") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+  while (!fs::exists(out + "/results.csv") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ::kill(pid, SIGINT);
   const int code = wait_code(pid);
@@ -297,7 +309,8 @@ TEST(CliSweep, SigintLeavesCompleteRowsAndRerunFinishes) {
   EXPECT_EQ(read_file(out + "/results.csv"), all);
   // one axis: the line with std bars over the repeats (here one repeat: std 0)
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    Proc plot = run({"plot-sweep", out, "--bars", "std", "--metric", "x_cg_end", "--out", d.file("fig")});
+    Proc plot =
+        run({"plot-sweep", out, "--bars", "std", "--metric", "x_cg_end", "--out", d.file("fig")});
     ASSERT_EQ(plot.code, 0) << plot.out;
     const std::string csv = read_file(d.file("fig/sweep_plot.csv"));
     EXPECT_EQ(csv.substr(0, csv.find('\n')),

@@ -2,9 +2,8 @@
 // output contract of ../shared/contract.md: validate's exit codes and messages, run's files
 // (header, rows, precision, summary fields), the overrides, determinism, runs that stop early
 // or are interrupted, frames and video, and --help.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -276,7 +275,7 @@ const char* kGarbageObj = "this is not a mesh\n\x01\x02\x03 v v v f f f\n";
 
 struct BadScene {
   const char* name;
-  const char* text;     // nullptr: the scene file does not exist
+  const char* text;                 // nullptr: the scene file does not exist
   std::vector<const char*> fields;  // what each stderr line names after "<file>: ", in order
 };
 
@@ -290,19 +289,25 @@ const std::vector<BadScene> kBadScenes = {
     {"NegativeRadius", R"({"snake": {"radius": -0.1}})", {"snake.radius: must be > 0"}},
     {"UnknownField", R"({"snake": {"colour": "green"}})", {"snake.colour: unknown field"}},
     {"UnknownTopLevelField", R"({"wind": 3})", {"wind: unknown field"}},
-    {"UnknownShape", R"({"obstacles": [{"shape": "cone", "center": [3, 3], "radius": 0.1}]})",
+    {"UnknownShape",
+     R"({"obstacles": [{"shape": "cone", "center": [3, 3], "radius": 0.1}]})",
      {"obstacles[0].shape: unknown shape"}},
     {"UnknownGait", R"({"gait": {"type": "slithering"}})", {"gait.type: unknown gait type"}},
-    {"UnreadableMesh", R"({"obstacles": [{"shape": "mesh", "file": "rock.obj", "center": [3, 3]}]})",
+    {"UnreadableMesh",
+     R"({"obstacles": [{"shape": "mesh", "file": "rock.obj", "center": [3, 3]}]})",
      {"obstacles[0].file: "}},
-    {"MissingMesh", R"({"obstacles": [{"shape": "mesh", "file": "nope.obj", "center": [3, 3]}]})",
+    {"MissingMesh",
+     R"({"obstacles": [{"shape": "mesh", "file": "nope.obj", "center": [3, 3]}]})",
      {"obstacles[0].file: "}},
-    {"BelowGround", R"({"ground": {}, "snake": {"start": {"height": -0.05}}})",
+    {"BelowGround",
+     R"({"ground": {}, "snake": {"start": {"height": -0.05}}})",
      {"snake.start.height: snake starts below the ground"}},
-    {"InsideObstacle", R"({"obstacles": [{"center": [3, 3], "radius": 0.1},
+    {"InsideObstacle",
+     R"({"obstacles": [{"center": [3, 3], "radius": 0.1},
                                          {"center": [0.4, 0.05], "radius": 0.1}]})",
      {"obstacles[1].center: snake starts inside this obstacle"}},
-    {"SeveralProblems", R"({"snake": {"radius": 0, "links": 0}, "simulation": {"dt": -1}})",
+    {"SeveralProblems",
+     R"({"snake": {"radius": 0, "links": 0}, "simulation": {"dt": -1}})",
      {"snake.links: must be >= 1", "snake.radius: must be > 0", "simulation.dt: must be > 0"}},
 };
 
@@ -339,15 +344,14 @@ TEST(CliValidate, BadScenesExit2WithOneLinePerProblem) {
 
 TEST(CliRun, BadSceneExitsNonZeroAndWritesNothing) {
   // A few classes of the table above (each process costs time under the sanitizers).
-  const std::set<std::string> picked{"MissingFile", "InvalidJson", "UnknownField", "UnreadableMesh",
-                                     "InsideObstacle", "SeveralProblems"};
+  const std::set<std::string> picked{"MissingFile",    "InvalidJson",    "UnknownField",
+                                     "UnreadableMesh", "InsideObstacle", "SeveralProblems"};
   for (const BadScene& c : kBadScenes) {
     if (!picked.count(c.name)) continue;
     SCOPED_TRACE(c.name);
     TempDir dir;
     dir.write("rock.obj", kGarbageObj);
-    const std::string path =
-        c.text ? dir.write("scene.json", c.text) : dir.file("absent.json");
+    const std::string path = c.text ? dir.write("scene.json", c.text) : dir.file("absent.json");
     const fs::path out = dir.path / "out";
     const Proc p = run({"run", path, "--out", out.string(), "--quiet"});
     EXPECT_NE(p.code, 0) << describe(p);
@@ -383,8 +387,8 @@ TEST(CliRun, BadOptionsExitNonZeroNamingTheOptionAndWriteNothing) {
 TEST(CliRun, UnwritableOutFolderFailsWithMessage) {
   TempDir dir;
   const std::string blocker = dir.write("a_file", "x");
-  const Proc p = run({"run", kScenes + "/open_ground.json", "--out", blocker + "/out",
-                      "--duration", "0.01", "--quiet"});
+  const Proc p = run({"run", kScenes + "/open_ground.json", "--out", blocker + "/out", "--duration",
+                      "0.01", "--quiet"});
   EXPECT_NE(p.code, 0) << describe(p);
   EXPECT_NE(p.err.find(blocker), std::string::npos) << describe(p);
 }
@@ -555,9 +559,9 @@ TEST(CliRun, BlowUpStopsWithReasonTimeAndCompleteRows) {
 TEST(CliRun, SigintEndsALongRunCleanly) {
   TempDir dir;
   const fs::path out = dir.path / "out";
-  const pid_t pid = spawn({"run", kScenes + "/open_ground.json", "--out", out.string(),
-                           "--duration", "600", "--quiet"},
-                          dir.file("stdout"), dir.file("stderr"));
+  const pid_t pid = spawn(
+      {"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration", "600", "--quiet"},
+      dir.file("stdout"), dir.file("stderr"));
   ASSERT_GT(pid, 0);
   // Wait until the run loop has started (the trajectory's temporary file exists).
   const auto t0 = std::chrono::steady_clock::now();
@@ -635,14 +639,15 @@ std::vector<std::string> osmesa_leak_env(const TempDir& dir) {
 TEST(CliRun, FramesAtTheRequestedSize) {
   TempDir dir;
   const fs::path out = dir.path / "out";
-  const Proc p = run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration",
-                      "0.3", "--frames", "--width", "64", "--height", "48", "--fps", "10",
-                      "--quiet"},
-                     osmesa_leak_env(dir));
+  const Proc p =
+      run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration", "0.3",
+           "--frames", "--width", "64", "--height", "48", "--fps", "10", "--quiet"},
+          osmesa_leak_env(dir));
   ASSERT_EQ(p.code, 0) << describe(p);
   // Frames at t = 0, 0.1, 0.2, 0.3: four, numbered from 0 without holes.
   std::vector<std::string> frames;
-  for (const auto& e : fs::directory_iterator(out / "frames")) frames.push_back(e.path().filename());
+  for (const auto& e : fs::directory_iterator(out / "frames"))
+    frames.push_back(e.path().filename());
   std::sort(frames.begin(), frames.end());
   ASSERT_GE(frames.size(), 3u) << joined(frames);
   ASSERT_LE(frames.size(), 4u) << joined(frames);
@@ -671,10 +676,10 @@ TEST(CliRun, VideoWhenFfmpegIsPresent) {
   if (!ffmpeg_on_path()) GTEST_SKIP() << "ffmpeg not on PATH";
   TempDir dir;
   const fs::path out = dir.path / "out";
-  const Proc p = run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration",
-                      "0.3", "--video", "--width", "64", "--height", "48", "--fps", "10",
-                      "--quiet"},
-                     osmesa_leak_env(dir));
+  const Proc p =
+      run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration", "0.3",
+           "--video", "--width", "64", "--height", "48", "--fps", "10", "--quiet"},
+          osmesa_leak_env(dir));
   ASSERT_EQ(p.code, 0) << describe(p);
   const std::string mp4 = read_file((out / "video.mp4").string());
   ASSERT_GT(mp4.size(), 32u);
@@ -710,8 +715,9 @@ TEST(CliHelp, EachSubcommandListsItsOptionsWithDefaults) {
         "default: the scene's"},
        {"--fps", "--width", "--height", "--camera", "--detector"}},
       {"validate", {"scene", "Scene file (JSON)"}, {}},
-      {"figures", {"--out", "--scene", "--open-scene", "--duration", "--width", "--height",
-                   "paper.json", "open_ground.json", "default: the scenes'"},
+      {"figures",
+       {"--out", "--scene", "--open-scene", "--duration", "--width", "--height", "paper.json",
+        "open_ground.json", "default: the scenes'"},
        {"--scene", "--open-scene", "--width", "--height"}},
       {"plot", {"--out", "--scene", "default: DIR/plots"}, {}},
   };

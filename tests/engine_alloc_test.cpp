@@ -145,7 +145,8 @@ namespace snake {
 namespace {
 
 TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
-  if (!SNAKESIM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!SNAKESIM_COUNT_ALLOCATIONS)
+    GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
@@ -154,7 +155,8 @@ TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;
-  for (int k = 0; k < 1500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);  // warm up: buffers grow
+  for (int k = 0; k < 1500; ++k)
+    step(model, opt, opt.dt, &det, s, ws, rep);  // warm up: buffers grow
   g_allocations = 0;
   g_mallocs = 0;
   allow_eigen_malloc(false);
@@ -198,7 +200,8 @@ class CountFrom : public RunObserver {
 // velocities, events, joints, contacts, energy and the ledger totals): after a warm-up of
 // 1.5 s, the next second of steps, samples, ledgers, events and row writes allocates nothing.
 TEST(NoAllocation, PaperRunWithAllOutputsAllocatesNothingAfterWarmUp) {
-  if (!SNAKESIM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!SNAKESIM_COUNT_ALLOCATIONS)
+    GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
@@ -231,7 +234,8 @@ TEST(NoAllocation, PaperRunWithAllOutputsAllocatesNothingAfterWarmUp) {
 // The counters see what they must: operator new (a workspace), Eigen's std::malloc (a dynamic
 // matrix) and the aligned operator new (an over-aligned type), each on its own.
 TEST(NoAllocation, CountersSeeEveryKindOfAllocation) {
-  if (!SNAKESIM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!SNAKESIM_COUNT_ALLOCATIONS)
+    GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const Model model;
   g_allocations = 0;
   g_mallocs = 0;

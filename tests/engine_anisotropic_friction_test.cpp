@@ -159,15 +159,17 @@ TEST(AnisotropicFriction, EqualCoefficientsAreTheIsotropicLaw) {
 }
 
 TEST(AnisotropicFriction, PaperGaitMovesForwardOnOpenGround) {
-  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
+  io::SceneLoad l =
+      io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
   ASSERT_TRUE(l.ok);
   ASSERT_TRUE(l.scene.model.anisotropic);
   const Model& model = l.scene.model;
   const State s0 = initial_state(model, l.scene.start);
   const Sim r = simulate(model, l.scene.options, s0, 5.0);
   const Vec3 d = center_of_gravity(model, r.s.q) - center_of_gravity(model, s0.q);
-  std::printf("paper gait, along 0.05, across 0.5: CG moved (%.4f, %.4f) m in %g s, %.2f iterations\n",
-              d.x(), d.y(), 5.0, r.max_iterations_mean);
+  std::printf(
+      "paper gait, along 0.05, across 0.5: CG moved (%.4f, %.4f) m in %g s, %.2f iterations\n",
+      d.x(), d.y(), 5.0, r.max_iterations_mean);
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_GT(d.x(), 0.1) << "the head's direction is +x";
 }

@@ -86,7 +86,8 @@ Problem make_problem(int n, unsigned seed, int per_pass = 1, int link0_contacts 
 
   // Brute force: M_J^-1 = M^-1 - M^-1 W_J (W_J^T M^-1 W_J)^-1 W_J^T M^-1 with dense matrices.
   Eigen::MatrixXd Minv = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) Minv.block<6, 6>(6 * i, 6 * i) = inverse_mass_diagonal(p.model, i).asDiagonal();
+  for (int i = 0; i < n; ++i)
+    Minv.block<6, 6>(6 * i, 6 * i) = inverse_mass_diagonal(p.model, i).asDiagonal();
   Eigen::MatrixXd WJ = Eigen::MatrixXd::Zero(6 * n, 4 * (n - 1));
   for (int j = 0; j < n - 1; ++j) WJ.block<12, 4>(6 * j, 4 * j) = p.joints.W_J[j];
   const Eigen::MatrixXd A = WJ.transpose() * Minv * WJ;
@@ -95,7 +96,8 @@ Problem make_problem(int n, unsigned seed, int per_pass = 1, int link0_contacts 
   for (std::size_t k = 0; k < p.contacts.size(); ++k) {
     const ContactPoint& cp = p.contacts[k];
     const Vec6* w[3] = {&cp.w_N, &cp.w_T1, &cp.w_T2};
-    for (int j = 0; j < p.rows[k].nrows; ++j) p.W.block<6, 1>(6 * cp.link, p.rows[k].row + j) = *w[j];
+    for (int j = 0; j < p.rows[k].nrows; ++j)
+      p.W.block<6, 1>(6 * cp.link, p.rows[k].row + j) = *w[j];
   }
   p.G = p.W.transpose() * p.MJinv * p.W;
   p.c = p.W.transpose() * p.u_free;
@@ -149,7 +151,8 @@ Blocks random_blocks(const Problem& p, std::mt19937& rng) {
   std::uniform_int_distribution<int> mode(0, 2);
   const int nb = static_cast<int>(p.rows.size());
   Blocks B{std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
-           std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()), Eigen::MatrixXd::Zero(p.m, p.m)};
+           std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
+           Eigen::MatrixXd::Zero(p.m, p.m)};
   const double eps = 1e-6;
   for (int k = 0; k < nb; ++k) {
     if (mode(rng) == 0) {
@@ -199,7 +202,8 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
     DenseDelassus dense(p.G, p.c);
     std::mt19937 rng(200 + seed);
     const Blocks B = random_blocks(p, rng);
-    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(), B.D_b.data()};
+    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                         B.D_b.data()};
     Eigen::VectorXd rhs = random_rhs(p.m, rng);
     Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
     ASSERT_TRUE(chain.solve_newton(J, rhs, d, dg));
@@ -215,7 +219,8 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
     rhs = random_rhs(p.m, rng);
     ASSERT_TRUE(chain.resolve_newton(rhs, d, dg));
     ASSERT_TRUE(dense.resolve_newton(rhs, d_ref, dg_ref));
-    EXPECT_LT(max_abs(d - d_ref), 1e-8 * (1.0 + max_abs(d_ref))) << "chord, n " << n << " seed " << seed;
+    EXPECT_LT(max_abs(d - d_ref), 1e-8 * (1.0 + max_abs(d_ref)))
+        << "chord, n " << n << " seed " << seed;
     EXPECT_LT(max_abs(dg - p.G * d), 1e-9 * (1.0 + max_abs(dg)));
     EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-9) << "chord residual, n " << n << " seed " << seed;
   }
@@ -238,7 +243,8 @@ TEST_P(ChainDelassusTest, OverConstrainedLinksSolveToRounding) {
                 p.u_free);
     std::mt19937 rng(300 + seed);
     const Blocks B = random_blocks(p, rng);
-    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(), B.D_b.data()};
+    const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                         B.D_b.data()};
     const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
     for (int pass = 0; pass < 2; ++pass) {
       const Eigen::VectorXd rhs = random_rhs(p.m, rng);
@@ -276,12 +282,14 @@ TEST_P(ChainDelassusTest, FiveAndSixContactsOnALinkMatchTheDenseOracle) {
       EXPECT_LT(max_abs(u - (p.u_free + p.MJinv * p.W * Lambda)), 1e-12 * (1.0 + max_abs(u)));
       EXPECT_LT(max_abs(Eigen::MatrixXd(chain.dense_G()) - p.G), 1e-12 * (1.0 + max_abs(p.G)));
       const Blocks B = random_blocks(p, rng);
-      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(), B.D_b.data()};
+      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                           B.D_b.data()};
       const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
       for (int pass = 0; pass < 2; ++pass) {
         const Eigen::VectorXd rhs = random_rhs(p.m, rng);
         Eigen::VectorXd d(p.m), dg(p.m);
-        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg) : chain.resolve_newton(rhs, d, dg));
+        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
+                              : chain.resolve_newton(rhs, d, dg));
         EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
             << extra << " contacts, pass " << pass << ", n " << n << " seed " << seed;
         EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)));

@@ -26,7 +26,8 @@ State simulate(const Model& model, Options opt, State s, double t, double* max_p
     step(model, opt, opt.dt, nullptr, s, ws, rep);
     EXPECT_TRUE(rep.converged) << "step " << k << " residual " << rep.residual;
     if (max_pen) *max_pen = std::max(*max_pen, -rep.min_gap);
-    if (max_z_after && s.t > t_after) *max_z_after = std::max(*max_z_after, center_of_gravity(model, s.q).z());
+    if (max_z_after && s.t > t_after)
+      *max_z_after = std::max(*max_z_after, center_of_gravity(model, s.q).z());
   }
   return s;
 }
@@ -53,9 +54,11 @@ TEST(ContactLaws, SlidingSnakeStopsAfterAnalyticDistanceAndDoesNotCreep) {
   EXPECT_LT(creep, 1e-9) << "creep " << creep << " m";
   opt.tolerance = 1e-14;
   const State s3 = simulate(model, opt, s2, 2.0);
-  const double creep_tight = (center_of_gravity(model, s3.q) - center_of_gravity(model, s2.q)).norm();
-  std::printf("slide %.6f m (exact %.6f m); creep over 2 s %.2e m at tol 1e-10, %.2e m at tol 1e-14\n",
-              d, d_exact, creep, creep_tight);
+  const double creep_tight =
+      (center_of_gravity(model, s3.q) - center_of_gravity(model, s2.q)).norm();
+  std::printf(
+      "slide %.6f m (exact %.6f m); creep over 2 s %.2e m at tol 1e-10, %.2e m at tol 1e-14\n", d,
+      d_exact, creep, creep_tight);
   EXPECT_LT(creep_tight, 1e-12) << "creep " << creep_tight << " m";
   EXPECT_LT(s3.u.cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -75,7 +78,8 @@ TEST(ContactLaws, StictionOnSlopeBelowFrictionAngle) {
   EXPECT_LT(creep, 1e-9) << "creep on the 2 degree slope over 4 s: " << creep << " m";
   opt.tolerance = 1e-14;
   const State s2 = simulate(model, opt, s0, 4.0);
-  const double creep_tight = (center_of_gravity(model, s2.q) - center_of_gravity(model, s0.q)).norm();
+  const double creep_tight =
+      (center_of_gravity(model, s2.q) - center_of_gravity(model, s0.q)).norm();
   std::printf("creep on the 2 degree slope over 4 s: %.2e m at tol 1e-10, %.2e m at tol 1e-14\n",
               creep, creep_tight);
   EXPECT_LT(creep_tight, 1e-12);
@@ -131,8 +135,9 @@ TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
   const Drop d = drop(model, opt);
   EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
   EXPECT_LT(std::abs(d.end.u(2)), 1e-12);
-  EXPECT_LT(d.penetration, 1e-9) << "penetration " << d.penetration << " m (paper activation: up to "
-                                 << 9.81 * d.t_land * opt.dt << " m)";
+  EXPECT_LT(d.penetration, 1e-9) << "penetration " << d.penetration
+                                 << " m (paper activation: up to " << 9.81 * d.t_land * opt.dt
+                                 << " m)";
   EXPECT_NEAR(center_of_gravity(model, d.end.q).z(), model.link.L_SC, 1e-9);
 }
 

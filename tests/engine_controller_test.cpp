@@ -94,7 +94,8 @@ TEST(Controller, TorqueControllerReproducesTheBuiltInGait) {
   // and the vertical wave acts: the joints bend out of the plane
   double lift = 0.0;
   for (int j = 0; j + 1 < model.n; ++j)
-    lift = std::max(lift, std::abs(joint_angles(link_pose(a.q, j).R, link_pose(a.q, j + 1).R).alpha_v));
+    lift = std::max(lift,
+                    std::abs(joint_angles(link_pose(a.q, j).R, link_pose(a.q, j + 1).R).alpha_v));
   EXPECT_GT(lift, 0.1);
 }
 
@@ -136,7 +137,8 @@ TEST(Gait, SerpenoidWavesInBothPlanes) {
   for (int i = 0; i < 4; ++i) {
     const JointReference r = gait_reference(g, 10, i, t);
     EXPECT_NEAR(r.alpha_h, g.A_h * std::sin(g.omega_h * t + i * g.delta_h) + g.psi_h, 1e-15);
-    EXPECT_NEAR(r.alpha_v, g.A_v * std::sin(g.omega_v * t + i * g.delta_v + g.phi_v) + g.psi_v, 1e-15);
+    EXPECT_NEAR(r.alpha_v, g.A_v * std::sin(g.omega_v * t + i * g.delta_v + g.phi_v) + g.psi_v,
+                1e-15);
   }
   g.type = GaitParams::Type::LateralUndulation;  // A_v = 0 whatever the vertical fields say
   EXPECT_EQ(gait_reference(g, 10, 3, t).alpha_v, 0.0);
@@ -150,7 +152,7 @@ TEST(Gait, ReferenceTableInterpolatesAndHoldsTheEnds) {
   g.type = GaitParams::Type::Reference;
   g.table_t = {0.0, 1.0, 3.0};
   // 2 joints: h1 h2 v1 v2 per row
-  g.table_values = {0.0, 1.0, 2.0, 3.0,  /**/ 1.0, 1.0, 0.0, -1.0,  /**/ 3.0, 0.0, 0.0, 1.0};
+  g.table_values = {0.0, 1.0, 2.0, 3.0, /**/ 1.0, 1.0, 0.0, -1.0, /**/ 3.0, 0.0, 0.0, 1.0};
   EXPECT_NEAR(gait_reference(g, 2, 0, 0.5).alpha_h, 0.5, 1e-15);
   EXPECT_NEAR(gait_reference(g, 2, 1, 0.5).alpha_v, 1.0, 1e-15);
   EXPECT_NEAR(gait_reference(g, 2, 0, 2.0).alpha_h, 2.0, 1e-15);

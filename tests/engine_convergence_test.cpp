@@ -56,11 +56,12 @@ Convergence run_scene(const std::string& name, FrictionPoint fp, Friction fr, do
     c.worst_residual = std::max(c.worst_residual, rep.residual);
   }
   c.mean_iterations = static_cast<double>(iterations) / static_cast<double>(c.steps);
-  std::printf("%s, %s friction%s: %ld steps, %ld unconverged, %ld on the fallback, %.3f iterations "
-              "a step, worst residual %.1e N s\n",
-              name.c_str(), fp == FrictionPoint::ContactPoint ? "contact-point" : "sphere-centre",
-              fr == Friction::Anisotropic ? " (along 0.05, across 0.5)" : "", c.steps, c.unconverged,
-              c.fallback, c.mean_iterations, c.worst_residual);
+  std::printf(
+      "%s, %s friction%s: %ld steps, %ld unconverged, %ld on the fallback, %.3f iterations "
+      "a step, worst residual %.1e N s\n",
+      name.c_str(), fp == FrictionPoint::ContactPoint ? "contact-point" : "sphere-centre",
+      fr == Friction::Anisotropic ? " (along 0.05, across 0.5)" : "", c.steps, c.unconverged,
+      c.fallback, c.mean_iterations, c.worst_residual);
   return c;
 }
 
@@ -69,8 +70,10 @@ class EveryLawConverges : public ::testing::TestWithParam<const char*> {};
 // contact_point: 0 unconverged steps, and at most twice the iterations of the paper's law
 // (issue 12's floor); measured 1.03 times on both scenes, 0 fallback steps.
 TEST_P(EveryLawConverges, ContactPointFriction) {
-  const Convergence sc = run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
-  const Convergence cp = run_scene(GetParam(), FrictionPoint::ContactPoint, Friction::Isotropic, 20.0);
+  const Convergence sc =
+      run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
+  const Convergence cp =
+      run_scene(GetParam(), FrictionPoint::ContactPoint, Friction::Isotropic, 20.0);
   EXPECT_EQ(sc.unconverged, 0);
   EXPECT_EQ(cp.unconverged, 0);
   EXPECT_LE(cp.fallback, 2);
@@ -82,9 +85,12 @@ TEST_P(EveryLawConverges, ContactPointFriction) {
 // scene (more contacts stick across the links), 0.71 on open ground; at the contact point 1.55
 // and 1.01. (With r_T unscaled on the ellipse: 1.50 and 1.03.)
 TEST_P(EveryLawConverges, AnisotropicFriction) {
-  const Convergence iso = run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
-  const Convergence an = run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Anisotropic, 20.0);
-  const Convergence an_cp = run_scene(GetParam(), FrictionPoint::ContactPoint, Friction::Anisotropic, 20.0);
+  const Convergence iso =
+      run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
+  const Convergence an =
+      run_scene(GetParam(), FrictionPoint::SphereCentre, Friction::Anisotropic, 20.0);
+  const Convergence an_cp =
+      run_scene(GetParam(), FrictionPoint::ContactPoint, Friction::Anisotropic, 20.0);
   EXPECT_EQ(an.unconverged, 0);
   EXPECT_EQ(an_cp.unconverged, 0);
   EXPECT_LE(an.mean_iterations, 1.4 * iso.mean_iterations);
@@ -102,7 +108,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, EveryLawConverges,
 
 // The sidewinding scene (a 3-D gait lifting parts of the body): every step of its 20 s converges.
 TEST(EveryStepConverges, Sidewinding) {
-  const Convergence c = run_scene("sidewinding.json", FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
+  const Convergence c =
+      run_scene("sidewinding.json", FrictionPoint::SphereCentre, Friction::Isotropic, 20.0);
   EXPECT_EQ(c.unconverged, 0);
   EXPECT_LE(c.mean_iterations, 3.5);  // measured 2.84
 }

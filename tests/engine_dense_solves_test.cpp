@@ -59,8 +59,7 @@ TEST(EngineDenseSolves, BlockThomasMatchesDenseSolve) {
   for (int nj : {1, 2, 3, 10}) {
     std::vector<Eigen::Matrix4d> diag, lower, upper;
     for (int j = 0; j < nj; ++j) {
-      diag.push_back(Eigen::Matrix4d(random_matrix(rng, 4, 4)) +
-                     6.0 * Eigen::Matrix4d::Identity());
+      diag.push_back(Eigen::Matrix4d(random_matrix(rng, 4, 4)) + 6.0 * Eigen::Matrix4d::Identity());
       lower.push_back(random_matrix(rng, 4, 4));  // A_(j,j-1), unused for j = 0
       upper.push_back(random_matrix(rng, 4, 4));  // A_(j,j+1), unused for the last
     }
@@ -82,7 +81,8 @@ TEST(EngineDenseSolves, BlockThomasMatchesDenseSolve) {
     const Eigen::VectorXd b = random_matrix(rng, 4 * nj, 1);
     Eigen::VectorXd x = b;
     auto block = [&](int j) { return x.segment<4>(4 * j); };
-    thomas.solve(nj, [&](int j) -> Eigen::Vector4d { return block(j); }, block);
+    thomas.solve(
+        nj, [&](int j) -> Eigen::Vector4d { return block(j); }, block);
     const Eigen::VectorXd expected = A.partialPivLu().solve(b);
     EXPECT_LE((x - expected).norm(), 1e-12 * (1.0 + expected.norm())) << nj;
   }

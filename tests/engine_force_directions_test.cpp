@@ -105,7 +105,8 @@ TEST(ForceDirections, JointDirectionsMatchJointGapDerivatives) {
       w[chi].add(std::abs(W.col(chi).dot(u) - fd), k);
     }
   }
-  for (int chi = 0; chi < 4; ++chi) EXPECT_LT(w[chi].err, 1e-8) << "chi " << chi << " sample " << w[chi].sample;
+  for (int chi = 0; chi < 4; ++chi)
+    EXPECT_LT(w[chi].err, 1e-8) << "chi " << chi << " sample " << w[chi].sample;
 }
 
 }  // namespace

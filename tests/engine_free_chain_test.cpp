@@ -69,8 +69,10 @@ Drift free_chain_drift(int n, double dt, double T) {
 
 TEST(FreeChain, KeepsEnergyAndMomentumOver10s) {
   const Drift d = free_chain_drift(5, 1e-4, 10.0);
-  std::printf("free chain (5 links, dt 1e-4) over 10 s: relative energy drift %.3e, |dp| %.3e, "
-              "relative |dL| %.3e, max joint gap %.3e m\n", d.dE, d.dp, d.dL, d.gap);
+  std::printf(
+      "free chain (5 links, dt 1e-4) over 10 s: relative energy drift %.3e, |dp| %.3e, "
+      "relative |dL| %.3e, max joint gap %.3e m\n",
+      d.dE, d.dp, d.dL, d.gap);
   EXPECT_LT(d.dE, 1e-2);
   EXPECT_LT(d.dp, 1e-10);
   EXPECT_LT(d.dL, 1e-2);
@@ -79,7 +81,8 @@ TEST(FreeChain, KeepsEnergyAndMomentumOver10s) {
 
 TEST(FreeChain, EnergyDriftIsFirstOrderInDt) {
   const Drift coarse = free_chain_drift(2, 1e-3, 2.0), fine = free_chain_drift(2, 2.5e-4, 2.0);
-  std::printf("2-link energy drift over 2 s: %.3e at dt 1e-3, %.3e at dt 2.5e-4\n", coarse.dE, fine.dE);
+  std::printf("2-link energy drift over 2 s: %.3e at dt 1e-3, %.3e at dt 2.5e-4\n", coarse.dE,
+              fine.dE);
   EXPECT_GT(coarse.dE / fine.dE, 2.5);
   EXPECT_LT(fine.dE, 1e-2);
 }

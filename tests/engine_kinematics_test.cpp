@@ -76,7 +76,7 @@ TEST(Kinematics, InitialStateIsStraightFlatAndCentred) {
   const LinkPose head = link_pose(s.q, model.n - 1), tail = link_pose(s.q, 0);
   EXPECT_NEAR(head.e_z.x(), std::cos(0.7), 1e-14);
   EXPECT_NEAR(head.e_z.y(), std::sin(0.7), 1e-14);
-  EXPECT_NEAR(head.R.col(1).z(), 1.0, 1e-14);  // e_y^B vertical
+  EXPECT_NEAR(head.R.col(1).z(), 1.0, 1e-14);           // e_y^B vertical
   EXPECT_GT((head.r_G - tail.r_G).dot(head.e_z), 0.0);  // link n is the head
 }
 

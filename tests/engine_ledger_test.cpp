@@ -103,8 +103,8 @@ TEST(Ledger, WeightCheckContactForcesIntegrateToWeightTimesTimePlusMomentum) {
     const double expected = M * g * s.options.duration + P_z;
     std::printf("weight check, rate %g Hz: %.17g N s against %.17g (relative %.3g)\n", rate,
                 impulse_z, expected, impulse_z / expected - 1.0);
-    EXPECT_NEAR(impulse_z / expected, 1.0, 1e-9) << "rate " << rate << ": " << impulse_z
-                                                 << " N s against " << expected;
+    EXPECT_NEAR(impulse_z / expected, 1.0, 1e-9)
+        << "rate " << rate << ": " << impulse_z << " N s against " << expected;
     // The same from the run's totals.
     double total_z = 0.0;
     for (const Vec3& P : totals.impulse) total_z += P.z();
@@ -128,8 +128,10 @@ TEST(Ledger, BalanceErrorShrinksWhenDtHalves) {
     act[k] = totals.actuator_energy;
     ++k;
   }
-  std::printf("max |balance error| %.4g J at dt = 2e-3 (actuator energy %.4g J), %.4g J at 1e-3 "
-              "(%.4g J)\n", err[0], act[0], err[1], act[1]);
+  std::printf(
+      "max |balance error| %.4g J at dt = 2e-3 (actuator energy %.4g J), %.4g J at 1e-3 "
+      "(%.4g J)\n",
+      err[0], act[0], err[1], act[1]);
   EXPECT_LT(err[1], 0.75 * err[0]) << err[0] << " J at dt = 2e-3, " << err[1] << " J at 1e-3";
   EXPECT_LT(err[1], 0.05 * act[1]);
   EXPECT_GT(act[1], 1.0);
@@ -175,7 +177,8 @@ TEST(Ledger, SlideFrictionLossEqualsLostKineticEnergy) {
   LedgerTotals totals;
   run_with_ledger(s, dir.path.string(), totals);
   const double lost = totals.kinetic_start - totals.kinetic;
-  std::printf("slide: friction loss %.12g J, lost kinetic energy %.12g J\n", totals.friction_loss, lost);
+  std::printf("slide: friction loss %.12g J, lost kinetic energy %.12g J\n", totals.friction_loss,
+              lost);
   EXPECT_GT(lost, 0.5 * totals.kinetic_start);
   EXPECT_NEAR(totals.friction_loss / lost, 1.0, 1e-8)
       << "friction " << totals.friction_loss << " J, lost " << lost << " J, impact "

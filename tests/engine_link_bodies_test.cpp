@@ -132,10 +132,11 @@ void expect_joints_kept(bool taper_radii) {
   const State s0 = initial_state(model, StartParams{});
   const State s = run(model, opt, s0, 2.0, stats);
   const Vec3 moved = center_of_gravity(model, s.q) - center_of_gravity(model, s0.q);
-  std::printf("heavy head, tapered tail (radii %s), paper gait, 2 s: max joint gap %.2e m, "
-              "min gap %.2e m, CG moved (%.4f, %.4f) m, every step converged: %d\n",
-              taper_radii ? "tapered" : "uniform", stats.max_joint_gap, stats.min_gap, moved.x(),
-              moved.y(), stats.converged ? 1 : 0);
+  std::printf(
+      "heavy head, tapered tail (radii %s), paper gait, 2 s: max joint gap %.2e m, "
+      "min gap %.2e m, CG moved (%.4f, %.4f) m, every step converged: %d\n",
+      taper_radii ? "tapered" : "uniform", stats.max_joint_gap, stats.min_gap, moved.x(), moved.y(),
+      stats.converged ? 1 : 0);
   EXPECT_LT(stats.max_joint_gap, 1e-12);
   EXPECT_GT(stats.min_gap, -1e-5);
   if (!taper_radii) {
@@ -169,11 +170,12 @@ TEST(LinkBodies, StraightSlideStopsAfterTheAnalyticDistanceWhateverTheMasses) {
   const double d_ref = v0 * v0 / (2.0 * model.mu_T * g);
   double v_max = 0.0;
   for (int i = 0; i < model.n; ++i) v_max = std::max(v_max, s.u.segment<6>(6 * i).norm());
-  std::printf("straight slide, per-link masses: %.9f m, analytic %.9f m, relative error %.2e; "
-              "joint gap %.2e m\n",
-              d, d_ref, std::abs(d - d_ref) / d_ref, stats.max_joint_gap);
+  std::printf(
+      "straight slide, per-link masses: %.9f m, analytic %.9f m, relative error %.2e; "
+      "joint gap %.2e m\n",
+      d, d_ref, std::abs(d - d_ref) / d_ref, stats.max_joint_gap);
   EXPECT_LT(std::abs(d - d_ref) / d_ref, 1e-5);  // achieved: 1.4e-6 (the last step's stop)
-  EXPECT_LT(v_max, 1e-9);  // at rest
+  EXPECT_LT(v_max, 1e-9);                        // at rest
   EXPECT_LT(stats.max_joint_gap, 1e-12);
   EXPECT_TRUE(stats.converged);
 }

@@ -33,16 +33,15 @@ double kinetic_energy(const Model& m, const State& s) {
 }
 
 struct Recovery {
-  double ke_max = 0.0;    // largest kinetic energy over the run [J]
-  double ke_end = 0.0;    // at the end [J]
-  double depth_end = 0.0; // remaining penetration at the end (-min gap, 0 if none) [m]
+  double ke_max = 0.0;     // largest kinetic energy over the run [J]
+  double ke_end = 0.0;     // at the end [J]
+  double depth_end = 0.0;  // remaining penetration at the end (-min gap, 0 if none) [m]
   long unconverged = 0;
 };
 
 Recovery run(const Model& model, const Options& opt, State s, double t) {
   std::unique_ptr<geometry::FclDetector> det;
-  if (!model.obstacles.empty())
-    det = std::make_unique<geometry::FclDetector>(contact_world(model));
+  if (!model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(contact_world(model));
   Workspace ws(model);
   StepReport rep;
   Recovery r;
@@ -66,11 +65,13 @@ TEST(PenetrationRecovery, SnakeInsideTheGroundLeavesSlowly) {
     StartParams st;
     st.height = -depth;  // every sphere `depth` inside the ground
     const Recovery r = run(model, opt, initial_state(model, st), 1.0);
-    const double bound = 0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
-    std::printf("%.0f mm inside the ground: kinetic energy max %.4f J (bound %.4f J; uncapped "
-                "%.0f J), end %.2e J, depth left %.1e m\n",
-                1e3 * depth, r.ke_max, bound, 0.5 * model.n * model.link.m * std::pow(depth / opt.dt, 2),
-                r.ke_end, r.depth_end);
+    const double bound =
+        0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
+    std::printf(
+        "%.0f mm inside the ground: kinetic energy max %.4f J (bound %.4f J; uncapped "
+        "%.0f J), end %.2e J, depth left %.1e m\n",
+        1e3 * depth, r.ke_max, bound, 0.5 * model.n * model.link.m * std::pow(depth / opt.dt, 2),
+        r.ke_end, r.depth_end);
     EXPECT_EQ(r.unconverged, 0);
     EXPECT_LE(r.ke_max, 1.01 * bound);
     EXPECT_LT(r.ke_end, 1e-6);
@@ -87,10 +88,12 @@ TEST(PenetrationRecovery, LinkInsideACylinderLeavesSlowly) {
     model.obstacles.push_back(o);
     Options opt;
     const Recovery r = run(model, opt, initial_state(model, StartParams{}), 1.0);
-    const double bound = 0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
-    std::printf("%.0f mm inside a cylinder: kinetic energy max %.4f J (bound %.4f J), end %.2e J, "
-                "depth left %.1e m\n",
-                1e3 * depth, r.ke_max, bound, r.ke_end, r.depth_end);
+    const double bound =
+        0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
+    std::printf(
+        "%.0f mm inside a cylinder: kinetic energy max %.4f J (bound %.4f J), end %.2e J, "
+        "depth left %.1e m\n",
+        1e3 * depth, r.ke_max, bound, r.ke_end, r.depth_end);
     EXPECT_EQ(r.unconverged, 0);
     EXPECT_LE(r.ke_max, 1.01 * bound);
     EXPECT_LT(r.depth_end, 1e-6);

@@ -57,7 +57,8 @@ TEST(Slope, InclinedPlaneAgreesWithTiltedGravityInThePlaneFrame) {
   const State i1 = simulate(inclined, opt, i0, 1.5);
   double worst = 0.0;
   for (int i = 0; i < flat.n; ++i)
-    worst = std::max(worst, (F.transpose() * i1.q.segment<3>(7 * i) - f1.q.segment<3>(7 * i)).norm());
+    worst =
+        std::max(worst, (F.transpose() * i1.q.segment<3>(7 * i) - f1.q.segment<3>(7 * i)).norm());
   std::printf("inclined plane vs tilted gravity after 1.5 s: %.2e m; slid %.3f m\n", worst,
               (center_of_gravity(flat, f1.q) - center_of_gravity(flat, f0.q)).norm());
   EXPECT_LT(worst, 1e-9);

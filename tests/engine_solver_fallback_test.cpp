@@ -55,10 +55,11 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
       const SolveResult rf = fallback.solve(ws.delassus, rows.data(), nb, L_f, g_f, gs);
       ws.delassus.velocity(L_f, u_f);
       const double du = (u_n - u_f).cwiseAbs().maxCoeff();
-      std::printf("t = %.1f s, %d contacts, %s: Newton %d iterations (residual %.1e), fallback %d "
-                  "(residual %.1e); |u_E difference| %.1e m/s\n",
-                  s.t, nb, friction ? "friction" : "frictionless", rn.iterations, rn.residual,
-                  rf.iterations, rf.residual, du);
+      std::printf(
+          "t = %.1f s, %d contacts, %s: Newton %d iterations (residual %.1e), fallback %d "
+          "(residual %.1e); |u_E difference| %.1e m/s\n",
+          s.t, nb, friction ? "friction" : "frictionless", rn.iterations, rn.residual,
+          rf.iterations, rf.residual, du);
       EXPECT_TRUE(rn.converged);
       EXPECT_FALSE(rn.used_fallback);
       EXPECT_TRUE(rf.used_fallback);

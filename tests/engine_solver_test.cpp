@@ -24,8 +24,7 @@ SolveResult solve(const Problem& p, Eigen::VectorXd& Lambda, Eigen::VectorXd& ga
   solver.reserve(static_cast<int>(p.c.size()));
   Lambda = Eigen::VectorXd::Zero(p.c.size());
   gamma = Eigen::VectorXd::Zero(p.c.size());
-  return solver.solve(op, p.rows.data(), static_cast<int>(p.rows.size()), Lambda, gamma,
-                      Options{});
+  return solver.solve(op, p.rows.data(), static_cast<int>(p.rows.size()), Lambda, gamma, Options{});
 }
 
 ContactRows normal_row(int row) {
@@ -46,8 +45,8 @@ ContactRows friction_rows(int row, double mu) {
 // One frictionless contact: approaching (c < 0) it takes Lambda = -c / g and stops (gamma = 0);
 // separating it takes nothing.
 TEST(EngineSolver, OneNormalContact) {
-  Problem p{Eigen::MatrixXd::Constant(1, 1, 0.5), Eigen::VectorXd::Constant(1, -2.0),
-            {normal_row(0)}};
+  Problem p{
+      Eigen::MatrixXd::Constant(1, 1, 0.5), Eigen::VectorXd::Constant(1, -2.0), {normal_row(0)}};
   Eigen::VectorXd Lambda, gamma;
   SolveResult r = solve(p, Lambda, gamma);
   ASSERT_TRUE(r.converged);
@@ -117,9 +116,9 @@ TEST(EngineSolver, ResidualOfTheProxEquations) {
   const std::vector<ContactRows> rows = {normal_row(0)};
   Eigen::VectorXd Phi(1);
   // Lambda = 1, gamma = 0: Lambda = prox(Lambda - r gamma) holds.
-  EXPECT_EQ(ProxSolver::residual(Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1), rows.data(),
-                                 1, Phi),
-            0.0);
+  EXPECT_EQ(
+      ProxSolver::residual(Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1), rows.data(), 1, Phi),
+      0.0);
   // Lambda = 1 while separating fast: prox(1 - r_N * 10) = 0, |Phi| = 1.
   EXPECT_NEAR(ProxSolver::residual(Eigen::VectorXd::Ones(1), Eigen::VectorXd::Constant(1, 10.0),
                                    rows.data(), 1, Phi),

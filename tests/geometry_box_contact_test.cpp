@@ -35,7 +35,8 @@ double fcl_box_distance(const LinkPose& P, const BoxShape& B) {
   fcl::Transform3d t1 = fcl::Transform3d::Identity(), t2 = fcl::Transform3d::Identity();
   t1.linear() = P.R;
   t1.translation() = P.r_G;
-  t2.linear() = Eigen::AngleAxisd(std::atan2(B.sin_yaw, B.cos_yaw), Vec3::UnitZ()).toRotationMatrix();
+  t2.linear() =
+      Eigen::AngleAxisd(std::atan2(B.sin_yaw, B.cos_yaw), Vec3::UnitZ()).toRotationMatrix();
   t2.translation() = B.center;
   fcl::DistanceRequestd req(false, false, 0.0, 0.0, 1e-10, fcl::GST_LIBCCD);
   fcl::DistanceResultd res;
@@ -55,10 +56,10 @@ TEST(GeometryBoxContact, SimplePoses) {
   const Case cases[] = {
       {"side face, link parallel", make_box(0, 0, 1, 1, 1, 0), Vec3(0.5 + 0.0795 + d, 0, 0.3),
        Vec3::UnitY(), d, Vec3::UnitX()},
-      {"side face, link end-on", make_box(0, 0, 1, 1, 1, 0),
-       Vec3(0.5 + 0.0795 + h + d, 0.1, 0.3), Vec3::UnitX(), d, Vec3::UnitX()},
-      {"top face", make_box(0, 0, 1, 1, 0.2, 0), Vec3(0.1, 0.1, 0.2 + 0.0795 + d), Vec3::UnitX(),
-       d, Vec3::UnitZ()},
+      {"side face, link end-on", make_box(0, 0, 1, 1, 1, 0), Vec3(0.5 + 0.0795 + h + d, 0.1, 0.3),
+       Vec3::UnitX(), d, Vec3::UnitX()},
+      {"top face", make_box(0, 0, 1, 1, 0.2, 0), Vec3(0.1, 0.1, 0.2 + 0.0795 + d), Vec3::UnitX(), d,
+       Vec3::UnitZ()},
       {"vertical edge, yaw 45 deg", make_box(0, 0, 1, 1, 1, M_PI / 4),
        Vec3(std::sqrt(0.5) + 0.0795 + d, 0, 0.4), Vec3::UnitZ(), d, Vec3::UnitX()},
       {"penetrating side face", make_box(0, 0, 1, 1, 1, 0), Vec3(0.5 + 0.0795 - d, 0, 0.3),
@@ -116,8 +117,8 @@ TEST(GeometryBoxContact, EndSpheresAreContactsOfTheirOwn) {
   EXPECT_NEAR((out[0].normal - Vec3::UnitX()).norm(), 0.0, 1e-6);
   // The ends face the two faces through the edge (n = (1, +-1) / sqrt 2, n.p = 0.5 on them):
   // gap (x + L_GS) / sqrt 2 - 0.5 - L_SC.
-  const double g_end = (std::sqrt(0.5) + kLink.L_SC + d + kLink.L_GS) / std::sqrt(2.0) - 0.5 -
-                       kLink.L_SC;
+  const double g_end =
+      (std::sqrt(0.5) + kLink.L_SC + d + kLink.L_GS) / std::sqrt(2.0) - 0.5 - kLink.L_SC;
   for (int k = 1; k < 3; ++k) {
     EXPECT_EQ(out[k].feature, k);
     EXPECT_NEAR(out[k].g, g_end, 1e-12);
@@ -137,11 +138,11 @@ TEST(GeometryBoxContact, MatchesFclAndFiniteDifferences) {
   double worst_g = 0.0, worst_w = 0.0;
   int n = 0;
   for (int it = 0; it < 3000; ++it) {
-    const Obstacle o = make_box(0, 0, 0.3 + 0.2 * U(rng), 0.3 + 0.2 * U(rng), 0.3 + 0.1 * U(rng),
-                                M_PI * U(rng));
+    const Obstacle o =
+        make_box(0, 0, 0.3 + 0.2 * U(rng), 0.3 + 0.2 * U(rng), 0.3 + 0.1 * U(rng), M_PI * U(rng));
     const BoxShape B = box_shape(o);
-    const LinkPose P = pose_of(Vec3(0.6 * U(rng), 0.6 * U(rng), 0.1 + 0.4 * (U(rng) + 1)),
-                               random_quaternion(rng));
+    const LinkPose P =
+        pose_of(Vec3(0.6 * U(rng), 0.6 * U(rng), 0.1 + 0.4 * (U(rng) + 1)), random_quaternion(rng));
     const ContactPoint c = box_contact(P, kLink, B, 0, 0, 0.0);
     EXPECT_NEAR(c.g, box_gap(P, kLink, B), 1e-15);
     if (c.g > 1e-4) {
@@ -163,13 +164,14 @@ TEST(GeometryBoxContact, MatchesFclAndFiniteDifferences) {
     const double fd2 = point_velocity_fd(P, c.point, c.t2, u, 1e-7);
     const double s = c.w_N.norm() * u.norm();
     const double e = std::max({std::abs(c.w_N.dot(u) - fd), std::abs(c.w_T1.dot(u) - fd1),
-                               std::abs(c.w_T2.dot(u) - fd2)}) / s;
+                               std::abs(c.w_T2.dot(u) - fd2)}) /
+                     s;
     worst_w = std::max(worst_w, e);
     // 1e-5: the FD stencil may cross an edge of the box (phi is C^1 only across faces).
     EXPECT_LT(e, 1e-5) << "g " << c.g;
   }
-  std::printf("box: max |g - g_FCL| %.2e (%d poses), max relative FD error of w %.2e\n", worst_g,
-              n, worst_w);
+  std::printf("box: max |g - g_FCL| %.2e (%d poses), max relative FD error of w %.2e\n", worst_g, n,
+              worst_w);
   EXPECT_GT(n, 1000);
 }
 

@@ -53,7 +53,9 @@ TEST(GeometryCylinderContact, GapMatchesFclDistance) {
     const Vec3 r_G(0.0, 0.0, kLink.L_SC + 0.5 * U(rng));
     LinkPose P = pose_of(r_G, random_quaternion(rng));
     if (it % 10 == 0)  // some nearly flat links, as on the ground
-      P = pose_with_axis(r_G, Vec3(std::cos(7.0 * it), std::sin(7.0 * it), 0.2 * (U(rng) - 0.5)).normalized(), U(rng) * 6.0);
+      P = pose_with_axis(
+          r_G, Vec3(std::cos(7.0 * it), std::sin(7.0 * it), 0.2 * (U(rng) - 0.5)).normalized(),
+          U(rng) * 6.0);
     const double ang = 2.0 * M_PI * U(rng);
     const double L_H = 0.02 + 0.28 * U(rng);
     const double rho = L_H + kLink.L_SC + 0.6 * U(rng);
@@ -74,9 +76,10 @@ TEST(GeometryCylinderContact, GapMatchesFclDistance) {
     worst[k] = std::max(worst[k], err);
     EXPECT_LT(err, 1e-6) << "feature " << k << " g " << c.g;
   }
-  std::printf("max |g - g_FCL|: cylinder %.2e (%d poses), front sphere %.2e (%d), rear sphere %.2e "
-              "(%d), near-vertical %.2e (%d)\n",
-              worst[0], count[0], worst[1], count[1], worst[2], count[2], worst_parallel, parallel);
+  std::printf(
+      "max |g - g_FCL|: cylinder %.2e (%d poses), front sphere %.2e (%d), rear sphere %.2e "
+      "(%d), near-vertical %.2e (%d)\n",
+      worst[0], count[0], worst[1], count[1], worst[2], count[2], worst_parallel, parallel);
   EXPECT_GE(count[0], 1000);
   EXPECT_GE(count[1] + count[2], 1000);
 }
@@ -86,8 +89,8 @@ TEST(GeometryCylinderContact, ContactPointAndFrame) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int it = 0; it < 2000; ++it) {
-    const LinkPose P = pose_of(Vec3(0.3 * U(rng), 0.3 * U(rng), 0.2 + 0.1 * U(rng)),
-                               random_quaternion(rng));
+    const LinkPose P =
+        pose_of(Vec3(0.3 * U(rng), 0.3 * U(rng), 0.2 + 0.1 * U(rng)), random_quaternion(rng));
     const VerticalCylinder H{Eigen::Vector2d(0.5 * U(rng), 0.5 * U(rng)), 0.1 + 0.05 * U(rng)};
     const ContactPoint c = cylinder_contact(P, kLink, H, 3, 5, 0.4);
     EXPECT_EQ(c.link, 3);
@@ -158,8 +161,8 @@ TEST(GeometryCylinderContact, ForceDirectionsMatchFiniteDifferences) {
   int feat[3] = {0, 0, 0};
   // Generic random states.
   for (int it = 0; it < 3000; ++it) {
-    const LinkPose P = pose_of(Vec3(0.2 * U(rng), 0.2 * U(rng), 0.1 + 0.05 * U(rng)),
-                               random_quaternion(rng));
+    const LinkPose P =
+        pose_of(Vec3(0.2 * U(rng), 0.2 * U(rng), 0.1 + 0.05 * U(rng)), random_quaternion(rng));
     const VerticalCylinder H{Eigen::Vector2d(0.6 * U(rng), 0.6 * U(rng)), 0.15 + 0.1 * U(rng)};
     CylinderFeature f;
     cylinder_contact(P, kLink, H, 0, 0, 0.0, &f);
@@ -229,15 +232,15 @@ TEST(GeometryCylinderContact, LiteralEquation21Agrees) {
     if (f != CylinderFeature::Cylinder) continue;
     const Vec3 ez = Vec3::UnitZ(), e = P.e_z;
     const double s = ez.cross(e).norm();
-    const Vec3 nij = ez.cross(e) / s;                                          // (5)
+    const Vec3 nij = ez.cross(e) / s;  // (5)
     const Vec3 r = P.r_G - Vec3(H.r_H.x(), H.r_H.y(), 0.0);
-    const double d = r.dot(nij);                                               // (6)
+    const double d = r.dot(nij);  // (6)
     const Eigen::Matrix3d Axy = Eigen::Vector3d(1, 1, 0).asDiagonal();
     const Eigen::RowVector3d cT =
-        r.transpose() / s * (nij * e.transpose() * Axy / s - skew(ez));        // (21)
+        r.transpose() / s * (nij * e.transpose() * Axy / s - skew(ez));  // (21)
     Vec6 w;
     w.head<3>() = nij;
-    w.tail<3>() = (cT * P.R * skew(Vec3::UnitZ())).transpose();                // (20)
+    w.tail<3>() = (cT * P.R * skew(Vec3::UnitZ())).transpose();  // (20)
     w *= d >= 0 ? 1.0 : -1.0;
     worst = std::max(worst, (w - c.w_N).norm());
     ++n;
@@ -264,9 +267,8 @@ TEST(GeometryCylinderContact, DegenerateCases) {
     for (int k = 0; k < 20; ++k) {
       Vec6 u = random_u(rng);
       u(3) = u(4) = 0.0;
-      const double fd = directional_fd(P, u, 1e-7, [&](const LinkPose& Q) {
-        return cylinder_gap(Q, kLink, H);
-      });
+      const double fd =
+          directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return cylinder_gap(Q, kLink, H); });
       EXPECT_NEAR(c.w_N.dot(u), fd, 1e-7);
     }
   }
@@ -301,8 +303,8 @@ TEST(GeometryCylinderContact, InvariantUnderWorldRotationAndTranslation) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   double worst_g = 0.0, worst_w = 0.0;
   for (int it = 0; it < 2000; ++it) {
-    const LinkPose P = pose_of(Vec3(0.3 * U(rng), 0.3 * U(rng), 0.1 + 0.05 * U(rng)),
-                               random_quaternion(rng));
+    const LinkPose P =
+        pose_of(Vec3(0.3 * U(rng), 0.3 * U(rng), 0.1 + 0.05 * U(rng)), random_quaternion(rng));
     const VerticalCylinder H{Eigen::Vector2d(0.5 * U(rng), 0.5 * U(rng)), 0.1 + 0.05 * U(rng)};
     const Mat3 Rz = Eigen::AngleAxisd(M_PI * U(rng), Vec3::UnitZ()).toRotationMatrix();
     const Vec3 t(5.0 * U(rng), 5.0 * U(rng), 0.0);

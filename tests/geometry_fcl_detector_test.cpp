@@ -84,7 +84,10 @@ double hex_gap(const LinkPose& P, const Obstacle& o) {
   double lo = 0.0, hi = 1.0;
   for (int k = 0; k < 200; ++k) {
     const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
-    if (f(m1) <= f(m2)) hi = m2; else lo = m1;
+    if (f(m1) <= f(m2))
+      hi = m2;
+    else
+      lo = m1;
   }
   return std::min({f(0.5 * (lo + hi)), f(0.0), f(1.0)}) - kLink.L_SC;
 }
@@ -102,25 +105,25 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
   std::vector<ContactPoint> out;
   out.reserve(16);
   for (int it = 0; it < 3000; ++it) {
-    const LinkPose P = pose_of(Vec3(0.5 * U(rng), 0.5 * U(rng), 0.1 + 0.3 * (U(rng) + 1)),
-                               random_quaternion(rng));
+    const LinkPose P =
+        pose_of(Vec3(0.5 * U(rng), 0.5 * U(rng), 0.1 + 0.3 * (U(rng) + 1)), random_quaternion(rng));
     const double g_ref = hex_gap(P, model.obstacles[0]);
     out.clear();
     det.detect(&P, 10.0, out);
     // Up to 3 contacts (nearest point, end spheres); the pair's gap is the smallest of them.
     ASSERT_GE(out.size(), 1u);
     ASSERT_LE(out.size(), 3u);
-    const ContactPoint& c = *std::min_element(
-        out.begin(), out.end(), [](const ContactPoint& a, const ContactPoint& b) { return a.g < b.g; });
+    const ContactPoint& c =
+        *std::min_element(out.begin(), out.end(),
+                          [](const ContactPoint& a, const ContactPoint& b) { return a.g < b.g; });
     if (g_ref > 1e-4) {
       worst = std::max(worst, std::abs(c.g - g_ref));
       ++n;
       EXPECT_LT(std::abs(c.g - g_ref), 1e-6);
       // Normal from obstacle to link, and w_N vs FD of the oracle gap.
       const Vec6 u = random_u(rng);
-      const double fd = directional_fd(P, u, 1e-7, [&](const LinkPose& Q) {
-        return hex_gap(Q, model.obstacles[0]);
-      });
+      const double fd = directional_fd(
+          P, u, 1e-7, [&](const LinkPose& Q) { return hex_gap(Q, model.obstacles[0]); });
       const double e = std::abs(c.w_N.dot(u) - fd) / (c.w_N.norm() * u.norm());
       worst_w = std::max(worst_w, e);
       EXPECT_LT(e, 1e-4) << "g " << g_ref;
@@ -130,9 +133,10 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
       EXPECT_LT(std::abs(c.g - g_ref), 1e-6) << "touching/penetrating";
     }
   }
-  std::printf("mesh: max |g - g_oracle| %.2e (%d separated poses), %.2e (%d touching/penetrating), "
-              "max relative error of w_N vs oracle FD %.2e, fallbacks %ld\n",
-              worst, n, worst_pen, npen, worst_w, det.fallback_count());
+  std::printf(
+      "mesh: max |g - g_oracle| %.2e (%d separated poses), %.2e (%d touching/penetrating), "
+      "max relative error of w_N vs oracle FD %.2e, fallbacks %ld\n",
+      worst, n, worst_pen, npen, worst_w, det.fallback_count());
   EXPECT_GT(n, 1000);
 }
 
@@ -262,8 +266,8 @@ TEST(GeometryDetector, DetectPairsEvaluatesOnlyTheGivenPairs) {
     const std::vector<LinkPose> poses = random_snake(rng, model.n);
     BruteForceDetector bf(contact_world(model));
     FclDetector fd(contact_world(model));
-    for (ObstacleDetector* det : {static_cast<ObstacleDetector*>(&bf),
-                                  static_cast<ObstacleDetector*>(&fd)}) {
+    for (ObstacleDetector* det :
+         {static_cast<ObstacleDetector*>(&bf), static_cast<ObstacleDetector*>(&fd)}) {
       std::vector<ContactPoint> all, pairs, expected, got;
       det->detect(poses.data(), 0.05, all);
       // Every other (link, target) pair, in detect()'s order.

@@ -34,7 +34,8 @@ TerrainPiece rough_field(std::uint64_t seed) {
 }
 
 TriangleSurface surface_of(const TerrainPiece& p) {
-  return TriangleSurface{p.vertices.data(), p.triangles.data(), static_cast<int>(p.triangles.size())};
+  return TriangleSurface{p.vertices.data(), p.triangles.data(),
+                         static_cast<int>(p.triangles.size())};
 }
 
 // The gap of one contact (its feature and triangle) at pose Q.
@@ -51,7 +52,8 @@ double feature_gap(const LinkPose& Q, const TerrainPiece& p, const ContactPoint&
   for (int k = 0; k < 3; ++k) {
     double s, u;
     closest_segment_segment(A, B, *corners[k], *corners[(k + 1) % 3], s, u);
-    best = std::min(best, (A + s * (B - A) - (*corners[k] + u * (*corners[(k + 1) % 3] - *corners[k]))).norm());
+    best = std::min(
+        best, (A + s * (B - A) - (*corners[k] + u * (*corners[(k + 1) % 3] - *corners[k]))).norm());
   }
   return best - kLink.L_SC;
 }
@@ -87,7 +89,8 @@ TEST(GeometryTerrain, ContactDirectionsMatchGapDerivatives) {
         EXPECT_EQ(c.target, terrain_target(0));
         worst_g = std::max(worst_g, std::abs(c.g - feature_gap(P, p, c)));
         const Vec6 u = random_u(rng);
-        const double fd = directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return feature_gap(Q, p, c); });
+        const double fd =
+            directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return feature_gap(Q, p, c); });
         // Tangents: the velocity of the sphere centre (features 1, 2) or of the touching point.
         const Vec3 x = c.point + kLink.L_SC * c.normal;
         const Vec3 at = c.feature == 0 ? c.point : x;
@@ -103,8 +106,10 @@ TEST(GeometryTerrain, ContactDirectionsMatchGapDerivatives) {
       }
     }
   }
-  std::printf("terrain: %d side, %d rear, %d front contacts; max |g - g_feature| %.2e, "
-              "max FD error w_N %.2e, W_T %.2e\n", n[0], n[1], n[2], worst_g, worst_N, worst_T);
+  std::printf(
+      "terrain: %d side, %d rear, %d front contacts; max |g - g_feature| %.2e, "
+      "max FD error w_N %.2e, W_T %.2e\n",
+      n[0], n[1], n[2], worst_g, worst_N, worst_T);
   EXPECT_LT(worst_g, 1e-14);
   // 1e-6: a stencil of 1e-7 may cross a Voronoi boundary of the triangle (the gap is C^1 there).
   EXPECT_LT(worst_N, 1e-6);
@@ -124,7 +129,8 @@ TEST(GeometryTerrain, CreaseContactSets) {
   const int ids[2] = {0, 1};
   // Link along the shared diagonal: both triangles touch both spheres.
   const LinkPose P = pose_with_axis(Vec3(0.0, 0.0, kLink.L_SC), Vec3(1, 1, 0).normalized(), 0.3);
-  terrain_contacts(P, kLink, surface_of(flat), ids, 2, 0, terrain_target(0), 0.3, 0.01, scratch, out);
+  terrain_contacts(P, kLink, surface_of(flat), ids, 2, 0, terrain_target(0), 0.3, 0.01, scratch,
+                   out);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_NEAR(out[0].g, 0.0, 1e-15);
   EXPECT_NEAR(out[1].g, 0.0, 1e-15);
@@ -216,7 +222,8 @@ TEST(GeometryTerrain, FlatEdgesGiveNoSideContacts) {
     for (int k = 0; k < 3; ++k)
       if (fb[t] & (1u << k)) {
         ++flagged;
-        const Vec3 a = box.vertices[box.triangles[t](k)], b = box.vertices[box.triangles[t]((k + 1) % 3)];
+        const Vec3 a = box.vertices[box.triangles[t](k)],
+                   b = box.vertices[box.triangles[t]((k + 1) % 3)];
         // a diagonal: neither along x, y nor z
         EXPECT_GT(((b - a).cwiseAbs().array() > 1e-12).count(), 1) << t << " " << k;
       }
@@ -247,13 +254,13 @@ TEST(GeometryTerrain, FlatEdgesGiveNoSideContacts) {
     for (const ContactPoint& c : out) n += c.feature == 0 ? 1 : 0;
     return n;
   };
-  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0),
-                   0.3, 0.01, scratch, out);
+  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0), 0.3,
+                   0.01, scratch, out);
   EXPECT_GT(sides(), 0);  // without the flags: the flat edges give side contacts
   S.flat_edges = fh.data();
   out.clear();
-  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0),
-                   0.3, 0.01, scratch, out);
+  terrain_contacts(P, kLink, S, all.data(), static_cast<int>(all.size()), 0, terrain_target(0), 0.3,
+                   0.01, scratch, out);
   EXPECT_EQ(sides(), 0);
   ASSERT_FALSE(out.empty());
   EXPECT_EQ(out[0].feature, 1);

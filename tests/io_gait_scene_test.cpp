@@ -56,7 +56,8 @@ TEST(GaitScene, SidewindingAndRollingDefaultsAndTheVerticalWave) {
 TEST(GaitScene, ReferenceGaitReadsItsCsvRelativeToTheScene) {
   TempDir dir;
   dir.write("g.csv", "t,alpha_h_1,alpha_h_2,alpha_v_1,alpha_v_2\n0,0,10,20,30\n\n2,10,10,0,-30\n");
-  const std::string scene = R"({"snake": {"links": 3}, "gait": {"type": "reference", "file": "g.csv"}})";
+  const std::string scene =
+      R"({"snake": {"links": 3}, "gait": {"type": "reference", "file": "g.csv"}})";
   SceneLoad r = parse_scene(scene, "s.json", dir.path.string());
   ASSERT_TRUE(r.ok) << first_error(r);
   const GaitParams& g = r.scene.model.gait;
@@ -76,21 +77,26 @@ TEST(GaitScene, ReferenceCsvErrorsNameFileLineAndColumn) {
       {"t,alpha_h_1,alpha_v_1\n0,1\n", "g.csv:2:4: too few columns: 2, expected 3"},
       {"t,alpha_h_1,alpha_v_1\n0,1,x\n", "g.csv:2:5: not a finite number: \"x\""},
       {"t,alpha_h_1,alpha_v_1\n0,1,2\n0,1,2\n", "g.csv:3:1: t must increase from row to row"},
-      {"t,alpha_h_1\n0,1,2\n", "g.csv:1:12: header has 2 columns, expected 3 (t, alpha_h_1..alpha_h_1, alpha_v_1..alpha_v_1)"},
-      {"t,alpha_h_1,alpha_v_2\n0,1,2\n", "g.csv:1:13: header column 3 is \"alpha_v_2\", expected \"alpha_v_1\""},
+      {"t,alpha_h_1\n0,1,2\n",
+       "g.csv:1:12: header has 2 columns, expected 3 (t, alpha_h_1..alpha_h_1, "
+       "alpha_v_1..alpha_v_1)"},
+      {"t,alpha_h_1,alpha_v_2\n0,1,2\n",
+       "g.csv:1:13: header column 3 is \"alpha_v_2\", expected \"alpha_v_1\""},
       {"t,alpha_h_1,alpha_v_1\n0,1,2,3\n", "g.csv:2:7: too many columns: 4, expected 3"},
       {"t,alpha_h_1,alpha_v_1\n", "g.csv:2:1: no data rows"},
   };
   for (const Case& c : cases) {
     dir.write("g.csv", c.csv);
-    SceneLoad r = parse_scene(R"({"snake": {"links": 2}, "gait": {"type": "reference", "file": "g.csv"}})",
-                              "s.json", dir.path.string());
+    SceneLoad r =
+        parse_scene(R"({"snake": {"links": 2}, "gait": {"type": "reference", "file": "g.csv"}})",
+                    "s.json", dir.path.string());
     EXPECT_FALSE(r.ok);
     EXPECT_EQ(first_error(r), std::string("s.json: gait.file: ") + c.error) << c.csv;
   }
   SceneLoad r = parse_scene(R"({"gait": {"type": "reference"}})", "s.json", dir.path.string());
   EXPECT_EQ(first_error(r), "s.json: gait.file: required field missing (gait.type reference)");
-  r = parse_scene(R"({"gait": {"type": "reference", "file": "none.csv"}})", "s.json", dir.path.string());
+  r = parse_scene(R"({"gait": {"type": "reference", "file": "none.csv"}})", "s.json",
+                  dir.path.string());
   EXPECT_EQ(first_error(r), "s.json: gait.file: Unable to open file \"none.csv\"");
 }
 

@@ -1,14 +1,13 @@
 // io/mesh: OBJ and ASCII STL through assimp; errors name the file.
-#include "io/mesh.hpp"
-
 #include <gtest/gtest.h>
-
-#include "tests/test_temp_dir.hpp"
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
+
+#include "io/mesh.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace {
 

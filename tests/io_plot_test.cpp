@@ -12,8 +12,8 @@
 
 #include "io/gnuplot.hpp"
 #include "io/plot.hpp"
-#include "io/png_header.hpp"
 #include "io/plot_data.hpp"
+#include "io/png_header.hpp"
 
 namespace fs = std::filesystem;
 using namespace snake::io;
@@ -308,9 +308,9 @@ TEST(PlotFigures, CgPathsWithObstacles) {
   write_trajectory(dir / "a.csv");
   write_trajectory(dir / "b.csv", 0.3);
   std::string error;
-  ASSERT_TRUE(
-      plot_cg_paths({{"with obstacles", dir / "a.csv"}, {"open ground, \"b\"", dir / "b.csv"}},
-                    dir.str(), "paths", error, {{0.2, 0.25, 0.05, {}}, {0.4, -0.15, 0.1, {}}}, "CG paths"))
+  ASSERT_TRUE(plot_cg_paths(
+      {{"with obstacles", dir / "a.csv"}, {"open ground, \"b\"", dir / "b.csv"}}, dir.str(),
+      "paths", error, {{0.2, 0.25, 0.05, {}}, {0.4, -0.15, 0.1, {}}}, "CG paths"))
       << error;
   expect_png(dir / "paths.png", 1280, 720);
   expect_svg(dir / "paths.svg");
@@ -337,19 +337,20 @@ TEST(PlotFigures, CgPathsDrawTerrainHeights) {
   grid.x0 = -0.2, grid.y0 = -0.3, grid.cell = 0.1;
   grid.rows = 7, grid.cols = 9;
   for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) grid.heights.push_back(1.5 + 1.5 * (r * grid.cols + c) / 62.0);
+    for (int c = 0; c < grid.cols; ++c)
+      grid.heights.push_back(1.5 + 1.5 * (r * grid.cols + c) / 62.0);
   PlotTerrain box;
   box.polygons = {{{0.3, 0.1}, {0.5, 0.1}, {0.5, 0.2}}};
   box.polygon_heights = {3.5};
   std::string error;
-  ASSERT_TRUE(plot_cg_paths({{"rubble", dir / "a.csv"}}, dir.str(), "t", error, {}, "terrain",
-                            {grid, box}))
+  ASSERT_TRUE(
+      plot_cg_paths({{"rubble", dir / "a.csv"}}, dir.str(), "t", error, {}, "terrain", {grid, box}))
       << error;
   ASSERT_TRUE(plot_cg_paths({{"flat", dir / "a.csv"}}, dir.str(), "flat", error)) << error;
   expect_png(dir / "t.png", 1280, 720);
   const std::string svg = read(dir / "t.svg"), flat = read(dir / "flat.svg");
   expect_svg(dir / "t.svg");
-  EXPECT_NE(svg.find("terrain height [m]"), std::string::npos);  // the colour bar
+  EXPECT_NE(svg.find("terrain height [m]"), std::string::npos);   // the colour bar
   EXPECT_NE(svg.find("<image"), std::string::npos);               // the heightfield image
   EXPECT_NE(svg.find("1.5<"), std::string::npos);                 // colour range: lowest height
   EXPECT_NE(svg.find("3.5<"), std::string::npos);                 // ... to the box top

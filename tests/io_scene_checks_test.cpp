@@ -31,11 +31,13 @@ bool has_line(const std::vector<std::string>& lines, const std::string& start) {
 TEST(SceneChecks, DuplicateKeysAreErrorsNamingTheField) {
   const SceneLoad a = parse(R"({"snake": {"radius": 0.1, "radius": 0.2}})");
   EXPECT_FALSE(a.ok);
-  EXPECT_TRUE(has_line(a.errors, "scene.json: snake.radius: given more than once")) << joined(a.errors);
+  EXPECT_TRUE(has_line(a.errors, "scene.json: snake.radius: given more than once"))
+      << joined(a.errors);
   const SceneLoad b = parse(R"({"gait": {}, "obstacles": [{"center": [5, 0], "radius": 0.1},
       {"center": [9, 0], "radius": 0.1, "center": [9, 1]}], "gait": {}})");
   EXPECT_FALSE(b.ok);
-  EXPECT_TRUE(has_line(b.errors, "scene.json: obstacles[1].center: given more than once")) << joined(b.errors);
+  EXPECT_TRUE(has_line(b.errors, "scene.json: obstacles[1].center: given more than once"))
+      << joined(b.errors);
   EXPECT_TRUE(has_line(b.errors, "scene.json: gait: given more than once")) << joined(b.errors);
   EXPECT_EQ(b.errors.size(), 2u) << joined(b.errors);
   // Equal keys in different objects are fine.
@@ -60,9 +62,11 @@ TEST(SceneChecks, NonConvexMeshObstacleIsAnError) {
   const SceneLoad bad = parse_scene(
       R"({"obstacles": [{"shape": "mesh", "file": "l.obj", "center": [3, 0]}]})", "s.json", base);
   EXPECT_FALSE(bad.ok);
-  EXPECT_TRUE(has_line(bad.errors, "s.json: obstacles[0].file: \"l.obj\": not convex")) << joined(bad.errors);
-  const SceneLoad good = parse_scene(
-      R"({"obstacles": [{"shape": "mesh", "file": "cube.obj", "center": [3, 0]}]})", "s.json", base);
+  EXPECT_TRUE(has_line(bad.errors, "s.json: obstacles[0].file: \"l.obj\": not convex"))
+      << joined(bad.errors);
+  const SceneLoad good =
+      parse_scene(R"({"obstacles": [{"shape": "mesh", "file": "cube.obj", "center": [3, 0]}]})",
+                  "s.json", base);
   EXPECT_TRUE(good.ok) << joined(good.errors);
 }
 
@@ -71,13 +75,15 @@ TEST(SceneChecks, FrictionBelowTheSlopeOfTiltedGravityWarns) {
   const SceneLoad tilted = parse(R"({"simulation": {"gravity": [1.7035, 0, -9.6609]}})");
   ASSERT_TRUE(tilted.ok) << joined(tilted.errors);
   ASSERT_EQ(tilted.warnings.size(), 1u) << joined(tilted.warnings);
-  EXPECT_TRUE(has_line(tilted.warnings, "scene.json: simulation.gravity: ground.friction 0.05 is "
-                                        "below the slope of the tilted gravity"))
+  EXPECT_TRUE(has_line(tilted.warnings,
+                       "scene.json: simulation.gravity: ground.friction 0.05 is "
+                       "below the slope of the tilted gravity"))
       << joined(tilted.warnings);
   EXPECT_NE(tilted.warnings[0].find("10 deg"), std::string::npos) << tilted.warnings[0];
   // Enough friction, or no ground, or level gravity: no warning.
-  EXPECT_TRUE(parse(R"({"ground": {"friction": 0.2}, "simulation": {"gravity": [1.7035, 0, -9.6609]}})")
-                  .warnings.empty());
+  EXPECT_TRUE(
+      parse(R"({"ground": {"friction": 0.2}, "simulation": {"gravity": [1.7035, 0, -9.6609]}})")
+          .warnings.empty());
   EXPECT_TRUE(parse(R"({"ground": null, "simulation": {"gravity": [1.7035, 0, -9.6609]}})")
                   .warnings.empty());
   EXPECT_TRUE(parse("{}").warnings.empty());
@@ -94,8 +100,9 @@ TEST(SceneChecks, DtAboveThePdStabilityLimitWarns) {
   const SceneLoad big = parse(R"({"simulation": {"dt": 0.0025}})");
   ASSERT_TRUE(big.ok) << joined(big.errors);
   ASSERT_EQ(big.warnings.size(), 1u) << joined(big.warnings);
-  EXPECT_TRUE(has_line(big.warnings, "scene.json: simulation.dt: dt = 0.0025 s is above the "
-                                     "stability limit 0.00216 s"))
+  EXPECT_TRUE(has_line(big.warnings,
+                       "scene.json: simulation.dt: dt = 0.0025 s is above the "
+                       "stability limit 0.00216 s"))
       << joined(big.warnings);
   // Softer gains move the limit: half the damping and a quarter of the stiffness.
   const SceneLoad soft = parse(R"({"control": {"kp_h": 100, "kd_h": 10, "kp_v": 100, "kd_v": 10},

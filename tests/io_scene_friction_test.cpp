@@ -65,7 +65,8 @@ TEST(SceneFriction, MaxCorrectionSpeedIsRead) {
 }
 
 TEST(SceneFriction, ShippedAnisotropicScene) {
-  const SceneLoad r = snake::io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
+  const SceneLoad r =
+      snake::io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
   ASSERT_TRUE(r.ok) << joined(r.errors);
   EXPECT_TRUE(r.scene.model.anisotropic);
   EXPECT_DOUBLE_EQ(r.scene.model.mu_along, 0.05);

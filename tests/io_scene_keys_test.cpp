@@ -68,7 +68,8 @@ std::map<std::string, int> readme_keys(const std::string& text) {
     }
     if (!in_table || line.rfind("|---", 0) == 0) continue;
     const size_t end = line.find('|', 1);
-    const std::string first = line.substr(1, end == std::string::npos ? std::string::npos : end - 1);
+    const std::string first =
+        line.substr(1, end == std::string::npos ? std::string::npos : end - 1);
     std::string prefix;
     size_t pos = 0;
     bool first_name = true;
@@ -117,8 +118,8 @@ bool is_section(const std::string& k, const std::set<std::string>& keys) {
 }
 
 TEST(SceneKeys, LoaderRecordsTheKeysItLooksUp) {
-  const snake::io::SceneLoad r =
-      snake::io::parse_scene(R"({"obstacles": [{"center": [5, 0], "radius": 0.1}]})", "t.json", ".");
+  const snake::io::SceneLoad r = snake::io::parse_scene(
+      R"({"obstacles": [{"center": [5, 0], "radius": 0.1}]})", "t.json", ".");
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.keys.count("snake.radius"), 1u);
   EXPECT_EQ(r.keys.count("snake.start.heading_deg"), 1u);

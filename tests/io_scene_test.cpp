@@ -1,20 +1,19 @@
 // io/scene: defaults, unit conversion, the contract's example, the shipped scenes, and a table
 // of bad scenes each with the exact error line it must produce.
-#include "io/scene.hpp"
-#include "io/scene_json.hpp"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "tests/test_temp_dir.hpp"
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 #include <vector>
+
+#include "io/scene.hpp"
+#include "io/scene_json.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace {
 
@@ -339,8 +338,8 @@ TEST(SceneLoad, PerLinkBodiesFromArrays) {
   EXPECT_EQ(m.body(0).L_SC, 0.04);
   EXPECT_EQ(m.body(2).L_SC, 0.08);
   EXPECT_EQ(m.body(1).m, 3.0);
-  EXPECT_EQ(m.body(2).L, 0.3);          // a number: every link
-  EXPECT_EQ(m.body(1).L_GS, 0.1016);    // absent: the paper's
+  EXPECT_EQ(m.body(2).L, 0.3);        // a number: every link
+  EXPECT_EQ(m.body(1).L_GS, 0.1016);  // absent: the paper's
   EXPECT_EQ(m.body(0).Theta1, 0.0450);
   EXPECT_EQ(m.max_radius(), 0.08);
   EXPECT_DOUBLE_EQ(m.total_mass(), 14.0);
@@ -402,10 +401,11 @@ TEST(SceneLoad, ResolvedSceneKeepsTheTerrain) {
 // anisotropic friction (friction_along, friction_across), so a run folder of slope.json or an
 // anisotropic scene reloads to the same model (before, the writer kept only ground.friction).
 TEST(SceneLoad, ResolvedSceneKeepsTheGround) {
-  for (const char* text :
-       {R"({"ground": {"friction_along": 0.05, "friction_across": 0.5, "slope_deg": 5, "downhill_deg": 90}})",
-        R"({"ground": {"friction": 0.3, "slope_deg": 12.5, "downhill_deg": -30}})",
-        R"({"ground": {"friction": 0.2}})"}) {
+  for (
+      const char* text :
+      {R"({"ground": {"friction_along": 0.05, "friction_across": 0.5, "slope_deg": 5, "downhill_deg": 90}})",
+       R"({"ground": {"friction": 0.3, "slope_deg": 12.5, "downhill_deg": -30}})",
+       R"({"ground": {"friction": 0.2}})"}) {
     const SceneLoad r = parse(text);
     ASSERT_TRUE(r.ok) << joined(r.errors);
     const SceneLoad back = parse(snake::io::scene_to_json(r.scene).dump());
@@ -516,7 +516,8 @@ const BadScene kBadScenes[] = {
      "scene.json: snake.inertia_transverse[0]: must be > 0"},
     {"NumberAsNull", R"({"control": {"kp_h": null}})",
      "scene.json: control.kp_h: must be a number"},
-    {"LinksFraction", R"({"snake": {"links": 2.5}})", "scene.json: snake.links: must be an integer"},
+    {"LinksFraction", R"({"snake": {"links": 2.5}})",
+     "scene.json: snake.links: must be an integer"},
     {"LinksString", R"({"snake": {"links": "11"}})", "scene.json: snake.links: must be an integer"},
     {"LinksHuge", R"({"snake": {"links": 1e12}})", "scene.json: snake.links: must be <= 10000"},
     {"LinksTwoBillion", R"({"snake": {"links": 2000000000}})",
@@ -593,13 +594,15 @@ const BadScene kBadScenes[] = {
      "scene.json: obstacles[0].shape: unknown shape \"cone\" (expected cylinder, box, mesh)"},
     // unknown fields
     {"UnknownTopLevel", R"({"colour": "green"})", "scene.json: colour: unknown field"},
-    {"UnknownSnakeField", R"({"snake": {"lenght": 0.3}})", "scene.json: snake.lenght: unknown field"},
+    {"UnknownSnakeField", R"({"snake": {"lenght": 0.3}})",
+     "scene.json: snake.lenght: unknown field"},
     {"UnknownNestedField", R"({"snake": {"start": {"yaw": 0}}})",
      "scene.json: snake.start.yaw: unknown field"},
     {"UnknownGroundField", R"({"ground": {"mu": 0.1}})", "scene.json: ground.mu: unknown field"},
     {"UnknownObstacleField", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "h": 1}]})",
      "scene.json: obstacles[0].h: unknown field"},
-    {"BoxFieldOnCylinder", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "size": [1, 1, 1]}]})",
+    {"BoxFieldOnCylinder",
+     R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "size": [1, 1, 1]}]})",
      "scene.json: obstacles[0].size: unknown field"},
     // obstacles
     {"CylinderRadiusMissing", R"({"obstacles": [{"shape": "cylinder", "center": [0, 3]}]})",
@@ -611,7 +614,8 @@ const BadScene kBadScenes[] = {
     {"SecondObstacleRadius", R"({"obstacles": [{"center": [0, 3], "radius": 0.1},
                                               {"center": [0, -3], "radius": 0}]})",
      "scene.json: obstacles[1].radius: must be > 0"},
-    {"ObstacleFrictionNegative", R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "friction": -1}]})",
+    {"ObstacleFrictionNegative",
+     R"({"obstacles": [{"center": [0, 3], "radius": 0.1, "friction": -1}]})",
      "scene.json: obstacles[0].friction: must be >= 0"},
     {"BoxSizeMissing", R"({"obstacles": [{"shape": "box", "center": [0, 3]}]})",
      "scene.json: obstacles[0].size: required field missing"},
@@ -639,12 +643,14 @@ const BadScene kBadScenes[] = {
      "scene.json: obstacles[0].center: snake starts inside this obstacle"},
     {"StartsAgainstHeadCap", R"({"obstacles": [{"center": [1.6, 0.0], "radius": 0.1}]})",
      "scene.json: obstacles[0].center: snake starts inside this obstacle"},
-    {"StartsInsideBox", R"({"obstacles": [{"shape": "box", "center": [0, 0.3], "size": [0.2, 0.5, 1]}]})",
+    {"StartsInsideBox",
+     R"({"obstacles": [{"shape": "box", "center": [0, 0.3], "size": [0.2, 0.5, 1]}]})",
      "scene.json: obstacles[0].center: snake starts inside this obstacle"},
     {"StartsInsideRotatedBox", R"({"obstacles": [{"shape": "box", "center": [0.5, -0.34],
                                                   "size": [0.4, 0.4, 1], "yaw_deg": 45}]})",
      "scene.json: obstacles[0].center: snake starts inside this obstacle"},
-    {"SnakeInsideHugeBox", R"({"obstacles": [{"shape": "box", "center": [0, 0], "size": [10, 10, 1]}]})",
+    {"SnakeInsideHugeBox",
+     R"({"obstacles": [{"shape": "box", "center": [0, 0], "size": [10, 10, 1]}]})",
      "scene.json: obstacles[0].center: snake starts inside this obstacle"},
     {"SecondObstacleOverlaps", R"({"obstacles": [{"center": [0, 3], "radius": 0.1},
                                                 {"center": [-1.0, -0.1], "radius": 0.1}]})",

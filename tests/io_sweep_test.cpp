@@ -3,10 +3,9 @@
 // grid and random cases, perturbations; the CSV tables and reading back complete rows.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -45,9 +44,9 @@ std::string joined(const std::vector<std::string>& v) {
 // ---- --set ---------------------------------------------------------------------------
 
 TEST(SceneOverride, ValuesArePathsIntoTheJsonValidatedLikeTheFile) {
-  const SceneLoad r = load_scene(kPaper, sets({"gait.amplitude_deg=20", "obstacles.2.radius=0.07",
-                                               "gait.type=none", "ground.friction=0.1",
-                                               "obstacles.10={\"center\": [9, 0], \"radius\": 0.3}"}));
+  const SceneLoad r = load_scene(
+      kPaper, sets({"gait.amplitude_deg=20", "obstacles.2.radius=0.07", "gait.type=none",
+                    "ground.friction=0.1", "obstacles.10={\"center\": [9, 0], \"radius\": 0.3}"}));
   ASSERT_TRUE(r.ok) << joined(r.errors);
   EXPECT_NEAR(r.scene.model.gait.A_h, 20.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(r.scene.model.gait.type, GaitParams::Type::None);  // "none" is no JSON: a string
@@ -61,9 +60,9 @@ TEST(SceneOverride, ValuesArePathsIntoTheJsonValidatedLikeTheFile) {
 }
 
 TEST(SceneOverride, ErrorsNameTheSetPath) {
-  const SceneLoad r = load_scene(kPaper, sets({"snake.radius=-1", "obstacles.2.radius=abc",
-                                               "gait.foo=1", "obstacles.12.radius=1",
-                                               "snake.links.x=3", "snake.start={\"position\": 5}"}));
+  const SceneLoad r = load_scene(
+      kPaper, sets({"snake.radius=-1", "obstacles.2.radius=abc", "gait.foo=1",
+                    "obstacles.12.radius=1", "snake.links.x=3", "snake.start={\"position\": 5}"}));
   EXPECT_FALSE(r.ok);
   const std::string e = joined(r.errors);
   EXPECT_NE(e.find("--set snake.radius: must be > 0\n"), std::string::npos) << e;
@@ -72,7 +71,8 @@ TEST(SceneOverride, ErrorsNameTheSetPath) {
   EXPECT_NE(e.find("--set obstacles.12.radius: obstacles has 10 elements"), std::string::npos) << e;
   EXPECT_NE(e.find("--set snake.links.x: snake.links is not an object"), std::string::npos) << e;
   EXPECT_NE(e.find("--set snake.start: snake.start.position: must be an array of 2 numbers"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   SceneOverride o;
   std::string err;
   EXPECT_FALSE(parse_override("gait.amplitude_deg", o, err));
@@ -89,7 +89,8 @@ SceneLoad with_field(const std::string& field) {
 
 TEST(ObstacleField, RowsIsThePaperLayout) {
   const SceneLoad paper = load_scene(kPaper);
-  const SceneLoad rows = with_field(R"({"type": "rows", "x0": -1.2, "spacing": 0.8, "clearance": 0.15})");
+  const SceneLoad rows =
+      with_field(R"({"type": "rows", "x0": -1.2, "spacing": 0.8, "clearance": 0.15})");
   ASSERT_TRUE(rows.ok) << joined(rows.errors);
   ASSERT_EQ(rows.scene.model.obstacles.size(), 10u);
   for (size_t j = 0; j < 10; ++j) {
@@ -98,7 +99,8 @@ TEST(ObstacleField, RowsIsThePaperLayout) {
     EXPECT_NEAR((a.center - b.center).norm(), 0.0, 1e-12) << j;
     EXPECT_EQ(a.radius, b.radius) << j;
   }
-  const SceneLoad cycled = with_field(R"({"type": "rows", "count": 5, "radii": [0.1, 0.2], "spacing": 1, "clearance": 0.3})");
+  const SceneLoad cycled = with_field(
+      R"({"type": "rows", "count": 5, "radii": [0.1, 0.2], "spacing": 1, "clearance": 0.3})");
   ASSERT_TRUE(cycled.ok) << joined(cycled.errors);
   ASSERT_EQ(cycled.scene.model.obstacles.size(), 5u);
   EXPECT_DOUBLE_EQ(cycled.scene.model.obstacles[4].radius, 0.1);
@@ -107,7 +109,8 @@ TEST(ObstacleField, RowsIsThePaperLayout) {
 }
 
 TEST(ObstacleField, RandomKeepsItsPromisesAndIsDeterministic) {
-  const std::string spec = R"({"type": "random", "seed": 5, "region": [[-3, -2], [6, 2]], "density": 1.5,
+  const std::string spec =
+      R"({"type": "random", "seed": 5, "region": [[-3, -2], [6, 2]], "density": 1.5,
                                "radius": [0.05, 0.2], "min_spacing": 0.3, "keep_clear": 0.25})";
   const SceneLoad a = with_field(spec), b = with_field(spec);
   ASSERT_TRUE(a.ok) << joined(a.errors);
@@ -117,13 +120,16 @@ TEST(ObstacleField, RandomKeepsItsPromisesAndIsDeterministic) {
   const double half = 0.5 * (m.n - 1) * m.link.L + m.link.L_GS;
   double min_gap = 1e9, min_clear = 1e9;
   for (size_t i = 0; i < obs.size(); ++i) {
-    EXPECT_TRUE(obs[i].center.x() >= -3 && obs[i].center.x() <= 6 && std::abs(obs[i].center.y()) <= 2);
+    EXPECT_TRUE(obs[i].center.x() >= -3 && obs[i].center.x() <= 6 &&
+                std::abs(obs[i].center.y()) <= 2);
     EXPECT_TRUE(obs[i].radius >= 0.05 && obs[i].radius <= 0.2);
     EXPECT_EQ(obs[i].center, b.scene.model.obstacles[i].center);  // same seed, same field
     const double x = std::clamp(obs[i].center.x(), -half, half);  // the snake lies on the x axis
-    min_clear = std::min(min_clear, std::hypot(obs[i].center.x() - x, obs[i].center.y()) - obs[i].radius - m.link.L_SC);
+    min_clear = std::min(min_clear, std::hypot(obs[i].center.x() - x, obs[i].center.y()) -
+                                        obs[i].radius - m.link.L_SC);
     for (size_t j = 0; j < i; ++j)
-      min_gap = std::min(min_gap, (obs[i].center - obs[j].center).norm() - obs[i].radius - obs[j].radius);
+      min_gap =
+          std::min(min_gap, (obs[i].center - obs[j].center).norm() - obs[i].radius - obs[j].radius);
   }
   EXPECT_GE(min_gap, 0.3);
   EXPECT_LT(min_gap, 0.6);  // a field this dense has near neighbours
@@ -150,21 +156,28 @@ TEST(ObstacleField, LargestRandomFieldIsPlacedWithoutTestingEveryPair) {
   for (size_t i = 0; i < obs.size(); i += 499)
     for (size_t j = 0; j < obs.size(); ++j)
       if (j != i)
-        min_gap = std::min(min_gap, (obs[i].center - obs[j].center).norm() - obs[i].radius - obs[j].radius);
+        min_gap = std::min(min_gap,
+                           (obs[i].center - obs[j].center).norm() - obs[i].radius - obs[j].radius);
   EXPECT_GE(min_gap, 0.2);
   EXPECT_LT(min_gap, 0.5);  // near neighbours exist: the spacing was enforced, not avoided
 }
 
 TEST(ObstacleField, BadSpecsNameTheirField) {
-  const SceneLoad r = with_field(R"({"type": "random", "region": [[0, 0], [1]], "density": -1, "foo": 2})");
+  const SceneLoad r =
+      with_field(R"({"type": "random", "region": [[0, 0], [1]], "density": -1, "foo": 2})");
   const std::string e = joined(r.errors);
-  EXPECT_NE(e.find("--set obstacle_field: obstacle_field.region: must be [[x0, y0], [x1, y1]]"), std::string::npos) << e;
+  EXPECT_NE(e.find("--set obstacle_field: obstacle_field.region: must be [[x0, y0], [x1, y1]]"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("obstacle_field.density: must be >= 0"), std::string::npos) << e;
   EXPECT_NE(e.find("obstacle_field.foo: unknown field"), std::string::npos) << e;
-  const SceneLoad full = with_field(R"({"type": "random", "region": [[2, -1], [4, 1]], "density": 50, "min_spacing": 0.3})");
-  EXPECT_NE(joined(full.errors).find("obstacle_field.density: only "), std::string::npos) << joined(full.errors);
-  EXPECT_NE(joined(with_field(R"({"type": "grid"})").errors).find("unknown obstacle field type \"grid\""),
-            std::string::npos);
+  const SceneLoad full = with_field(
+      R"({"type": "random", "region": [[2, -1], [4, 1]], "density": 50, "min_spacing": 0.3})");
+  EXPECT_NE(joined(full.errors).find("obstacle_field.density: only "), std::string::npos)
+      << joined(full.errors);
+  EXPECT_NE(
+      joined(with_field(R"({"type": "grid"})").errors).find("unknown obstacle field type \"grid\""),
+      std::string::npos);
 }
 
 // ---- sweep files -----------------------------------------------------------------------
@@ -186,7 +199,7 @@ TEST(SweepSpec, GridRandomAndPerturbations) {
   EXPECT_EQ(p.jobs(), 18);
   EXPECT_EQ(p.axes[0], "gait.amplitude_deg");  // the file's order, not alphabetical
   EXPECT_EQ(p.cases[0][0], "20");
-  EXPECT_EQ(p.cases[1][1], "0.1");               // geometric: 0.01, 0.1, 1
+  EXPECT_EQ(p.cases[1][1], "0.1");  // geometric: 0.01, 0.1, 1
   EXPECT_NEAR(std::stod(p.cases[1][1]), 0.1, 1e-15);
   EXPECT_EQ(p.cases[5][0], "30");
   EXPECT_EQ(p.cases[5][1], "1.0");
@@ -206,10 +219,12 @@ TEST(SweepSpec, GridRandomAndPerturbations) {
   perturbation(p, 1, ex, ey, eh);
   EXPECT_NE(ex, dx);
   // random mode: samples within the ranges, the same for the same seed
-  const std::string rpath = d.write("r.json", R"({"scene": ")" + kPaper + R"(", "mode": "random", "samples": 50,
+  const std::string rpath =
+      d.write("r.json", R"({"scene": ")" + kPaper + R"(", "mode": "random", "samples": 50,
     "axes": {"gait.amplitude_deg": {"from": 10, "to": 40}, "gait.type": ["none", "lateral_undulation"]}})");
   SweepPlan r1, r2;
-  ASSERT_TRUE(load_sweep(rpath, {}, r1, errors) && load_sweep(rpath, {}, r2, errors)) << joined(errors);
+  ASSERT_TRUE(load_sweep(rpath, {}, r1, errors) && load_sweep(rpath, {}, r2, errors))
+      << joined(errors);
   ASSERT_EQ(r1.cases.size(), 50u);
   int none = 0;
   for (size_t c = 0; c < 50; ++c) {
@@ -225,7 +240,8 @@ TEST(SweepSpec, BadFilesAndBadCases) {
   Dir d;
   SweepPlan p;
   std::vector<std::string> errors;
-  const std::string bad = d.write("b.json", R"({"scene": "nope.json", "axes": {"a": [], "b": {"from": 1}},
+  const std::string bad =
+      d.write("b.json", R"({"scene": "nope.json", "axes": {"a": [], "b": {"from": 1}},
     "mode": "grid", "repeats": 0, "extra": 1})");
   EXPECT_FALSE(load_sweep(bad, {}, p, errors));
   const std::string e = joined(errors);
@@ -235,7 +251,8 @@ TEST(SweepSpec, BadFilesAndBadCases) {
   EXPECT_NE(e.find("b.json: axes.b: to: required field missing"), std::string::npos) << e;
   EXPECT_NE(e.find("b.json: repeats: must be an integer from 1"), std::string::npos) << e;
   errors.clear();
-  const std::string ok = d.write("o.json", R"({"scene": ")" + kPaper + R"(", "axes": {"snake.radius": [0.05, -1]}})");
+  const std::string ok =
+      d.write("o.json", R"({"scene": ")" + kPaper + R"(", "axes": {"snake.radius": [0.05, -1]}})");
   ASSERT_TRUE(load_sweep(ok, {}, p, errors)) << joined(errors);
   EXPECT_TRUE(case_scene(p, 0, 0).ok);
   const SceneLoad b = case_scene(p, 1, 0);
@@ -265,7 +282,8 @@ TEST(SweepResults, TablesAndResume) {
   EXPECT_EQ(results.substr(0, results.find('\n')),
             "case,repeat,gait.type,status,stop_reason,x_cg_end,y_cg_end,distance,mean_speed,"
             "cost_of_transport,max_penetration,unconverged_steps,steps,message");
-  EXPECT_NE(results.find("\n0,1,none,ok,completed,1,0,3,0,nan,0,0,0,\n"), std::string::npos) << results;
+  EXPECT_NE(results.find("\n0,1,none,ok,completed,1,0,3,0,nan,0,0,0,\n"), std::string::npos)
+      << results;
   EXPECT_NE(results.find("\n1,0,\"a,b\",invalid,invalid_scene,nan,"), std::string::npos) << results;
   EXPECT_NE(results.find(",\"x: bad, really\"\n"), std::string::npos) << results;
   // case 1 has one of its two repeats: no summary row yet

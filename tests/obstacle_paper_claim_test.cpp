@@ -74,11 +74,12 @@ TEST(ObstaclePaperClaim, ObstaclesCarryTheSnakeAlongXOpenGroundDoesNot) {
   const double dy[3] = {0.0, 1e-6, 0.0}, dh[3] = {0.0, 0.0, 1e-4};
   for (int k = 0; k < n_starts; ++k) {
     const Progress p = run_scene(paper, T, dy[k], dh[k]);
-    std::printf("paper.json, %.0f s, start dy %.0e m, dheading %.0e deg: dx_CG %+.3f m "
-                "(open ground %+.3f m), y_CG end %+.3f m, max penetration %.2e m, "
-                "unconverged steps %ld\n",
-                T, dy[k], dh[k], p.dx, o.dx, p.result.cg_end.y(), p.result.max_penetration,
-                p.result.unconverged_steps);
+    std::printf(
+        "paper.json, %.0f s, start dy %.0e m, dheading %.0e deg: dx_CG %+.3f m "
+        "(open ground %+.3f m), y_CG end %+.3f m, max penetration %.2e m, "
+        "unconverged steps %ld\n",
+        T, dy[k], dh[k], p.dx, o.dx, p.result.cg_end.y(), p.result.max_penetration,
+        p.result.unconverged_steps);
     ASSERT_EQ(p.result.reason, StopReason::Completed) << p.result.message;
     EXPECT_EQ(p.result.unconverged_steps, 0);
     EXPECT_LT(p.result.max_penetration, 1e-2);
@@ -121,10 +122,12 @@ TEST(ObstaclePaperClaim, ChordStepsChangeTheWorkNotTheAnswer) {
   EXPECT_LT(with.full, without.full - with.chords / 2) << "full Newton steps saved";
   EXPECT_LE(with.worst, paper.options.tolerance);
   EXPECT_LE(without.worst, paper.options.tolerance);
-  EXPECT_LT((with.cg - without.cg).norm(), 1e-6) << with.cg.transpose() << " / " << without.cg.transpose();
-  std::printf("3 s of paper.json: %ld full Newton steps and %ld chord steps (without chords: %ld full), "
-              "CG difference %.2e m\n",
-              with.full, with.chords, without.full, (with.cg - without.cg).norm());
+  EXPECT_LT((with.cg - without.cg).norm(), 1e-6)
+      << with.cg.transpose() << " / " << without.cg.transpose();
+  std::printf(
+      "3 s of paper.json: %ld full Newton steps and %ld chord steps (without chords: %ld full), "
+      "CG difference %.2e m\n",
+      with.full, with.chords, without.full, (with.cg - without.cg).norm());
 }
 
 }  // namespace

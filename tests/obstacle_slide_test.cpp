@@ -2,9 +2,9 @@
 // yaw, convex mesh) stops or glances off without passing through it: the deepest penetration at
 // any step end is at most one step's travel v0 dt (Moreau's scheme detects the contact at the
 // midpoint q_M: a gap just above 0 there is missed, and q_E and the next midpoint travel
-// v0 dt / 2 each before the impact law acts, so it can overshoot by up to v0 dt), and the snake stays behind the
-// obstacle. With obstacle friction, a snake pressed against a wall while sliding along it loses
-// speed at the Coulomb rate mu_H F_N / m, faster than on a frictionless wall.
+// v0 dt / 2 each before the impact law acts, so it can overshoot by up to v0 dt), and the snake
+// stays behind the obstacle. With obstacle friction, a snake pressed against a wall while sliding
+// along it loses speed at the Coulomb rate mu_H F_N / m, faster than on a frictionless wall.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,7 +61,7 @@ struct SlideResult {
   long obstacle_steps = 0;       // steps with an active obstacle contact
   long unconverged = 0;
   Vec3 cg_end = Vec3::Zero();
-  Vec3 v_cg_end = Vec3::Zero();  // mean link velocity at the end [m/s]
+  Vec3 v_cg_end = Vec3::Zero();                 // mean link velocity at the end [m/s]
   double max_link_x = -1e9, max_link_y = -1e9;  // largest link-CG x and y over the run [m]
   // Smallest horizontal distance of a link CG (a point of the link's axis) from the obstacle's
   // centre: independent of the detector, it must stay above r_in + L_SC - v0 dt, with r_in the
@@ -114,10 +114,11 @@ SlideResult expect_stops(const char* name, const Obstacle& obstacle, double x_fr
   StartParams st;
   st.velocity = Vec3(kV0, 0.0, 0.0);
   const SlideResult r = slide(model, st, 1.0, opt);
-  std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
-              "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
-              name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.cg_end.x(), r.cg_end.y(),
-              r.v_cg_end.x(), r.v_cg_end.y());
+  std::printf(
+      "%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
+      "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
+      name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.cg_end.x(), r.cg_end.y(),
+      r.v_cg_end.x(), r.v_cg_end.y());
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_GT(r.obstacle_steps, 0) << name << ": the snake never reached the obstacle";
   EXPECT_LE(r.max_penetration, kV0 * opt.dt) << name;
@@ -138,11 +139,12 @@ void expect_glances(const char* name, const Obstacle& obstacle, double r_in) {
   const Options opt;
   const SlideResult r = slide(model, st, 1.0, opt);
   const double clearance = r_in + model.link.L_SC - kV0 * opt.dt;
-  std::printf("%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
-              "link CGs at least %.4f m from the obstacle's centre (must be > %.4f), "
-              "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
-              name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.min_clearance, clearance,
-              r.cg_end.x(), r.cg_end.y(), r.v_cg_end.x(), r.v_cg_end.y());
+  std::printf(
+      "%s: max penetration %.3e m (bound v0 dt = %.1e m), %ld steps in contact, "
+      "link CGs at least %.4f m from the obstacle's centre (must be > %.4f), "
+      "CG end (%.4f, %.4f), v end (%.4f, %.4f) m/s\n",
+      name, r.max_penetration, kV0 * opt.dt, r.obstacle_steps, r.min_clearance, clearance,
+      r.cg_end.x(), r.cg_end.y(), r.v_cg_end.x(), r.v_cg_end.y());
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_GT(r.obstacle_steps, 0) << name << ": the snake never reached the obstacle";
   EXPECT_LE(r.max_penetration, kV0 * opt.dt) << name;
@@ -167,13 +169,15 @@ TEST(ObstacleSlide, PredictiveContactsEndTheImpactTouching) {
   Options opt;
   opt.predictive_contacts = false;
   const double r = 0.2;
-  const SlideResult paper = expect_stops("cylinder r 0.2, paper activation", cylinder(x_front + r, 0.0, r), x_front, opt);
+  const SlideResult paper =
+      expect_stops("cylinder r 0.2, paper activation", cylinder(x_front + r, 0.0, r), x_front, opt);
   opt.predictive_contacts = true;
-  const SlideResult pred = expect_stops("cylinder r 0.2, predictive", cylinder(x_front + r, 0.0, r), x_front, opt);
+  const SlideResult pred =
+      expect_stops("cylinder r 0.2, predictive", cylinder(x_front + r, 0.0, r), x_front, opt);
   EXPECT_LT(pred.max_penetration, 1e-9);
   EXPECT_LT(pred.max_penetration, 0.1 * paper.max_penetration);
-  const SlideResult box_pred =
-      expect_stops("box 0.3 m, predictive", box(x_front + 0.15, 0.0, Vec3(0.3, 0.3, 0.5), 0.0), x_front, opt);
+  const SlideResult box_pred = expect_stops(
+      "box 0.3 m, predictive", box(x_front + 0.15, 0.0, Vec3(0.3, 0.3, 0.5), 0.0), x_front, opt);
   EXPECT_LT(box_pred.max_penetration, 1e-9);
 }
 
@@ -225,12 +229,12 @@ TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
     const Options opt;
     const SlideResult r = slide(model, st, 1.0, opt);
     const double clearance = (shape == 0 ? 0.1 : half) + model.link.L_SC - kV0 * opt.dt;
-    std::printf("broadside into %s: max penetration %.3e m (bound %.1e m), %ld steps in "
-                "contact, link CGs at least %.4f m from its centre (must be > %.4f), "
-                "v end (%.4f, %.4f) m/s\n",
-                shape == 0 ? "cylinder r 0.1" : "box corner (yaw 45)", r.max_penetration,
-                kV0 * opt.dt, r.obstacle_steps, r.min_clearance, clearance, r.v_cg_end.x(),
-                r.v_cg_end.y());
+    std::printf(
+        "broadside into %s: max penetration %.3e m (bound %.1e m), %ld steps in "
+        "contact, link CGs at least %.4f m from its centre (must be > %.4f), "
+        "v end (%.4f, %.4f) m/s\n",
+        shape == 0 ? "cylinder r 0.1" : "box corner (yaw 45)", r.max_penetration, kV0 * opt.dt,
+        r.obstacle_steps, r.min_clearance, clearance, r.v_cg_end.x(), r.v_cg_end.y());
     EXPECT_EQ(r.unconverged, 0);
     EXPECT_GT(r.obstacle_steps, 0);
     EXPECT_LE(r.max_penetration, kV0 * opt.dt);
@@ -263,9 +267,10 @@ TEST(ObstacleSlide, FrictionalWallSlowsSidewaysPushedSnake) {
   }
   const double vx_frictionless = kV0 - mu_T * g * T;
   const double vx_friction = kV0 - (mu_T * g + mu_H[1] * a_y) * T;
-  std::printf("along the wall after %.1f s: v_x %.5f m/s frictionless (flat wall %.5f), %.5f m/s "
-              "at mu_H 0.5 (flat wall %.5f); max penetration %.2e / %.2e m\n",
-              T, vx[0], vx_frictionless, vx[1], vx_friction, pen[0], pen[1]);
+  std::printf(
+      "along the wall after %.1f s: v_x %.5f m/s frictionless (flat wall %.5f), %.5f m/s "
+      "at mu_H 0.5 (flat wall %.5f); max penetration %.2e / %.2e m\n",
+      T, vx[0], vx_frictionless, vx[1], vx_friction, pen[0], pen[1]);
   // The wall's curvature adds ~1 cm/s (its normal leans forward past x = 0).
   EXPECT_NEAR(vx[0], vx_frictionless, 2e-2);
   EXPECT_NEAR(vx[0] - vx[1], mu_H[1] * a_y * T, 3e-2);
@@ -278,8 +283,7 @@ TEST(ObstacleSlide, FrictionalWallSlowsSidewaysPushedSnake) {
 // alternating link end) let the link yaw about it and the other end sink at ~3.4 mm/s (1.2 cm
 // in 3 s, resting steps ~70 ms each). With the end spheres as contacts of their own
 // (ContactPoint::feature 1, 2) the face holds each link at both ends, like the ground.
-void expect_flat_face_holds(const char* name, const Obstacle& wall, double t_rest,
-                            double t_slide) {
+void expect_flat_face_holds(const char* name, const Obstacle& wall, double t_rest, double t_slide) {
   Model model = straight_snake(wall, 0.05);
   model.gravity = Vec3(0.0, -3.0, -9.81);
   const double bound_rest = t_rest > 1.0 ? 2e-4 : 1e-4;
@@ -287,11 +291,11 @@ void expect_flat_face_holds(const char* name, const Obstacle& wall, double t_res
   StartParams st;
   st.velocity = Vec3(kV0, 0.0, 0.0);
   const SlideResult sliding = slide(model, st, t_slide);
-  std::printf("%s, pressed flat: max penetration %.3e m at rest (%.1f s, %.2f ms/step), "
-              "%.3e m sliding at %.1f m/s (%.1f s, %.2f ms/step), v_x end %.4f m/s\n",
-              name, rest.max_penetration, t_rest, 1e3 * rest.seconds_per_step,
-              sliding.max_penetration, kV0, t_slide, 1e3 * sliding.seconds_per_step,
-              sliding.v_cg_end.x());
+  std::printf(
+      "%s, pressed flat: max penetration %.3e m at rest (%.1f s, %.2f ms/step), "
+      "%.3e m sliding at %.1f m/s (%.1f s, %.2f ms/step), v_x end %.4f m/s\n",
+      name, rest.max_penetration, t_rest, 1e3 * rest.seconds_per_step, sliding.max_penetration, kV0,
+      t_slide, 1e3 * sliding.seconds_per_step, sliding.v_cg_end.x());
   for (const SlideResult* r : {&rest, &sliding}) {
     EXPECT_EQ(r->unconverged, 0) << name;
     EXPECT_GT(r->obstacle_steps, 0) << name;

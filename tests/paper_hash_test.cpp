@@ -5,6 +5,7 @@
 // test skips and says why. Change kPinned only on purpose, with the reason in the commit
 // message (a change of the model or the solver that changes the paper scene's trajectory).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdint>
@@ -14,7 +15,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace {
 
@@ -108,7 +108,8 @@ TEST(PinnedHash, PaperSceneTrajectoryBytes) {
   fs::remove_all(dir, ec);
   ASSERT_EQ(rc, 0) << cmd << "\n" << err;
   EXPECT_EQ(sha256_hex(bytes), kPinned)
-      << "the paper scene's trajectory.csv changed (build: " SNAKESIM_BUILD_FLAVOUR "). If that is "
+      << "the paper scene's trajectory.csv changed (build: " SNAKESIM_BUILD_FLAVOUR
+         "). If that is "
          "on purpose, update kPinned and say why in the commit message.";
 #endif
 }

@@ -2,7 +2,6 @@
 // checked sizes, FCL kept away from non-finite boxes, the dense fallback allocated only when
 // it runs, and OutputFile's write-failure contract.
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -54,9 +53,11 @@ TEST(SceneLimits, CoordinatesAreBoundedTo1e6Metres) {
   EXPECT_TRUE(has_error(far, "obstacles[1].center")) << joined(far.errors);
   EXPECT_FALSE(parse(R"({"snake": {"start": {"position": [2e6, 0]}}})").ok);
   EXPECT_FALSE(parse(R"({"obstacles": [{"center": [3, 0], "radius": 2e6}]})").ok);
-  EXPECT_FALSE(parse(R"({"obstacles": [{"shape": "box", "center": [3, 0], "size": [1, 1e7, 1]}]})").ok);
+  EXPECT_FALSE(
+      parse(R"({"obstacles": [{"shape": "box", "center": [3, 0], "size": [1, 1e7, 1]}]})").ok);
   // Just inside the bound stays valid.
-  const io::SceneLoad near = parse(R"({"obstacles": [{"center": [9.9e5, -9.9e5], "radius": 0.2}]})");
+  const io::SceneLoad near =
+      parse(R"({"obstacles": [{"center": [9.9e5, -9.9e5], "radius": 0.2}]})");
   EXPECT_TRUE(near.ok) << joined(near.errors);
 }
 
@@ -93,15 +94,17 @@ TEST(SceneLimits, WorkLimitNamesTheLimitAndWhy) {
   // 10000 links and 72000 obstacles overflowed an int in the contact ids before.
   std::ostringstream s;
   s << R"({"snake": {"links": 10000, "start": {"position": [0, -1000]}}, "ground": {}, "obstacles": [)";
-  for (int j = 0; j < 72000; ++j) s << (j ? "," : "") << "{\"center\": [" << j << ", 100], \"radius\": 0.1}";
+  for (int j = 0; j < 72000; ++j)
+    s << (j ? "," : "") << "{\"center\": [" << j << ", 100], \"radius\": 0.1}";
   s << "]}";
   const auto t0 = std::chrono::steady_clock::now();
   const io::SceneLoad l = parse(s.str());
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(l.ok);
-  EXPECT_TRUE(has_error(l, "scene.json: obstacles: snake.links x obstacles = 7.2e+08, more than "
-                           "the limit of 1e+07 (the engine keeps contact state for every "
-                           "link-obstacle pair)"))
+  EXPECT_TRUE(has_error(l,
+                        "scene.json: obstacles: snake.links x obstacles = 7.2e+08, more than "
+                        "the limit of 1e+07 (the engine keeps contact state for every "
+                        "link-obstacle pair)"))
       << joined(l.errors);
   EXPECT_LT(secs, 20.0);
 }
@@ -109,19 +112,23 @@ TEST(SceneLimits, WorkLimitNamesTheLimitAndWhy) {
 TEST(SceneLimits, AdmitsLongRunsAndEverySampleRateUpToOnePerStep) {
   // 1e8 steps (1e5 s at 1 ms) and sample_rate = 1/dt are valid; 1e12 + 1 steps and a rate
   // above 1/dt are not.
-  const io::SceneLoad longrun = parse(R"({"simulation": {"duration": 1e5, "dt": 0.001, "sample_rate": 1000}})");
+  const io::SceneLoad longrun =
+      parse(R"({"simulation": {"duration": 1e5, "dt": 0.001, "sample_rate": 1000}})");
   EXPECT_TRUE(longrun.ok) << joined(longrun.errors);
-  const io::SceneLoad fine = parse(R"({"simulation": {"duration": 1, "dt": 1e-7, "sample_rate": 1e7}})");
+  const io::SceneLoad fine =
+      parse(R"({"simulation": {"duration": 1, "dt": 1e-7, "sample_rate": 1e7}})");
   EXPECT_TRUE(fine.ok) << joined(fine.errors);
   const io::SceneLoad fast = parse(R"({"simulation": {"sample_rate": 1e300}})");
   EXPECT_FALSE(fast.ok);
-  EXPECT_TRUE(has_error(fast, "scene.json: simulation.sample_rate: must be <= 1 / simulation.dt = 1000 Hz"))
+  EXPECT_TRUE(
+      has_error(fast, "scene.json: simulation.sample_rate: must be <= 1 / simulation.dt = 1000 Hz"))
       << joined(fast.errors);
   const io::SceneLoad above = parse(R"({"simulation": {"dt": 0.01, "sample_rate": 100.001}})");
   EXPECT_FALSE(above.ok);
   const io::SceneLoad steps = parse(R"({"simulation": {"duration": 1e10, "dt": 0.001}})");
   EXPECT_FALSE(steps.ok);
-  EXPECT_TRUE(has_error(steps, "simulation.duration: more than 1e12 steps")) << joined(steps.errors);
+  EXPECT_TRUE(has_error(steps, "simulation.duration: more than 1e12 steps"))
+      << joined(steps.errors);
 }
 
 TEST(CheckedSize, ProductsThatOverflowThrow) {
@@ -188,9 +195,7 @@ TEST(DenseFallback, BeyondTheDenseLimitTheFallbackIsSkippedAndTheStepSaysUnconve
 TEST(SceneLimits, SceneFilesAndMeshesHaveASizeLimit) {
   test::TempDir dir("snakesim_limits_");
   const auto big = dir.path / "big.json";
-  {
-    std::ofstream(big) << "{}";
-  }
+  { std::ofstream(big) << "{}"; }
   std::filesystem::resize_file(big, (64u << 20) + 1);  // sparse: nothing is read
   io::SceneLoad l = io::load_scene(big.string());
   EXPECT_FALSE(l.ok);
@@ -206,11 +211,10 @@ TEST(SceneLimits, SceneFilesAndMeshesHaveASizeLimit) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
 
   const auto mesh = dir.path / "huge.stl";
-  {
-    std::ofstream(mesh) << "solid x\nendsolid x\n";
-  }
+  { std::ofstream(mesh) << "solid x\nendsolid x\n"; }
   std::filesystem::resize_file(mesh, (64u << 20) + 1);
-  l = parse(R"({"obstacles": [{"shape": "mesh", "center": [3, 0], "file": ")" + mesh.string() + R"("}]})");
+  l = parse(R"({"obstacles": [{"shape": "mesh", "center": [3, 0], "file": ")" + mesh.string() +
+            R"("}]})");
   EXPECT_FALSE(l.ok);
   EXPECT_TRUE(has_error(l, "larger than the limit of 64 MB for meshes")) << joined(l.errors);
 }
@@ -218,11 +222,13 @@ TEST(SceneLimits, SceneFilesAndMeshesHaveASizeLimit) {
 // ---- 10. iteration bounds ----------------------------------------------------------------------
 
 TEST(SceneLimits, FallbackIterationsBoundedToleranceNot) {
-  const io::SceneLoad many = parse(R"({"solver": {"max_fallback_iterations": 2147483647, "tolerance": 1e-300}})");
+  const io::SceneLoad many =
+      parse(R"({"solver": {"max_fallback_iterations": 2147483647, "tolerance": 1e-300}})");
   EXPECT_FALSE(many.ok);
   EXPECT_TRUE(has_error(many, "scene.json: solver.max_fallback_iterations: must be <= 100000"))
       << joined(many.errors);
-  const io::SceneLoad ok = parse(R"({"solver": {"max_fallback_iterations": 0, "tolerance": 1e-18}})");
+  const io::SceneLoad ok =
+      parse(R"({"solver": {"max_fallback_iterations": 0, "tolerance": 1e-18}})");
   EXPECT_TRUE(ok.ok) << joined(ok.errors);
   EXPECT_TRUE(parse(R"({"solver": {"max_fallback_iterations": 100000}})").ok);
 }
@@ -240,7 +246,8 @@ TEST(SolverStop, AStopFlagEndsALongFallbackAtOnce) {
   StepReport rep;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 5; ++k) step(model, l.scene.options, l.scene.options.dt, nullptr, s, ws, rep);
-  const double stopped = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double stopped =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(s.q.allFinite());
   stop = false;
   const auto t1 = std::chrono::steady_clock::now();
@@ -249,7 +256,8 @@ TEST(SolverStop, AStopFlagEndsALongFallbackAtOnce) {
   EXPECT_FALSE(rep.converged);
   EXPECT_TRUE(rep.used_fallback);
   EXPECT_GT(rep.iterations, 1000) << "the sweeps ran without the flag";
-  EXPECT_LT(stopped, 0.2 * full) << "5 stopped steps " << stopped << " s, one full step " << full << " s";
+  EXPECT_LT(stopped, 0.2 * full) << "5 stopped steps " << stopped << " s, one full step " << full
+                                 << " s";
 }
 
 // ---- 3. OutputFile ---------------------------------------------------------------------------
@@ -285,7 +293,7 @@ TEST(OutputFile, WriteFailureKeepsCompleteRecordsAndSaysWhy) {
     if (!f.failed() || !flag.load()) return 11;
     if (f.error_number() != EFBIG) return 12;
     if (f.error().find(path + ": write failed: ") != 0) return 13;
-    if (f.write(row)) return 14;  // stays failed
+    if (f.write(row)) return 14;   // stays failed
     if (f.commit(err)) return 15;  // false, but the complete rows are under the final name
     if (err.find("errno 27") == std::string::npos) return 16;
     return 0;
@@ -338,7 +346,8 @@ TEST(FolderLock, SecondLockOnTheSameFolderFails) {
     // like another process would.
     io::FolderLock b;
     EXPECT_FALSE(b.acquire(out, err));
-    EXPECT_NE(err.find("another snakesim is writing into this output folder"), std::string::npos) << err;
+    EXPECT_NE(err.find("another snakesim is writing into this output folder"), std::string::npos)
+        << err;
   }
   io::FolderLock c;
   EXPECT_TRUE(c.acquire(out, err)) << err;

@@ -70,8 +70,8 @@ std::string str(const Px& p) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("snakesim_render_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("snakesim_render_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -130,7 +130,9 @@ TEST(RenderOsmesa, BackgroundWithoutGround) {
   }
   // ... and the snake is in the middle, not background.
   const Px c = pixel(rgb, W / 2, H / 2);
-  EXPECT_GT(std::abs(c.b - int(255 * s.background_top.z())) + std::abs(c.r - int(255 * s.background_top.x())), 60)
+  EXPECT_GT(std::abs(c.b - int(255 * s.background_top.z())) +
+                std::abs(c.r - int(255 * s.background_top.x())),
+            60)
       << str(c);
 }
 
@@ -294,7 +296,8 @@ TEST(RenderOsmesa, EncodeVideo) {
   const int w = 65, h = 49;  // odd on purpose: yuv420p needs the padding
   {
     FrameWriter fw((d / "frames").string(), w, h);
-    for (int k = 0; k < 12; ++k) fw.write(std::vector<std::uint8_t>(std::size_t(w) * h * 3, std::uint8_t(20 * k)));
+    for (int k = 0; k < 12; ++k)
+      fw.write(std::vector<std::uint8_t>(std::size_t(w) * h * 3, std::uint8_t(20 * k)));
     std::string err;
     ASSERT_TRUE(fw.finish(err)) << err;
   }

@@ -89,9 +89,9 @@ TEST(RenderOverlay, TicksSitWhereTheCameraPutsTheirCoordinate) {
     ASSERT_NE(best, nullptr);
     const double v = std::stod(best->text);
     double px = 0, py = 0;
-    ASSERT_TRUE(project_to_pixel(s.camera, W, H,
-                                 bottom ? Eigen::Vector3d(v, 0.0, 0.0) : Eigen::Vector3d(0.0, v, 0.0),
-                                 px, py));
+    ASSERT_TRUE(project_to_pixel(
+        s.camera, W, H, bottom ? Eigen::Vector3d(v, 0.0, 0.0) : Eigen::Vector3d(0.0, v, 0.0), px,
+        py));
     worst = std::max(worst, bottom ? std::abs(px - cx) : std::abs(py - cy));
     (bottom ? x_ticks : y_ticks)++;
   }
@@ -137,8 +137,8 @@ TEST(RenderOverlay, ScaleBarMeasuresTheRenderedObstacle) {
   while (left > 0 && is_obstacle(rgb, left - 1, y)) --left;
   while (right < W - 1 && is_obstacle(rgb, right + 1, y)) ++right;
   const double diameter = (right - left + 1) * metres_per_px;
-  EXPECT_NEAR(diameter, 0.4, 2.0 * metres_per_px) << "obstacle " << (right - left + 1) << " px, "
-                                                  << metres_per_px << " m/px";
+  EXPECT_NEAR(diameter, 0.4, 2.0 * metres_per_px)
+      << "obstacle " << (right - left + 1) << " px, " << metres_per_px << " m/px";
 }
 
 TEST(RenderOverlay, FixedCameraLooksAtItsTarget) {

@@ -16,16 +16,20 @@ using namespace snake::render;
 
 std::vector<std::uint8_t> pattern(int w, int h) {
   std::vector<std::uint8_t> rgb(std::size_t(w) * std::size_t(h) * 3u);
-  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = std::uint8_t((i * 31 + (i / 7) * (i / 13)) & 0xFF);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    rgb[i] = std::uint8_t((i * 31 + (i / 7) * (i / 13)) & 0xFF);
   return rgb;
 }
 
 TEST(RenderPng, OddSizesRoundTripAndMatchEncode) {
-  const fs::path d = fs::temp_directory_path() / ("snakesim_render_png_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("snakesim_render_png_" + std::to_string(::getpid()));
   fs::create_directories(d);
-  for (const auto& [w, h] : {std::pair{1, 1}, std::pair{3, 7}, std::pair{333, 2}, std::pair{1280, 720}}) {
+  for (const auto& [w, h] :
+       {std::pair{1, 1}, std::pair{3, 7}, std::pair{333, 2}, std::pair{1280, 720}}) {
     const std::vector<std::uint8_t> rgb = pattern(w, h);
-    const std::string path = (d / ("p" + std::to_string(w) + "x" + std::to_string(h) + ".png")).string();
+    const std::string path =
+        (d / ("p" + std::to_string(w) + "x" + std::to_string(h) + ".png")).string();
     std::string err;
     ASSERT_TRUE(write_png(path, w, h, rgb, err)) << err;
     int rw = 0, rh = 0;
@@ -37,7 +41,8 @@ TEST(RenderPng, OddSizesRoundTripAndMatchEncode) {
     std::vector<std::uint8_t> mem;
     ASSERT_TRUE(encode_png(w, h, rgb.data(), mem, err)) << err;
     std::ifstream f(path, std::ios::binary);
-    const std::vector<std::uint8_t> file((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::vector<std::uint8_t> file((std::istreambuf_iterator<char>(f)),
+                                         std::istreambuf_iterator<char>());
     EXPECT_TRUE(mem == file);
   }
   fs::remove_all(d);
@@ -64,7 +69,8 @@ namespace {
 
 // read_png checks the file with the one header reader (io/png_header.hpp) before decoding.
 TEST(RenderPng, ReadRefusesNonPngThroughTheHeaderReader) {
-  const fs::path d = fs::temp_directory_path() / ("snakesim_render_png_bad_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("snakesim_render_png_bad_" + std::to_string(::getpid()));
   fs::create_directories(d);
   const std::string path = (d / "text.png").string();
   std::ofstream(path, std::ios::binary) << "this is not a PNG file, but it is longer than 33 bytes";

@@ -1,11 +1,12 @@
 // The render scene without GL: primitives at the right places, camera presets, overlays.
+#include "render/render_scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "engine/kinematics.hpp"
 #include "engine/state.hpp"
-#include "render/render_scene.hpp"
 
 namespace {
 
@@ -158,8 +159,10 @@ TEST(RenderScene, CameraPresets) {
   // x to the right, y up in the image.
   double x0, y0, x1, y1, x2, y2;
   ASSERT_TRUE(project_to_pixel(t.camera, 160, 120, Eigen::Vector3d(cg.x(), cg.y(), 0), x0, y0));
-  ASSERT_TRUE(project_to_pixel(t.camera, 160, 120, Eigen::Vector3d(cg.x() + 0.5, cg.y(), 0), x1, y1));
-  ASSERT_TRUE(project_to_pixel(t.camera, 160, 120, Eigen::Vector3d(cg.x(), cg.y() + 0.5, 0), x2, y2));
+  ASSERT_TRUE(
+      project_to_pixel(t.camera, 160, 120, Eigen::Vector3d(cg.x() + 0.5, cg.y(), 0), x1, y1));
+  ASSERT_TRUE(
+      project_to_pixel(t.camera, 160, 120, Eigen::Vector3d(cg.x(), cg.y() + 0.5, 0), x2, y2));
   EXPECT_GT(x1, x0);
   EXPECT_NEAR(y1, y0, 1e-9);
   EXPECT_LT(y2, y0);

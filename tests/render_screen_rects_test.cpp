@@ -56,8 +56,8 @@ TEST(RenderScreenRects, StretchWidensAndClipping) {
   // Far to the side: nothing visible. Around the eye: the whole viewport.
   EXPECT_FALSE(screen_rect(view_proj(cam), placed(Eigen::Vector3f(100, 0, 0), 0.1f), lo, hi,
                            Eigen::Vector3f::Zero(), W, H, 3, a));
-  ASSERT_TRUE(screen_rect(view_proj(cam), placed(cam.eye.cast<float>(), 1.0f), lo, hi, Eigen::Vector3f::Zero(), W,
-                          H, 3, a));
+  ASSERT_TRUE(screen_rect(view_proj(cam), placed(cam.eye.cast<float>(), 1.0f), lo, hi,
+                          Eigen::Vector3f::Zero(), W, H, 3, a));
   EXPECT_EQ(a.x0, 0);
   EXPECT_EQ(a.y0, 0);
   EXPECT_EQ(a.x1, W);
@@ -67,7 +67,8 @@ TEST(RenderScreenRects, StretchWidensAndClipping) {
 TEST(RenderScreenRects, MergeOnlyWhenItSavesPixels) {
   std::vector<PixelRect> r{{0, 0, 10, 10}, {5, 5, 15, 15}, {100, 100, 110, 110}, {2, 2, 4, 4}};
   merge_rects(r, 0);
-  ASSERT_EQ(r.size(), 3u);  // the inner one is absorbed; the 5-pixel overlap is not worth 50 more pixels
+  ASSERT_EQ(r.size(),
+            3u);  // the inner one is absorbed; the 5-pixel overlap is not worth 50 more pixels
   merge_rects(r, 60);
   ASSERT_EQ(r.size(), 2u);
   long total = 0;
@@ -84,9 +85,11 @@ TEST(RenderScreenRects, GroundCoversViewOnlyWhenNoSkyCanShow) {
   Camera down;  // steep view of the ground: covered
   down.eye = Eigen::Vector3d(0, -2, 4);
   const double aspect = double(W) / H;
-  auto vp = [&](const Camera& c) { return Eigen::Matrix4d(projection_matrix(c, aspect) * view_matrix(c)); };
+  auto vp = [&](const Camera& c) {
+    return Eigen::Matrix4d(projection_matrix(c, aspect) * view_matrix(c));
+  };
   EXPECT_TRUE(ground_covers_view(vp(down), Eigen::Vector2d::Zero(), 40.0, 0.0));
-  EXPECT_FALSE(ground_covers_view(vp(down), Eigen::Vector2d::Zero(), 1.0, 0.0));  // a small square
+  EXPECT_FALSE(ground_covers_view(vp(down), Eigen::Vector2d::Zero(), 1.0, 0.0));   // a small square
   EXPECT_FALSE(ground_covers_view(vp(down), Eigen::Vector2d(100, 0), 40.0, 0.0));  // elsewhere
   Camera side;  // level view: the horizon is in the picture
   side.eye = Eigen::Vector3d(0, -5, 0.3);

@@ -2,8 +2,8 @@
 // bit; the summary's statistics; scene errors as exceptions; a run that goes wrong stops.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -100,7 +100,8 @@ TEST(Simulation, ControllerSeamDrivesTheJointsLikeTheGait) {
   double worst = 0.0;
   for (int k = 0; k < 1000; ++k) {
     ASSERT_TRUE(builtin.step(1) && plugged.step(1));
-    worst = std::max(worst, (builtin.joint_angles() - plugged.joint_angles()).cwiseAbs().maxCoeff());
+    worst =
+        std::max(worst, (builtin.joint_angles() - plugged.joint_angles()).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(plugged.joint_angles().col(0).cwiseAbs().maxCoeff(), 0.3);
@@ -123,10 +124,12 @@ TEST(Simulation, SceneErrorsCarryTheValidatorsMessages) {
   } catch (const SceneError& e) {
     const io::SceneLoad load = io::load_scene(path);
     EXPECT_EQ(e.errors(), load.errors);
-    EXPECT_NE(std::string(e.what()).find("snake.radius: must be > 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("snake.radius: must be > 0"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(load_scene_or_throw(kPaper, {{"gait.amplitude_deg", "\"x\""}}), SceneError);
-  const io::Scene s = load_scene_or_throw(kPaper, {{"gait.amplitude_deg", "20"}, {"obstacles.0.radius", "0.1"}});
+  const io::Scene s =
+      load_scene_or_throw(kPaper, {{"gait.amplitude_deg", "20"}, {"obstacles.0.radius", "0.1"}});
   EXPECT_NEAR(s.model.gait.A_h, 20.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(s.model.obstacles[0].radius, 0.1);
 }

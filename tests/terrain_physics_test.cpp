@@ -62,8 +62,8 @@ TerrainPiece plane_piece(const Mat3& R, double half, double mu) {
   TerrainPiece p;
   p.type = TerrainPiece::Type::Mesh;
   p.friction = mu;
-  for (const auto& c : {Vec3(-half, -half, 0), Vec3(half, -half, 0), Vec3(half, half, 0),
-                        Vec3(-half, half, 0)})
+  for (const auto& c :
+       {Vec3(-half, -half, 0), Vec3(half, -half, 0), Vec3(half, half, 0), Vec3(-half, half, 0)})
     p.vertices.push_back(R * c);
   p.triangles = {{0, 1, 2}, {0, 2, 3}};
   return p;
@@ -94,12 +94,15 @@ TEST(TerrainPhysics, RampSlideMatchesTiltedGravity) {
     flat.run(0.1);
     ramp.run(0.1);
     for (int i = 0; i < 11; ++i)
-      worst = std::max(worst, (R.transpose() * ramp.s.q.segment<3>(7 * i) -
-                               flat.s.q.segment<3>(7 * i)).norm());
+      worst = std::max(
+          worst, (R.transpose() * ramp.s.q.segment<3>(7 * i) - flat.s.q.segment<3>(7 * i)).norm());
   }
-  const double slid = (flat.cg() - center_of_gravity(flat.model, initial_state(flat.model, start).q)).norm();
-  std::printf("ramp 15 deg, mu 0.1: slid %.3f m in 2 s, max link position difference %.2e m, "
-              "penetration %.2e m, unconverged %ld\n", slid, worst, ramp.max_pen, ramp.unconverged);
+  const double slid =
+      (flat.cg() - center_of_gravity(flat.model, initial_state(flat.model, start).q)).norm();
+  std::printf(
+      "ramp 15 deg, mu 0.1: slid %.3f m in 2 s, max link position difference %.2e m, "
+      "penetration %.2e m, unconverged %ld\n",
+      slid, worst, ramp.max_pen, ramp.unconverged);
   // a = g (sin - mu cos) = 1.59 m/s^2: about 3.2 m in 2 s.
   EXPECT_NEAR(slid, 0.5 * g * (std::sin(theta) - mu * std::cos(theta)) * 4.0, 0.05);
   EXPECT_LT(worst, 1e-6);
@@ -119,7 +122,8 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
   groove.triangles = {{0, 1, 2}, {0, 2, 3}, {3, 2, 4}, {3, 4, 5}};
   v.model.terrain.push_back(groove);
   StartParams start;
-  start.height = v.model.link.L_SC / std::cos(a) - v.model.link.L_SC + 2e-3;  // 2 mm above the faces
+  start.height =
+      v.model.link.L_SC / std::cos(a) - v.model.link.L_SC + 2e-3;  // 2 mm above the faces
   v.s = initial_state(v.model, start);
   v.init();
   v.run(0.5);
@@ -131,8 +135,9 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
   }
   const double drift = (v.cg() - c1).norm();
   const double rest_z = v.model.link.L_SC / std::cos(a);
-  std::printf("V-groove: penetration %.2e m, drift over 1 s %.2e m, max speed %.2e, z - z_rest %.2e\n",
-              v.max_pen, drift, vmax, v.cg().z() - rest_z);
+  std::printf(
+      "V-groove: penetration %.2e m, drift over 1 s %.2e m, max speed %.2e, z - z_rest %.2e\n",
+      v.max_pen, drift, vmax, v.cg().z() - rest_z);
   EXPECT_LT(v.max_pen, 1e-5);
   EXPECT_LT(drift, 1e-7);
   EXPECT_LT(vmax, 1e-6);
@@ -163,15 +168,16 @@ TEST(TerrainPhysics, LinkRestsOnStepEdgeWithoutCreep) {
   const Vec3 G = S_R + 0.5 * L * d - Vec3(0, 0, 1e-9);
   e.s = initial_state(e.model, StartParams{});
   e.s.q.head<3>() = G;
-  e.s.q.segment<4>(3) = euler_parameters(
-      Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix());
+  e.s.q.segment<4>(3) =
+      euler_parameters(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix());
   e.init();
   e.run(0.5);
   const Vec3 c1 = e.cg();
   e.run(1.5);
   const double creep = (e.cg() - c1).norm();
-  std::printf("step edge: beta %.1f deg, penetration %.2e m, creep over 1.5 s %.2e m, contacts %d\n",
-              beta * 180 / M_PI, e.max_pen, creep, e.rep.active_ground + e.rep.active_obstacle);
+  std::printf(
+      "step edge: beta %.1f deg, penetration %.2e m, creep over 1.5 s %.2e m, contacts %d\n",
+      beta * 180 / M_PI, e.max_pen, creep, e.rep.active_ground + e.rep.active_obstacle);
   EXPECT_LT(e.max_pen, 1e-6);
   EXPECT_LT(creep, 1e-7);
   EXPECT_LT((c1 - G).norm(), 1e-4);  // it stayed where it was put
@@ -213,9 +219,10 @@ TEST(TerrainPhysics, DropOntoHeightfieldWithoutBounce) {
   }
   double vmax = 0.0;
   for (int i = 0; i < d.model.n; ++i) vmax = std::max(vmax, d.s.u.segment<3>(6 * i).norm());
-  std::printf("heightfield drop: impact %.3f m/s, penetration %.2e m, largest upward CG speed "
-              "after touch %.2e m/s, speed at 1.5 s %.2e m/s, unconverged %ld\n", -vz_impact,
-              d.max_pen, vz_up, vmax, d.unconverged);
+  std::printf(
+      "heightfield drop: impact %.3f m/s, penetration %.2e m, largest upward CG speed "
+      "after touch %.2e m/s, speed at 1.5 s %.2e m/s, unconverged %ld\n",
+      -vz_impact, d.max_pen, vz_up, vmax, d.unconverged);
   EXPECT_TRUE(touched);
   // The issue asks for 1e-4 m. It ended 1.22e-4 m deep while side contacts at two vertices of
   // a bump were merged into one row (the link turned about one into the other); with a row
@@ -244,11 +251,13 @@ TEST(TerrainPhysics, RubbleRunConvergesWithoutPenetration) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Vec3 c1 = center_of_gravity(sim.model(), sim.state().q);
   const RunResult r = sim.summary();
-  std::printf("rubble %.0f s: penetration %.2e m, unconverged %ld, CG moved %.3f m (x %.3f m), "
-              "run time %.1f s\n", sim.options().duration, r.max_penetration, r.unconverged_steps,
-              (c1 - c0).norm(), c1.x() - c0.x(), secs);
+  std::printf(
+      "rubble %.0f s: penetration %.2e m, unconverged %ld, CG moved %.3f m (x %.3f m), "
+      "run time %.1f s\n",
+      sim.options().duration, r.max_penetration, r.unconverged_steps, (c1 - c0).norm(),
+      c1.x() - c0.x(), secs);
   EXPECT_EQ(r.unconverged_steps, 0);
-  EXPECT_LT(r.max_penetration, 1e-4);  // the issue: 1 mm; measured 2.5e-5 m
+  EXPECT_LT(r.max_penetration, 1e-4);          // the issue: 1 mm; measured 2.5e-5 m
   EXPECT_GT((c1 - c0).head<2>().norm(), 0.1);  // it crawled over the rubble
 }
 

@@ -10,6 +10,10 @@ stage() { echo "test.sh: [$(date +%T), ${SECONDS} s] $*"; }
 stage "install what is missing"
 bash tools/install_deps.sh
 jobs="$(nproc)"
+# ---- issue 17: every C++ file in git is laid out as .clang-format says (clang-format 14,
+# Debian's package; `bash tools/check_format.sh --fix` rewrites them).
+stage "layout (clang-format)"
+bash tools/check_format.sh
 stage "Release build"
 # ---- issue 19: every option this script relies on is set here, whatever the cache holds
 # (tools/quickstart.sh configures build/ with the tests off), and every ctest run goes through

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-
 #include <snakesim/snakesim.hpp>
 
 namespace {
@@ -24,7 +23,8 @@ class SteerTowards final : public snake::Controller {
       axis += in.P[i].e_z.head<2>();  // the body's mean direction, tail to head
     }
     const Eigen::Vector2d to_goal = goal_ - cg;
-    const double error = std::atan2(axis.x() * to_goal.y() - axis.y() * to_goal.x(), axis.dot(to_goal));
+    const double error =
+        std::atan2(axis.x() * to_goal.y() - axis.y() * to_goal.x(), axis.dot(to_goal));
     const double psi = std::clamp(-0.5 * error, -0.3, 0.3);  // [rad]; sign: alpha_h about e_y^B
     for (int j = 0; j + 1 < n; ++j)
       out[j] = {kAmplitude * std::sin(kOmega * in.t + j * kDelta) + psi, 0.0};

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-
 #include <snakesim/snakesim.hpp>
 
 int main(int argc, char** argv) {
