@@ -37,37 +37,6 @@ struct FiguresArgs {
   bool quiet = false;
 };
 
-// Every obstacle drawn as its real footprint (circles, rectangles, mesh outlines).
-std::vector<io::PlotCircle> circles(const Model& m) { return io::obstacle_footprints(m); }
-
-// The terrain pieces as height colours: heightfields as grids, box tops and the upward
-// triangles of meshes as polygons.
-std::vector<io::PlotTerrain> terrain_maps(const Model& m) {
-  std::vector<io::PlotTerrain> out;
-  for (const TerrainPiece& t : m.terrain) {
-    io::PlotTerrain p;
-    if (t.type == TerrainPiece::Type::Heightfield) {
-      p.x0 = t.origin.x();
-      p.y0 = t.origin.y();
-      p.cell = t.cell;
-      p.rows = t.rows;
-      p.cols = t.cols;
-      p.heights = t.heights;
-    } else {
-      for (const Eigen::Vector3i& tri : t.triangles) {
-        const Eigen::Vector3d a = t.vertices[tri(0)], b = t.vertices[tri(1)],
-                              c = t.vertices[tri(2)];
-        if ((b - a).cross(c - a).z() <= 1e-12) continue;  // only faces seen from above
-        p.polygons.push_back({{a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}});
-        p.polygon_heights.push_back((a.z() + b.z() + c.z()) / 3.0);
-        if (p.polygons.size() > 20000) break;  // a figure, not a renderer
-      }
-    }
-    out.push_back(std::move(p));
-  }
-  return out;
-}
-
 // The ground rectangle that holds the start, the obstacles and ~4 m of travel along +x.
 render::ViewRect figure_rect(const io::Scene& s) {
   double length = s.model.n * s.model.link.L;  // the straight snake's joint-to-joint length
@@ -196,8 +165,8 @@ int figures_command(const FiguresArgs& a) {
   paths[1].trajectory_csv = a.out + "/open_ground/trajectory.csv";
   // The scene's terrain (none in the paper's) as height colours under the paths.
   ok = ok && !stop.load() &&
-       io::plot_cg_paths(paths, a.out, "cg_paths", err, circles(paper.model),
-                         "CG path with and without obstacles", terrain_maps(paper.model));
+       io::plot_cg_paths(paths, a.out, "cg_paths", err, io::obstacle_footprints(paper.model),
+                         "CG path with and without obstacles", io::terrain_heights(paper.model));
   ok = ok && !stop.load() &&
        io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
                                  static_cast<int>(paper.model.obstacles.size()), rp.t_end, a.out,
@@ -238,8 +207,8 @@ int plot_command(const std::string& dir, std::string out, std::string scene_path
     if (!load_scene_or_report(scene_path, s)) return 2;
     po.n_links = s.model.n;
     po.n_obstacles = static_cast<int>(s.model.obstacles.size());
-    po.obstacles = circles(s.model);
-    po.terrain = terrain_maps(s.model);
+    po.obstacles = io::obstacle_footprints(s.model);
+    po.terrain = io::terrain_heights(s.model);
   }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(dir + "/trajectory.csv", ec)) {  // bad input: exit 2

@@ -9,7 +9,7 @@
 macro(snakesim_find_python)
   set(SNAKESIM_PYTHON_ENABLED OFF)
   if(SNAKESIM_BUILD_PYTHON)
-    # python3 on PATH may be a separate build without NumPy (../shared/notes/toolchain.md):
+    # python3 on PATH may be a separate build without NumPy (README.md, "Python"):
     # prefer Debian's interpreter, which has the python3-* packages.
     if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
       set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module")

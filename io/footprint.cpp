@@ -1,38 +1,14 @@
 #include "io/footprint.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/planar.hpp"
+
 namespace snake::io {
 
-namespace {
-using V2 = Eigen::Vector2d;
-
-double cross(const V2& o, const V2& a, const V2& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-// Andrew's monotone chain: the convex hull, counter-clockwise, no repeated first point.
-std::vector<V2> convex_hull(std::vector<V2> p) {
-  std::sort(p.begin(), p.end(), [](const V2& a, const V2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  std::vector<V2> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-}  // namespace
+using geometry::V2;
 
 std::vector<PlotCircle> obstacle_footprints(const Model& model) {
   std::vector<PlotCircle> out;
@@ -52,7 +28,7 @@ std::vector<PlotCircle> obstacle_footprints(const Model& model) {
       local = {V2(-h.x(), -h.y()), V2(h.x(), -h.y()), V2(h.x(), h.y()), V2(-h.x(), h.y())};
     } else {
       for (const Eigen::Vector3d& v : o.mesh_vertices) local.push_back(v.head<2>());
-      local = convex_hull(local);
+      local = geometry::convex_hull(local);
     }
     for (const V2& v : local) {
       const V2 w(c.x + cy * v.x() - sy * v.y(), c.y + sy * v.x() + cy * v.y());
@@ -65,6 +41,32 @@ std::vector<PlotCircle> obstacle_footprints(const Model& model) {
       c.r = std::max(c.r, 1e-3);
     }
     out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<PlotTerrain> terrain_heights(const Model& m) {
+  std::vector<PlotTerrain> out;
+  for (const TerrainPiece& t : m.terrain) {
+    PlotTerrain p;
+    if (t.type == TerrainPiece::Type::Heightfield) {
+      p.x0 = t.origin.x();
+      p.y0 = t.origin.y();
+      p.cell = t.cell;
+      p.rows = t.rows;
+      p.cols = t.cols;
+      p.heights = t.heights;
+    } else {
+      for (const Eigen::Vector3i& tri : t.triangles) {
+        const Eigen::Vector3d a = t.vertices[tri(0)], b = t.vertices[tri(1)],
+                              c = t.vertices[tri(2)];
+        if ((b - a).cross(c - a).z() <= 1e-12) continue;  // only faces seen from above
+        p.polygons.push_back({{a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}});
+        p.polygon_heights.push_back((a.z() + b.z() + c.z()) / 3.0);
+        if (p.polygons.size() > 20000) break;  // a figure, not a renderer
+      }
+    }
+    out.push_back(std::move(p));
   }
   return out;
 }

@@ -1,4 +1,4 @@
-// Tabulated joint references for `gait.type: reference` (../shared/contract.md, Additions):
+// Tabulated joint references for `gait.type: reference` (README.md, "Gaits, controllers, slopes"):
 // a CSV with header t,alpha_h_1..alpha_h_{n-1},alpha_v_1..alpha_v_{n-1}, angles in degrees.
 #pragma once
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "engine/kinematics.hpp"
+#include "geometry/planar.hpp"
 
 namespace snake::io {
 namespace {
@@ -100,13 +101,6 @@ class SpecReader {
   std::set<std::string> known_;
   bool ok_ = true;
 };
-
-double point_segment_distance(const V2& p, const V2& a, const V2& b) {
-  const V2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
 
 // Uniform in [0, 1) from the top 53 bits: the same numbers on every platform (the standard
 // distributions are implementation-defined).
@@ -203,7 +197,7 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
     const V2 c(lo.x() + (hi.x() - lo.x()) * uniform01(g),
                lo.y() + (hi.y() - lo.y()) * uniform01(g));
     const double rad = r_lo + (r_hi - r_lo) * uniform01(g);
-    if (point_segment_distance(c, tail, head) - r_link - rad < keep_clear) continue;
+    if (geometry::point_segment_distance(c, tail, head) - r_link - rad < keep_clear) continue;
     if (!grid.free(placed, c, rad, min_spacing)) continue;
     Obstacle o;
     o.shape = Obstacle::Shape::Cylinder;

@@ -1,4 +1,4 @@
-// Generated obstacles: the scene's `obstacle_field` (../shared/contract.md), expanded into
+// Generated obstacles: the scene's `obstacle_field` (README.md, "Scene files"), expanded into
 // cylinders appended to `obstacles` when the scene is read, so the resolved scene lists them.
 //
 //   {"type": "random", "seed": 1, "region": [[x0, y0], [x1, y1]], "density": 2.0,

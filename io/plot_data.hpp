@@ -1,4 +1,4 @@
-// The data behind the figures: reading trajectory.csv and events.csv (../shared/contract.md)
+// The data behind the figures: reading trajectory.csv and events.csv (README.md, "Outputs")
 // by column name, and turning the contact events into intervals for the contact timeline.
 // No gnuplot here: everything in this header is plain data and testable alone.
 #pragma once

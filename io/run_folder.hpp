@@ -1,4 +1,4 @@
-// The run folder (../shared/contract.md, "Outputs in DIR"): which outputs a run writes, the
+// The run folder (README.md, "Outputs"): which outputs a run writes, the
 // files it owns, and what it says about itself (summary.json beyond the run's result).
 #pragma once
 

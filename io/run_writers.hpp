@@ -1,4 +1,4 @@
-// Observers that write a run's outputs (../shared/contract.md): trajectory.csv, events.csv and
+// Observers that write a run's outputs (README.md, "Outputs"): trajectory.csv, events.csv and
 // summary.json. Each writes to a temporary name and renames when the run ends, whatever the
 // reason, so the files always hold complete rows up to the moment the run stopped. A write error
 // raises the failure flag (when one is given), so the run loop polling it stops at once.

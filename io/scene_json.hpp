@@ -10,7 +10,7 @@
 
 namespace snake::io {
 
-/// The scene in the scene-file format (../shared/contract.md): snake (with start), control,
+/// The scene in the scene-file format (README.md, "Scene files"): snake (with start), control,
 /// gait, ground (null when there is none), obstacles, terrain, simulation, solver.
 nlohmann::json scene_to_json(const Scene& scene);
 

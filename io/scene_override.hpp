@@ -1,4 +1,4 @@
-// Scene overrides from the command line: `--set KEY.PATH=VALUE` (../shared/contract.md).
+// Scene overrides from the command line: `--set KEY.PATH=VALUE` (README.md, "Scene files").
 // KEY.PATH is a dotted path into the scene's JSON; a component that is a number indexes an
 // array (`obstacles.2.radius`; the index one past the end appends). VALUE is parsed as JSON,
 // else taken as a string (`gait.type=none`). Overrides are applied to the parsed file before it

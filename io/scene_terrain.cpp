@@ -9,107 +9,64 @@
 
 #include "geometry/terrain_mesh.hpp"
 #include "io/mesh.hpp"
+#include "io/scene_reader.hpp"
 
 namespace snake::io {
 namespace {
 
-using json = nlohmann::json;
 namespace fs = std::filesystem;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr long kMaxTerrainTriangles = 20'000'000;  // per piece: beyond this memory runs out
 
-// A small reader of one piece's fields (the scene's own reader is private to scene.cpp).
-struct PieceReader {
-  const json& obj;
-  std::string path;
-  FieldErrors& errors;
-  std::set<std::string> known;
-
-  std::string field(const std::string& key) const { return path + "." + key; }
-  bool fail(const std::string& key, const std::string& msg) {
-    errors.emplace_back(field(key), msg);
-    return false;
-  }
-  const json* get(const std::string& key) {
-    known.insert(key);
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-  bool number(const std::string& key, double& out, bool positive, bool required = false) {
-    const json* v = get(key);
-    if (!v) return required ? fail(key, "required field missing") : true;
-    if (!v->is_number() || !std::isfinite(v->get<double>()))
-      return fail(key, "must be a finite number");
-    const double x = v->get<double>();
-    if (positive && !(x > 0.0)) return fail(key, "must be > 0");
-    if (!positive && key == "friction" && !(x >= 0.0)) return fail(key, "must be >= 0");
-    out = x;
-    return true;
-  }
-  template <int N>
-  bool vector(const std::string& key, Eigen::Matrix<double, N, 1>& out, bool required,
-              bool positive = false) {
-    const json* v = get(key);
-    if (!v) return required ? fail(key, "required field missing") : true;
-    const std::string what = "must be an array of " + std::to_string(N) + " numbers";
-    if (!v->is_array() || v->size() != N) return fail(key, what);
-    for (int k = 0; k < N; ++k) {
-      const json& e = (*v)[static_cast<std::size_t>(k)];
-      if (!e.is_number() || !std::isfinite(e.get<double>())) return fail(key, what);
-      if (positive && !(e.get<double>() > 0.0)) return fail(key, "must be > 0");
-      out[k] = e.get<double>();
-    }
-    return true;
-  }
-  bool file(const std::string& key, const std::string& base_dir, std::string& out) {
-    const json* v = get(key);
-    if (!v) return fail(key, "required field missing");
-    if (!v->is_string() || v->get<std::string>().empty()) return fail(key, "must be a file name");
-    fs::path p(v->get<std::string>());
-    if (p.is_relative()) p = fs::path(base_dir) / p;
-    std::error_code ec;
-    const fs::path abs = fs::absolute(p, ec);
-    out = (ec ? p : abs).lexically_normal().string();
-    if (!fs::is_regular_file(out, ec)) return fail(key, "cannot open file " + out);
-    return true;
-  }
-  void finish() {
-    for (auto it = obj.begin(); it != obj.end(); ++it)
-      if (!known.count(it.key())) errors.emplace_back(field(it.key()), "unknown field");
-  }
-};
-
+// Reads terrain[k] into `p`; returns whether it is valid. Its keys are read and reported like
+// every other section's (io/scene_reader.hpp).
 bool read_piece(const json& value, const std::string& path, const std::string& base_dir,
-                double default_friction, TerrainPiece& p, FieldErrors& errors) {
+                double default_friction, TerrainPiece& p, Errors& err) {
   if (!value.is_object()) {
-    errors.emplace_back(path, "must be an object");
+    err.add(path, "must be an object");
     return false;
   }
-  PieceReader r{value, path, errors, {}};
-  const json* tv = r.get("type");
-  if (!tv) return r.fail("type", "required field missing");
-  const std::string type = tv->is_string() ? tv->get<std::string>() : "";
-  bool ok = true;
+  ObjectReader r(&value, path, err);
+  const size_t errors_before = err.count();
+  auto require = [&](const std::string& key) {
+    if (value.contains(key)) return true;
+    return r.fail(key, "required field missing");
+  };
+  // A file named relative to the scene; false (reported) when it is not there.
+  auto file = [&](std::string& out) {
+    std::string name;
+    bool present = false;
+    if (!r.string("file", name, &present)) return false;
+    if (!present) return r.fail("file", "required field missing");
+    if (name.empty()) return r.fail("file", "must not be empty");
+    out = scene_relative_path(name, base_dir);
+    std::error_code ec;
+    if (!fs::is_regular_file(out, ec))
+      return r.fail("file", "Unable to open file " + in_quotes(name));
+    return true;
+  };
+  std::string type;
+  if (!require("type") || !r.string("type", type)) return false;
   p.friction = default_friction;
-  ok = r.number("friction", p.friction, false) && ok;
+  r.number("friction", p.friction, Bound::NonNegative);
   if (type == "box") {
     p.type = TerrainPiece::Type::Box;
-    double yaw_deg = 0.0;
-    ok = r.vector<2>("center", p.center, true) && ok;
-    ok = r.vector<3>("size", p.size, true, true) && ok;
-    ok = r.number("yaw_deg", yaw_deg, false) && ok;
-    p.yaw = yaw_deg * kDegToRad;
+    require("center");
+    r.vector<2>("center", p.center);
+    if (require("size") && r.vector<3>("size", p.size) && !(p.size.array() > 0.0).all())
+      r.fail("size", "every extent must be > 0");
+    r.number("yaw_deg", p.yaw, Bound::Any, kDegToRad);
     r.finish();
-    if (ok) geometry::triangulate_box(p);
-    return ok;
+    if (err.count() != errors_before) return false;
+    geometry::triangulate_box(p);
+    return true;
   }
   if (type == "heightfield") {
     p.type = TerrainPiece::Type::Heightfield;
-    ok = r.vector<2>("origin", p.origin, false) && ok;
-    ok = r.number("cell", p.cell, true, true) && ok;
-    ok = r.file("file", base_dir, p.file) && ok;
+    r.vector<2>("origin", p.origin);
+    r.number("cell", p.cell, Bound::Positive);
+    const bool file_ok = file(p.file);
     r.finish();
-    if (!ok) return false;
+    if (!file_ok || err.count() != errors_before) return false;
     std::string error;
     if (!read_heightfield_csv(p.file, p.heights, p.rows, p.cols, error))
       return r.fail("file", error);
@@ -121,14 +78,12 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
   }
   if (type == "mesh") {
     p.type = TerrainPiece::Type::Mesh;
-    double yaw_deg = 0.0;
-    ok = r.vector<3>("position", p.position, false) && ok;
-    ok = r.number("yaw_deg", yaw_deg, false) && ok;
-    ok = r.number("scale", p.scale, true) && ok;
-    ok = r.file("file", base_dir, p.file) && ok;
-    p.yaw = yaw_deg * kDegToRad;
+    r.vector<3>("position", p.position);
+    r.number("yaw_deg", p.yaw, Bound::Any, kDegToRad);
+    r.number("scale", p.scale, Bound::Positive);
+    const bool file_ok = file(p.file);
     r.finish();
-    if (!ok) return false;
+    if (!file_ok || err.count() != errors_before) return false;
     TriMesh mesh;
     std::string error;
     if (!load_mesh(p.file, 1.0, mesh, error)) return r.fail("file", error);
@@ -140,8 +95,8 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
     geometry::place_mesh(p);
     return true;
   }
-  r.fail("type", "unknown terrain type \"" + type + "\" (expected mesh, heightfield, box)");
-  return false;
+  return r.fail("type",
+                "unknown terrain type " + in_quotes(type) + " (expected mesh, heightfield, box)");
 }
 
 }  // namespace
@@ -191,17 +146,17 @@ bool read_heightfield_csv(const std::string& path, std::vector<double>& heights,
 }
 
 void read_terrain(const json& value, const std::string& base_dir, double default_friction,
-                  std::vector<TerrainPiece>& out, FieldErrors& errors) {
+                  std::vector<TerrainPiece>& out, Errors& err) {
   out.clear();
   if (value.is_null()) return;
   if (!value.is_array()) {
-    errors.emplace_back("terrain", "must be an array");
+    err.add("terrain", "must be an array");
     return;
   }
   out.resize(value.size());
   for (std::size_t k = 0; k < value.size(); ++k)
     read_piece(value[k], "terrain[" + std::to_string(k) + "]", base_dir, default_friction, out[k],
-               errors);
+               err);
 }
 
 }  // namespace snake::io

@@ -1,4 +1,4 @@
-// The tables of a sweep's output folder (../shared/contract.md, "Sweeps"): results.csv,
+// The tables of a sweep's output folder (README.md, "Sweeps"): results.csv,
 // timing.csv and summary.csv, and reading back the complete rows of an earlier run (resume).
 // Everything here is a pure function of the plan and the outcomes, so the files are the same
 // bytes whatever the number of threads or MPI ranks that computed them.

@@ -1,4 +1,4 @@
-// Sweep files (../shared/contract.md, "Sweeps"): a base scene, fixed overrides, axes over scene
+// Sweep files (README.md, "Sweeps"): a base scene, fixed overrides, axes over scene
 // keys (grid or random), repeats from seeded perturbed starts. A SweepPlan is the expanded
 // sweep: every case's axis values, and the resolved sweep.json that the output folder keeps.
 //

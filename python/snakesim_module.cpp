@@ -1,5 +1,5 @@
 // The Python module `snakesim` (pybind11): scenes, the Simulation facade (sim/simulation.hpp),
-// its state as NumPy arrays. Names and shapes: ../shared/contract.md, "C++ package and Python
+// its state as NumPy arrays. Names and shapes: README.md, "C++ package and Python
 // module". Arrays are returned as copies (float64, C order); step() and run() do the work in
 // C++, run() and multi-step calls with the GIL released.
 #include <pybind11/numpy.h>

@@ -1,6 +1,6 @@
 // End to end: spawns the built snakesim (SNAKESIM_EXE) and checks the command line, scene and
-// output contract of ../shared/contract.md: validate's exit codes and messages, run's files
-// (header, rows, precision, summary fields), the overrides, determinism, runs that stop early
+// output contract (README.md, "Commands" and "Outputs"): validate's exit codes and messages, run's
+// files (header, rows, precision, summary fields), the overrides, determinism, runs that stop early
 // or are interrupted, frames and video, and --help.
 #include <fcntl.h>
 #include <gtest/gtest.h>

@@ -1,8 +1,9 @@
 // README.md's scene field reference against the loader's own table of keys (SceneLoad::keys:
-// every key io/scene.cpp looks up), so the documentation cannot drift from the code.
+// every key the scene loader looks up), so the documentation cannot drift from the code.
 //
 // HOW TO ADD A SCENE KEY
-//   1. Read it in io/scene.cpp with an ObjectReader getter (number, string, object, get...):
+//   1. Read it in its section's file (io/scene_sections.hpp) with an ObjectReader getter (number,
+//   string, object, get...):
 //      the getter records it in SceneLoad::keys.
 //   2. Add a row to a README.md table whose header is exactly
 //        | field | default | unit | meaning |
@@ -39,6 +40,7 @@ const std::vector<std::string> kCoverageScenes = {
     "{}",
     R"({"ground": {}, "gait": {"type": "none"}})",
     R"({"obstacles": [{"shape": "cylinder"}, {"shape": "box"}, {"shape": "mesh"}]})",
+    R"({"terrain": [{"type": "box"}, {"type": "heightfield"}, {"type": "mesh"}]})",
 };
 
 using snake::test::read_file;

@@ -42,7 +42,7 @@ const char* kCubeObj =
     "v -0.1 -0.1 0.2\nv 0.1 -0.1 0.2\nv 0.1 0.1 0.2\nv -0.1 0.1 0.2\n"
     "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
-// The example of ../shared/contract.md, verbatim.
+// The example scene of the contract (README.md, "Scene files"), verbatim.
 const char* kContractExample = R"({
   "snake": {
     "links": 11, "link_length": 0.269, "radius": 0.0795, "half_length": 0.1016,
