@@ -33,7 +33,12 @@ class BlockThomas4 {
   /// Keeps D'_j^-1.
   void set_pivot_inverse(int j, const Mat4& D_inv) { D_inv_[j] = D_inv; }
   /// X_j = D'_j^-1 A_(j,j+1), j < nj - 1 (after set_pivot_inverse(j, ...)).
-  void set_upper(int j, const Mat4& A_upper) { X_[j].noalias() = D_inv_[j] * A_upper; }
+  void set_upper(int j, const Mat4& A_upper) { set_upper(j, D_inv_[j], A_upper); }
+  /// The same with the caller's copy of D'_j^-1 (the one given to set_pivot_inverse): a sweep
+  /// that factors and solves at once keeps it at hand instead of reading it back.
+  void set_upper(int j, const Mat4& D_inv, const Mat4& A_upper) {
+    X_[j].noalias() = D_inv * A_upper;
+  }
 
   const Mat4& lower(int j) const { return lower_[j]; }
   const Mat4& pivot_inverse(int j) const { return D_inv_[j]; }
@@ -43,8 +48,14 @@ class BlockThomas4 {
   /// unused for j = 0). Callers that factor and solve in one sweep call it row by row.
   template <class Prev>
   Eigen::Vector4d forward_row(int j, Eigen::Vector4d r, const Prev& y_prev) const {
+    return forward_row(j, D_inv_[j], r, y_prev);
+  }
+  /// The same with the caller's copy of D'_j^-1 (see set_upper).
+  template <class Prev>
+  Eigen::Vector4d forward_row(int j, const Mat4& D_inv, Eigen::Vector4d r,
+                              const Prev& y_prev) const {
     if (j > 0) r.noalias() -= lower_[j] * y_prev;
-    return D_inv_[j] * r;
+    return D_inv * r;
   }
   /// The back substitution x_j = y_j - X_j x_(j+1): x(j) gives block j, y_j on entry.
   template <class Blocks>

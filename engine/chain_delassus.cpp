@@ -334,11 +334,12 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
     joint_thomas_.eliminate(j, D);
     // A pivoted LU: with over-constrained links S_j is near-singular and D_j ill-conditioned,
     // where the cofactor inverse loses up to 1e-11 of backward error (tested).
-    joint_thomas_.set_pivot_inverse(j, pivoted_inverse4(D));
-    if (j + 1 < nj) joint_thomas_.set_upper(j, joints_->front(j + 1).right_times(WbS));
+    const Mat4 D_inv = pivoted_inverse4(D);
+    joint_thomas_.set_pivot_inverse(j, D_inv);
+    if (j + 1 < nj) joint_thomas_.set_upper(j, D_inv, joints_->front(j + 1).right_times(WbS));
     // The forward sweep row by row, as the rows are factored.
     joint_impulse_[j] = joint_thomas_.forward_row(
-        j, -(Wa.tr_times(response_s_[j]) + Wb.tr_times(response_s_[j + 1])),
+        j, D_inv, -(Wa.tr_times(response_s_[j]) + Wb.tr_times(response_s_[j + 1])),
         joint_impulse_[j > 0 ? j - 1 : 0]);
   }
   joint_thomas_.back(nj, impulse);

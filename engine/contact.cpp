@@ -6,7 +6,7 @@ geometry::ContactWorld contact_world(const Model& model) {
   geometry::ContactWorld w;
   w.links.reserve(static_cast<std::size_t>(model.n));
   for (int i = 0; i < model.n; ++i) {
-    const LinkBody b = model.body(i);
+    const LinkBody& b = model.body(i);
     w.links.push_back(geometry::LinkShape{b.L_GS, b.L_SC});
   }
   w.obstacles = model.obstacles;

@@ -3,7 +3,7 @@
 namespace snake {
 
 Vec6 mass_diagonal(const Model& model, int i) {
-  const LinkBody b = model.body(i);
+  const LinkBody& b = model.body(i);
   Vec6 d;
   d << b.m, b.m, b.m, b.Theta1, b.Theta1, b.Theta3;
   return d;
@@ -15,7 +15,7 @@ Vec6 inverse_mass_diagonal(const Model& model, int i) {
 
 void smooth_forces(const Model& model, const Eigen::VectorXd& u, Eigen::VectorXd& h) {
   for (int i = 0; i < model.n; ++i) {
-    const LinkBody b = model.body(i);
+    const LinkBody& b = model.body(i);
     const Vec3 Theta(b.Theta1, b.Theta1, b.Theta3);
     const Vec3 omega = u.segment<3>(6 * i + 3);
     h.segment<3>(6 * i) = b.m * model.gravity;

@@ -6,7 +6,7 @@
 namespace snake {
 
 double ground_gap(const Model& model, const LinkPose& P, int link, bool front) {
-  const LinkBody body = model.body(link);
+  const LinkBody& body = model.body(link);
   const double s = front ? body.L_GS : -body.L_GS;
   if (model.ground_slope == 0.0) return P.r_G.z() + s * P.e_z.z() - body.L_SC;  // (13)
   // The inclined plane through the origin: the sphere centre's distance along n, less L_SC.
@@ -21,7 +21,7 @@ ContactPoint flat_contact(const Model& model, FrictionPoint fp, const LinkPose& 
   ContactPoint c;
   c.link = link;
   c.target = front ? kGroundFront : kGroundRear;
-  const LinkBody body = model.body(link);
+  const LinkBody& body = model.body(link);
   const double L_SC = body.L_SC;
   const double s = front ? body.L_GS : -body.L_GS;  // r_GiSQi = s e_z in B_i
   c.g = ground_gap(model, P, link, front);
@@ -73,7 +73,7 @@ ContactPoint ground_contact(const Model& model, FrictionPoint fp, const LinkPose
   ContactPoint c;
   c.link = link;
   c.target = front ? kGroundFront : kGroundRear;
-  const LinkBody body = model.body(link);
+  const LinkBody& body = model.body(link);
   const double L_SC = body.L_SC;
   const double s = front ? body.L_GS : -body.L_GS;
   c.g = ground_gap(model, P, link, front);

@@ -55,13 +55,14 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     D.topLeftCorner<3, 3>().diagonal().array() += Minv_a(0) + m_inv_b;  // 2 m^-1 if uniform
     thomas.eliminate(i, D);
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
-    thomas.set_pivot_inverse(i, spd_inverse4(D));
+    const Mat4 D_inv = spd_inverse4(D);
+    thomas.set_pivot_inverse(i, D_inv);
     if (i + 1 < nj) {
       Mat4 A_next;
       A_next.noalias() = BbTs * BT_front[i + 1].transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
       thomas.set_lower(i + 1, A_next.transpose());
-      thomas.set_upper(i, A_next);
+      thomas.set_upper(i, D_inv, A_next);
     }
   }
 }

@@ -66,7 +66,9 @@ struct Model {
 
   bool uniform() const { return bodies.empty(); }
   /// The body of link i (0-based).
-  LinkBody body(int i) const { return bodies.empty() ? link : bodies[static_cast<std::size_t>(i)]; }
+  const LinkBody& body(int i) const {
+    return bodies.empty() ? link : bodies[static_cast<std::size_t>(i)];
+  }
   /// The largest capsule radius max_i L_SC,i [m].
   double max_radius() const;
   /// sum_i m_i [kg].

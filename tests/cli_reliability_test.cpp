@@ -561,8 +561,10 @@ TEST(CliReliability, FiguresHandlesSigintAndSigtermLikeRun) {
   for (int sig : {SIGINT, SIGTERM}) {
     TempDir dir;
     const fs::path out = dir.path / "figs";
+    // 400 s of the paper scene take ~5 s (the default 20 s end within the 300 ms below on a
+    // quiet machine, and the run then says "completed").
     const pid_t pid = spawn_bash("exec " + sq(kExe) + " figures --out " + sq(out.string()) +
-                                     " --quiet --width 320 --height 96",
+                                     " --quiet --width 320 --height 96 --duration 400",
                                  dir.file("o"), dir.file("e"));
     ASSERT_TRUE(wait_for_temporary(out / "paper", 60.0)) << joined(files_in(out));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
