@@ -12,95 +12,41 @@
 
 #include "engine/kinematics.hpp"
 #include "geometry/planar.hpp"
+#include "io/scene_reader.hpp"
 
 namespace snake::io {
 namespace {
 
-using json = nlohmann::json;
 using V2 = Eigen::Vector2d;
 
 // The paper's radii in the order of its ten obstacles (assets/scenes/paper.json).
 const std::vector<double> kPaperRadii = {0.05, 0.2, 0.02, 0.05, 0.3, 0.05, 0.2, 0.1, 0.05, 0.25};
 
-// Reads the members of the spec object, reporting bad values and unknown keys.
-class SpecReader {
- public:
-  SpecReader(const json& obj, const std::string& path, const FieldError& error)
-      : obj_(obj), path_(path), error_(error) {}
+// A count for a message: "12", "1e+06" (no trailing zeros).
+std::string num(double x) {
+  std::string t = std::to_string(x);
+  t.erase(t.find_last_not_of('0') + 1);
+  if (!t.empty() && t.back() == '.') t.pop_back();
+  return t;
+}
 
-  bool ok() const { return ok_; }
-  std::string field(const std::string& key) const { return path_ + "." + key; }
-
-  const json* get(const std::string& key) {
-    known_.insert(key);
-    auto it = obj_.find(key);
-    return it == obj_.end() ? nullptr : &*it;
+// A number (lo = hi = it) or [lo, hi] with 0 < lo <= hi.
+void read_range(ObjectReader& r, const std::string& key, double& lo, double& hi) {
+  const json* v = r.get(key);
+  if (v == nullptr) return;
+  auto positive = [](const json& e) {
+    return e.is_number() && std::isfinite(e.get<double>()) && e.get<double>() > 0.0;
+  };
+  if (positive(*v)) {
+    lo = hi = v->get<double>();
+  } else if (v->is_array() && v->size() == 2 && positive((*v)[0]) && positive((*v)[1]) &&
+             (*v)[0].get<double>() <= (*v)[1].get<double>()) {
+    lo = (*v)[0].get<double>();
+    hi = (*v)[1].get<double>();
+  } else {
+    r.fail(key, "must be a number > 0 or [min, max] with 0 < min <= max");
   }
-  void fail(const std::string& key, const std::string& message) {
-    error_(field(key), message);
-    ok_ = false;
-  }
-  // A finite number; `min_exclusive` / `min` bounds.
-  void number(const std::string& key, double& out, double min, bool strict) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    if (!v->is_number() || !std::isfinite(v->get<double>()))
-      return fail(key, "must be a finite number");
-    const double x = v->get<double>();
-    if (strict && !(x > min)) return fail(key, "must be > " + num(min));
-    if (!strict && !(x >= min)) return fail(key, "must be >= " + num(min));
-    out = x;
-  }
-  void integer(const std::string& key, std::int64_t& out, std::int64_t min, std::int64_t max) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    const bool integral =
-        v->is_number_integer() ||
-        (v->is_number_float() && std::isfinite(v->get<double>()) &&
-         v->get<double>() == std::floor(v->get<double>()) && std::abs(v->get<double>()) < 9e15);
-    if (!integral) return fail(key, "must be an integer");
-    const double x =
-        v->is_number_unsigned() ? static_cast<double>(v->get<std::uint64_t>()) : v->get<double>();
-    if (x < static_cast<double>(min)) return fail(key, "must be >= " + std::to_string(min));
-    if (x > static_cast<double>(max)) return fail(key, "must be <= " + std::to_string(max));
-    out = v->is_number_unsigned() ? static_cast<std::int64_t>(v->get<std::uint64_t>())
-                                  : static_cast<std::int64_t>(x);
-  }
-  // A number (lo = hi = it) or [lo, hi] with 0 < lo <= hi.
-  void range(const std::string& key, double& lo, double& hi) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    auto positive = [](const json& e) {
-      return e.is_number() && std::isfinite(e.get<double>()) && e.get<double>() > 0.0;
-    };
-    if (positive(*v)) {
-      lo = hi = v->get<double>();
-    } else if (v->is_array() && v->size() == 2 && positive((*v)[0]) && positive((*v)[1]) &&
-               (*v)[0].get<double>() <= (*v)[1].get<double>()) {
-      lo = (*v)[0].get<double>();
-      hi = (*v)[1].get<double>();
-    } else {
-      fail(key, "must be a number > 0 or [min, max] with 0 < min <= max");
-    }
-  }
-  void finish() {
-    for (auto it = obj_.begin(); it != obj_.end(); ++it)
-      if (known_.count(it.key()) == 0) fail(it.key(), "unknown field");
-  }
-  static std::string num(double x) {
-    std::string s = std::to_string(x);
-    s.erase(s.find_last_not_of('0') + 1);
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
-  }
-
- private:
-  const json& obj_;
-  const std::string& path_;
-  const FieldError& error_;
-  std::set<std::string> known_;
-  bool ok_ = true;
-};
+}
 
 // Uniform in [0, 1) from the top 53 bits: the same numbers on every platform (the standard
 // distributions are implementation-defined).
@@ -141,16 +87,16 @@ class SpacingGrid {
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
 };
 
-bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
-                   std::vector<Obstacle>& out, double friction) {
+bool expand_random(ObjectReader& r, size_t errors_before, const Model& model,
+                   const StartParams& start, std::vector<Obstacle>& out, double friction) {
   std::int64_t seed = 1;
-  r.integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
+  r.integer64("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
   double density = 0.0, r_lo = 0.05, r_hi = 0.2, min_spacing = 0.0, keep_clear = 0.1;
   if (r.get("density") == nullptr) r.fail("density", "required field missing");
-  r.number("density", density, 0.0, false);
-  r.range("radius", r_lo, r_hi);
-  r.number("min_spacing", min_spacing, 0.0, false);
-  r.number("keep_clear", keep_clear, 0.0, false);
+  r.number("density", density, Bound::NonNegative);
+  read_range(r, "radius", r_lo, r_hi);
+  r.number("min_spacing", min_spacing, Bound::NonNegative);
+  r.number("keep_clear", keep_clear, Bound::NonNegative);
   V2 lo = V2::Zero(), hi = V2::Zero();
   const json* region = r.get("region");
   auto is_pair = [](const json& e) {
@@ -168,12 +114,12 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
     if (!(hi.x() > lo.x() && hi.y() > lo.y())) r.fail("region", "must have x1 > x0 and y1 > y0");
   }
   r.finish();
-  if (!r.ok()) return false;
+  if (r.error_count() != errors_before) return false;
   const double area = (hi - lo).prod();
   const double wanted = std::floor(density * area + 0.5);
   if (wanted > static_cast<double>(kMaxFieldObstacles)) {
-    r.fail("density", "density * region area = " + SpecReader::num(wanted) +
-                          " obstacles, more than " + std::to_string(kMaxFieldObstacles));
+    r.fail("density", "density * region area = " + num(wanted) + " obstacles, more than " +
+                          std::to_string(kMaxFieldObstacles));
     return false;
   }
   const long count = static_cast<long>(wanted);
@@ -217,11 +163,12 @@ bool expand_random(SpecReader& r, const Model& model, const StartParams& start,
   return true;
 }
 
-bool expand_rows(SpecReader& r, std::vector<Obstacle>& out, double friction) {
+bool expand_rows(ObjectReader& r, size_t errors_before, std::vector<Obstacle>& out,
+                 double friction) {
   double x0 = -1.2, spacing = 0.8, clearance = 0.15;
-  r.number("x0", x0, -std::numeric_limits<double>::infinity(), false);
-  r.number("spacing", spacing, 0.0, true);
-  r.number("clearance", clearance, 0.0, false);
+  r.number("x0", x0, Bound::Any);
+  r.number("spacing", spacing, Bound::Positive);
+  r.number("clearance", clearance, Bound::NonNegative);
   std::vector<double> radii = kPaperRadii;
   if (const json* v = r.get("radii"); v != nullptr) {
     auto positive = [](const json& e) {
@@ -237,9 +184,9 @@ bool expand_rows(SpecReader& r, std::vector<Obstacle>& out, double friction) {
     }
   }
   std::int64_t count = static_cast<std::int64_t>(radii.size());
-  r.integer("count", count, 0, kMaxFieldObstacles);
+  r.integer64("count", count, 0, kMaxFieldObstacles);
   r.finish();
-  if (!r.ok()) return false;
+  if (r.error_count() != errors_before) return false;
   for (std::int64_t j = 0; j < count; ++j) {
     Obstacle o;
     o.shape = Obstacle::Shape::Cylinder;
@@ -255,29 +202,25 @@ bool expand_rows(SpecReader& r, std::vector<Obstacle>& out, double friction) {
 }  // namespace
 
 bool expand_obstacle_field(const json& spec, const std::string& path, const Model& model,
-                           const StartParams& start, std::vector<Obstacle>& out,
-                           const FieldError& error) {
+                           const StartParams& start, std::vector<Obstacle>& out, Errors& err) {
   if (!spec.is_object()) {
-    error(path, "must be an object");
+    err.add(path, "must be an object");
     return false;
   }
-  SpecReader r(spec, path, error);
+  ObjectReader r(&spec, path, err);
+  const size_t errors_before = err.count();
   double friction = 0.0;
-  r.number("friction", friction, 0.0, false);
+  r.number("friction", friction, Bound::NonNegative);
   const json* type = r.get("type");
-  if (type == nullptr) {
-    r.fail("type", "required field missing (random or rows)");
-    return false;
-  }
-  if (!type->is_string()) {
-    r.fail("type", "must be a string (random or rows)");
-    return false;
-  }
+  if (type == nullptr) return r.fail("type", "required field missing (random or rows)");
+  if (!type->is_string()) return r.fail("type", "must be a string (random or rows)");
   const std::string t = type->get<std::string>();
-  if (t == "random") return expand_random(r, model, start, out, friction) && r.ok();
-  if (t == "rows") return expand_rows(r, out, friction) && r.ok();
-  r.fail("type", "unknown obstacle field type \"" + t + "\" (expected random, rows)");
-  return false;
+  if (t == "random")
+    return expand_random(r, errors_before, model, start, out, friction) &&
+           err.count() == errors_before;
+  if (t == "rows")
+    return expand_rows(r, errors_before, out, friction) && err.count() == errors_before;
+  return r.fail("type", "unknown obstacle field type " + in_quotes(t) + " (expected random, rows)");
 }
 
 }  // namespace snake::io

@@ -15,26 +15,24 @@
 // Both take an optional obstacle `friction` (default 0, as for listed obstacles).
 #pragma once
 
-#include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
 #include "engine/model.hpp"
+#include "io/scene_reader.hpp"
 
 namespace snake::io {
-
-/// Reports one problem: the scene field ("obstacle_field.density") and the message.
-using FieldError = std::function<void(const std::string& field, const std::string& message)>;
 
 /// The most obstacles a field may generate (a guard against typos such as density 1e9).
 constexpr long kMaxFieldObstacles = 100000;
 
 /// Expands `spec` (the value of the scene key `path`) into `out`; `model` and `start` give the
 /// starting snake for `keep_clear`. Returns false (after reporting every problem) when the
-/// spec is invalid or a random field cannot place all its obstacles.
+/// spec is invalid or a random field cannot place all its obstacles. Its keys are read and
+/// reported as the other sections' are (io/scene_reader.hpp: "<file>: obstacle_field.density:
+/// ...").
 bool expand_obstacle_field(const nlohmann::json& spec, const std::string& path, const Model& model,
-                           const StartParams& start, std::vector<Obstacle>& out,
-                           const FieldError& error);
+                           const StartParams& start, std::vector<Obstacle>& out, Errors& err);
 
 }  // namespace snake::io

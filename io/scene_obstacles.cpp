@@ -109,8 +109,7 @@ std::vector<bool> read_obstacles(ObjectReader& top, const std::string& base_dir,
   // needs the snake's start for keep_clear.
   if (const json* fv = top.get("obstacle_field"); fv != nullptr && !fv->is_null() && geometry_ok) {
     valid.resize(model.obstacles.size(), false);
-    expand_obstacle_field(*fv, "obstacle_field", model, start, model.obstacles,
-                          [&err](const std::string& f, const std::string& m) { err.add(f, m); });
+    expand_obstacle_field(*fv, "obstacle_field", model, start, model.obstacles, err);
     valid.resize(model.obstacles.size(), true);
   }
   return valid;

@@ -107,6 +107,24 @@ bool ObjectReader::integer(const std::string& key, int& out, int min, int max) {
   return true;
 }
 
+bool ObjectReader::integer64(const std::string& key, std::int64_t& out, std::int64_t min,
+                             std::int64_t max) {
+  const json* v = get(key);
+  if (v == nullptr) return true;
+  const bool integral =
+      v->is_number_integer() ||
+      (v->is_number_float() && std::isfinite(v->get<double>()) &&
+       v->get<double>() == std::floor(v->get<double>()) && std::abs(v->get<double>()) < 9e15);
+  if (!integral) return fail(key, "must be an integer");
+  const double x =
+      v->is_number_unsigned() ? static_cast<double>(v->get<std::uint64_t>()) : v->get<double>();
+  if (x < static_cast<double>(min)) return fail(key, "must be >= " + std::to_string(min));
+  if (x > static_cast<double>(max)) return fail(key, "must be <= " + std::to_string(max));
+  out = v->is_number_unsigned() ? static_cast<std::int64_t>(v->get<std::uint64_t>())
+                                : static_cast<std::int64_t>(x);
+  return true;
+}
+
 bool ObjectReader::boolean(const std::string& key, bool& out) {
   const json* v = get(key);
   if (v == nullptr) return true;

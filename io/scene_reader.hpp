@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -71,6 +72,8 @@ class ObjectReader {
                        Bound bound);
   bool integer(const std::string& key, int& out, int min,
                int max = std::numeric_limits<int>::max());
+  /// An integer in [min, max] of 64 bits (seeds, counts).
+  bool integer64(const std::string& key, std::int64_t& out, std::int64_t min, std::int64_t max);
   bool boolean(const std::string& key, bool& out);
   /// A string member; `present` tells whether it was there.
   bool string(const std::string& key, std::string& out, bool* present = nullptr);
@@ -101,6 +104,9 @@ class ObjectReader {
   }
 
   void finish() const;
+  /// The number of problems reported so far (of the whole file): a section is valid when the
+  /// count has not grown while it was read.
+  size_t error_count() const { return err_.count(); }
 
  private:
   const json* obj_;

@@ -41,6 +41,8 @@ const std::vector<std::string> kCoverageScenes = {
     R"({"ground": {}, "gait": {"type": "none"}})",
     R"({"obstacles": [{"shape": "cylinder"}, {"shape": "box"}, {"shape": "mesh"}]})",
     R"({"terrain": [{"type": "box"}, {"type": "heightfield"}, {"type": "mesh"}]})",
+    R"({"obstacle_field": {"type": "random"}})",
+    R"({"obstacle_field": {"type": "rows"}})",
 };
 
 using snake::test::read_file;
