@@ -52,9 +52,11 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
   if (geometry_ok && err.count() == before_limits) check_start_overlap(model, start, valid, err);
 }
 
-// A parser callback that finds keys given twice in one object, as field paths
-// ("snake.radius", "obstacles[2].center").
-struct DuplicateKeys {
+// A SAX handler that finds keys given twice in one object, as field paths ("snake.radius",
+// "obstacles[2].center"), in one linear pass over a text already known to be valid JSON. (The
+// parser callback of nlohmann 3.11 would do it while parsing, but its DOM builder then scans the
+// whole parent array after every object: 72000 obstacles took a second, 50 s under ASan.)
+struct DuplicateKeys : nlohmann::json_sax<json> {
   struct Frame {
     bool object = true;
     std::set<std::string> keys;
@@ -67,31 +69,43 @@ struct DuplicateKeys {
   void element() {  // a value starts inside the innermost container
     if (!stack.empty() && !stack.back().object) ++stack.back().index;
   }
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        element();
-        stack.push_back(Frame{});
-        break;
-      case json::parse_event_t::array_start:
-        element();
-        stack.push_back(Frame{false, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!stack.empty()) stack.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!stack.empty() && parsed.is_string()) {
-          stack.back().key = parsed.get<std::string>();
-          if (!stack.back().keys.insert(stack.back().key).second) found.push_back(path_of_key());
-        }
-        break;
-      case json::parse_event_t::value:
-        element();
-        break;
-    }
+  bool scalar() {
+    element();
     return true;
+  }
+  bool null() override { return scalar(); }
+  bool boolean(bool) override { return scalar(); }
+  bool number_integer(number_integer_t) override { return scalar(); }
+  bool number_unsigned(number_unsigned_t) override { return scalar(); }
+  bool number_float(number_float_t, const string_t&) override { return scalar(); }
+  bool string(string_t&) override { return scalar(); }
+  bool binary(binary_t&) override { return scalar(); }
+  bool start_object(std::size_t) override {
+    element();
+    stack.push_back(Frame{});
+    return true;
+  }
+  bool key(string_t& k) override {
+    if (stack.empty()) return true;
+    stack.back().key = k;
+    if (!stack.back().keys.insert(k).second) found.push_back(path_of_key());
+    return true;
+  }
+  bool end_object() override {
+    if (!stack.empty()) stack.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    element();
+    stack.push_back(Frame{false, {}, {}, -1});
+    return true;
+  }
+  bool end_array() override {
+    if (!stack.empty()) stack.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
   }
   std::string path_of_key() const {
     const std::string key = stack.back().key;
@@ -201,9 +215,8 @@ SceneLoad parse_scene(const std::string& text, const std::string& name, const st
     return result;
   }
   json root;
-  DuplicateKeys duplicates;
   try {
-    root = json::parse(text, std::ref(duplicates));
+    root = json::parse(text);
   } catch (const json::parse_error& e) {
     // e.byte counts the characters read, the offending one included.
     err.add_file(line_column(text, e.byte > 0 ? e.byte - 1 : 0) +
@@ -223,9 +236,12 @@ SceneLoad parse_scene(const std::string& text, const std::string& name, const st
     err.add_file("the scene must be a JSON object");
     return result;
   }
+  // nlohmann keeps the last of two equal keys; a key given twice is almost always a mistake.
+  // Read before the edit, as the file has them.
+  DuplicateKeys duplicates;
+  json::sax_parse(text, &duplicates);
   if (edit) edit(root, result.errors);
   result.scene.path = name;
-  // nlohmann keeps the last of two equal keys; a key given twice is almost always a mistake.
   for (const std::string& d : duplicates.found)
     err.add(d, "given more than once in the same object (only one may stay)");
   read_scene(root, base_dir, err, result.scene);
