@@ -32,10 +32,8 @@ class BlockThomas4 {
   }
   /// Keeps D'_j^-1.
   void set_pivot_inverse(int j, const Mat4& D_inv) { D_inv_[j] = D_inv; }
-  /// X_j = D'_j^-1 A_(j,j+1), j < nj - 1 (after set_pivot_inverse(j, ...)).
-  void set_upper(int j, const Mat4& A_upper) { set_upper(j, D_inv_[j], A_upper); }
-  /// The same with the caller's copy of D'_j^-1 (the one given to set_pivot_inverse): a sweep
-  /// that factors and solves at once keeps it at hand instead of reading it back.
+  /// X_j = D'_j^-1 A_(j,j+1), j < nj - 1, with the caller's copy of D'_j^-1 (the one given to
+  /// set_pivot_inverse): the factoring sweep keeps it at hand instead of reading it back.
   void set_upper(int j, const Mat4& D_inv, const Mat4& A_upper) {
     X_[j].noalias() = D_inv * A_upper;
   }
@@ -50,7 +48,7 @@ class BlockThomas4 {
   Eigen::Vector4d forward_row(int j, Eigen::Vector4d r, const Prev& y_prev) const {
     return forward_row(j, D_inv_[j], r, y_prev);
   }
-  /// The same with the caller's copy of D'_j^-1 (see set_upper).
+  /// The same with the caller's copy of D'_j^-1 (as set_upper).
   template <class Prev>
   Eigen::Vector4d forward_row(int j, const Mat4& D_inv, Eigen::Vector4d r,
                               const Prev& y_prev) const {

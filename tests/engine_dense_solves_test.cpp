@@ -75,8 +75,9 @@ TEST(EngineDenseSolves, BlockThomasMatchesDenseSolve) {
       Eigen::Matrix4d D = diag[j];
       if (j > 0) thomas.set_lower(j, lower[j]);
       thomas.eliminate(j, D);
-      thomas.set_pivot_inverse(j, pivoted_inverse4(D));
-      if (j + 1 < nj) thomas.set_upper(j, upper[j]);
+      const Eigen::Matrix4d D_inv = pivoted_inverse4(D);
+      thomas.set_pivot_inverse(j, D_inv);
+      if (j + 1 < nj) thomas.set_upper(j, D_inv, upper[j]);
     }
     const Eigen::VectorXd b = random_matrix(rng, 4 * nj, 1);
     Eigen::VectorXd x = b;
