@@ -1,8 +1,6 @@
 // The scene's control and gait sections: PD gains (61)-(62), and the joint reference (63) with
 // its vertical wave, or a table of joint angles (io/gait_table.hpp).
 #include <algorithm>
-#include <filesystem>
-#include <system_error>
 
 #include "io/gait_table.hpp"
 #include "io/scene_sections.hpp"
@@ -72,12 +70,9 @@ void read_gait_object(const json* obj, const std::string& base_dir, int n, Error
     } else if (file_ok && file.empty()) {
       g.fail("file", "must not be empty");
     } else if (file_ok) {
-      gait.file = scene_relative_path(file, base_dir);
       std::string message;
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(gait.file, ec))
-        g.fail("file", "Unable to open file " + in_quotes(file));
-      else if (!load_gait_table(gait.file, file, std::max(n - 1, 0), gait, message))
+      if (g.existing_file("file", file, base_dir, gait.file) &&
+          !load_gait_table(gait.file, file, std::max(n - 1, 0), gait, message))
         g.fail("file", message);
     }
   } else if (file_present) {

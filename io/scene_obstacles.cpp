@@ -1,8 +1,5 @@
 // The scene's obstacles (cylinders, boxes, convex meshes), the generated obstacle_field, and
 // the terrain pieces (io/scene_terrain.cpp).
-#include <filesystem>
-#include <system_error>
-
 #include "io/mesh.hpp"
 #include "io/obstacle_field.hpp"
 #include "io/scene_sections.hpp"
@@ -32,19 +29,14 @@ bool read_obstacle(const json& value, const std::string& path, const std::string
     r.fail("shape", "unknown shape " + in_quotes(shape) + " (expected cylinder, box, mesh)");
     return false;  // its other fields mean nothing without a shape
   }
-  auto require = [&](const std::string& key) {
-    if (value.contains(key)) return true;
-    r.fail(key, "required field missing");
-    return false;
-  };
-  ok = require("center") && ok;
+  ok = r.require("center") && ok;
   ok = r.vector<2>("center", ob.center) && ok;
   ok = r.number("friction", ob.friction, Bound::NonNegative) && ok;
   if (ob.shape == Obstacle::Shape::Cylinder) {
-    ok = require("radius") && ok;
+    ok = r.require("radius") && ok;
     ok = r.number("radius", ob.radius, Bound::Positive) && ok;
   } else if (ob.shape == Obstacle::Shape::Box) {
-    ok = require("size") && ok;
+    ok = r.require("size") && ok;
     if (r.vector<3>("size", ob.size)) {
       if (!(ob.size.array() > 0.0).all()) ok = r.fail("size", "every extent must be > 0") && ok;
     } else {
@@ -65,12 +57,10 @@ bool read_obstacle(const json& value, const std::string& path, const std::string
     } else if (file.empty()) {
       ok = r.fail("file", "must not be empty") && ok;
     } else if (scale_ok) {
-      ob.mesh = scene_relative_path(file, base_dir);
       TriMesh mesh;
       std::string message;
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(ob.mesh, ec)) {
-        ok = r.fail("file", "Unable to open file " + in_quotes(file)) && ok;
+      if (!r.existing_file("file", file, base_dir, ob.mesh)) {
+        ok = false;
       } else if (!load_mesh(ob.mesh, ob.scale, mesh, message)) {
         ok = r.fail("file", message) && ok;
       } else if (!is_convex(mesh, message)) {  // the GJK contact needs a convex body

@@ -23,14 +23,6 @@ void Errors::consulted(const std::string& field) {
 
 std::string in_quotes(const std::string& s) { return "\"" + s + "\""; }
 
-std::string scene_relative_path(const std::string& file, const std::string& base_dir) {
-  fs::path p(file);
-  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
-  std::error_code ec;
-  const fs::path abs = fs::absolute(p, ec);
-  return (ec ? p : abs).lexically_normal().string();
-}
-
 const json* ObjectReader::get(const std::string& key) {
   known_.insert(key);
   err_.consulted(field(key));
@@ -140,6 +132,22 @@ bool ObjectReader::string(const std::string& key, std::string& out, bool* presen
   if (!v->is_string()) return fail(key, "must be a string");
   out = v->get<std::string>();
   return true;
+}
+
+bool ObjectReader::require(const std::string& key) {
+  if (obj_ != nullptr && obj_->contains(key)) return true;
+  return fail(key, "required field missing");
+}
+
+bool ObjectReader::existing_file(const std::string& key, const std::string& name,
+                                 const std::string& base_dir, std::string& path) {
+  fs::path p(name);
+  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(p, ec);
+  path = (ec ? p : abs).lexically_normal().string();
+  if (fs::is_regular_file(path, ec)) return true;
+  return fail(key, "Unable to open file " + in_quotes(name));
 }
 
 ObjectReader ObjectReader::object(const std::string& key, bool* ok) {

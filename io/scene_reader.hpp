@@ -44,10 +44,6 @@ enum class Bound { Any, Positive, NonNegative };
 /// "\"s\"", for quoting a value in a message.
 std::string in_quotes(const std::string& s);
 
-/// A file named in the scene: relative names against the scene file's folder (base_dir, "" for
-/// the working folder), made absolute and normal.
-std::string scene_relative_path(const std::string& file, const std::string& base_dir);
-
 /// Reads one JSON object of the scene. Each getter marks its key as known and returns true
 /// when the key was absent (the default stays) or held a valid value; finish() reports the
 /// keys nobody asked for. A reader of an absent section (obj == nullptr) reads defaults only.
@@ -94,6 +90,14 @@ class ObjectReader {
     out = x;
     return true;
   }
+
+  /// False, reported as "required field missing", when `key` is absent.
+  bool require(const std::string& key);
+  /// The file `name` (the value of `key`) named in the scene: relative names against the scene
+  /// file's folder (base_dir, "" for the working folder), made absolute and normal into `path`.
+  /// False, reported as "Unable to open file \"name\"", when it is not a regular file.
+  bool existing_file(const std::string& key, const std::string& name, const std::string& base_dir,
+                     std::string& path);
 
   /// A nested object: absent gives a reader of defaults; anything but an object is an error.
   ObjectReader object(const std::string& key, bool* ok = nullptr);

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -14,7 +13,6 @@
 namespace snake::io {
 namespace {
 
-namespace fs = std::filesystem;
 constexpr long kMaxTerrainTriangles = 20'000'000;  // per piece: beyond this memory runs out
 
 // Reads terrain[k] into `p`; returns whether it is valid. Its keys are read and reported like
@@ -27,10 +25,6 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
   }
   ObjectReader r(&value, path, err);
   const size_t errors_before = err.count();
-  auto require = [&](const std::string& key) {
-    if (value.contains(key)) return true;
-    return r.fail(key, "required field missing");
-  };
   // A file named relative to the scene; false (reported) when it is not there.
   auto file = [&](std::string& out) {
     std::string name;
@@ -38,21 +32,17 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
     if (!r.string("file", name, &present)) return false;
     if (!present) return r.fail("file", "required field missing");
     if (name.empty()) return r.fail("file", "must not be empty");
-    out = scene_relative_path(name, base_dir);
-    std::error_code ec;
-    if (!fs::is_regular_file(out, ec))
-      return r.fail("file", "Unable to open file " + in_quotes(name));
-    return true;
+    return r.existing_file("file", name, base_dir, out);
   };
   std::string type;
-  if (!require("type") || !r.string("type", type)) return false;
+  if (!r.require("type") || !r.string("type", type)) return false;
   p.friction = default_friction;
   r.number("friction", p.friction, Bound::NonNegative);
   if (type == "box") {
     p.type = TerrainPiece::Type::Box;
-    require("center");
+    r.require("center");
     r.vector<2>("center", p.center);
-    if (require("size") && r.vector<3>("size", p.size) && !(p.size.array() > 0.0).all())
+    if (r.require("size") && r.vector<3>("size", p.size) && !(p.size.array() > 0.0).all())
       r.fail("size", "every extent must be > 0");
     r.number("yaw_deg", p.yaw, Bound::Any, kDegToRad);
     r.finish();
