@@ -7,14 +7,8 @@
 #include <iostream>
 #include <limits>
 
-#include "engine/kinematics.hpp"
-#include "engine/runner.hpp"
-#include "io/columns.hpp"
-#include "io/joint_writer.hpp"
-#include "io/ledger_writers.hpp"
 #include "io/output_file.hpp"
 #include "io/run_writers.hpp"
-#include "io/scene_json.hpp"
 #include "io/scene_override.hpp"
 
 namespace snake::app {
@@ -131,103 +125,5 @@ void set_command_line(int argc, const char* const* argv) {
   g_command_line = io::join_command_line(argc, argv);
 }
 const std::string& command_line() { return g_command_line; }
-
-RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string& error,
-                     std::atomic<bool>* stop, LedgerTotals* totals_out) {
-  std::atomic<bool> local_stop{false};
-  if (stop == nullptr) stop = &local_stop;
-  const std::string dir = req.out_dir;
-  const double rate = scene.options.sample_rate;
-  const io::OutputSelection& out = req.outputs;
-  std::string e;
-  // summary.json is opened first with its space reserved: on a disk the other outputs fill,
-  // it can still say write_failed.
-  if (req.summary_file && req.summary_file->open(dir + "/summary.json", e))
-    req.summary_file->reserve(64 * 1024);
-  e.clear();
-  // What made the folder, before the run: a run that stops early still explains itself.
-  if (!io::write_file_atomic(dir + "/scene.json", io::scene_to_json(scene).dump(2) + "\n", e))
-    error = e;
-  if (!io::write_file_atomic(dir + "/columns.json",
-                             io::columns_json(scene.model, out, req.velocities).dump(2) + "\n", e))
-    error = e;
-  std::unique_ptr<io::TrajectoryWriter> traj;
-  std::unique_ptr<io::EventWriter> events;
-  std::unique_ptr<io::JointWriter> joints;
-  std::unique_ptr<io::ContactWriter> contacts;
-  std::unique_ptr<io::EnergyWriter> energy;
-  LedgerTotals totals;
-  std::vector<RunObserver*> obs{&totals};
-  if (out.trajectory)
-    obs.push_back((traj = std::make_unique<io::TrajectoryWriter>(dir + "/trajectory.csv", rate,
-                                                                 req.velocities))
-                      .get());
-  if (out.events)
-    obs.push_back((events = std::make_unique<io::EventWriter>(dir + "/events.csv")).get());
-  if (out.joints)
-    obs.push_back((joints = std::make_unique<io::JointWriter>(dir + "/joints.csv", rate)).get());
-  if (out.contacts)
-    obs.push_back(
-        (contacts = std::make_unique<io::ContactWriter>(dir + "/contacts.csv", rate)).get());
-  if (out.energy)
-    obs.push_back((energy = std::make_unique<io::EnergyWriter>(dir + "/energy.csv", rate)).get());
-  if (traj) traj->set_failure_flag(stop);
-  if (events) events->set_failure_flag(stop);
-  if (joints) joints->set_failure_flag(stop);
-  if (contacts) contacts->set_failure_flag(stop);
-  if (energy) energy->set_failure_flag(stop);
-  obs.insert(obs.end(), req.extra_observers.begin(), req.extra_observers.end());
-  std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, req.detector);
-  State state = initial_state(scene.model, scene.start);
-  RunResult res = run(scene.model, scene.options, state, det.get(), obs, stop);
-  // The first output that failed (the writers have committed what they could by now).
-  io::WriteFailure wf;
-  auto check = [&](const auto& w, const char* name) {
-    if (w && wf.message.empty() && !w->error().empty())
-      wf = {dir + "/" + name, w->error_number(), w->error()};
-  };
-  check(traj, "trajectory.csv");
-  check(events, "events.csv");
-  check(joints, "joints.csv");
-  check(contacts, "contacts.csv");
-  check(energy, "energy.csv");
-  if (req.write_failure) *req.write_failure = wf;
-  if (!wf.message.empty()) {
-    if (wf.error_number != 0) {  // a write failed: the run stopped there (exit 3)
-      res.reason = StopReason::WriteFailed;
-      res.message = wf.message;
-    }
-    error = wf.message;
-  }
-  if (!req.defer_summary &&
-      !write_summary(scene, req, res, totals, e, wf.message.empty() ? nullptr : &wf))
-    error = error.empty() ? e : error + "; " + e;
-  if (totals_out) *totals_out = totals;
-  return res;
-}
-
-bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResult& res,
-                   const LedgerTotals& totals, std::string& error,
-                   const io::WriteFailure* write_failure) {
-  io::RunInfo info;
-  info.command_line = g_command_line;
-  std::error_code ec;
-  if (!scene.path.empty()) {
-    const std::filesystem::path abs = std::filesystem::absolute(scene.path, ec);
-    info.scene_path = ec ? scene.path : abs.lexically_normal().string();
-  }
-  info.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - req.started).count();
-  if (!write_failure && req.write_failure && !req.write_failure->message.empty())
-    write_failure = req.write_failure.get();
-  const std::string text = io::run_summary(scene, res, totals, info, write_failure).dump(2) + "\n";
-  // Into the space reserved before the run when there is one (a full disk still gets it).
-  if (req.summary_file && req.summary_file->is_open()) {
-    if (req.summary_file->write(text) && req.summary_file->commit(error)) return true;
-    if (error.empty()) error = req.summary_file->error();
-    return false;
-  }
-  return io::write_file_atomic(req.out_dir + "/summary.json", text, error);
-}
 
 }  // namespace snake::app

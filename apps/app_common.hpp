@@ -17,6 +17,7 @@
 #include "io/run_writers.hpp"
 #include "io/scene.hpp"
 #include "sim/detector.hpp"
+#include "sim/run_dir.hpp"
 
 namespace snake::app {
 
@@ -41,36 +42,8 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);
 
 // make_detector(model, kind): sim/detector.hpp (shared with the Simulation facade).
 
-struct RunRequest {
-  std::string out_dir;
-  std::string detector = "fcl";
-  std::vector<RunObserver*> extra_observers;  // e.g. a frame recorder, a progress bar
-  io::OutputSelection outputs;                // the CSVs to write (--outputs)
-  bool velocities = false;                    // trajectory.csv with u (--velocities)
-  // When the command started (summary.json wall_seconds covers the whole command).
-  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
-  bool defer_summary = false;  // the caller writes summary.json (write_summary) when done
-  // summary.json, opened with its space reserved by run_to_dir before the run (shared so a
-  // const request can carry it to write_summary).
-  std::shared_ptr<io::OutputFile> summary_file = std::make_shared<io::OutputFile>();
-  // The first output that could not be written (filled by run_to_dir; empty message if none).
-  std::shared_ptr<io::WriteFailure> write_failure = std::make_shared<io::WriteFailure>();
-};
-
-/// Runs the scene, writing the CSVs of req.outputs, scene.json, columns.json and (unless
-/// deferred) summary.json into out_dir. Returns the run's result; `error` is set when an output
-/// could not be written. `stop` (e.g. the flag a signal handler sets) ends the run cleanly when
-/// set; the writers raise it too when a write fails, and the result's reason is then
-/// StopReason::WriteFailed (summary.json says write_failed with the file and errno).
-/// `totals` (may be null) receives the ledger totals of the run.
-RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string& error,
-                     std::atomic<bool>* stop = nullptr, LedgerTotals* totals = nullptr);
-
-/// Writes DIR/summary.json (io::run_summary) with wall_seconds from req.started to now.
-/// `write_failure` (may be null): the output that could not be written.
-bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResult& res,
-                   const LedgerTotals& totals, std::string& error,
-                   const io::WriteFailure* write_failure = nullptr);
+// RunRequest, run_to_dir and write_summary (the run folder): sim/run_dir.hpp, shared with the
+// Python module. The command line sets RunRequest::command_line from command_line().
 
 /// The command line of this process (set by main), for summary.json.
 void set_command_line(int argc, const char* const* argv);

@@ -76,6 +76,7 @@ int run_quiet(const io::Scene& scene, const std::string& dir, std::vector<RunObs
     extra.push_back(progress.get());
   }
   RunRequest req;
+  req.command_line = command_line();
   req.out_dir = dir;
   req.extra_observers = extra;
   res = run_to_dir(scene, req, err, &stop);

@@ -87,6 +87,7 @@ int run_command(const RunArgs& a) {
     return 2;
   }
   RunRequest req;
+  req.command_line = command_line();
   req.started = started;
   if (!io::parse_outputs(a.outputs, req.outputs, err)) {
     std::cerr << "snakesim run: " << err << "\n";

@@ -109,6 +109,7 @@ JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int r
         char name[64];
         std::snprintf(name, sizeof name, "/runs/case_%06ld_r%d", c, r);
         RunRequest req;
+        req.command_line = command_line();
         req.out_dir = a.out + name;
         req.detector = a.detector;
         std::atomic<bool> case_stop{g_interrupt.load()};

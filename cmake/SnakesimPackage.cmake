@@ -32,3 +32,23 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/snakesimConfigVersion.cma
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/snakesimConfig.cmake ${PROJECT_BINARY_DIR}/snakesimConfigVersion.cmake
         DESTINATION ${SNAKESIM_CMAKE_DIR})
+
+# cpack -G DEB (from the build folder): a .deb of this installed tree under /usr (the library,
+# headers, CMake config, bin/snakesim, the scenes and the Python module in Debian's
+# /usr/lib/python3/dist-packages), depending on the -dev packages the CMake config re-finds.
+# tools/test_package.sh tests it as it tests a prefix.
+set(CPACK_PACKAGE_NAME snakesim)
+set(CPACK_PACKAGE_VENDOR "snakesim")
+set(CPACK_PACKAGE_CONTACT "snakesim maintainers <snakesim@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Non-smooth 3D snake robot simulator (Transeth et al.): library, CLI and Python module")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the shared libraries bin/snakesim and the module link
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libeigen3-dev, libfcl-dev, libccd-dev, libassimp-dev, libpng-dev, libdeflate-dev, \
+libosmesa6-dev, nlohmann-json3-dev, pkg-config, python3, python3-numpy")
+set(CPACK_GENERATOR DEB)
+include(CPack)

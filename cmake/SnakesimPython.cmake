@@ -47,7 +47,17 @@ function(snakesim_add_python_module)
   set(SNAKESIM_PYTHON_INSTALL_DIR
       "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
       CACHE STRING "Where cmake --install puts the Python module, relative to the prefix")
-  install(TARGETS snakesim_python LIBRARY DESTINATION ${SNAKESIM_PYTHON_INSTALL_DIR})
+  # Into a prefix: lib/python3.X/site-packages (PYTHONPATH=P/...). Into /usr (the .deb that
+  # cpack -G DEB makes, whose install prefix is /usr): Debian's lib/python3/dist-packages, where
+  # /usr/bin/python3 finds it without PYTHONPATH. Chosen when installing, not when configuring.
+  install(CODE "
+    if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+      set(_snakesim_py lib/python3/dist-packages)
+    else()
+      set(_snakesim_py \"${SNAKESIM_PYTHON_INSTALL_DIR}\")
+    endif()
+    file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/\${_snakesim_py}\" TYPE MODULE
+         FILES \"$<TARGET_FILE:snakesim_python>\")")
   if(SNAKESIM_BUILD_TESTS)
     # pytest exit code 5 (no tests collected) fails the test like any other non-zero code.
     add_test(NAME python.pytest

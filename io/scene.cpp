@@ -33,6 +33,16 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
   // Optional free text describing the scene (beyond the contract; ignored).
   std::string description;
   top.string("description", description);
+  // Written into a run folder's scene.json by snakesim.run with a controller (sim/run_dir.cpp).
+  if (top.get("external_controller") != nullptr) {
+    ObjectReader ec = top.object("external_controller");
+    std::string kind, note;
+    ec.string("kind", kind);
+    ec.string("name", scene.external_controller);
+    ec.string("note", note);
+    ec.finish();
+    if (scene.external_controller.empty()) scene.external_controller = "unnamed";
+  }
 
   const bool geometry_ok = read_snake(top, model, start);
   read_control(top, model.control);
@@ -124,6 +134,11 @@ struct DuplicateKeys : nlohmann::json_sax<json> {
 // Warnings for a valid scene that is likely not what was meant (SceneLoad::warnings).
 std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::string& name) {
   std::vector<std::string> w;
+  if (!scene.external_controller.empty())
+    w.push_back(name +
+                ": external_controller: this scene comes from a run whose joints an "
+                "external controller (" +
+                scene.external_controller + ") drove; running it uses the scene's gait instead");
   const Model& m = scene.model;
   const Options& o = scene.options;
   // A tilted gravity on a flat ground is a slope of tan(theta) = |g_xy| / |g_z|: with less

@@ -18,6 +18,10 @@ struct Scene {
   Options options;
   StartParams start;
   std::string path;  // the file it came from ("" when parsed from text)
+  // `external_controller.name` of a run folder's scene.json when an external controller (a
+  // Python snakesim.Controller) drove the joints ("" otherwise): the scene's gait does not
+  // repeat that run, and the loader warns so.
+  std::string external_controller;
 };
 
 struct SceneLoad {

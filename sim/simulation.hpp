@@ -9,9 +9,13 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -49,8 +53,31 @@ using SceneSet = std::pair<std::string, std::string>;
 io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSet>& overrides = {},
                               std::vector<std::string>* warnings = nullptr);
 
+/// Thrown by a Simulation call that would change it while another call is using it: a second
+/// thread's step()/run(), or a step() from inside the controller's command().
+class SimulationBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Simulation {
  public:
+  /// Everything that decides the steps after it (README, "Python": save and restore): the
+  /// state, the previous step's impulses (the warm start of the next solve), the step grid, the
+  /// stop counters, the ledger, the run's statistics and the held joint references. Not the
+  /// controller plugged in (set_controller): it is the caller's, with its own state. Cheap to
+  /// copy (shared, immutable).
+  class Snapshot {
+   public:
+    double time() const;  // t [s]
+    long steps() const;   // steps taken
+
+   private:
+    friend class Simulation;
+    struct Data;
+    std::shared_ptr<const Data> d_;
+  };
+
   /// `detector`: "fcl" (FCL's broad phase, the default of `snakesim run`) or "brute" (obstacles
   /// only; terrain always goes through FCL), as `snakesim run --detector`.
   explicit Simulation(io::Scene scene, const std::string& detector = "fcl");
@@ -63,6 +90,10 @@ class Simulation {
   const io::Scene& scene() const { return scene_; }
   const State& state() const { return state_; }
   double time() const { return state_.t; }
+  /// Links n of the snake (link 0 the tail, n - 1 the head).
+  int links() const { return scene_.model.n; }
+  /// The time step dt [s].
+  double dt() const { return scene_.options.dt; }
   /// The end of the next full step, t_0 + (k + 1) dt [s].
   double next_step_end() const { return t0_ + static_cast<double>(grid_ + 1) * scene_.options.dt; }
   /// The midpoint t_A + dt/2 of the next full step, where controllers and gaits are evaluated [s].
@@ -77,8 +108,32 @@ class Simulation {
   /// As `snakesim run --duration`: up to time() + duration, the steps ending at
   /// t_0 + (k + 1) dt and the last one at time() + duration when that falls between two
   /// (ceil(duration / dt) steps from a step end). The next step() ends on t_0 + (k + 1) dt again.
+  /// duration must be finite and >= 0 (std::invalid_argument otherwise).
   bool run(double duration);
   bool stopped() const { return stopped_; }
+
+  /// A poll asked between steps, at most every `interval` seconds of wall time: returning true
+  /// ends the current step() or run() after the step just completed (interrupted() is then true
+  /// until the next call). The Python module polls for Ctrl-C this way. Empty: no polling.
+  void set_poll(std::function<bool()> poll, double interval = 0.002);
+  bool interrupted() const { return interrupted_; }
+
+  /// The state now; restore(save()) then step() repeats the steps taken after save() bit for
+  /// bit (with the same controller input). restore() throws std::invalid_argument for a
+  /// snapshot of a simulation with another link count or dt.
+  Snapshot save() const;
+  void restore(const Snapshot& snap);
+  /// Replaces q (7n: r_G, Euler parameters per link; each p normalised) and u (6n) and, when
+  /// `t` is given, the time (the step grid then restarts there: steps end at t + k dt). Clears
+  /// the warm starts, the stop (stopped() false) and re-bases the energy ledger on the new
+  /// state. Throws std::invalid_argument for a wrong size or a non-finite value.
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const double* t = nullptr);
+  /// Back to the scene's start (t_0, the start pose, no steps, fresh statistics); the
+  /// controller and held references stay plugged in.
+  void reset();
+  /// True while a step() or run() is under way (from `user()`'s thread).
+  bool busy() const { return busy_.load(); }
+  std::thread::id user() const { return user_; }
 
   /// Centre of gravity of the snake [m].
   Vec3 cg() const { return center_of_gravity(scene_.model, state_.q); }
@@ -96,6 +151,9 @@ class Simulation {
   /// ("alpha_h: expected 10 values, got 3") on a wrong size.
   void set_joint_reference(const double* alpha_h, long n_h, const double* alpha_v, long n_v);
 
+  /// The last step's contact forces (Lambda / dt, for display: what --frames draws); empty
+  /// before the first step.
+  const std::vector<ContactForce>& forces() const;
   /// The last step's report (joint commands and torques included).
   const StepReport& last_report() const { return report_; }
   /// The run so far, as summary.json reports it (steps, residuals, penetration, CG, ...).
@@ -116,6 +174,8 @@ class Simulation {
     }
   };
   bool advance(double t_E);
+  bool poll_due();
+  class Busy;  // marks the simulation in use for a call; throws SimulationBusy if it is
 
   io::Scene scene_;
   HeldReferences held_;
@@ -130,6 +190,12 @@ class Simulation {
   double t0_ = 0.0;
   long grid_ = 0;  // full steps taken: the next one ends at t_0 + (grid_ + 1) dt
   bool stopped_ = false;
+  bool interrupted_ = false;
+  std::function<bool()> poll_;
+  double poll_interval_ = 0.002;                     // [s]
+  std::chrono::steady_clock::time_point poll_last_;  // last poll
+  std::atomic<bool> busy_{false};
+  std::thread::id user_;
 };
 
 }  // namespace snake

@@ -4,7 +4,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev libosmesa6-dev
       libassimp-dev libgtest-dev libpng-dev libdeflate-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
       ffmpeg gnuplot-nox libopenmpi-dev openmpi-bin
-      pybind11-dev python3-dev python3-numpy python3-pytest clang-format)
+      pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib clang-format)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

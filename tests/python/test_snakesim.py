@@ -91,7 +91,7 @@ def test_joint_reference_replaces_the_gait(scenes):
         sim.run(1.0)
     assert np.abs(ours.joint_angles() - straight.joint_angles()).max() < 1e-12
     assert np.abs(ours.joint_angles() - gait.joint_angles()).max() > 0.1
-    with pytest.raises(ValueError, match="alpha_h: expected 10 values, got 3"):
+    with pytest.raises(ValueError, match=r"alpha_h: expected shape \(10,\), got \(3,\)"):
         ours.set_joint_reference(np.zeros(3), np.zeros(10))
 
 
@@ -151,10 +151,11 @@ def test_shapes_and_dtypes(scenes):
     c = sim.contacts()
     m = len(c["link"])
     assert m >= 11  # lying on the ground
-    assert c["link"].dtype == np.int64 and c["link"].min() >= 1 and c["link"].max() <= n
+    assert c["link"].dtype == np.int64 and c["link"].min() >= 0 and c["link"].max() <= n - 1
     for key in ["x", "y", "z", "nx", "ny", "nz", "fn", "ft_x", "ft_y", "ft_z", "gap"]:
         assert c[key].shape == (m,) and c[key].dtype == np.float64, key
-    assert len(c["target"]) == m and len(c["mode"]) == m
+    for key in ["target", "mode"]:  # numpy string arrays like every other column
+        assert isinstance(c[key], np.ndarray) and c[key].shape == (m,) and c[key].dtype.kind == "U"
     assert set(c["mode"]) <= {"stick", "slip", "open"}
     assert all(t in ("ground_front", "ground_rear") or t.startswith("obstacle_")
                for t in c["target"])
@@ -217,8 +218,10 @@ def test_contacts_are_the_rows_of_contacts_csv(tmp_path, exe, scenes):
     sim.step(500)
     c = sim.contacts()
     assert list(c) == header
-    ours = [",".join(["0.5"] + [csv_field(c[k][i].item() if hasattr(c[k][i], "item") else c[k][i])
-                                for k in header[1:]]) for i in range(len(c["link"]))]
+    # contacts.csv numbers links from 1, Python from 0.
+    c["link"] = c["link"] + 1
+    ours = [",".join(["0.5"] + [csv_field(c[k][i].item()) for k in header[1:]])
+            for i in range(len(c["link"]))]
     assert len(ours) >= 11
     assert ours == cli
 
