@@ -146,5 +146,73 @@ TEST(Simulation, StopsLikeRunWhenItGoesWrong) {
   EXPECT_EQ(sim.steps(), steps);
 }
 
+TEST(Simulation, RestoreContinuesBitForBit) {
+  Simulation sim(load_scene_or_throw(kPaper));
+  EXPECT_EQ(sim.links(), 11);
+  EXPECT_EQ(sim.dt(), 0.001);
+  ASSERT_TRUE(sim.run(2.5));  // on the obstacles: warm starts of obstacle contacts in the store
+  const Simulation::Snapshot snap = sim.save();
+  ASSERT_TRUE(sim.step(400));
+  const State after = sim.state();
+  const RunResult r_after = sim.summary();
+  ASSERT_TRUE(sim.step(77));
+  sim.restore(snap);
+  EXPECT_EQ(sim.time(), snap.time());
+  EXPECT_EQ(sim.steps(), 2500);
+  ASSERT_TRUE(sim.step(400));
+  EXPECT_EQ(sim.state().t, after.t);
+  EXPECT_TRUE(sim.state().q == after.q);
+  EXPECT_TRUE(sim.state().u == after.u);
+  EXPECT_EQ(sim.summary().max_residual, r_after.max_residual);
+  EXPECT_EQ(sim.summary().steps, r_after.steps);
+}
+
+TEST(Simulation, ResetAndSetStateStartAfresh) {
+  Simulation fresh(load_scene_or_throw(kPaper)), sim(load_scene_or_throw(kPaper));
+  const State start = fresh.state();
+  ASSERT_TRUE(fresh.run(0.5));
+  ASSERT_TRUE(sim.run(1.7));
+  sim.reset();
+  EXPECT_EQ(sim.steps(), 0);
+  ASSERT_TRUE(sim.run(0.5));
+  EXPECT_TRUE(sim.state().q == fresh.state().q);
+  const double t0 = 0.0;
+  sim.set_state(start.q, start.u, &t0);  // the start again, warm starts cleared
+  ASSERT_TRUE(sim.run(0.5));
+  EXPECT_TRUE(sim.state().q == fresh.state().q);
+  EXPECT_TRUE(sim.state().u == fresh.state().u);
+  EXPECT_THROW(sim.set_state(start.q.head(7), start.u), std::invalid_argument);
+}
+
+TEST(Simulation, RefusesBadDurationsAndReentrantSteps) {
+  Simulation sim(load_scene_or_throw(kPaper));
+  EXPECT_THROW(sim.run(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(sim.run(INFINITY), std::invalid_argument);
+  EXPECT_THROW(sim.run(-1.0), std::invalid_argument);
+  EXPECT_THROW(sim.step(-1), std::invalid_argument);
+  // A controller that steps its own simulation: refused (SimulationBusy), state unchanged.
+  struct Reentrant : Controller {
+    Simulation* sim = nullptr;
+    void command(const ControlInput& in, JointCommand* out) override {
+      for (int j = 0; j < in.model.n - 1; ++j) out[j] = {};
+      sim->step();
+    }
+  } c;
+  c.sim = &sim;
+  sim.set_controller(&c);
+  const State before = sim.state();
+  EXPECT_THROW(sim.step(), SimulationBusy);
+  EXPECT_TRUE(sim.state().q == before.q);
+  EXPECT_FALSE(sim.busy());
+  // A poll that asks to stop ends step(n) after the first step.
+  sim.set_controller(nullptr);
+  int polls = 0;
+  sim.set_poll([&polls] { return ++polls > 0; }, 0.0);
+  ASSERT_TRUE(sim.step(1000));
+  EXPECT_TRUE(sim.interrupted());
+  EXPECT_EQ(sim.steps(), 1);
+  EXPECT_EQ(polls, 1);
+}
+
 }  // namespace
 }  // namespace snake

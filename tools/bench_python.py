@@ -1,17 +1,22 @@
 #!/usr/bin/env python3
 """The Python module's per-call cost against C++: times the paper scene's steps through
 `snakesim` (sim.step() one call a step, and sim.run(20 s) in one call) and the same steps of the
-C++ facade (snakesim_bench BM_SimulationStep / BM_SimulationRun), alternating A B A B on this
-noisy machine and keeping each side's minimum. With --cpu, process CPU time instead of wall
+C++ facade (snakesim_bench BM_SimulationStep / BM_SimulationRun), and a trivial Python
+snakesim.Controller against the same zero references held in C++ (sim.run(20 s) both),
+alternating A B A B on this noisy machine and keeping each side's minimum. With --cpu, process CPU time instead of wall
 time on both sides (steadier when other jobs share the cores).
 
-    PYTHONPATH=build/python /usr/bin/python3 tools/bench_python.py [--cpu] [build/snakesim_bench] [ROUNDS]
+    PYTHONPATH=build/python /usr/bin/python3 tools/bench_python.py [--cpu] [--controller] [build/snakesim_bench] [ROUNDS]
+
+--controller: only the Python controller against the references held in C++.
 """
 import json
 import pathlib
 import subprocess
 import sys
 import time
+
+import numpy as np
 
 import snakesim
 
@@ -34,6 +39,33 @@ def python_step():
 
 def python_run():
     sim = snakesim.Simulation(snakesim.load_scene(PAPER))
+    sim.run(2.0)
+    t0 = clock()
+    sim.run(20.0)
+    return 1e6 * (clock() - t0) / STEPS
+
+
+class Trivial(snakesim.Controller):
+    """The cheapest Python controller: the same zero references every step."""
+    kind = "references"
+
+    def __init__(self, joints):
+        self.h = np.zeros(joints)
+        self.v = np.zeros(joints)
+
+    def command(self, t, q, u):
+        return self.h, self.v
+
+
+def held_run(python_controller):
+    """sim.run(20 s) with zero references: from a trivial Python controller (called at every
+    step through the Controller seam) or held in C++ (set_joint_reference): the same physics."""
+    sim = snakesim.Simulation(snakesim.load_scene(PAPER))
+    joints = sim.links - 1
+    if python_controller:
+        sim.set_controller(Trivial(joints))
+    else:
+        sim.set_joint_reference(np.zeros(joints), np.zeros(joints))
     sim.run(2.0)
     t0 = clock()
     sim.run(20.0)
@@ -63,16 +95,29 @@ def cpp(bench, name):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--cpu"]
+    args = [a for a in sys.argv[1:] if a not in ("--cpu", "--controller")]
     bench = args[0] if args else str(ROOT / "build" / "snakesim_bench")
     rounds = int(args[1]) if len(args) > 1 else 3
     best = {}
+    if "--controller" in sys.argv:  # the controller pair alone (no snakesim_bench needed)
+        for _ in range(rounds):
+            for key, python_controller in [("held_cpp", False), ("held_py", True)]:
+                best[key] = min(best.get(key, float("inf")), held_run(python_controller))
+        print(f"paper scene, {STEPS} steps, minimum of {rounds} alternating rounds "
+              f"({'CPU' if CPU else 'wall'} time):")
+        print(f"  run(20), zero references held in C++ : {best['held_cpp']:6.2f} us a step")
+        print(f"  run(20), trivial Python Controller   : {best['held_py']:6.2f} us a step")
+        print(f"  Python controller overhead           : {best['held_py'] - best['held_cpp']:+6.2f} "
+              "us a step (limit +5 us)")
+        return 0
     for _ in range(rounds):
         for key, f in [("cpp_step", lambda: cpp(bench, "BM_SimulationStep")),
                        ("py_step", python_step),
                        ("cpp_run", lambda: cpp(bench, "BM_SimulationRun")),
                        ("py_run", python_run),
-                       ("py_call", python_call)]:
+                       ("py_call", python_call),
+                       ("held_cpp", lambda: held_run(False)),
+                       ("held_py", lambda: held_run(True))]:
             best[key] = min(best.get(key, float("inf")), f())
     print(f"paper scene, {STEPS} steps, minimum of {rounds} alternating rounds "
           f"({'CPU' if CPU else 'wall'} time):")
@@ -83,6 +128,10 @@ def main():
     print(f"  sim.run(20) from Python: {best['py_run']:6.2f} us a step")
     print(f"  Simulation::run(20) C++: {best['cpp_run']:6.2f} us a step")
     print(f"  run overhead           : {best['py_run'] - best['cpp_run']:+6.2f} us a step")
+    print(f"  run(20), zero references held in C++   : {best['held_cpp']:6.2f} us a step")
+    print(f"  run(20), trivial Python Controller     : {best['held_py']:6.2f} us a step")
+    print(f"  Python controller overhead             : {best['held_py'] - best['held_cpp']:+6.2f} us "
+          "a step (limit +5 us)")
     return 0
 
 

@@ -1,44 +1,84 @@
 #!/usr/bin/env bash
-# The installed package as a user sees it: cmake --install the Release tree into a fresh prefix,
-# build examples/cpp/ from a separate folder with find_package(snakesim CONFIG REQUIRED) and
-# run both programs, then import the installed Python module (when it was built) and run
-# examples/python/amplitude_study.py from the prefix. Any failure fails the script.
-#   tools/test_package.sh [BUILD_DIR=build]
+# The installed package as a user sees it, twice: (1) cmake --install the Release tree into a
+# fresh prefix; (2) cpack -G DEB, the .deb extracted with dpkg-deb -x into a temporary root (not
+# installed with dpkg/apt: this machine is shared, and a system-wide snakesim would shadow the
+# others' builds). For each tree: build examples/cpp/ from a separate folder with
+# find_package(snakesim CONFIG REQUIRED) and run both programs, then import the installed
+# Python module (the .deb's from its /usr/lib/python3/dist-packages) and run the Python
+# examples from that tree. Any failure fails the script.
+#   tools/test_package.sh [BUILD_DIR=build] [--no-deb]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
+[[ $build == --no-deb ]] && build=build
+no_deb=0
+for a in "$@"; do [[ $a == --no-deb ]] && no_deb=1; done
 work=$(mktemp -d "${TMPDIR:-/tmp}/snakesim_package.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-prefix=$work/prefix
-cmake --install "$build" --prefix "$prefix" > "$work/install.log"
-echo "test_package: installed into $prefix ($(find "$prefix" -type f | wc -l) files):"
-( cd "$prefix" && find . -maxdepth 3 -not -path './include/snakesim/*/*' | sort | sed 's/^/  /' )
-for f in lib/cmake/snakesim/snakesimConfig.cmake lib/cmake/snakesim/snakesimConfigVersion.cmake \
-         include/snakesim/snakesim.hpp include/snakesim/sim/simulation.hpp bin/snakesim; do
-  [[ -e $prefix/$f ]] || { echo "test_package: missing $f" >&2; exit 1; }
-done
 
-# The examples, configured with nothing but the prefix.
-cmake -S examples/cpp -B "$work/examples" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
-  > "$work/examples-configure.log" || { cat "$work/examples-configure.log"; exit 1; }
-grep "snakesim " "$work/examples-configure.log" || true
-cmake --build "$work/examples" -j"$(nproc)" > "$work/examples-build.log" \
-  || { cat "$work/examples-build.log"; exit 1; }
-scenes=$prefix/share/snakesim/scenes
-echo "test_package: step_scene paper.json 2 s"
-"$work/examples/step_scene" "$scenes/paper.json" 2 | tail -3
-echo "test_package: own_controller open_ground.json 10 s"
-"$work/examples/own_controller" "$scenes/open_ground.json" 10 0 1 | tail -2
-"$prefix/bin/snakesim" validate "$scenes/paper.json"
-
-pydir=$(find "$prefix" -name 'snakesim.cpython-*.so' -printf '%h\n' | head -1)
-if [[ -n $pydir ]]; then
-  echo "test_package: Python module from $pydir"
+# test_tree ROOT NAME: the checks of one installed tree (ROOT is its prefix: P, or DEBROOT/usr).
+test_tree() {
+  local prefix=$1 name=$2
+  echo "test_package[$name]: $prefix ($(find "$prefix" -type f | wc -l) files):"
+  ( cd "$prefix" && find . -maxdepth 3 -not -path './include/snakesim/*/*' | sort | sed 's/^/  /' )
+  for f in include/snakesim/snakesim.hpp include/snakesim/sim/simulation.hpp bin/snakesim; do
+    [[ -e $prefix/$f ]] || { echo "test_package[$name]: missing $f" >&2; exit 1; }
+  done
+  [[ -n $(find "$prefix" -path '*/cmake/snakesim/snakesimConfig.cmake') ]] \
+    || { echo "test_package[$name]: missing lib/.../cmake/snakesim/snakesimConfig.cmake" >&2; exit 1; }
+  # The examples, configured with nothing but the tree.
+  local ex=$work/examples-$name
+  cmake -S examples/cpp -B "$ex" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+    > "$ex.configure.log" || { cat "$ex.configure.log"; exit 1; }
+  grep "snakesim " "$ex.configure.log" || true
+  cmake --build "$ex" -j"$(nproc)" > "$ex.build.log" || { cat "$ex.build.log"; exit 1; }
+  local scenes=$prefix/share/snakesim/scenes
+  echo "test_package[$name]: step_scene paper.json 2 s"
+  "$ex/step_scene" "$scenes/paper.json" 2 | tail -3
+  echo "test_package[$name]: own_controller open_ground.json 10 s"
+  "$ex/own_controller" "$scenes/open_ground.json" 10 0 1 | tail -2
+  "$prefix/bin/snakesim" validate "$scenes/paper.json"
+  local pydir
+  pydir=$(find "$prefix" -name 'snakesim.cpython-*.so' -printf '%h\n' | head -1)
+  if [[ -z $pydir ]]; then
+    echo "test_package[$name]: no Python module in the install (not built)"
+    return
+  fi
+  echo "test_package[$name]: Python module from $pydir"
   ( cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c \
       "import snakesim, sys; assert snakesim.__file__.startswith(sys.argv[1]), snakesim.__file__; print('  import snakesim', snakesim.__version__, 'from', snakesim.__file__)" "$prefix" )
   PYTHONPATH=$pydir /usr/bin/python3 examples/python/amplitude_study.py --scene "$scenes/paper.json" \
-    --duration 2 --amplitudes 20,30,40 --plot "$work/amplitude_study.png"
+    --duration 2 --amplitudes 20,30,40 --plot "$work/amplitude_study-$name.png"
+  PYTHONPATH=$pydir /usr/bin/python3 examples/python/what_if.py --scene "$scenes/paper.json" \
+    --before 1 --after 1
+  PYTHONPATH=$pydir /usr/bin/python3 examples/python/contact_reactive.py \
+    --scene "$scenes/paper.json" --duration 2
+  PYTHONPATH=$pydir /usr/bin/python3 examples/python/run_folder.py \
+    --scene "$scenes/open_ground.json" --out "$work/py_run-$name" --duration 1 \
+    --snakesim "$prefix/bin/snakesim"
+  [[ -s $work/py_run-$name/summary.json && -s $work/py_run-$name/trajectory.csv ]] \
+    || { echo "test_package[$name]: run_folder.py wrote no run folder" >&2; exit 1; }
+}
+
+prefix=$work/prefix
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+test_tree "$prefix" prefix
+
+if [[ $no_deb == 1 ]]; then
+  echo "test_package: --no-deb: the .deb not tested"
+elif ! command -v cpack > /dev/null || ! command -v dpkg-deb > /dev/null; then
+  echo "test_package: no cpack or dpkg-deb: the .deb not tested"
 else
-  echo "test_package: no Python module in the install (not built)"
+  ( cd "$build" && cpack -G DEB -B "$work/deb" > "$work/cpack.log" ) \
+    || { cat "$work/cpack.log"; exit 1; }
+  deb=$(find "$work/deb" -maxdepth 1 -name 'snakesim_*.deb' | head -1)
+  [[ -n $deb ]] || { echo "test_package: cpack made no .deb" >&2; cat "$work/cpack.log"; exit 1; }
+  echo "test_package: $(basename "$deb") ($(du -h "$deb" | cut -f1)):"
+  dpkg-deb -f "$deb" Package Version Architecture Depends | sed 's/^/  /'
+  # Debian's own places: the module where /usr/bin/python3 looks without PYTHONPATH.
+  dpkg-deb -c "$deb" | grep -q './usr/lib/python3/dist-packages/snakesim.cpython-' \
+    || { echo "test_package: the .deb has no module in /usr/lib/python3/dist-packages" >&2; exit 1; }
+  dpkg-deb -x "$deb" "$work/debroot"
+  test_tree "$work/debroot/usr" deb
 fi
 echo "test_package: ok"
