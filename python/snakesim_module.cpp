@@ -228,8 +228,10 @@ py::dict contacts_dict(py::handle self) {
                           r.ft.y(),     r.ft.z(),     r.gap};
     for (int c = 0; c < 11; ++c) cols[static_cast<std::size_t>(c)].mutable_data()[k] = v[c];
   }
+  py::array_t<double> t(m);  // every row at the last step's end, as contacts.csv's t
+  std::fill(t.mutable_data(), t.mutable_data() + m, sim.time());
   py::dict d;
-  d["t"] = sim.time();
+  d["t"] = t;
   d["link"] = link;
   d["target"] = strings(target);
   for (int c = 0; c < 11; ++c) d[names[c]] = cols[static_cast<std::size_t>(c)];
@@ -660,7 +662,8 @@ PYBIND11_MODULE(snakesim, m) {
           "Back to the scene's start (the controller stays plugged in)")
       .def("contacts", &contacts_dict,
            "The active contacts of the last step, as columns (numpy arrays, the fields of "
-           "contacts.csv): t, link (0-based), target (str), x, y, z [m], nx, ny, nz, fn [N], "
+           "contacts.csv), one entry a contact: t [s], link (0-based), target (str), x, y, z [m], "
+           "nx, ny, nz, fn [N], "
            "ft_x, ft_y, ft_z [N], gap [m], mode (str)")
       .def("render", &render_frame, py::arg("camera") = "follow", py::arg("width") = 1280,
            py::arg("height") = 720, py::arg("show_forces") = false, py::arg("timestamp") = true,

@@ -42,8 +42,7 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   // What made the folder, before the run: a run that stops early still explains itself.
   nlohmann::json scene_json = io::scene_to_json(scene);
   if (req.controller) scene_json["external_controller"] = external_controller_json(req);
-  if (!io::write_file_atomic(dir + "/scene.json", scene_json.dump(2) + "\n", e))
-    error = e;
+  if (!io::write_file_atomic(dir + "/scene.json", scene_json.dump(2) + "\n", e)) error = e;
   if (!io::write_file_atomic(dir + "/columns.json",
                              io::columns_json(scene.model, out, req.velocities).dump(2) + "\n", e))
     error = e;

@@ -303,6 +303,8 @@ def test_indices_are_zero_based(scenes):
     c = sim.contacts()
     assert c["link"].min() == 0 and c["link"].max() == sim.links - 1
     assert c["link"].dtype == np.int64
+    assert all(isinstance(v, np.ndarray) and v.shape == c["link"].shape for v in c.values())
+    assert np.all(c["t"] == sim.time)
     assert c["target"].dtype.kind == "U" and c["mode"].dtype.kind == "U"
     assert sim.joint_angles().shape == (sim.links - 1, 2)
     # Link 0 is the tail: the head (link n - 1) leads along the heading (+x).
@@ -531,3 +533,36 @@ def test_run_folder_bad_input(tmp_path, scenes):
         snakesim.run(paper(scenes), out=str(tmp_path / "file"), duration=0.01)
     with pytest.raises(ValueError, match="cannot open"):
         snakesim.run(str(tmp_path / "missing.json"), out=str(tmp_path / "x"))
+
+
+RUN_SIGINT_CHILD = r"""
+import sys, numpy as np, snakesim
+class C(snakesim.Controller):
+    def command(self, t, q, u):
+        return np.zeros(10), np.zeros(10)
+print("ready", flush=True)
+try:
+    snakesim.run(sys.argv[1], out=sys.argv[2], duration=1000,
+                 controller=C() if sys.argv[3] == "controller" else None)
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+"""
+
+
+@pytest.mark.parametrize("mode", ["plain", "controller"])
+def test_ctrl_c_in_run_folder_keeps_the_folder(tmp_path, scenes, mode):
+    p = subprocess.Popen([sys.executable, "-c", RUN_SIGINT_CHILD, str(scenes / "paper.json"),
+                          str(tmp_path), mode], stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "ready"
+        time.sleep(1.0)
+        p.send_signal(signal.SIGINT)
+        assert p.stdout.readline().strip() == "interrupted"
+        assert p.wait(timeout=60) == 0
+    finally:
+        p.kill()
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["status"] == "stopped" and s["stop_reason"] == "interrupted" and s["steps"] > 0
+    rows = (tmp_path / "trajectory.csv").read_text().splitlines()
+    assert len(rows) >= 2 and abs(float(rows[-1].split(",")[0]) - s["t_end"]) < 1e-12
