@@ -76,7 +76,9 @@ else
   echo "test_package: $(basename "$deb") ($(du -h "$deb" | cut -f1)):"
   dpkg-deb -f "$deb" Package Version Architecture Depends | sed 's/^/  /'
   # Debian's own places: the module where /usr/bin/python3 looks without PYTHONPATH.
-  dpkg-deb -c "$deb" | grep -q './usr/lib/python3/dist-packages/snakesim.cpython-' \
+  dpkg-deb -c "$deb" > "$work/deb.list"
+  echo "  $(wc -l < "$work/deb.list") entries"
+  grep -q './usr/lib/python3/dist-packages/snakesim.cpython-' "$work/deb.list" \
     || { echo "test_package: the .deb has no module in /usr/lib/python3/dist-packages" >&2; exit 1; }
   dpkg-deb -x "$deb" "$work/debroot"
   test_tree "$work/debroot/usr" deb
