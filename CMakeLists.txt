@@ -148,8 +148,17 @@ snakesim_target(snake_io)
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
 snakesim_library(snake_render ${SNAKE_RENDER_SRC})
 snakesim_link(snake_render PUBLIC snake_engine snake_io PRIVATE PkgConfig::OSMESA PNG::PNG PkgConfig::LIBDEFLATE
-                      assimp::assimp Threads::Threads)
+                      assimp::assimp Threads::Threads nlohmann_json::nlohmann_json)
 snakesim_target(snake_render)
+# The browser replay's page template (assets/replay/replay.html) is compiled into snake_render
+# (render/replay_template.cpp.in); CMake re-runs when the page changes.
+set(_replay_html ${PROJECT_SOURCE_DIR}/assets/replay/replay.html)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_replay_html})
+file(READ ${_replay_html} SNAKESIM_REPLAY_HTML)
+configure_file(render/replay_template.cpp.in ${PROJECT_BINARY_DIR}/generated/replay_template.cpp @ONLY)
+target_sources(snake_render PRIVATE ${PROJECT_BINARY_DIR}/generated/replay_template.cpp)
+set_source_files_properties(${PROJECT_BINARY_DIR}/generated/replay_template.cpp PROPERTIES
+                            COMPILE_OPTIONS -Wno-overlength-strings)
 
 # sim/: the Simulation facade (a scene, its state, detector and workspace, stepped as run() does).
 file(GLOB SNAKE_SIM_SRC CONFIGURE_DEPENDS sim/*.cpp)

@@ -35,7 +35,13 @@ struct FiguresArgs {
   double duration = -1.0;
   int width = 1600, height = 480;
   bool quiet = false;
+  std::string title;  // --title: replaces the figures' own titles
 };
+
+// " (scene paper.json)": every figure says which scene made it.
+std::string scene_note(const std::string& scene_path) {
+  return " (scene " + std::filesystem::path(scene_path).filename().string() + ")";
+}
 
 // The ground rectangle that holds the start, the obstacles and ~4 m of travel along +x.
 render::ViewRect figure_rect(const io::Scene& s) {
@@ -125,6 +131,10 @@ int figures_command(const FiguresArgs& a) {
   ro.camera = render::CameraPreset::Top;
   ro.top_view = figure_rect(paper);
   ro.show_timestamp = false;
+  ro.show_scale = false;  // the composed figure has axes in the figure's font instead
+  // The ground rectangle each snapshot shows (the view rectangle grown to the image's aspect).
+  const render::Camera top = render::make_camera(ro, Vec3::Zero());
+  const double half_w = top.ortho_half_height * a.width / double(a.height);
   const std::string snap_dir = a.out + "/paper/snapshots";
   std::unique_ptr<render::FrameRecorder> rec;
   try {
@@ -152,12 +162,20 @@ int figures_command(const FiguresArgs& a) {
     char name[64], label[64];
     std::snprintf(name, sizeof name, "/frame_%05d.png", k);
     std::snprintf(label, sizeof label, "t = %.1f s", k * D / 3.0);
-    snaps.push_back({snap_dir + name, label});
+    io::Snapshot sn{snap_dir + name, label};
+    sn.has_extent = true;
+    sn.extent[0] = top.target.x() - half_w, sn.extent[1] = top.target.x() + half_w;
+    sn.extent[2] = top.target.y() - top.ortho_half_height;
+    sn.extent[3] = top.target.y() + top.ortho_half_height;
+    snaps.push_back(sn);
   }
   bool ok = io::compose_snapshots(snaps, a.out + "/fig6.png", a.out + "/fig6.pdf", err);
   ok = ok && !stop.load() &&
        io::plot_cg(a.out + "/paper/trajectory.csv", a.out, "fig7",
-                   "Fig. 7: position of the CG of the snake robot", err);
+                   a.title.empty()
+                       ? "Fig. 7: position of the CG of the snake robot" + scene_note(a.scene)
+                       : a.title,
+                   err);
   std::vector<io::CgPathRun> paths(2);
   paths[0].label = "with obstacles";
   paths[0].trajectory_csv = a.out + "/paper/trajectory.csv";
@@ -166,7 +184,11 @@ int figures_command(const FiguresArgs& a) {
   // The scene's terrain (none in the paper's) as height colours under the paths.
   ok = ok && !stop.load() &&
        io::plot_cg_paths(paths, a.out, "cg_paths", err, io::obstacle_footprints(paper.model),
-                         "CG path with and without obstacles", io::terrain_heights(paper.model));
+                         a.title.empty()
+                             ? "CG path with and without obstacles" + scene_note(a.scene) +
+                                   " and " + std::filesystem::path(a.open_scene).filename().string()
+                             : a.title,
+                         io::terrain_heights(paper.model));
   ok = ok && !stop.load() &&
        io::plot_contact_timeline(a.out + "/paper/events.csv", paper.model.n,
                                  static_cast<int>(paper.model.obstacles.size()), rp.t_end, a.out,
@@ -198,10 +220,26 @@ std::string run_scene(const std::string& dir) {
   return s["scene"].get<std::string>();
 }
 
-int plot_command(const std::string& dir, std::string out, std::string scene_path) {
+int plot_command(const std::string& dir, std::string out, std::string scene_path,
+                 const std::string& title) {
   if (out.empty()) out = dir + "/plots";
   io::RunPlotOptions po;
   if (scene_path.empty()) scene_path = run_scene(dir);
+  // The titles name the run folder and the scene that made it (summary.json's `scene`, else
+  // the one given), unless --title is given.
+  po.title = title;
+  if (po.title.empty()) {
+    std::error_code ec;
+    po.title =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(dir), ec).filename().string();
+    std::ifstream in(dir + "/summary.json", std::ios::binary);
+    const nlohmann::json sj = nlohmann::json::parse(in, nullptr, false);
+    const std::string made_by =
+        !sj.is_discarded() && sj.contains("scene") && sj["scene"].is_string()
+            ? sj["scene"].get<std::string>()
+            : scene_path;
+    if (!made_by.empty()) po.title += scene_note(made_by);
+  }
   if (!scene_path.empty()) {
     io::Scene s;
     if (!load_scene_or_report(scene_path, s)) return 2;
@@ -245,6 +283,8 @@ void add_figures_command(CLI::App& app) {
       ->capture_default_str()
       ->check(kPositiveInt);
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
+  cmd->add_option("--title", a->title,
+                  "Title of Fig. 7 and the CG paths (default: their own, naming the scene)");
   cmd->callback([a] { set_exit_code(figures_command(*a)); });
 }
 
@@ -252,6 +292,7 @@ void add_plot_command(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto scene = std::make_shared<std::string>();
+  auto title = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand(
       "plot", "Plot a run's output folder (CG against t, CG path, contact timeline)");
   cmd->add_option("dir", *dir, "Run output folder (with trajectory.csv and events.csv)")
@@ -260,7 +301,10 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--scene", *scene,
                   "The run's scene, to draw its obstacles (default: DIR/scene.json, else the scene "
                   "summary.json names)");
-  cmd->callback([dir, out, scene] { set_exit_code(plot_command(*dir, *out, *scene)); });
+  cmd->add_option("--title", *title,
+                  "What the figures' titles name (default: the run folder and its scene)");
+  cmd->callback(
+      [dir, out, scene, title] { set_exit_code(plot_command(*dir, *out, *scene, *title)); });
 }
 
 }  // namespace snake::app

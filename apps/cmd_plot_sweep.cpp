@@ -19,13 +19,15 @@ void add_plot_sweep_command(CLI::App& app) {
   cmd->add_option("dir", a->dir, "Sweep output folder (with summary.csv)")->required();
   cmd->add_option("--out", a->out, "Folder for the figure (default: DIR)");
   cmd->add_option("--name", a->name, "File name without extension")->capture_default_str();
-  cmd->add_option("--metric", a->opt.metric, "distance or x_cg_end")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"distance", "x_cg_end"}));
+  cmd->add_option("--metric", a->opt.metric,
+                  "A numeric column of results.csv (distance, x_cg_end, mean_speed, "
+                  "cost_of_transport, ...) or progress_along:DEG (the CG's progress along DEG "
+                  "from e_x, e.g. uphill)")
+      ->capture_default_str();
   cmd->add_option("--bars", a->opt.bars, "One axis: minmax or std over the repeats")
       ->capture_default_str()
       ->check(CLI::IsMember({"minmax", "std"}));
-  cmd->add_option("--title", a->opt.title, "Title (default: the folder's name)");
+  cmd->add_option("--title", a->opt.title, "Title (default: the folder's name and its scene)");
   cmd->callback([a] {
     const std::string out = a->out.empty() ? a->dir : a->out;
     std::string error;

@@ -16,7 +16,9 @@
 #include "io/output_file.hpp"
 #include "io/scene_limits.hpp"
 #include "render/frame_recorder.hpp"
+#include "render/replay.hpp"
 #include "render/video.hpp"
+#include "render/video_stream.hpp"
 
 namespace snake::app {
 
@@ -36,6 +38,7 @@ struct RunArgs {
   bool strict = false;  // exit 3 when a step did not converge
   std::string outputs = "trajectory,events,joints,energy";
   bool velocities = false;
+  bool view = false;  // --view: DIR/replay.html after the run
 };
 
 int run_command(const RunArgs& a) {
@@ -92,6 +95,14 @@ int run_command(const RunArgs& a) {
     std::cerr << "snakesim run: " << err << "\n";
     return 2;
   }
+  if (a.view && !req.outputs.trajectory) {
+    std::cerr << "snakesim run: --view needs trajectory in --outputs (the replay draws it)\n";
+    return 2;
+  }
+  if (a.view && !render::three_js_present(err)) {
+    std::cerr << "snakesim run: --view: " << err << "\n";
+    return 2;
+  }
   if (!make_dirs(a.out, err)) {  // an output folder that cannot be used: bad input
     std::cerr << "snakesim run: " << err << "\n";
     return 2;
@@ -107,6 +118,7 @@ int run_command(const RunArgs& a) {
   req.velocities = a.velocities;
   req.defer_summary = true;
   const bool frames = a.frames || a.video;
+  std::unique_ptr<render::VideoStream> video;  // --video: encoded while the run goes on
   std::unique_ptr<render::FrameRecorder> recorder;
   if (frames) {
     render::RenderOptions ro;
@@ -139,9 +151,16 @@ int run_command(const RunArgs& a) {
       return 2;
     }
     try {
-      recorder = std::make_unique<render::FrameRecorder>(a.out + "/frames", ro, a.fps);
-    } catch (const std::exception& e) {  // DIR/frames cannot be used
-      std::cerr << "snakesim run: " << e.what() << "\n";
+      // --video alone writes no PNG files: the frames go to ffmpeg as they are.
+      recorder =
+          std::make_unique<render::FrameRecorder>(a.frames ? a.out + "/frames" : "", ro, a.fps);
+      if (a.video) {
+        video =
+            std::make_unique<render::VideoStream>(a.out + "/video.mp4", a.width, a.height, a.fps);
+        recorder->set_video(video.get());
+      }
+    } catch (const std::exception& e) {  // DIR/frames cannot be used, ffmpeg does not start
+      std::cerr << "snakesim run: " << (video || !a.video ? "" : "--video: ") << e.what() << "\n";
       return 2;
     }
     req.extra_observers.push_back(recorder.get());
@@ -181,31 +200,27 @@ int run_command(const RunArgs& a) {
               << " (complete rows up to t = " << r.t_end << " s are in " << a.out << ")\n";
     return 3;
   }
-  if (a.video && recorder && g_interrupt.load() && r.reason == StopReason::Completed) {
-    std::cerr << "snakesim run: interrupted before the video was encoded (the frames are in "
-              << recorder->frames_dir() << ")\n";
+  if (video && g_interrupt.load() && r.reason == StopReason::Completed) {
+    video->abort();
+    std::cerr << "snakesim run: interrupted before the video was finished (no video.mp4)\n";
     return interrupted_exit_code();
   }
-  if (a.video && recorder && !g_interrupt.load()) {
+  if (video && !g_interrupt.load()) {
     std::string msg;
-    if (!render::encode_video(recorder->frames_dir(), a.fps, a.out + "/video.mp4", msg,
-                              &g_interrupt)) {
+    if (!video->finish(msg, &g_interrupt)) {
       std::cerr << "snakesim run: --video: " << msg << "\n";
-      // Interrupted while ffmpeg encodes: no video, the frames stay; 130 / 143.
-      if (g_interrupt.load()) {
-        summary();
-        return interrupted_exit_code();
-      }
-      if (render::ffmpeg_available()) {
-        summary();
-        return 3;  // ffmpeg failed (its presence was checked before the run)
-      }
-    } else if (!a.quiet) {
-      std::printf("  video: %s/video.mp4 (%d frames at %d fps)\n", a.out.c_str(),
-                  recorder->frames(), a.fps);
+      summary();
+      // Interrupted while ffmpeg finishes: no video; 130 / 143. Else ffmpeg failed: 3.
+      return g_interrupt.load() ? interrupted_exit_code() : 3;
     }
+    if (!a.quiet)
+      std::printf("  video: %s/video.mp4 (%d frames at %d fps)\n", a.out.c_str(), video->frames(),
+                  a.fps);
   }
   if (!summary()) return 3;  // an output could not be written
+  // The replay of what was written (also of a run that stopped early: the trajectory up to then).
+  if (a.view && r.reason != StopReason::Interrupted && write_replay_or_report(a.out, a.quiet) != 0)
+    return 3;
   if (!a.quiet) {
     const Vec3 d = r.cg_end - r.cg_start;
     std::printf("%s: %ld steps, t = %.3f s in %.2f s wall (%.1f us/step)\n", a.scene.c_str(),
@@ -285,7 +300,11 @@ void add_run_command(CLI::App& app) {
                   "follow: eye direction seen from the CG, from e_x [deg]")
       ->capture_default_str()
       ->check(kFinite);
-  cmd->add_flag("--video", a->video, "Also encode DIR/video.mp4 with ffmpeg (implies --frames)");
+  cmd->add_flag("--video", a->video,
+                "Also encode DIR/video.mp4 with ffmpeg while the run goes on (PNG files only "
+                "with --frames)");
+  cmd->add_flag("--view", a->view,
+                "Also write DIR/replay.html, the browser replay (snakesim view)");
   cmd->add_flag("--quiet", a->quiet, "No progress bar and no summary");
   cmd->add_flag("--strict", a->strict, "Exit 3 when any step did not converge to solver.tolerance");
   cmd->add_flag("--show-forces", a->show_forces, "Frames: draw contact force arrows");

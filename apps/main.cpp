@@ -1,5 +1,5 @@
 // snakesim: the command line front end. Subcommands: run, validate, sweep, figures, plot,
-// plot-sweep.
+// plot-sweep, view.
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -44,13 +44,14 @@ int main(int argc, char** argv) {
   snake::app::add_plot_command(app);
   snake::app::add_sweep_command(app);
   snake::app::add_plot_sweep_command(app);
+  snake::app::add_view_command(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
     if (!known) {
       std::cerr << "snakesim: unknown command \"" << argv[1]
-                << "\" (expected run, validate, sweep, figures, plot or plot-sweep; see snakesim "
-                   "--help)\n";
+                << "\" (expected run, validate, sweep, figures, plot, plot-sweep or view; see "
+                   "snakesim --help)\n";
       return 2;
     }
   }

@@ -77,11 +77,17 @@ bool plot_contact_timeline(const std::string& events_csv, int n_links, int n_obs
 struct Snapshot {
   std::string png_path;  // a rendered frame
   std::string label;     // printed under it, e.g. "t = 5.0 s"
+  // The ground rectangle the image shows (a top view), x_min, x_max, y_min, y_max [m]: when
+  // set, the image gets axes with tick labels in metres in the figure's own font.
+  bool has_extent = false;
+  double extent[4] = {0.0, 0.0, 0.0, 0.0};
 };
 
 /// Fig. 6: the snapshots in a grid (2x2 for four; in general ceil(sqrt(n)) columns), each
 /// at its native size with its label centred under it, left to right then top to bottom.
-/// The cell size is that of the first image (others are scaled into it). Writes `out_png`
+/// The cell size is that of the first image (others are scaled into it). Fonts (labels and
+/// ticks) are 2.8 % of the figure's width: about 7 pt when the figure is printed 8.5 cm wide
+/// (one column of a paper). Writes `out_png`
 /// and `out_vector`, whose extension picks the format: .pdf (pdfcairo, 16 cm wide) or .svg;
 /// both embed the raster images.
 bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string& out_png,

@@ -39,17 +39,36 @@ bool plot_energy(const std::string& energy_csv, const std::string& out_dir,
            num(v[5]) + "," + num(v[6]) + "," + num(v[7]) + "\n";
   }
   if (!write_text(f.csv, csv, error)) return false;
-  std::string b = "reset\nset datafile separator ','\n" + title_line(title);
+  // Two panels when the run is long enough: the whole run, and from t = 1 s on, so that the
+  // start transient (the snake settling and the gait ramping up) does not set the scale.
+  double t_end = 0.0;
+  number_at(t, energy_csv, t.rows.size() - 1, c[0], t_end, error);
+  const bool second = t_end > 2.0;
+  const std::string curves =
+      q(f.csv) +
+      " skip 1 using 1:3 with lines lw 2 lc rgb '#1f4e99' title 'work of the joint torques "
+      "(actuator_work)', \\\n"
+      "  '' skip 1 using 1:4 with lines dt 2 lw 1.5 lc rgb '#1f4e99' title 'energy the actuators "
+      "spent, integral of sum |tau rate| (actuator_energy)', \\\n"
+      "  '' skip 1 using 1:5 with lines lw 2 lc rgb '#ff7f0e' title 'lost to friction "
+      "(friction_loss)', \\\n"
+      "  '' skip 1 using 1:6 with lines lw 2 lc rgb '#9467bd' title 'lost in impacts "
+      "(impact_loss)', \\\n"
+      "  '' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'kinetic + potential, change "
+      "since t = 0', \\\n"
+      "  '' skip 1 using 1:7 with lines lw 2 lc rgb '#d62728' title 'balance error (ideally 0)'\n";
+  std::string b = "reset\nset datafile separator ','\n";
   b += "set grid back lt 1 lw 1 lc rgb '#dcdcdc'\nset xlabel 't [s]'\nset ylabel 'energy [J]'\n";
-  b += "set key top left box opaque samplen 2\n";
-  b += "plot " + q(f.csv) +
-       " skip 1 using 1:3 with lines lw 2 lc rgb '#1f4e99' title 'actuator work', \\\n"
-       "  '' skip 1 using 1:4 with lines dt 2 lw 1.5 lc rgb '#1f4e99' title 'actuator energy', \\\n"
-       "  '' skip 1 using 1:5 with lines lw 2 lc rgb '#ff7f0e' title 'friction loss', \\\n"
-       "  '' skip 1 using 1:6 with lines lw 2 lc rgb '#9467bd' title 'impact loss', \\\n"
-       "  '' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'kinetic + potential - at t = "
-       "0', \\\n"
-       "  '' skip 1 using 1:7 with lines lw 2 lc rgb '#d62728' title 'balance error'\n";
+  if (second) {
+    b += "set multiplot layout 2,1" +
+         (title.empty() ? std::string() : " title " + q(title) + " font ',14'") + "\n";
+    b += "set key top left box opaque samplen 2 font ',9'\nset title 'whole run' font ',10'\n";
+    b += "plot " + curves;
+    b += "unset key\nset title 'from t = 1 s (after the start transient)' font ',10'\n";
+    b += "set xrange [1:" + num(t_end) + "]\nplot " + curves + "unset multiplot\n";
+  } else {
+    b += title_line(title) + "set key top left box opaque samplen 2 font ',9'\nplot " + curves;
+  }
   return draw_and_commit(b, f.png, f.svg, f.png_final, out, error);
 }
 

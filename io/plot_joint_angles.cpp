@@ -56,26 +56,34 @@ bool plot_joint_angles(const std::string& joints_csv, const std::string& out_dir
     csv += "\n";
   }
   if (!write_text(f.csv, csv, error)) return false;
+  // Panels in a grid with room above them for the title and the one key (never over a curve);
+  // each panel's name is its own title (above its frame, off the data); t [s] under the
+  // bottom panels.
   const int n_cols = nj > 4 ? 2 : 1, n_rows = (nj + n_cols - 1) / n_cols;
   std::string b = "reset\nset datafile separator ','\n";
   b += "set multiplot layout " + std::to_string(n_rows) + "," + std::to_string(n_cols) +
-       (title.empty() ? std::string() : " title " + q(title) + " font ',15'") + "\n";
-  b += "set grid back lt 1 lw 1 lc rgb '#dcdcdc'\nset tmargin 1.2\nset bmargin 1.5\n";
-  b += "set key top right horizontal samplen 1.5 font ',9'\nset ytics font ',9'\nset xtics font "
-       "',9'\n";
+       (title.empty() ? std::string() : " title " + q(title) + " font ',15'") +
+       " margins 0.07,0.98,0.07,0.89 spacing 0.07," + (n_rows > 4 ? "0.035" : "0.06") + "\n";
+  b += "set grid back lt 1 lw 1 lc rgb '#dcdcdc'\n";
+  b += "set ytics font ',9'\nset xtics font ',9'\n";
   for (int j = 0; j < nj; ++j) {
     const int c = 2 + 4 * j;  // 1-based gnuplot column of alpha_h_j
-    b += "set label 1 'joint " + std::to_string(j + 1) +
-         " [deg]' at graph 0.01, graph 0.9 left front font ',10'\n";
+    const int row = j / n_cols;
+    b += "set title 'joint " + std::to_string(j + 1) + " [deg]' font ',10' offset 0,-0.6\n";
+    b += row == n_rows - 1 || j + n_cols >= nj ? "set xlabel 't [s]' font ',10' offset 0,0.5\n"
+                                               : "unset xlabel\n";
+    b += j == 0 ? "set key at screen 0.5, screen 0.935 center center horizontal samplen 2.5 "
+                  "font ',10' opaque\n"
+                : "unset key\n";
     b += "plot " + q(f.csv) + " skip 1 using 1:" + std::to_string(c) + " with lines lw 2 lc rgb '" +
          kLineColour + "' title " + (j == 0 ? q("alpha_h") : "''") +
          ", '' skip 1 using 1:" + std::to_string(c + 1) +
-         " with lines dt 2 lw 1.5 lc rgb 'black' title " + (j == 0 ? q("alpha_h ref") : "''") +
-         ", '' skip 1 using 1:" + std::to_string(c + 2) +
+         " with lines dt 2 lw 1.5 lc rgb 'black' title " +
+         (j == 0 ? q("alpha_h reference") : "''") + ", '' skip 1 using 1:" + std::to_string(c + 2) +
          " with lines lw 1.5 lc rgb '#d62728' title " + (j == 0 ? q("alpha_v") : "''") +
          ", '' skip 1 using 1:" + std::to_string(c + 3) +
-         " with lines dt 3 lw 1 lc rgb '#d62728' title " + (j == 0 ? q("alpha_v ref") : "''") +
-         "\n";
+         " with lines dt 3 lw 1 lc rgb '#d62728' title " +
+         (j == 0 ? q("alpha_v reference") : "''") + "\n";
   }
   b += "unset multiplot\n";
   return draw_and_commit(b, f.png, f.svg, f.png_final, out, error);

@@ -55,27 +55,46 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
   const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const int rows = (n + cols - 1) / cols;
   const int w = sizes[0].first, h = sizes[0].second;
-  const int band = std::max(44, h / 9);
   const int gap = std::max(8, w / 100);
-  const int width = cols * w + (cols + 1) * gap;
+  bool axes = false;
+  for (const auto& s : snapshots) axes = axes || s.has_extent;
+  // The font: 2.8 % of the figure's width (7 pt at a print width of 8.5 cm), whatever the
+  // pixel size; the margins for tick labels and the label band follow it.
+  const int font_px = std::max(12, int(0.028 * (cols * w + (cols + 1) * gap)));
+  const int lm = axes ? int(3.4 * font_px) : 0;         // room for the y tick labels [px]
+  const int tick_band = axes ? int(1.6 * font_px) : 0;  // ... and the x tick labels
+  const int band = std::max(std::max(44, h / 9), int(1.8 * font_px)) + tick_band;
+  const int width = cols * (lm + w) + (cols + 1) * gap;
   const int height = rows * (h + band) + (rows + 1) * gap;
-  const int font_px = std::max(12, band * 2 / 5);
 
   std::string b;
   b += "reset\nset multiplot\nunset border\nunset tics\nunset key\n";
   for (int k = 0; k < n; ++k) {
     const int c = k % cols, r = k / cols;
-    const double left = gap + c * (w + gap);
+    const double left = gap + c * (lm + w + gap) + lm;
     const double top = gap + r * (h + band + gap);  // from the top edge [px]
     auto sx = [&](double px) { return num(px / width); };
     auto sy = [&](double px_from_top) { return num(1.0 - px_from_top / height); };
     b += "set lmargin at screen " + sx(left) + "\nset rmargin at screen " + sx(left + w) +
          "\nset tmargin at screen " + sy(top) + "\nset bmargin at screen " + sy(top + h) + "\n";
-    b += "set xrange [-0.5:" + num(sizes[k].first - 0.5) +
-         "]\nset yrange [-0.5:" + num(sizes[k].second - 0.5) + "]\n";
-    b += "set label 1 " + q(snapshots[k].label) + " at screen " + sx(left + 0.5 * w) + ", screen " +
-         sy(top + h + 0.5 * band) + " center font ',@FONT@'\n";
-    b += "plot " + q(snapshots[k].png_path) + " binary filetype=png with rgbimage notitle\n";
+    const Snapshot& sn = snapshots[k];
+    b += "set label 1 " + q(sn.label) + " at screen " + sx(left + 0.5 * w) + ", screen " +
+         sy(top + h + tick_band + 0.5 * (band - tick_band)) + " center font ',@FONT@'\n";
+    if (sn.has_extent) {  // metres on both axes, the image stretched over its rectangle
+      const double x0 = sn.extent[0], x1 = sn.extent[1], y0 = sn.extent[2], y1 = sn.extent[3];
+      b += "set border 15 lw 1\nset tics out nomirror scale 0.6 font ',@FONT@'\n";
+      b += "set format x '%g m'\nset format y '%g m'\nset xtics offset 0,0.2\n";
+      b += "set xrange [" + num(x0) + ":" + num(x1) + "]\nset yrange [" + num(y0) + ":" + num(y1) +
+           "]\n";
+      b += "plot " + q(sn.png_path) + " binary filetype=png dx=" + num((x1 - x0) / sizes[k].first) +
+           " dy=" + num((y1 - y0) / sizes[k].second) + " origin=(" + num(x0) + "," + num(y0) +
+           ") with rgbimage notitle\n";
+      b += "unset border\nunset tics\n";
+    } else {
+      b += "set xrange [-0.5:" + num(sizes[k].first - 0.5) +
+           "]\nset yrange [-0.5:" + num(sizes[k].second - 0.5) + "]\n";
+      b += "plot " + q(sn.png_path) + " binary filetype=png with rgbimage notitle\n";
+    }
     b += "unset label 1\n";
   }
   b += "unset multiplot\n";

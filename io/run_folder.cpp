@@ -56,8 +56,8 @@ bool parse_outputs(const std::string& list, OutputSelection& out, std::string& e
 
 const std::vector<std::string>& owned_outputs() {
   static const std::vector<std::string> names = {
-      "trajectory.csv", "events.csv", "summary.json", "scene.json", "joints.csv",
-      "contacts.csv",   "energy.csv", "columns.json", "frames",     "video.mp4"};
+      "trajectory.csv", "events.csv",   "summary.json", "scene.json", "joints.csv", "contacts.csv",
+      "energy.csv",     "columns.json", "frames",       "video.mp4",  "replay.html"};
   return names;
 }
 

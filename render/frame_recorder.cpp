@@ -25,7 +25,9 @@ FrameRecorder::FrameRecorder(std::string frames_dir, RenderOptions options, doub
       options_(std::move(options)),
       fps_(fps),
       renderer_(options_.width, options_.height, options_.msaa_samples),
-      writer_(dir_, options_.width, options_.height, 3),
+      writer_(dir_.empty()
+                  ? nullptr
+                  : std::make_unique<FrameWriter>(dir_, options_.width, options_.height, 3)),
       link_mesh_(load_link_mesh(options_)) {
   if (!(fps > 0.0)) throw std::runtime_error("FrameRecorder: fps must be > 0");
 }
@@ -48,9 +50,13 @@ void FrameRecorder::on_sample(const Model& model, const State& state,
   }
   try {
     const RenderScene scene = build_render_scene(model, state, forces, options_, &resources_);
-    std::vector<std::uint8_t> buf = writer_.acquire();
+    std::vector<std::uint8_t> buf = writer_ ? writer_->acquire() : std::move(frame_);
     renderer_.render(scene, buf);
-    writer_.submit(std::move(buf));
+    if (video_) video_->write(buf);  // a copy, queued for the encoder
+    if (writer_)
+      writer_->submit(std::move(buf));
+    else
+      frame_ = std::move(buf);
     ++frames_;
   } catch (const std::exception& e) {
     error_ = std::string("frame ") + std::to_string(frames_) + ": " + e.what();
@@ -63,7 +69,7 @@ bool FrameRecorder::finish() {
   if (!finished_) {
     finished_ = true;
     std::string err;
-    if (!writer_.finish(err) && error_.empty()) error_ = err;
+    if (writer_ && !writer_->finish(err) && error_.empty()) error_ = err;
   }
   return error_.empty();
 }

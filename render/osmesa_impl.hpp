@@ -51,7 +51,8 @@ struct OsmesaRenderer::Impl {
     GpuMesh gpu;
   };
   std::unordered_map<const MeshData*, CachedMesh> mesh_cache;
-  std::vector<Draw> draws;  // reused every frame
+  std::vector<Draw> draws;      // reused every frame
+  std::size_t first_arrow = 0;  // draws[first_arrow..]: the force arrows, drawn over the rest
   long triangles = 0;
 
   // osmesa_renderer.cpp: the context and what lives as long as it.
@@ -64,7 +65,8 @@ struct OsmesaRenderer::Impl {
   void purge_cache();                  // drops the meshes whose MeshData is gone
   void collect(const RenderScene& s);  // the draw list
   Mat4f light_matrix(const RenderScene& s) const;
-  void draw_list(const Program& p, bool colour);
+  void draw_list(const Program& p, bool colour, std::size_t begin = 0,
+                 std::size_t end = std::size_t(-1));
   void set_lighting(const Program& p, const RenderScene& s, const Mat4f& light_vp);
   void fxaa_rects(const Mat4f& view_proj);
   void draw_ground(const RenderScene& s, const Mat4f& view_proj, const Mat4f& light_vp);

@@ -105,6 +105,7 @@ void OsmesaRenderer::Impl::collect(const RenderScene& s) {
     d.color = m.color;
     draws.push_back(d);
   }
+  first_arrow = draws.size();
   for (const Arrow& a : s.arrows) {
     const Eigen::Vector3d v = a.head - a.tail;
     const double len = v.norm();
@@ -185,8 +186,10 @@ Mat4f OsmesaRenderer::Impl::light_matrix(const RenderScene& s) const {
   return (projection_matrix(lc, 1.0) * view_matrix(lc)).cast<float>();
 }
 
-void OsmesaRenderer::Impl::draw_list(const Program& p, bool colour) {
-  for (const Draw& d : draws) {
+void OsmesaRenderer::Impl::draw_list(const Program& p, bool colour, std::size_t begin,
+                                     std::size_t end) {
+  for (std::size_t k = begin; k < std::min(end, draws.size()); ++k) {
+    const Draw& d = draws[k];
     glUniformMatrix4fv(p.model, 1, GL_FALSE, d.model.data());
     glUniform3f(p.stretch, d.stretch.x(), d.stretch.y(), d.stretch.z());
     if (colour) {
@@ -349,9 +352,14 @@ void OsmesaRenderer::Impl::render(const RenderScene& s, std::vector<std::uint8_t
   glUseProgram(object.id);
   set_lighting(object, s, light_vp);
   glUniformMatrix4fv(object.view_proj, 1, GL_FALSE, view_proj.data());
-  draw_list(object, true);
+  draw_list(object, true, 0, first_arrow);
 
+  // The ground a little behind in depth: terrain lying on z = 0 (a flat heightfield, rubble's
+  // low stones) is drawn, not the plane's grid through it.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 4.0f);
   if (s.ground.enabled) draw_ground(s, view_proj, light_vp);
+  glDisable(GL_POLYGON_OFFSET_FILL);
 
   if (draw_sky) {
     glDepthFunc(GL_LEQUAL);
@@ -364,6 +372,13 @@ void OsmesaRenderer::Impl::render(const RenderScene& s, std::vector<std::uint8_t
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
     glBindVertexArray(0);
+  }
+  // Force arrows over everything (an arrow on an obstacle starts inside the link and points
+  // into the obstacle: both would hide it), depth-tested among themselves.
+  if (first_arrow < draws.size()) {
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(object.id);
+    draw_list(object, true, first_arrow);
   }
 
   if (msaa_fbo != 0) {

@@ -163,6 +163,31 @@ void add_scale_overlay(const Camera& c, int width, int height, RenderScene& s) {
   label(t, bx + (bar - text_width(t, ts)) / 2, by - 10 * ts);
 }
 
+// The force arrows' key in the top-right corner: a swatch per colour and the scale.
+static void add_force_key(const RenderOptions& options, RenderScene& s) {
+  const Palette& pal = palette();
+  const int ts = std::max(1, options.height / 240);
+  char scale[64];
+  std::snprintf(scale, sizeof scale, "arrows: %g N per m", 1.0 / options.force_scale);
+  const std::string lines[3] = {"ground", "obstacle", scale};
+  const Color swatch[2] = {pal.force_ground, pal.force_normal};
+  int w = 0;
+  for (const std::string& l : lines) w = std::max(w, text_width(l, ts));
+  const int line_h = 10 * ts, x0 = options.width - w - 16 * ts, y0 = 4 * ts;
+  s.overlay_rects.push_back(
+      {x0 - 3 * ts, y0 - 2 * ts, w + 15 * ts, 3 * line_h + 3 * ts, Color(0.12f, 0.12f, 0.14f)});
+  for (int k = 0; k < 3; ++k) {
+    TextOverlay t;
+    t.text = lines[k];
+    t.scale = ts;
+    t.backdrop = 0.0f;
+    t.x = x0 + (k < 2 ? 9 * ts : 0);
+    t.y = y0 + k * line_h;
+    if (k < 2) s.overlay_rects.push_back({x0, t.y, 6 * ts, 7 * ts, swatch[k]});
+    s.labels.push_back(t);
+  }
+}
+
 Camera make_camera(const RenderOptions& options, const Eigen::Vector3d& cg) {
   Camera c;
   const double aspect = double(std::max(options.width, 1)) / double(std::max(options.height, 1));
@@ -394,20 +419,21 @@ RenderScene build_render_scene(const Model& model, const State& state,
     s.meshes.push_back(std::move(m));
   }
 
-  // Contact forces: an arrow from the contact point along the force, lengthened by the link's
-  // diameter so that it always comes out of the far side of the link it pushes.
+  // Contact forces: an arrow from the contact point along the force, its length proportional
+  // to the force (clamped at max_arrow_length); the renderer draws the arrows over everything,
+  // so one that starts inside a link or points into an obstacle is still seen.
   if (options.show_forces) {
     for (const auto& f : forces) {
       const Eigen::Vector3d F = f.normal_force + f.friction_force;
       const double mag = F.norm();
       if (!(mag > 1e-6)) continue;
       const double L_SC = f.link >= 0 && f.link < n ? model.body(f.link).L_SC : model.max_radius();
-      const double len = 2.0 * L_SC + std::min(options.force_scale * mag, options.max_arrow_length);
+      const double len = std::min(options.force_scale * mag, options.max_arrow_length);
       Arrow a;
       a.tail = f.point;
       a.head = f.point + (len / mag) * F;
       a.radius = 0.12 * L_SC;
-      a.color = f.target >= 0 ? pal.force_normal : Color(0.95f, 0.80f, 0.10f);
+      a.color = f.target >= 0 ? pal.force_normal : pal.force_ground;
       s.arrows.push_back(a);
     }
   }
@@ -434,23 +460,15 @@ RenderScene build_render_scene(const Model& model, const State& state,
     }
   }
   s.camera = make_camera(options, cg);
-  // From above, a higher sun: short shadows keep the plan view readable (Fig. 6).
-  if (options.camera == CameraPreset::Top)
+  // From above, no shadows: long oblique ones read as extra obstacles in a plan view (Fig. 6).
+  if (options.camera == CameraPreset::Top) {
     s.lights.sun_direction = Eigen::Vector3d(-0.22, -0.30, 0.93).normalized();
+    s.lights.shadows = false;
+  }
 
   if (options.camera == CameraPreset::Top && options.show_scale)
     add_scale_overlay(s.camera, options.width, options.height, s);
-  if (options.show_forces) {  // the arrows' scale, beyond the 2 L_SC every arrow starts with
-    TextOverlay t;
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "force arrows: %g N per m (+ link diameter)",
-                  1.0 / options.force_scale);
-    t.text = buf;
-    t.scale = std::max(1, options.height / 240);
-    t.x = options.width - text_width(t.text, t.scale) - 4 * t.scale;
-    t.y = 4 * t.scale;
-    s.labels.push_back(t);
-  }
+  if (options.show_forces) add_force_key(options, s);
 
   if (options.show_timestamp) {
     TextOverlay t;

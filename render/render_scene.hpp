@@ -190,8 +190,9 @@ struct Palette {
   Color joint{0.12f, 0.12f, 0.13f};
   Color obstacle{0.42f, 0.55f, 0.70f};
   Color obstacle_touched{0.25f, 0.80f, 0.35f};
-  Color terrain{0.66f, 0.60f, 0.50f};  // terrain pieces (Model::terrain)
-  Color force_normal{0.85f, 0.15f, 0.65f};
+  Color terrain{0.66f, 0.60f, 0.50f};       // terrain pieces (Model::terrain)
+  Color force_normal{0.85f, 0.15f, 0.65f};  // force arrows on obstacles (magenta)
+  Color force_ground{0.95f, 0.80f, 0.10f};  // ... on the ground and terrain (yellow)
 };
 const Palette& palette();
 

@@ -525,17 +525,19 @@ void interrupt_video(bool whole_group) {
   TempDir dir;
   const std::string bin = fake_ffmpeg(dir);
   const fs::path out = dir.path / "out";
-  const pid_t pid =
-      spawn_bash("PATH=" + sq(bin) + ":\"$PATH\" exec " + sq(kExe) + " run " +
-                     sq(kScenes + "/open_ground.json") + " --out " + sq(out.string()) +
-                     " --video --duration 0.2 --fps 10 " + "--width 64 --height 48 --quiet",
-                 dir.file("o"), dir.file("e"));
-  // Wait for the encoding to start (its temporary exists).
+  const pid_t pid = spawn_bash("PATH=" + sq(bin) + ":\"$PATH\" exec " + sq(kExe) + " run " +
+                                   sq(kScenes + "/open_ground.json") + " --out " +
+                                   sq(out.string()) + " --frames --video --duration 0.2 --fps 10 " +
+                                   "--width 64 --height 48 --quiet",
+                               dir.file("o"), dir.file("e"));
+  // Wait for the encoding (its temporary exists from the start: ffmpeg is fed while the run
+  // goes on) and the last frame, so the signal comes while ffmpeg finishes the video.
   const auto t0 = Clock::now();
   bool encoding = false;
   while (!encoding && Clock::now() - t0 < std::chrono::seconds(60)) {
     for (const std::string& f : files_in(out))
       encoding = encoding || f.rfind("video.mp4.tmp", 0) == 0;
+    encoding = encoding && fs::exists(out / "frames" / "frame_00002.png");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_TRUE(encoding) << joined(files_in(out)) << read_file(dir.file("e"));

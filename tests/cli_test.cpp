@@ -684,7 +684,16 @@ TEST(CliRun, VideoWhenFfmpegIsPresent) {
   const std::string mp4 = read_file((out / "video.mp4").string());
   ASSERT_GT(mp4.size(), 32u);
   EXPECT_EQ(mp4.compare(4, 4, "ftyp"), 0) << "video.mp4 should start with an ftyp box";
-  EXPECT_TRUE(fs::exists(out / "frames" / "frame_00000.png"));
+  // --video alone streams the frames into ffmpeg: no PNG files (those come with --frames).
+  EXPECT_FALSE(fs::exists(out / "frames"));
+  expect_no_temporaries(out);
+  const Proc both =
+      run({"run", kScenes + "/open_ground.json", "--out", out.string(), "--duration", "0.3",
+           "--frames", "--video", "--width", "64", "--height", "48", "--fps", "10", "--quiet"},
+          osmesa_leak_env(dir));
+  ASSERT_EQ(both.code, 0) << describe(both);
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_00003.png"));
+  EXPECT_EQ(read_file((out / "video.mp4").string()).compare(4, 4, "ftyp"), 0);
   expect_no_temporaries(out);
 }
 

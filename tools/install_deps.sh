@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev libosmesa6-dev
       libassimp-dev libgtest-dev libpng-dev libdeflate-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
-      ffmpeg gnuplot-nox libopenmpi-dev openmpi-bin
+      ffmpeg gnuplot-nox libopenmpi-dev openmpi-bin libjs-three chromium
       pybind11-dev python3-dev python3-numpy python3-pytest clang-format)
 missing=()
 for p in "${pkgs[@]}"; do
