@@ -85,9 +85,10 @@ struct Snapshot {
 
 /// Fig. 6: the snapshots in a grid (2x2 for four; in general ceil(sqrt(n)) columns), each
 /// at its native size with its label centred under it, left to right then top to bottom.
-/// The cell size is that of the first image (others are scaled into it). Fonts (labels and
-/// ticks) are 2.8 % of the figure's width: about 7 pt when the figure is printed 8.5 cm wide
-/// (one column of a paper). Writes `out_png`
+/// The cell size is that of the first image (others are scaled into it). Snapshots with an
+/// extent stand in one column with axes in metres, the font (labels and ticks) 2.8 % of the
+/// figure's width: about 7 pt when the figure is printed 8.5 cm wide (one column of a paper).
+/// Writes `out_png`
 /// and `out_vector`, whose extension picks the format: .pdf (pdfcairo, 16 cm wide) or .svg;
 /// both embed the raster images.
 bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string& out_png,

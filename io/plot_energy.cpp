@@ -62,7 +62,7 @@ bool plot_energy(const std::string& energy_csv, const std::string& out_dir,
   if (second) {
     b += "set multiplot layout 2,1" +
          (title.empty() ? std::string() : " title " + q(title) + " font ',14'") + "\n";
-    b += "set key top left box opaque samplen 2 font ',9'\nset title 'whole run' font ',10'\n";
+    b += "set key below maxrows 2 samplen 2 font ',9'\nset title 'whole run' font ',10'\n";
     b += "plot " + curves;
     b += "unset key\nset title 'from t = 1 s (after the start transient)' font ',10'\n";
     b += "set xrange [1:" + num(t_end) + "]\nplot " + curves + "unset multiplot\n";

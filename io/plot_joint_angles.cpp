@@ -70,8 +70,9 @@ bool plot_joint_angles(const std::string& joints_csv, const std::string& out_dir
     const int c = 2 + 4 * j;  // 1-based gnuplot column of alpha_h_j
     const int row = j / n_cols;
     b += "set title 'joint " + std::to_string(j + 1) + " [deg]' font ',10' offset 0,-0.6\n";
-    b += row == n_rows - 1 || j + n_cols >= nj ? "set xlabel 't [s]' font ',10' offset 0,0.5\n"
-                                               : "unset xlabel\n";
+    b += row == n_rows - 1 || j + n_cols >= nj
+             ? "set xlabel 't [s]' font ',10' offset 0,0.5\nset format x '%g'\n"
+             : "unset xlabel\nset format x ''\n";
     b += j == 0 ? "set key at screen 0.5, screen 0.935 center center horizontal samplen 2.5 "
                   "font ',10' opaque\n"
                 : "unset key\n";

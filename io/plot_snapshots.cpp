@@ -52,20 +52,23 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
   // Layout in pixels: cells of the first image's size with a label band under each image,
   // a gap around and between the cells.
   const int n = static_cast<int>(snapshots.size());
-  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  bool axes = false;
+  for (const auto& s : snapshots) axes = axes || s.has_extent;
+  // With axes the snapshots stand in one column (a figure one paper column wide), else in a
+  // grid.
+  const int cols = axes ? 1 : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const int rows = (n + cols - 1) / cols;
   const int w = sizes[0].first, h = sizes[0].second;
   const int gap = std::max(8, w / 100);
-  bool axes = false;
-  for (const auto& s : snapshots) axes = axes || s.has_extent;
-  // The font: 2.8 % of the figure's width (7 pt at a print width of 8.5 cm), whatever the
-  // pixel size; the margins for tick labels and the label band follow it.
-  const int font_px = std::max(12, int(0.028 * (cols * w + (cols + 1) * gap)));
-  const int lm = axes ? int(3.4 * font_px) : 0;         // room for the y tick labels [px]
-  const int tick_band = axes ? int(1.6 * font_px) : 0;  // ... and the x tick labels
+  // With axes the font is 2.8 % of the figure's width (7 pt when it is printed 8.5 cm wide),
+  // and the margins for the tick labels follow it.
+  const int font_px = axes ? std::max(12, int(0.028 * (w + 2 * gap))) : 0;
+  const int lm = axes ? int(4.6 * font_px) : 0;         // y tick labels and "y [m]" [px]
+  const int tick_band = axes ? int(3.0 * font_px) : 0;  // x tick labels and "x [m]"
   const int band = std::max(std::max(44, h / 9), int(1.8 * font_px)) + tick_band;
   const int width = cols * (lm + w) + (cols + 1) * gap;
   const int height = rows * (h + band) + (rows + 1) * gap;
+  const int label_px = axes ? font_px : std::max(12, band * 2 / 5);
 
   std::string b;
   b += "reset\nset multiplot\nunset border\nunset tics\nunset key\n";
@@ -83,13 +86,14 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
     if (sn.has_extent) {  // metres on both axes, the image stretched over its rectangle
       const double x0 = sn.extent[0], x1 = sn.extent[1], y0 = sn.extent[2], y1 = sn.extent[3];
       b += "set border 15 lw 1\nset tics out nomirror scale 0.6 font ',@FONT@'\n";
-      b += "set format x '%g m'\nset format y '%g m'\nset xtics offset 0,0.2\n";
+      b += "set xlabel 'x [m]' font ',@FONT@' offset 0,-0.5\nset ylabel 'y [m]' font ',@FONT@' "
+           "offset -1.2,0\nset xtics offset 0,0.2\n";
       b += "set xrange [" + num(x0) + ":" + num(x1) + "]\nset yrange [" + num(y0) + ":" + num(y1) +
            "]\n";
       b += "plot " + q(sn.png_path) + " binary filetype=png dx=" + num((x1 - x0) / sizes[k].first) +
            " dy=" + num((y1 - y0) / sizes[k].second) + " origin=(" + num(x0) + "," + num(y0) +
            ") with rgbimage notitle\n";
-      b += "unset border\nunset tics\n";
+      b += "unset border\nunset tics\nunset xlabel\nunset ylabel\n";
     } else {
       b += "set xrange [-0.5:" + num(sizes[k].first - 0.5) +
            "]\nset yrange [-0.5:" + num(sizes[k].second - 0.5) + "]\n";
@@ -108,7 +112,7 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
   const std::string size = std::to_string(width) + "," + std::to_string(height);
   std::string script;
   script += "set terminal pngcairo size " + size + " noenhanced font '" + kFont + "'\n";
-  script += "set output " + q(png_tmp) + "\n" + with_font(font_px) + "set output\n";
+  script += "set output " + q(png_tmp) + "\n" + with_font(label_px) + "set output\n";
   if (ext == ".pdf") {
     // 16 cm wide (a two-column paper figure); fonts scale with the page, as in the PNG.
     const double width_cm = 16.0, height_cm = width_cm * height / width;
@@ -116,11 +120,11 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
     script += "set terminal pdfcairo size " + num(width_cm) + "cm," + num(height_cm) +
               "cm noenhanced font 'Sans,8'\n";
     script +=
-        "set output " + q(vec_tmp) + "\n" + with_font(font_px * points_per_px) + "set output\n";
+        "set output " + q(vec_tmp) + "\n" + with_font(label_px * points_per_px) + "set output\n";
   } else {
     script += "set terminal svg size " + size + " noenhanced font '" + kFont +
               "' background rgb 'white'\n";
-    script += "set output " + q(vec_tmp) + "\n" + with_font(font_px) + "set output\n";
+    script += "set output " + q(vec_tmp) + "\n" + with_font(label_px) + "set output\n";
   }
   std::string gp_error;
   if (!run_gnuplot(script, gp_error)) {

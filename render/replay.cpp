@@ -32,11 +32,20 @@ std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -79,8 +88,8 @@ bool three_js_present(std::string& error, const std::string& three_dir) {
   for (const char* f : {"/three.min.js", "/examples/js/controls/OrbitControls.js"}) {
     std::ifstream in(three_dir + f);
     if (!in) {
-      error = three_dir + f + ": cannot read three.js (install Debian's libjs-three: " +
-              "tools/install_deps.sh)";
+      error = three_dir + f +
+              ": cannot read three.js (install Debian's libjs-three: " + "tools/install_deps.sh)";
       return false;
     }
   }
@@ -106,8 +115,8 @@ bool write_replay(const std::string& run_dir, ReplayResult& result, std::string&
   if (!put(page, "@@TITLE@@", html_escape("snakesim replay: " + scene)) ||
       !put(page, "/*@@THREE@@*/", script_safe(three)) ||
       !put(page, "/*@@ORBIT@@*/", script_safe(orbit)) ||
-      !put(page, "@@DATA@@", script_safe(data.dump(-1, ' ', false,
-                                                   nlohmann::json::error_handler_t::replace)))) {
+      !put(page, "@@DATA@@",
+           script_safe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)))) {
     error = "replay template: a placeholder is missing (assets/replay/replay.html)";
     return false;
   }

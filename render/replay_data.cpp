@@ -72,7 +72,8 @@ bool read_contacts(const std::string& path, const std::vector<float>& t, json& o
                    std::string& error) {
   io::CsvTable tab;
   if (!io::read_csv_table(path, tab, error)) return false;
-  const char* names[] = {"t", "target", "x", "y", "z", "nx", "ny", "nz", "fn", "ft_x", "ft_y", "ft_z"};
+  const char* names[] = {"t",  "target", "x",  "y",    "z",    "nx",
+                         "ny", "nz",     "fn", "ft_x", "ft_y", "ft_z"};
   int c[12];
   for (int k = 0; k < 12; ++k)
     if ((c[k] = tab.column(names[k])) < 0) {
@@ -93,15 +94,16 @@ bool read_contacts(const std::string& path, const std::vector<float>& t, json& o
     double v[12] = {};
     for (int k = 0; k < 12; ++k)
       if (k != 1 && !io::csv_number(row, c[k], v[k])) {
-        error = path + ": line " + std::to_string(r + 2) + ": column " + names[k] +
-                ": not a number";
+        error =
+            path + ": line " + std::to_string(r + 2) + ": column " + names[k] + ": not a number";
         return false;
       }
     const std::string& target = row[std::size_t(c[1])];
     Row x;
     x.kind = target.rfind("obstacle_", 0) == 0 ? 1 : target.rfind("terrain_", 0) == 0 ? 2 : 0;
     const auto it = std::lower_bound(t.begin(), t.end(), float(v[0]) - 1e-6f);
-    x.sample = std::uint32_t(std::min<std::ptrdiff_t>(it - t.begin(), std::ptrdiff_t(t.size()) - 1));
+    x.sample =
+        std::uint32_t(std::min<std::ptrdiff_t>(it - t.begin(), std::ptrdiff_t(t.size()) - 1));
     for (int k = 0; k < 3; ++k) {
       x.p[k] = float(v[2 + k]);
       x.f[k] = float(v[8] * v[5 + k] + v[9 + k]);  // F = fn n + ft
@@ -134,8 +136,8 @@ json mesh_json(const MeshInstance& m, const char* kind) {
   json rot = json::array();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) rot.push_back(m.rotation(r, c));  // row-major
-  return {{"v", b64(v)},        {"i", b64(idx)},        {"position", vec3(m.position)},
-          {"rotation", rot},    {"scale", m.scale},     {"color", rgb(m.color)},
+  return {{"v", b64(v)},     {"i", b64(idx)},    {"position", vec3(m.position)},
+          {"rotation", rot}, {"scale", m.scale}, {"color", rgb(m.color)},
           {"kind", kind}};
 }
 
@@ -187,7 +189,8 @@ bool replay_data(const std::string& dir, nlohmann::json& data, ReplayResult& res
   }
 
   json links = json::array();
-  for (const Capsule& c : first.capsules) links.push_back({{"radius", c.radius}, {"color", rgb(c.color)}});
+  for (const Capsule& c : first.capsules)
+    links.push_back({{"radius", c.radius}, {"color", rgb(c.color)}});
   json cylinders = json::array(), boxes = json::array(), meshes = json::array();
   for (const Cylinder& c : first.cylinders)
     cylinders.push_back({{"base", vec3(c.base)},
@@ -228,7 +231,8 @@ bool replay_data(const std::string& dir, nlohmann::json& data, ReplayResult& res
       {"boxes", boxes},
       {"meshes", meshes},
       {"force_scale", ro.force_scale},
-      {"colors", {{"ground", rgb(palette().force_ground)}, {"obstacle", rgb(palette().force_normal)}}},
+      {"colors",
+       {{"ground", rgb(palette().force_ground)}, {"obstacle", rgb(palette().force_normal)}}},
       {"camera",
        {{"offset", vec3(cam.eye - cam.target)},
         {"fov", cam.fov_y_deg},

@@ -25,8 +25,7 @@ namespace snake::render {
 
 VideoStream::VideoStream(std::string out_path, int width, int height, double fps, int queue_depth)
     : out_path_(std::move(out_path)), width_(width), height_(height) {
-  if (!ffmpeg_available())
-    throw std::runtime_error("ffmpeg is not installed (not found on PATH)");
+  if (!ffmpeg_available()) throw std::runtime_error("ffmpeg is not installed (not found on PATH)");
   if (!(fps > 0.0) || width < 1 || height < 1)
     throw std::runtime_error("video: fps and the frame size must be > 0");
   std::string err;
@@ -37,11 +36,36 @@ VideoStream::VideoStream(std::string out_path, int width, int height, double fps
   std::snprintf(size, sizeof size, "%dx%d", width, height);
   std::snprintf(rate, sizeof rate, "%.9g", fps);
   // Odd sizes cannot be yuv420p: pad to even with one black row / column.
-  std::vector<std::string> args = {
-      "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo", "-pixel_format",
-      "rgb24", "-video_size", size, "-framerate", rate, "-i", "pipe:0", "-vf",
-      "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", kVideoPreset, "-crf", "20",
-      "-pix_fmt", "yuv420p", "-movflags", "+faststart", tmp_};
+  std::vector<std::string> args = {"ffmpeg",
+                                   "-nostdin",
+                                   "-y",
+                                   "-loglevel",
+                                   "error",
+                                   "-f",
+                                   "rawvideo",
+                                   "-pixel_format",
+                                   "rgb24",
+                                   "-video_size",
+                                   size,
+                                   "-framerate",
+                                   rate,
+                                   "-i",
+                                   "pipe:0",
+                                   "-vf",
+                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v",
+                                   "libx264",
+                                   "-preset",
+                                   kVideoPreset,
+                                   "-tune",
+                                   kVideoTune,
+                                   "-crf",
+                                   kVideoCrf,
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-movflags",
+                                   "+faststart",
+                                   tmp_};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

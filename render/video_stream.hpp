@@ -17,10 +17,14 @@
 
 namespace snake::render {
 
-/// The x264 preset of --video: "superfast" costs about half the CPU of "veryfast" (measured:
-/// 1.65 against 3.1 CPU seconds for 151 frames of 1280x720, the latter from PNGs) for a file
-/// about twice as large at the same crf.
-inline constexpr const char* kVideoPreset = "superfast";
+/// The x264 settings of --video (ffmpeg's CPU seconds for 151 raw frames of 1280x720, the
+/// paper's follow view, measured on a loaded 2-core machine; file size for 5 s): veryfast from
+/// PNG files, the old way, 3.1 s (0.74 MB); raw veryfast 2.3 s; superfast 1.8 s (1.6 MB);
+/// ultrafast with tune zerolatency (no B-frames, no lookahead) and crf 23 1.2 s (3.6 MB),
+/// about what writing the PNG files costs. Chosen: the last.
+inline constexpr const char* kVideoPreset = "ultrafast";
+inline constexpr const char* kVideoTune = "zerolatency";
+inline constexpr const char* kVideoCrf = "23";
 
 class VideoStream {
  public:

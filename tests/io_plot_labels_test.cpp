@@ -43,7 +43,8 @@ TEST(PlotLabels, JointAnglesNameTheTimeAxisThePanelsAndTheReferences) {
   for (int r = 0; r <= 100; ++r) {
     const double t = 0.01 * r;
     j << t;
-    for (int k = 1; k <= 2; ++k) j << "," << std::sin(t + k) << ",0," << std::sin(t + k) << ",0,1,0";
+    for (int k = 1; k <= 2; ++k)
+      j << "," << std::sin(t + k) << ",0," << std::sin(t + k) << ",0,1,0";
     j << "\n";
   }
   j.close();
@@ -91,7 +92,7 @@ TEST(PlotLabels, PropulsionIsIntervalMeansOnePanelPerObstacle) {
   EXPECT_EQ(v, 0.0);
   const std::string svg = slurp(d.path / "propulsion.svg");
   for (const char* s : {"obstacle 1", "obstacle 3", "t [s]", "over 0.1 s intervals",
-                        "Propulsion: my run", "#1f77b4", "#ff7f0e"})
+                        "Propulsion: my run", "rgb( 31, 119, 180)", "rgb(255, 127,  14)"})
     EXPECT_NE(svg.find(s), std::string::npos) << s;
 }
 
@@ -103,8 +104,7 @@ TEST(PlotLabels, EnergyHasAPanelAfterTheStartTransientAndWordedLegend) {
        "balance_error\n";
   for (int r = 0; r <= 300; ++r) {
     const double t = 0.01 * r;
-    e << t << "," << (t < 0.2 ? 500.0 : 1.0) << ",0," << t << "," << 2 * t << "," << t
-      << ",0,0\n";
+    e << t << "," << (t < 0.2 ? 500.0 : 1.0) << ",0," << t << "," << 2 * t << "," << t << ",0,0\n";
   }
   e.close();
   std::string err;
@@ -112,8 +112,9 @@ TEST(PlotLabels, EnergyHasAPanelAfterTheStartTransientAndWordedLegend) {
                                      "Energy: my run", err))
       << err;
   const std::string svg = slurp(d.path / "energy.svg");
-  for (const char* s : {"whole run", "from t = 1 s", "lost to friction", "balance error (ideally 0)",
-                        "kinetic + potential, change since t = 0", "Energy: my run"})
+  for (const char* s :
+       {"whole run", "from t = 1 s", "lost to friction", "balance error (ideally 0)",
+        "kinetic + potential, change since t = 0", "Energy: my run"})
     EXPECT_NE(svg.find(s), std::string::npos) << s;
 }
 
@@ -187,8 +188,16 @@ TEST(PlotLabels, SnapshotsWithExtentsGetTickLabelsInMetres) {
                                            (d.path / "fig6.svg").string(), err))
       << err;
   const std::string svg = slurp(d.path / "fig6.svg");
-  for (const char* s : {">0 m<", ">4 m<", ">-1 m<", ">1 m<", ">t = 3 s<"})
+  for (const char* s : {">x [m]<", ">y [m]<", ">0<", ">-1<", ">t = 3 s<"})
     EXPECT_NE(svg.find(s), std::string::npos) << s;
-  // the tick labels' font: 2.8 % of the width (2 x 400 px images, 8 px gaps: font 23 px)
-  EXPECT_NE(svg.find("font-size=\"23.00\""), std::string::npos);
+  // one column; the font 2.8 % of its width (a 400 px image, 8 px gaps: 11.4, at least 12)
+  EXPECT_NE(svg.find("font-size=\"12.00\""), std::string::npos);
+  int w = 0, h = 0;
+  std::ifstream png(d.path / "fig6.png", std::ios::binary);
+  unsigned char hdr[24] = {};
+  png.read(reinterpret_cast<char*>(hdr), 24);
+  w = (hdr[16] << 24) | (hdr[17] << 16) | (hdr[18] << 8) | hdr[19];
+  h = (hdr[20] << 24) | (hdr[21] << 16) | (hdr[22] << 8) | hdr[23];
+  EXPECT_EQ(w, int(4.6 * 12) + 400 + 2 * 8);
+  EXPECT_GT(h, 4 * 120);
 }

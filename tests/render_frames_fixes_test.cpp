@@ -39,7 +39,8 @@ Px pixel(const std::vector<std::uint8_t>& rgb, int x, int y) {
   return {rgb[i], rgb[i + 1], rgb[i + 2]};
 }
 double dist(const Px& p, const Color& c) {  // in bytes, against a flat colour
-  return std::abs(p.r - 255.0 * c.x()) + std::abs(p.g - 255.0 * c.y()) + std::abs(p.b - 255.0 * c.z());
+  return std::abs(p.r - 255.0 * c.x()) + std::abs(p.g - 255.0 * c.y()) +
+         std::abs(p.b - 255.0 * c.z());
 }
 
 }  // namespace

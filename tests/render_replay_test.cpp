@@ -82,8 +82,18 @@ TEST(Replay, TwentySecondsAtHundredHertzWithContactsIsUnderFiveMegabytesAndFetch
   EXPECT_EQ(page.size(), r.bytes);
   // The markup outside the scripts: every src and href is data: or within the page, and no
   // <link> or <script src> pulls anything in.
-  const std::string markup = std::regex_replace(
-      page, std::regex("<script([^>]*)>[\\s\\S]*?</script>"), "<script$1></script>");
+  std::string markup;  // (not std::regex over the page: libstdc++'s recursion overflows the stack)
+  for (std::size_t at = 0;;) {
+    const std::size_t open = page.find("<script", at);
+    const std::size_t body = open == std::string::npos ? open : page.find('>', open);
+    const std::size_t close = body == std::string::npos ? body : page.find("</script>", body);
+    if (close == std::string::npos) {
+      markup += page.substr(at);
+      break;
+    }
+    markup += page.substr(at, body + 1 - at);
+    at = close;
+  }
   EXPECT_LT(markup.size(), 20000u);  // the scripts were all cut out
   std::smatch m;
   std::string rest = markup;
@@ -143,11 +153,13 @@ TEST(Replay, ChromiumDrawsTheSnakeWhereTheTrajectoryPutsIt) {
   std::istringstream lines(console);
   // Every console line is the page's ready line or SwiftShader's note on the screenshot's
   // ReadPixels; anything else (an uncaught exception, a three.js warning) fails.
-  for (std::string line; std::getline(lines, line);)
-    if (line.find("CONSOLE") != std::string::npos || line.find("Uncaught") != std::string::npos)
-      EXPECT_TRUE(line.find("snakesim replay ready") != std::string::npos ||
-                  line.find("GL Driver Message (OpenGL, Performance") != std::string::npos)
-          << line;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("CONSOLE") == std::string::npos && line.find("Uncaught") == std::string::npos)
+      continue;
+    EXPECT_TRUE(line.find("snakesim replay ready") != std::string::npos ||
+                line.find("GL Driver Message (OpenGL, Performance") != std::string::npos)
+        << line;
+  }
 
   int w = 0, h = 0;
   std::vector<std::uint8_t> rgb;
