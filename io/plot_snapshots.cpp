@@ -63,8 +63,8 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
   // With axes the font is 2.8 % of the figure's width (7 pt when it is printed 8.5 cm wide),
   // and the margins for the tick labels follow it.
   const int font_px = axes ? std::max(12, int(0.028 * (w + 2 * gap))) : 0;
-  const int lm = axes ? int(4.6 * font_px) : 0;         // y tick labels and "y [m]" [px]
-  const int tick_band = axes ? int(3.0 * font_px) : 0;  // x tick labels and "x [m]"
+  const int lm = axes ? int(5.0 * font_px) : 0;         // y tick labels and "y [m]" [px]
+  const int tick_band = axes ? int(3.4 * font_px) : 0;  // x tick labels and "x [m]"
   const int band = std::max(std::max(44, h / 9), int(1.8 * font_px)) + tick_band;
   const int width = cols * (lm + w) + (cols + 1) * gap;
   const int height = rows * (h + band) + (rows + 1) * gap;
@@ -86,14 +86,16 @@ bool compose_snapshots(const std::vector<Snapshot>& snapshots, const std::string
     if (sn.has_extent) {  // metres on both axes, the image stretched over its rectangle
       const double x0 = sn.extent[0], x1 = sn.extent[1], y0 = sn.extent[2], y1 = sn.extent[3];
       b += "set border 15 lw 1\nset tics out nomirror scale 0.6 font ',@FONT@'\n";
-      b += "set xlabel 'x [m]' font ',@FONT@' offset 0,-0.5\nset ylabel 'y [m]' font ',@FONT@' "
-           "offset -1.2,0\nset xtics offset 0,0.2\n";
+      // (y's name as a label left of its tick labels: with the margins set by hand, gnuplot's
+      // ylabel lands on them)
+      b += "set xlabel 'x [m]' font ',@FONT@' offset 0,-1.1\nset label 2 'y [m]' at graph -0.11, "
+           "graph 0.5 center rotate font ',@FONT@'\nset xtics offset 0,0.2\n";
       b += "set xrange [" + num(x0) + ":" + num(x1) + "]\nset yrange [" + num(y0) + ":" + num(y1) +
            "]\n";
       b += "plot " + q(sn.png_path) + " binary filetype=png dx=" + num((x1 - x0) / sizes[k].first) +
            " dy=" + num((y1 - y0) / sizes[k].second) + " origin=(" + num(x0) + "," + num(y0) +
            ") with rgbimage notitle\n";
-      b += "unset border\nunset tics\nunset xlabel\nunset ylabel\n";
+      b += "unset border\nunset tics\nunset xlabel\nunset label 2\n";
     } else {
       b += "set xrange [-0.5:" + num(sizes[k].first - 0.5) +
            "]\nset yrange [-0.5:" + num(sizes[k].second - 0.5) + "]\n";

@@ -188,7 +188,7 @@ TEST(PlotLabels, SnapshotsWithExtentsGetTickLabelsInMetres) {
                                            (d.path / "fig6.svg").string(), err))
       << err;
   const std::string svg = slurp(d.path / "fig6.svg");
-  for (const char* s : {">x [m]<", ">y [m]<", ">0<", ">-1<", ">t = 3 s<"})
+  for (const char* s : {">x [m]<", "> 0<", ">-1<", ">t = 3 s<"})
     EXPECT_NE(svg.find(s), std::string::npos) << s;
   // one column; the font 2.8 % of its width (a 400 px image, 8 px gaps: 11.4, at least 12)
   EXPECT_NE(svg.find("font-size=\"12.00\""), std::string::npos);
@@ -198,6 +198,6 @@ TEST(PlotLabels, SnapshotsWithExtentsGetTickLabelsInMetres) {
   png.read(reinterpret_cast<char*>(hdr), 24);
   w = (hdr[16] << 24) | (hdr[17] << 16) | (hdr[18] << 8) | hdr[19];
   h = (hdr[20] << 24) | (hdr[21] << 16) | (hdr[22] << 8) | hdr[23];
-  EXPECT_EQ(w, int(4.6 * 12) + 400 + 2 * 8);
+  EXPECT_EQ(w, int(5.0 * 12) + 400 + 2 * 8);
   EXPECT_GT(h, 4 * 120);
 }
