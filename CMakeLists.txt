@@ -29,6 +29,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 include(cmake/SnakesimPython.cmake)
 snakesim_find_python()
+# The renderer, FCL, the mesh reader and the MPI transport are plugins of the command line
+# (io/plugin.hpp): shared objects, so the static libraries they are made of are position
+# independent, as for the Python module (-fno-semantic-interposition: cmake/SnakesimPython.cmake).
+if(NOT SNAKESIM_PYTHON_ENABLED)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 # Warnings apply to our own targets only (dependencies come in as system includes).
 # -Wno-restrict: GCC 12 false positive on std::string assignment (GCC PR 105329).
@@ -116,6 +123,7 @@ snakesim_link(snake_geometry PUBLIC Eigen3::Eigen)
 snakesim_target(snake_geometry)
 
 file(GLOB SNAKE_FCL_SRC CONFIGURE_DEPENDS geometry/fcl_*.cpp)
+list(FILTER SNAKE_FCL_SRC EXCLUDE REGEX ".*/geometry/fcl_plugin\\.cpp$")
 snakesim_library(snake_fcl ${SNAKE_FCL_SRC})
 snakesim_link(snake_fcl PUBLIC snake_geometry PRIVATE fcl ccd)
 snakesim_target(snake_fcl)
@@ -127,7 +135,22 @@ snakesim_target(snake_engine)
 
 # io/: scene files, output writers (CSV, JSON), mesh loading.
 file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
+list(FILTER SNAKE_IO_SRC EXCLUDE REGEX ".*/io/mesh(_plugin|_lazy)?\\.cpp$")
 snakesim_library(snake_io ${SNAKE_IO_SRC})
+# The mesh reader (assimp): linked as it is (snake_mesh_assimp), or, in a target whose property
+# SNAKESIM_LAZY_PLUGINS is on (the command line), the calls go to the plugin snakesim_mesh.so
+# (snake_mesh_lazy), loaded on the first mesh.
+add_library(snake_mesh_assimp STATIC io/mesh.cpp)
+target_link_libraries(snake_mesh_assimp PUBLIC snake_io PRIVATE assimp::assimp)
+snakesim_target(snake_mesh_assimp)
+add_library(snake_mesh_lazy STATIC io/mesh_lazy.cpp)
+target_link_libraries(snake_mesh_lazy PUBLIC snake_io)
+snakesim_target(snake_mesh_lazy)
+set_source_files_properties(io/plugin.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "SNAKESIM_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
+set(_lazy "$<BOOL:$<TARGET_PROPERTY:SNAKESIM_LAZY_PLUGINS>>")
+snakesim_link(snake_io PUBLIC "$<${_lazy}:snake_mesh_lazy>" "$<$<NOT:${_lazy}>:snake_mesh_assimp>"
+              ${CMAKE_DL_LIBS})
 # summary.json `version`: the project version and the source tree's git commit at configure time.
 set(SNAKESIM_VERSION_STRING "${PROJECT_VERSION}")
 find_package(Git QUIET)
@@ -141,11 +164,12 @@ if(GIT_FOUND)
 endif()
 set_source_files_properties(io/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_VERSION=\"${SNAKESIM_VERSION_STRING}\"")
-snakesim_link(snake_io PUBLIC snake_engine snake_geometry PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+snakesim_link(snake_io PUBLIC snake_engine snake_geometry PRIVATE nlohmann_json::nlohmann_json)
 snakesim_target(snake_io)
 
 # render/: plain render scene, OSMesa back end, PNG, video.
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
+list(FILTER SNAKE_RENDER_SRC EXCLUDE REGEX ".*/render/renderer_plugin\\.cpp$")
 snakesim_library(snake_render ${SNAKE_RENDER_SRC})
 snakesim_link(snake_render PUBLIC snake_engine snake_io PRIVATE PkgConfig::OSMESA PNG::PNG PkgConfig::LIBDEFLATE
                       assimp::assimp Threads::Threads)
@@ -153,8 +177,15 @@ snakesim_target(snake_render)
 
 # sim/: the Simulation facade (a scene, its state, detector and workspace, stepped as run() does).
 file(GLOB SNAKE_SIM_SRC CONFIGURE_DEPENDS sim/*.cpp)
+list(FILTER SNAKE_SIM_SRC EXCLUDE REGEX ".*/sim/fcl_lazy\\.cpp$")
 snakesim_library(snake_sim ${SNAKE_SIM_SRC})
-snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_fcl snake_io)
+# FCL's detector (geometry/fcl_factory.hpp): linked as it is, or with SNAKESIM_LAZY_PLUGINS (the
+# command line) from the plugin snakesim_fcl.so, loaded with the first obstacle or terrain.
+add_library(snake_fcl_lazy STATIC sim/fcl_lazy.cpp)
+target_link_libraries(snake_fcl_lazy PUBLIC snake_io snake_geometry)
+snakesim_target(snake_fcl_lazy)
+snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_io "$<${_lazy}:snake_fcl_lazy>"
+              "$<$<NOT:${_lazy}>:snake_fcl>")
 snakesim_target(snake_sim)
 
 # snakesim::snakesim: every library, with the layout-affecting options as usage requirements.
@@ -172,10 +203,34 @@ add_library(snakesim::snakesim ALIAS snakesim_sdk)
 # apps/: the thin command line front end.
 file(GLOB SNAKESIM_APP_SRC CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(snakesim ${SNAKESIM_APP_SRC})
-target_link_libraries(snakesim PRIVATE snake_engine snake_geometry snake_fcl snake_io snake_render snake_sim
+target_link_libraries(snakesim PRIVATE snake_engine snake_geometry snake_io snake_render snake_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 snakesim_target(snakesim)
 target_compile_definitions(snakesim PRIVATE SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+# Start-up (README, "Start-up"): the command line loads OSMesa (and LLVM), assimp and Open MPI
+# only when a run needs them, from plugins beside it (io/plugin.hpp). From snake_render it uses
+# only GL-free objects (the render scene's options, video.cpp's ffmpeg): --as-needed drops the
+# libraries nothing of it calls. tests/startup_test.cpp checks what a run loads.
+set_target_properties(snakesim PROPERTIES SNAKESIM_LAZY_PLUGINS ON)
+target_link_options(snakesim PRIVATE -Wl,--as-needed)
+# snakesim_NAME.so: a module made of the static libraries, exporting only its entry point.
+function(snakesim_plugin name)
+  add_library(snakesim_${name} MODULE ${ARGN})
+  set_target_properties(snakesim_${name} PROPERTIES PREFIX "" SNAKESIM_LAZY_PLUGINS ON
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_link_options(snakesim_${name} PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed -Wl,-z,defs)
+  snakesim_target(snakesim_${name})
+  add_dependencies(snakesim snakesim_${name})
+  install(TARGETS snakesim_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/snakesim)
+endfunction()
+snakesim_plugin(render render/renderer_plugin.cpp)
+target_link_libraries(snakesim_render PRIVATE snake_render snake_io snake_engine snake_geometry)
+snakesim_plugin(fcl geometry/fcl_plugin.cpp)
+target_link_libraries(snakesim_fcl PRIVATE snake_fcl)
+set_target_properties(snakesim_fcl PROPERTIES SNAKESIM_LAZY_PLUGINS OFF)
+snakesim_plugin(mesh io/mesh_plugin.cpp)
+target_link_libraries(snakesim_mesh PRIVATE snake_mesh_assimp snake_io)
+set_target_properties(snakesim_mesh PROPERTIES SNAKESIM_LAZY_PLUGINS OFF)
 
 # MPI (optional): `snakesim sweep` under mpirun / srun spreads its runs over the ranks. Built
 # whenever CMake finds an MPI (Debian: libopenmpi-dev); without it the sweep uses threads only
@@ -186,8 +241,11 @@ if(SNAKESIM_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND)
     set(SNAKESIM_HAVE_MPI ON)
-    target_link_libraries(snakesim PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(snakesim PRIVATE SNAKESIM_HAVE_MPI=1)
+    # apps/sweep_mpi.cpp twice: the plugin with MPI, the command line loading it under a launcher.
+    target_compile_definitions(snakesim PRIVATE SNAKESIM_MPI_PLUGIN=1)
+    snakesim_plugin(mpi apps/sweep_mpi.cpp)
+    target_link_libraries(snakesim_mpi PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(snakesim_mpi PRIVATE SNAKESIM_HAVE_MPI=1)
     message(STATUS "snakesim: MPI ${MPI_CXX_VERSION} found: snakesim sweep runs under mpirun")
   else()
     message(STATUS "snakesim: no MPI found (install libopenmpi-dev): snakesim sweep uses threads only")

@@ -14,11 +14,11 @@
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
 #include "apps/progress_observer.hpp"
+#include "apps/render_plugin.hpp"
 #include "io/footprint.hpp"
 #include "io/output_file.hpp"
 #include "io/plot.hpp"
 #include "io/run_writers.hpp"
-#include "render/frame_recorder.hpp"
 
 #ifndef SNAKESIM_ASSETS
 #define SNAKESIM_ASSETS "assets"
@@ -113,7 +113,7 @@ int figures_command(const FiguresArgs& a) {
     std::cerr << "snakesim figures: --out " << err << "\n";
     return 2;
   }
-  if (!render::OsmesaRenderer::check_frame_size(a.width, a.height, err)) {
+  if (!check_frame_size(a.width, a.height, err)) {
     std::cerr << "snakesim figures: " << err << "\n";
     return 2;
   }
@@ -126,9 +126,9 @@ int figures_command(const FiguresArgs& a) {
   ro.top_view = figure_rect(paper);
   ro.show_timestamp = false;
   const std::string snap_dir = a.out + "/paper/snapshots";
-  std::unique_ptr<render::FrameRecorder> rec;
+  std::unique_ptr<Recorder> rec;
   try {
-    rec = std::make_unique<render::FrameRecorder>(snap_dir, ro, 3.0 / D);
+    rec = std::make_unique<Recorder>(snap_dir, ro, 3.0 / D);
   } catch (const std::exception& e) {
     std::cerr << "snakesim figures: " << e.what() << "\n";
     return 2;
@@ -136,7 +136,7 @@ int figures_command(const FiguresArgs& a) {
   io::TrajectoryWriter fig6_data(a.out + "/fig6.csv", 3.0 / D);
   RunResult rp, ro_res;
   std::vector<RunObserver*> fig6_obs;
-  fig6_obs.push_back(rec.get());
+  fig6_obs.push_back(rec->get());
   fig6_obs.push_back(&fig6_data);
   if (const int rc = run_quiet(paper, a.out + "/paper", fig6_obs, a.quiet, rp, stop)) return rc;
   if (!rec->finish()) {

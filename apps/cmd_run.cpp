@@ -13,9 +13,9 @@
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
 #include "apps/progress_observer.hpp"
+#include "apps/render_plugin.hpp"
 #include "io/output_file.hpp"
 #include "io/scene_limits.hpp"
-#include "render/frame_recorder.hpp"
 #include "render/video.hpp"
 
 namespace snake::app {
@@ -107,7 +107,7 @@ int run_command(const RunArgs& a) {
   req.velocities = a.velocities;
   req.defer_summary = true;
   const bool frames = a.frames || a.video;
-  std::unique_ptr<render::FrameRecorder> recorder;
+  std::unique_ptr<Recorder> recorder;
   if (frames) {
     render::RenderOptions ro;
     ro.width = a.width;
@@ -134,17 +134,17 @@ int run_command(const RunArgs& a) {
     }
     // OSMesa's real maximum and a memory budget, before any step (a black or aborted
     // recording after the whole run otherwise).
-    if (!render::OsmesaRenderer::check_frame_size(a.width, a.height, err)) {
+    if (!check_frame_size(a.width, a.height, err)) {
       std::cerr << "snakesim run: " << err << "\n";
       return 2;
     }
     try {
-      recorder = std::make_unique<render::FrameRecorder>(a.out + "/frames", ro, a.fps);
+      recorder = std::make_unique<Recorder>(a.out + "/frames", ro, a.fps);
     } catch (const std::exception& e) {  // DIR/frames cannot be used
       std::cerr << "snakesim run: " << e.what() << "\n";
       return 2;
     }
-    req.extra_observers.push_back(recorder.get());
+    req.extra_observers.push_back(recorder->get());
   }
   std::unique_ptr<ProgressObserver> progress;
   if (!a.quiet) {

@@ -8,6 +8,13 @@
 #ifdef SNAKESIM_HAVE_MPI
 #include <mpi.h>
 #endif
+#ifdef SNAKESIM_MPI_PLUGIN
+#include "io/plugin.hpp"
+#endif
+
+// Built twice when CMake finds MPI: with SNAKESIM_HAVE_MPI into the plugin snakesim_mpi.so
+// (Open MPI's libraries), and with SNAKESIM_MPI_PLUGIN into the command line, whose calls go
+// to the plugin, loaded only when init() is called (a sweep under a launcher).
 
 namespace snake::app::mpi {
 
@@ -40,6 +47,19 @@ int launcher_rank() {
   }
   return 0;
 }
+
+namespace {
+// The plugin's functions, in the order of sweep_mpi.hpp.
+struct MpiPlugin {
+  bool (*init)(int& rank, int& size, std::string& error);
+  void (*finalize)();
+  void (*abort)(int code);
+  bool (*poll)(int& source, int& tag, std::string& payload);
+  void (*send_job)(int dest, long job);
+  void (*send)(int tag, const std::string& payload);
+  long (*wait_job)();
+};
+}  // namespace
 
 #ifdef SNAKESIM_HAVE_MPI
 
@@ -107,6 +127,51 @@ long wait_job() {
   }
   return static_cast<long>(j);
 }
+
+}  // namespace snake::app::mpi
+
+extern "C" __attribute__((visibility("default"))) const snake::app::mpi::MpiPlugin*
+snakesim_mpi_plugin_v1() {
+  using namespace snake::app::mpi;
+  static const MpiPlugin api{&init, &finalize, &abort, &poll, &send_job, &send, &wait_job};
+  return &api;
+}
+
+namespace snake::app::mpi {
+
+#elif defined(SNAKESIM_MPI_PLUGIN)  // the command line: MPI from the plugin
+
+namespace {
+const MpiPlugin* g_plugin = nullptr;  // set by a successful init()
+}  // namespace
+
+bool built_with_mpi() { return true; }
+
+bool init(int& rank, int& size, std::string& error) {
+  void* entry = io::plugin_symbol("mpi", "snakesim_mpi_plugin_v1", error);
+  if (entry == nullptr) return false;
+  const auto* p = reinterpret_cast<const MpiPlugin* (*)()>(entry)();
+  if (!p->init(rank, size, error)) return false;
+  g_plugin = p;
+  return true;
+}
+void finalize() {
+  if (g_plugin) g_plugin->finalize();
+}
+void abort(int code) {
+  if (g_plugin) g_plugin->abort(code);
+  std::_Exit(code);
+}
+bool poll(int& source, int& tag, std::string& payload) {
+  return g_plugin && g_plugin->poll(source, tag, payload);
+}
+void send_job(int dest, long job) {
+  if (g_plugin) g_plugin->send_job(dest, job);
+}
+void send(int tag, const std::string& payload) {
+  if (g_plugin) g_plugin->send(tag, payload);
+}
+long wait_job() { return g_plugin ? g_plugin->wait_job() : -1; }
 
 #else  // built without MPI
 

@@ -2,7 +2,7 @@
 
 #include "engine/contact.hpp"
 #include "geometry/brute_force_detector.hpp"
-#include "geometry/fcl_detector.hpp"
+#include "geometry/fcl_factory.hpp"
 
 namespace snake {
 
@@ -11,7 +11,7 @@ std::unique_ptr<ObstacleDetector> make_detector(const Model& model, const std::s
   const geometry::ContactWorld world = contact_world(model);
   if (kind == "brute" && model.terrain.empty())
     return std::make_unique<geometry::BruteForceDetector>(world);
-  return std::make_unique<geometry::FclDetector>(world);
+  return geometry::make_fcl_detector(world);
 }
 
 }  // namespace snake

@@ -30,6 +30,15 @@ echo "test_package: step_scene paper.json 2 s"
 echo "test_package: own_controller open_ground.json 10 s"
 "$work/examples/own_controller" "$scenes/open_ground.json" 10 0 1 | tail -2
 "$prefix/bin/snakesim" validate "$scenes/paper.json"
+# The installed command line finds its plugins in ../lib/snakesim/ (FCL for the cylinders, the
+# renderer for the frames), wherever the prefix is.
+for f in render fcl mesh; do
+  [[ -n $(find "$prefix" -name "snakesim_$f.so") ]] || { echo "test_package: no snakesim_$f.so" >&2; exit 1; }
+done
+"$prefix/bin/snakesim" run "$scenes/paper.json" --out "$work/run" --duration 0.1 --quiet --frames \
+  --width 64 --height 48 --fps 10
+[[ -s $work/run/frames/frame_00000.png ]] || { echo "test_package: no frame from the plugin" >&2; exit 1; }
+echo "test_package: bin/snakesim run --frames with its plugins: ok"
 
 pydir=$(find "$prefix" -name 'snakesim.cpython-*.so' -printf '%h\n' | head -1)
 if [[ -n $pydir ]]; then

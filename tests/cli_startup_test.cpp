@@ -1,0 +1,119 @@
+// Start-up (README, "Start-up"): the command line loads the renderer (OSMesa, LLVM), assimp
+// and Open MPI only when a run needs them, from its plugins (io/plugin.hpp). Checked with the
+// dynamic loader's own list of the files it opens (LD_DEBUG=files), not with a clock.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kExe = SNAKESIM_EXE;
+const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
+
+struct Loaded {
+  int code = -1;
+  std::string files;  // the loader's "file=..." lines
+  bool has(const std::string& lib) const { return files.find("file=" + lib) != std::string::npos; }
+};
+
+// Runs snakesim with LD_DEBUG=files (the loader writes to stderr; stdout is dropped).
+Loaded run_traced(const std::string& args) {
+  Loaded r;
+  const std::string cmd = "LD_DEBUG=files '" + kExe + "' " + args + " 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) {
+    const std::string line = buf.data();
+    if (line.find("file=") != std::string::npos) r.files += line;
+  }
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "snakesim_startup_XXXXXX").string();
+    path = mkdtemp(t.data()) ? t : "";
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+TEST(CliStartup, HelpValidateAndRunLoadNoRendererAssimpOrMpi) {
+  TempDir d;
+  const std::string one_step = " --duration 0.001 --quiet --out " + (d.path / "one").string();
+  struct Case {
+    std::string args;
+    bool fcl;  // FCL's detector: for obstacles and terrain only
+  };
+  for (const Case& c :
+       {Case{"--help", false}, Case{"validate " + kScenes + "/paper.json", false},
+        Case{"run " + kScenes + "/open_ground.json" + one_step, false},
+        Case{"run " + kScenes + "/paper.json" + one_step, true}}) {
+    const Loaded r = run_traced(c.args);
+    EXPECT_EQ(r.code, 0) << c.args;
+    EXPECT_TRUE(r.has("libc.so")) << c.args << ": LD_DEBUG=files traced nothing?\n" << r.files;
+    for (const char* lib : {"libOSMesa", "libLLVM", "libassimp", "libmpi", "snakesim_render",
+                            "snakesim_mesh", "snakesim_mpi", "libpng", "libdeflate"})
+      EXPECT_FALSE(r.has(lib)) << c.args << " loaded " << lib << ":\n" << r.files;
+    EXPECT_EQ(r.has("libfcl"), c.fcl) << c.args << ":\n" << r.files;
+    EXPECT_EQ(r.has("snakesim_fcl.so"), c.fcl) << c.args << ":\n" << r.files;
+  }
+}
+
+TEST(CliStartup, MeshSceneLoadsAssimpOnly) {
+  TempDir d;
+  const fs::path scene = d.path / "mesh.json";
+  std::ofstream(scene) << R"({"obstacles": [{"shape": "mesh", "file": ")"
+                       << std::string(SNAKESIM_ASSETS) + "/meshes/hex_prism.obj"
+                       << R"(", "center": [3, 3]}]})";
+  const Loaded r = run_traced("validate " + scene.string());
+  EXPECT_EQ(r.code, 0) << r.files;
+  EXPECT_TRUE(r.has("libassimp")) << r.files;
+  EXPECT_TRUE(r.has(std::string(fs::path(kExe).parent_path() / "snakesim_mesh.so"))) << r.files;
+  EXPECT_FALSE(r.has("libOSMesa")) << r.files;
+}
+
+TEST(CliStartup, FramesLoadTheRendererFromBesideTheExecutable) {
+  TempDir d;
+  const Loaded r = run_traced("run " + kScenes + "/paper.json --out " + (d.path / "f").string() +
+                              " --duration 0.1 --quiet --frames --width 64 --height 48 --fps 10");
+  EXPECT_EQ(r.code, 0) << r.files;
+  EXPECT_TRUE(r.has(std::string(fs::path(kExe).parent_path() / "snakesim_render.so"))) << r.files;
+  EXPECT_TRUE(r.has("libOSMesa")) << r.files;
+  EXPECT_FALSE(r.has("libmpi")) << r.files;
+  EXPECT_TRUE(fs::exists(d.path / "f" / "frames" / "frame_00000.png"));
+}
+
+TEST(CliStartup, AMissingPluginIsAClearErrorNotACrash) {
+  TempDir d;
+  // SNAKESIM_PLUGIN_DIR is looked in first; an empty folder there still finds the real plugin
+  // beside the executable, so point the executable's copy elsewhere: copy it alone.
+  const fs::path exe = d.path / "snakesim";
+  fs::copy_file(kExe, exe);
+  const std::string cmd = "'" + exe.string() + "' run " + kScenes + "/paper.json --out " +
+                          (d.path / "f").string() +
+                          " --duration 0.01 --quiet --frames --width 64 --height 48 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 2) << out;
+  EXPECT_NE(out.find("snakesim_render.so could not be loaded"), std::string::npos) << out;
+}
+
+}  // namespace
