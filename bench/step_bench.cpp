@@ -58,7 +58,7 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
   for (long k = 0; k < std::lround(warmup / opt.dt); ++k)
     step(model, opt, opt.dt, det.get(), s, ws, rep);
   double worst = 0.0, iters = 0.0, chords = 0.0, contacts = 0.0;
-  long n = 0;
+  long n = 0, fallbacks = 0, unconverged = 0;
   StageTimes times;
   if (stage_shares) ws.stage_times = &times;
   for (auto _ : st) {
@@ -67,12 +67,16 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
     iters += rep.iterations;
     chords += rep.chord_steps;
     contacts += rep.active_ground + rep.active_obstacle;
+    fallbacks += rep.used_fallback;
+    unconverged += !rep.converged;
     ++n;
   }
   st.counters["residual"] = worst;
   st.counters["iterations"] = iters / std::max<long>(n, 1);
   st.counters["chords"] = chords / std::max<long>(n, 1);
   st.counters["contacts"] = contacts / std::max<long>(n, 1);
+  st.counters["fallbacks"] = static_cast<double>(fallbacks);  // steps finished by Gauss-Seidel
+  st.counters["unconverged"] = static_cast<double>(unconverged);
   if (stage_shares) {
     // Share of the step per stage [%], from the stepper's own stage clock.
     double total = 0.0;
@@ -156,6 +160,14 @@ void BM_RubbleStep(benchmark::State& st) {
   run_steps(st, sc.model, sc.options, 2.0, true, sc.start);
 }
 BENCHMARK(BM_RubbleStep)->Unit(benchmark::kMicrosecond)->Iterations(5000);
+
+// The rolling gait (assets/scenes/rolling.json: contact-point friction on redundant resting
+// contacts) after 2 s, with the stage shares; `fallbacks` and `unconverged` count its hard steps.
+void BM_RollingStep(benchmark::State& st) {
+  const io::Scene sc = load("rolling.json");
+  run_steps(st, sc.model, sc.options, 2.0, true, sc.start);
+}
+BENCHMARK(BM_RollingStep)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 
 // Share of a paper-scene step by stage, timed inside the step (the clock adds ~5 % to the step).
 void BM_PaperStepStages(benchmark::State& st) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Compare the paper-scene step of two benchmark binaries on a shared, noisy machine: runs them
-# alternately (A B A B ...) and prints, per binary, the minimum and the mean time per step over
-# all repetitions. Differences below the spread of one binary's runs (10-20 % here) mean nothing.
+# alternately (A B A B ...) and prints, per binary and benchmark, the minimum and the median
+# time over all repetitions. Differences below the spread of one binary's runs (10-20 % here)
+# mean nothing.
 #   tools/bench_ab.sh old/snakesim_bench build/snakesim_bench [rounds=4] [filter=BM_PaperStep/]
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
@@ -15,7 +16,13 @@ done
 for ((i = 0; i < rounds; ++i)); do
   for bin in "$a" "$b"; do
     "$bin" --benchmark_filter="$filter" --benchmark_format=csv 2>/dev/null |
-      awk -F, -v bin="$bin" '$1 ~ /^"BM_/ && $1 !~ /_(mean|median|stddev|cv)"$/ { print bin, $4, $5 }'
+      awk -F, -v bin="$bin" '$1 ~ /^"BM_/ && $1 !~ /_(mean|median|stddev|cv)"$/ { gsub(/"/, "", $1); print bin, $1, $4, $5 }'
   done
-done | awk '{ t = $2; if (!($1 in lo) || t < lo[$1]) lo[$1] = t; sum[$1] += t; n[$1]++; unit[$1] = $3 }
-            END { for (k in lo) printf "%s: min %.2f mean %.2f %s (%d runs)\n", k, lo[k], sum[k] / n[k], unit[k], n[k] }'
+done | sort -k2,2 -k1,1 -k3,3g | awk '
+  { k = $2 " " $1; n[k]++; v[k, n[k]] = $3; unit[k] = $4 }
+  END {
+    for (k in n) {
+      m = n[k]; med = m % 2 ? v[k, (m + 1) / 2] : (v[k, m / 2] + v[k, m / 2 + 1]) / 2
+      printf "%s: min %.3f median %.3f %s (%d runs)\n", k, v[k, 1], med, unit[k], m
+    }
+  }' | sort
