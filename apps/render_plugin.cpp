@@ -13,8 +13,7 @@ const render::RendererPlugin* renderer(std::string& error) {
   return reinterpret_cast<decltype(&snakesim_renderer_plugin_v1)>(entry)();
 }
 
-Recorder::Recorder(const std::string& frames_dir, const render::RenderOptions& options,
-                   double fps)
+Recorder::Recorder(const std::string& frames_dir, const render::RenderOptions& options, double fps)
     : dir_(frames_dir) {
   std::string error;
   api_ = renderer(error);

@@ -28,6 +28,9 @@ namespace snake::geometry {
 namespace {
 
 constexpr double kCylinderHalfHeight = 50.0;  // obstacle cylinders span z in [-50, 50] m
+// The candidate caches' slack [m] (obstacles and terrain triangles of a link, FclDetector::Impl):
+// a link moving at 0.1 m/s keeps its lists for ~200 steps of 1 ms, and the lists stay short.
+constexpr double kSlack = 0.02;
 
 // A CollisionObject whose world AABB we set ourselves (FCL's own is a loose cube when rotated).
 class Object : public fcl::CollisionObjectd {
@@ -41,6 +44,12 @@ class Object : public fcl::CollisionObjectd {
 bool finite_box(const Vec3& lo, const Vec3& hi) {
   constexpr double kMax = 1e150;
   return (lo.array().abs() <= kMax).all() && (hi.array().abs() <= kMax).all();
+}
+
+// fcl::AABB::overlap, inline (it is out of line in libfcl, and the caches' filters call it for
+// every cached candidate): the same comparisons, so the same answer.
+bool overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
+  return !((a.min_.array() > b.max_.array()).any() || (a.max_.array() < b.min_.array()).any());
 }
 
 // Parameter t in [0, 1] of the point A + t (B - A) of segment [A, B] closest to p.
@@ -71,7 +80,18 @@ struct FclDetector::Impl {
     std::vector<std::uint8_t> flat;  // flat_edges of the triangles
     TriangleSurface surface;
     double mu = 0.0;
+    std::vector<fcl::AABBd> triangle_box;  // the BVH leaf's box of each triangle
   };
+  // The triangles of one piece near one link, for a box larger than the link's query box by
+  // kSlack on every side: while a later query box lies inside it, its triangles are
+  // those of the cached list whose leaf box meets it, the BVH descent's own test on the same
+  // boxes, so the same triangles in the same (increasing) order.
+  struct TriangleCache {
+    fcl::AABBd box;
+    bool valid = false;
+    std::vector<int> triangles;  // increasing
+  };
+  std::vector<TriangleCache> triangle_cache;  // link-major: [i * terrain.size() + k]
   Options opt;
   std::vector<LinkShape> links;  // one per link
   const LinkShape& shape(int i) const { return links[static_cast<std::size_t>(i)]; }
@@ -91,6 +111,15 @@ struct FclDetector::Impl {
   std::vector<std::shared_ptr<fcl::Capsuled>> capsules;  // one per link
   std::unique_ptr<Object> query;                         // the link being tested
   std::vector<int> candidates;                           // obstacle indices of the current link
+  // The obstacles near each link, for a 2D box larger than its query box by kSlack: while a
+  // later query box lies inside it, the candidates are those of the list whose AABB meets it,
+  // the test FCL's tree makes at its leaves, so the same obstacles in the same order.
+  struct CandidateCache {
+    fcl::AABBd box;
+    bool valid = false;
+    std::vector<int> obstacles;  // increasing
+  };
+  std::vector<CandidateCache> candidate_cache;  // one per link
   int last_candidates = 0;
   long fallbacks = 0;
 
@@ -274,6 +303,11 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     e.bvh->addSubModel(pts, tris);
     e.bvh->endModel();
     e.bvh->computeLocalAABB();
+    e.triangle_box.resize(tris.size());
+    for (int id = 0; id < e.bvh->getNumBVs(); ++id) {
+      const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
+      if (node.isLeaf()) e.triangle_box[static_cast<std::size_t>(node.primitiveId())] = node.bv;
+    }
     auto obj = std::make_unique<Object>(e.bvh, fcl::Transform3d::Identity());
     obj->computeAABB();
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(k + 1)));
@@ -282,6 +316,7 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   }
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
+  m.triangle_cache.resize(m.links.size() * m.terrain.size());
   m.terrain_candidates.reserve(world.terrain.size());
   m.triangles.reserve(256);
   m.stack.reserve(128);
@@ -296,6 +331,7 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
       m.capsules.empty() ? std::make_shared<fcl::Capsuled>(LinkShape{}.L_SC, 2.0 * LinkShape{}.L_GS)
                          : m.capsules.front());
   m.candidates.reserve(nu);
+  m.candidate_cache.resize(m.links.size());
 }
 
 FclDetector::~FclDetector() = default;
@@ -310,23 +346,33 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, const Ve
   if (!e.bvh) return;
   const LinkShape& link = shape(i);
   const fcl::AABBd box(lo, hi);
-  triangles.clear();
-  stack.clear();
-  stack.push_back(0);
-  while (!stack.empty()) {
-    const int id = stack.back();
-    stack.pop_back();
-    const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
-    if (!node.bv.overlap(box)) continue;
-    if (node.isLeaf()) {
-      triangles.push_back(node.primitiveId());
-    } else {
-      stack.push_back(node.rightChild());
-      stack.push_back(node.leftChild());
+  TriangleCache& cache =
+      triangle_cache[static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k)];
+  if (!cache.valid || !cache.box.contain(box)) {
+    // Refill: the BVH's triangles near the slackened box, in increasing index (the contacts
+    // do not depend on the tree's layout).
+    cache.box = fcl::AABBd(lo - Vec3::Constant(kSlack), hi + Vec3::Constant(kSlack));
+    cache.valid = true;
+    cache.triangles.clear();
+    stack.clear();
+    stack.push_back(0);
+    while (!stack.empty()) {
+      const int id = stack.back();
+      stack.pop_back();
+      const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
+      if (!node.bv.overlap(cache.box)) continue;
+      if (node.isLeaf()) {
+        cache.triangles.push_back(node.primitiveId());
+      } else {
+        stack.push_back(node.rightChild());
+        stack.push_back(node.leftChild());
+      }
     }
+    std::sort(cache.triangles.begin(), cache.triangles.end());
   }
-  // Increasing triangle index: the contacts do not depend on the tree's layout.
-  std::sort(triangles.begin(), triangles.end());
+  triangles.clear();
+  for (const int t : cache.triangles)
+    if (overlap(e.triangle_box[static_cast<std::size_t>(t)], box)) triangles.push_back(t);
   last_triangles += static_cast<int>(triangles.size());
   terrain_contacts(P, link, e.surface, triangles.data(), static_cast<int>(triangles.size()), i,
                    terrain_target(k), e.mu, margin, scratch, out,
@@ -425,10 +471,22 @@ void FclDetector::detect(const LinkPose* poses, double margin, double terrain_ma
     Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
     lo.z() = hi.z() = 0.0;              // 2D broad phase
     if (!finite_box(lo, hi)) continue;  // a non-finite pose: nothing to ask FCL (see above)
-    m.query->set_aabb(lo, hi);
+    const fcl::AABBd box(lo, hi);
+    Impl::CandidateCache& cache = m.candidate_cache[static_cast<std::size_t>(i)];
+    if (!cache.valid || !cache.box.contain(box)) {
+      const Vec3 slack(kSlack, kSlack, 0.0);
+      m.query->set_aabb(lo - slack, hi + slack);
+      m.candidates.clear();
+      m.manager.collide(m.query.get(), &m, &Impl::collect);
+      std::sort(m.candidates.begin(), m.candidates.end());
+      cache.box = m.query->getAABB();
+      cache.valid = true;
+      cache.obstacles.assign(m.candidates.begin(), m.candidates.end());
+    }
     m.candidates.clear();
-    m.manager.collide(m.query.get(), &m, &Impl::collect);
-    std::sort(m.candidates.begin(), m.candidates.end());
+    for (const int j : cache.obstacles)
+      if (overlap(m.objects[static_cast<std::size_t>(j)]->getAABB(), box))
+        m.candidates.push_back(j);
     m.last_candidates += static_cast<int>(m.candidates.size());
     for (const int j : m.candidates) m.narrow(P, i, j, margin, out);
     if (!m.terrain_objects.empty()) m.terrain_link(P, i, terrain_margin, nullptr, 0, out);

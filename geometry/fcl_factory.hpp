@@ -17,4 +17,5 @@ std::unique_ptr<ObstacleDetector> make_fcl_detector(const ContactWorld& world);
 }  // namespace snake::geometry
 
 /// The plugin's one entry point: a new FclDetector, owned by the caller.
-extern "C" snake::ObstacleDetector* snakesim_fcl_detector_v1(const snake::geometry::ContactWorld& world);
+extern "C" snake::ObstacleDetector* snakesim_fcl_detector_v1(
+    const snake::geometry::ContactWorld& world);

@@ -31,11 +31,7 @@ int frames(const RunObserver* r) { return static_cast<const FrameRecorder*>(r)->
 extern "C" __attribute__((visibility("default"))) const snake::render::RendererPlugin*
 snakesim_renderer_plugin_v1() {
   using namespace snake::render;
-  static const RendererPlugin api{&OsmesaRenderer::check_frame_size,
-                                  &make_recorder,
-                                  &destroy,
-                                  &finish,
-                                  &error,
-                                  &frames};
+  static const RendererPlugin api{
+      &OsmesaRenderer::check_frame_size, &make_recorder, &destroy, &finish, &error, &frames};
   return &api;
 }

@@ -19,7 +19,11 @@ const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
 struct Loaded {
   int code = -1;
   std::string files;  // the loader's "file=..." lines
-  bool has(const std::string& lib) const { return files.find("file=" + lib) != std::string::npos; }
+  // A library by its soname (file=libX...) or a plugin by its file name (file=/dir/snakesim_X.so).
+  bool has(const std::string& lib) const {
+    return files.find("file=" + lib) != std::string::npos ||
+           files.find("/" + lib) != std::string::npos;
+  }
 };
 
 // Runs snakesim with LD_DEBUG=files (the loader writes to stderr; stdout is dropped).
@@ -57,10 +61,9 @@ TEST(CliStartup, HelpValidateAndRunLoadNoRendererAssimpOrMpi) {
     std::string args;
     bool fcl;  // FCL's detector: for obstacles and terrain only
   };
-  for (const Case& c :
-       {Case{"--help", false}, Case{"validate " + kScenes + "/paper.json", false},
-        Case{"run " + kScenes + "/open_ground.json" + one_step, false},
-        Case{"run " + kScenes + "/paper.json" + one_step, true}}) {
+  for (const Case& c : {Case{"--help", false}, Case{"validate " + kScenes + "/paper.json", false},
+                        Case{"run " + kScenes + "/open_ground.json" + one_step, false},
+                        Case{"run " + kScenes + "/paper.json" + one_step, true}}) {
     const Loaded r = run_traced(c.args);
     EXPECT_EQ(r.code, 0) << c.args;
     EXPECT_TRUE(r.has("libc.so")) << c.args << ": LD_DEBUG=files traced nothing?\n" << r.files;
