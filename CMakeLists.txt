@@ -149,8 +149,10 @@ snakesim_target(snake_mesh_lazy)
 set_source_files_properties(io/plugin.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 set(_lazy "$<BOOL:$<TARGET_PROPERTY:SNAKESIM_LAZY_PLUGINS>>")
-snakesim_link(snake_io PUBLIC "$<${_lazy}:snake_mesh_lazy>" "$<$<NOT:${_lazy}>:snake_mesh_assimp>"
-              ${CMAKE_DL_LIBS})
+# (An installed snakesim::snakesim links the reader directly.)
+snakesim_link(snake_io PUBLIC "$<BUILD_INTERFACE:$<${_lazy}:snake_mesh_lazy>>"
+              "$<BUILD_INTERFACE:$<$<NOT:${_lazy}>:snake_mesh_assimp>>"
+              "$<INSTALL_INTERFACE:snakesim::snake_mesh_assimp>" ${CMAKE_DL_LIBS})
 # summary.json `version`: the project version and the source tree's git commit at configure time.
 set(SNAKESIM_VERSION_STRING "${PROJECT_VERSION}")
 find_package(Git QUIET)
@@ -184,8 +186,9 @@ snakesim_library(snake_sim ${SNAKE_SIM_SRC})
 add_library(snake_fcl_lazy STATIC sim/fcl_lazy.cpp)
 target_link_libraries(snake_fcl_lazy PUBLIC snake_io snake_geometry)
 snakesim_target(snake_fcl_lazy)
-snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_io "$<${_lazy}:snake_fcl_lazy>"
-              "$<$<NOT:${_lazy}>:snake_fcl>")
+snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_io
+              "$<BUILD_INTERFACE:$<${_lazy}:snake_fcl_lazy>>"
+              "$<BUILD_INTERFACE:$<$<NOT:${_lazy}>:snake_fcl>>" "$<INSTALL_INTERFACE:snakesim::snake_fcl>")
 snakesim_target(snake_sim)
 
 # snakesim::snakesim: every library, with the layout-affecting options as usage requirements.

@@ -14,8 +14,8 @@ foreach(dir engine geometry io render sim)
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/sim/snakesim.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/snakesim)
 
-install(TARGETS snake_geometry snake_fcl snake_engine snake_io snake_mesh_assimp snake_mesh_lazy
-                snake_fcl_lazy snake_render snake_sim snakesim_sdk
+install(TARGETS snake_geometry snake_fcl snake_engine snake_io snake_mesh_assimp
+                snake_render snake_sim snakesim_sdk
         EXPORT snakesimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -317,6 +317,9 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
   m.triangle_cache.resize(m.links.size() * m.terrain.size());
+  for (std::size_t c = 0; c < m.triangle_cache.size(); ++c)
+    m.triangle_cache[c].triangles.reserve(
+        std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size()));
   m.terrain_candidates.reserve(world.terrain.size());
   m.triangles.reserve(256);
   m.stack.reserve(128);
@@ -331,7 +334,11 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
       m.capsules.empty() ? std::make_shared<fcl::Capsuled>(LinkShape{}.L_SC, 2.0 * LinkShape{}.L_GS)
                          : m.capsules.front());
   m.candidates.reserve(nu);
+  // Sized once, so that no step allocates (tests/engine_alloc_test.cpp): every obstacle may be
+  // a link's candidate; a terrain list (up to 1024 triangles reserved) grows only in a step that
+  // needs more.
   m.candidate_cache.resize(m.links.size());
+  for (Impl::CandidateCache& c : m.candidate_cache) c.obstacles.reserve(nu);
 }
 
 FclDetector::~FclDetector() = default;
