@@ -13,9 +13,9 @@
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
 #include "apps/progress_observer.hpp"
+#include "apps/render_plugin.hpp"
 #include "io/output_file.hpp"
 #include "io/scene_limits.hpp"
-#include "render/frame_recorder.hpp"
 #include "render/replay.hpp"
 #include "render/video.hpp"
 #include "render/video_stream.hpp"
@@ -120,7 +120,7 @@ int run_command(const RunArgs& a) {
   req.defer_summary = true;
   const bool frames = a.frames || a.video;
   std::unique_ptr<render::VideoStream> video;  // --video: encoded while the run goes on
-  std::unique_ptr<render::FrameRecorder> recorder;
+  std::unique_ptr<Recorder> recorder;
   if (frames) {
     render::RenderOptions ro;
     ro.width = a.width;
@@ -147,14 +147,14 @@ int run_command(const RunArgs& a) {
     }
     // OSMesa's real maximum and a memory budget, before any step (a black or aborted
     // recording after the whole run otherwise).
-    if (!render::OsmesaRenderer::check_frame_size(a.width, a.height, err)) {
+    if (!check_frame_size(a.width, a.height, err)) {
       std::cerr << "snakesim run: " << err << "\n";
       return 2;
     }
     try {
       // --video alone writes no PNG files: the frames go to ffmpeg as they are.
       recorder =
-          std::make_unique<render::FrameRecorder>(a.frames ? a.out + "/frames" : "", ro, a.fps);
+          std::make_unique<Recorder>(a.frames ? a.out + "/frames" : "", ro, a.fps);
       if (a.video) {
         video =
             std::make_unique<render::VideoStream>(a.out + "/video.mp4", a.width, a.height, a.fps);
@@ -164,7 +164,7 @@ int run_command(const RunArgs& a) {
       std::cerr << "snakesim run: " << (video || !a.video ? "" : "--video: ") << e.what() << "\n";
       return 2;
     }
-    req.extra_observers.push_back(recorder.get());
+    req.extra_observers.push_back(recorder->get());
   }
   std::unique_ptr<ProgressObserver> progress;
   if (!a.quiet) {
