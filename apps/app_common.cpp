@@ -11,6 +11,7 @@
 #include "engine/runner.hpp"
 #include "io/columns.hpp"
 #include "io/joint_writer.hpp"
+#include "io/json_text.hpp"
 #include "io/ledger_writers.hpp"
 #include "io/output_file.hpp"
 #include "io/run_writers.hpp"
@@ -146,10 +147,12 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
     req.summary_file->reserve(64 * 1024);
   e.clear();
   // What made the folder, before the run: a run that stops early still explains itself.
-  if (!io::write_file_atomic(dir + "/scene.json", io::scene_to_json(scene).dump(2) + "\n", e))
+  if (!io::write_file_atomic(dir + "/scene.json", io::json_text(io::scene_to_json(scene), 2) + "\n",
+                             e))
     error = e;
-  if (!io::write_file_atomic(dir + "/columns.json",
-                             io::columns_json(scene.model, out, req.velocities).dump(2) + "\n", e))
+  if (!io::write_file_atomic(
+          dir + "/columns.json",
+          io::json_text(io::columns_json(scene.model, out, req.velocities), 2) + "\n", e))
     error = e;
   std::unique_ptr<io::TrajectoryWriter> traj;
   std::unique_ptr<io::EventWriter> events;
@@ -220,10 +223,11 @@ bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResul
       std::chrono::duration<double>(std::chrono::steady_clock::now() - req.started).count();
   if (!write_failure && req.write_failure && !req.write_failure->message.empty())
     write_failure = req.write_failure.get();
-  const std::string text = io::run_summary(scene, res, totals, info, write_failure).dump(2) + "\n";
+  const std::string text =
+      io::json_text(io::run_summary(scene, res, totals, info, write_failure), 2) + "\n";
   // Into the space reserved before the run when there is one (a full disk still gets it).
   if (req.summary_file && req.summary_file->is_open()) {
-    if (req.summary_file->write(text) && req.summary_file->commit(error)) return true;
+    if (req.summary_file->write(text) && req.summary_file->commit_whole(error)) return true;
     if (error.empty()) error = req.summary_file->error();
     return false;
   }

@@ -217,9 +217,10 @@ int plot_command(const std::string& dir, std::string out, std::string scene_path
   }
   std::string err;
   std::vector<std::string> written, skipped;
-  if (!io::plot_run(dir, out, po, err, &written, &skipped)) {
+  bool tool_failed = false;
+  if (!io::plot_run(dir, out, po, err, &written, &skipped, &tool_failed)) {
     std::cerr << "snakesim plot: " << err << "\n";
-    return 3;
+    return tool_failed ? 3 : 2;  // gnuplot missing or failing: 3; a bad CSV of DIR: 2
   }
   for (const std::string& w : written) std::printf("%s\n", w.c_str());
   for (const std::string& w : skipped)

@@ -29,11 +29,18 @@ void add_plot_sweep_command(CLI::App& app) {
   cmd->callback([a] {
     const std::string out = a->out.empty() ? a->dir : a->out;
     std::string error;
-    if (!io::plot_sweep(a->dir, out, a->name, a->opt, error)) {
+    io::SweepPlotReport report;
+    if (!io::plot_sweep(a->dir, out, a->name, a->opt, error, &report)) {
       std::cerr << "snakesim plot-sweep: " << error << "\n";
-      set_exit_code(error.find("gnuplot") != std::string::npos ? 1 : 2);
+      // Nothing to plot or a bad summary.csv: 2; gnuplot missing or failing: 3.
+      set_exit_code(report.tool_failed ? 3 : 2);
       return;
     }
+    if (report.missing_runs > 0 || report.cases_without_data > 0)
+      std::fprintf(stderr,
+                   "snakesim plot-sweep: %ld runs missing (failed or invalid); %ld of %ld cases "
+                   "have no completed run (gaps in the figure)\n",
+                   report.missing_runs, report.cases_without_data, report.cases);
     std::printf("%s/%s.png, .svg, .pdf, .csv\n", out.c_str(), a->name.c_str());
   });
 }

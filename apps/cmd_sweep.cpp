@@ -4,10 +4,14 @@
 // own threads while it waits. DIR gets results.csv, timing.csv, summary.csv and sweep.json
 // (io/sweep_results.hpp), rewritten under temporary names as rows complete, so an interrupted
 // sweep leaves complete rows and a rerun runs only the rest.
+#include <sys/stat.h>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -25,6 +29,7 @@
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "io/scene_override.hpp"
 #include "io/sweep_results.hpp"
@@ -52,15 +57,46 @@ struct SweepArgs {
   std::string detector = "fcl";
 };
 
+// results.csv and timing.csv of a million runs are ~300 MB; larger is not our file.
+constexpr std::uintmax_t kMaxSweepTableBytes = 1u << 30;
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A file of the sweep folder that an earlier sweep wrote (sweep.json, results.csv,
+// timing.csv): absent is empty; anything but a regular file of at most 1 GB (a symlink, a
+// FIFO, a directory, an 8 GB sparse file) is refused: false with `error` naming it.
+bool read_own_file(const std::string& path, std::string& text, std::string& error) {
+  text.clear();
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0 && errno == ENOENT) return true;
+  if (io::read_input_file(path, {kMaxSweepTableBytes, "a sweep folder's files", false}, text,
+                          error))
+    return true;
+  error = path + ": " + error + "; this folder was not written by snakesim sweep";
+  return false;
+}
+
+// DIR/runs/case_..._rR of --keep-runs: made as a real folder. A symlink planted there (or at
+// DIR/runs) is removed, never followed, as rename replaces a symlink at an output's name.
+bool make_run_dir(const std::string& runs, const std::string& dir, std::string& error) {
+  for (const std::string& d : {runs, dir}) {
+    struct stat st {};
+    if (::lstat(d.c_str(), &st) == 0 && S_ISLNK(st.st_mode) && ::unlink(d.c_str()) != 0) {
+      error = d + ": cannot remove the symlink standing there: " + std::strerror(errno);
+      return false;
+    }
+    if (::mkdir(d.c_str(), 0777) != 0 && errno != EEXIST) {
+      error = d + ": cannot create directory: " + std::strerror(errno);
+      return false;
+    }
+    if (::lstat(d.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+      error = d + ": exists and is not a directory";
+      return false;
+    }
+  }
+  return true;
 }
 
 io::CaseOutcome error_outcome(const std::string& reason, const std::string& message) {
@@ -114,7 +150,7 @@ JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int r
         std::atomic<bool> case_stop{g_interrupt.load()};
         ForwardInterrupt forward(case_stop);
         req.extra_observers.push_back(&forward);
-        if (make_dirs(req.out_dir, err)) {
+        if (make_run_dir(a.out + "/runs", req.out_dir, err)) {
           res = run_to_dir(scene, req, err, &case_stop, &totals);
           ran = true;
         }
@@ -186,6 +222,12 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
   const Clock::time_point t0 = Clock::now();
   SweepPool pool(
       threads, [&](long job) { return run_job(plan, a, job, 0); }, take);
+  if (pool.threads() < threads) {
+    std::cerr << "snakesim sweep: -j " << threads << ": the system started only " << pool.threads()
+              << " threads (an address-space or thread limit); "
+              << (pool.threads() > 0 ? "running on those" : "cannot run") << "\n";
+    if (pool.threads() == 0 && size == 1) setup_code = setup_code != 0 ? setup_code : 2;
+  }
   SweepProgress progress(plan.jobs(), static_cast<long>(records.size()),
                          !a.quiet && setup_code == 0);
   long remote = 0, failed = 0;
@@ -298,6 +340,13 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
               << "run the rest)\n";
     return 128 + (g_signal.load() ? g_signal.load() : SIGINT);
   }
+  if (failed > 0) {
+    // Every row is written; a sweep some of whose runs did not complete says so (issue 25).
+    std::cerr << "snakesim sweep: " << failed << " of " << plan.jobs()
+              << " runs failed or were invalid (their rows in " << a.out
+              << "/results.csv say why; summary.csv counts them as missing)\n";
+    return 3;
+  }
   return 0;
 }
 
@@ -321,7 +370,7 @@ void work(const io::SweepPlan& plan, const SweepArgs& a, int rank, int threads) 
       mpi::wait_job();
     }
   };
-  for (int k = 0; k < threads; ++k) request("", !g_interrupt.load());
+  for (int k = 0; k < pool.threads(); ++k) request("", !g_interrupt.load());
   std::vector<JobOutput> outs;
   while (in_flight > 0) {
     outs.clear();
@@ -414,22 +463,27 @@ int sweep_command(const SweepArgs& a) {
   std::vector<long> todo;
   std::string err;
   std::error_code ec;
+  io::FolderLock lock;  // held to the end: a second sweep (or run) into DIR is refused
+  std::string old_plan, results_text, timing_text;
   if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) {
     std::cerr << "snakesim sweep: --out " << a.out << ": exists and is not a directory\n";
     setup_code = 2;
-  } else if (!make_dirs(a.out, err)) {
+  } else if (!lock.acquire(a.out, err)) {
     std::cerr << "snakesim sweep: --out: " << err << "\n";
     setup_code = 2;
-  } else if (fs::exists(a.out + "/sweep.json", ec)) {
-    if (read_text(a.out + "/sweep.json") != plan.resolved_json) {
-      std::cerr
-          << "snakesim sweep: " << a.out << "/sweep.json: this folder holds a different sweep "
-          << "(another scene, set, axes, cases, seed, repeats or perturbation); use another --out "
-          << "or remove the folder\n";
+  } else if (!read_own_file(a.out + "/sweep.json", old_plan, err) ||
+             !read_own_file(a.out + "/results.csv", results_text, err) ||
+             !read_own_file(a.out + "/timing.csv", timing_text, err)) {
+    std::cerr << "snakesim sweep: " << err << "\n";
+    setup_code = 2;
+  } else if (fs::exists(fs::symlink_status(a.out + "/sweep.json", ec))) {
+    if (old_plan != plan.resolved_json) {
+      std::cerr << "snakesim sweep: " << a.out << "/sweep.json: this folder holds a different "
+                << "sweep: " << io::sweep_difference(old_plan, plan.resolved_json)
+                << "; use another --out or remove the folder\n";
       setup_code = 2;
     } else {
-      records = io::read_complete_rows(plan, read_text(a.out + "/results.csv"),
-                                       read_text(a.out + "/timing.csv"));
+      records = io::read_complete_rows(plan, results_text, timing_text);
     }
   }
   if (setup_code == 0 && !io::write_file_atomic(a.out + "/sweep.json", plan.resolved_json, err)) {

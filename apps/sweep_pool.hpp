@@ -9,6 +9,7 @@
 #include <functional>
 #include <mutex>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -30,13 +31,13 @@ class SweepPool {
 
   /// Threads that take their jobs from submit().
   SweepPool(int threads, Runner runner) : runner_(std::move(runner)), idle_(threads) {
-    for (int k = 0; k < threads; ++k) threads_.emplace_back([this] { loop(); });
+    start(threads, [this] { loop(); });
   }
   /// Threads that take their jobs from `source` themselves (no wait for the main thread
   /// between jobs) until it returns -1; running() counts those still at work.
   SweepPool(int threads, Runner runner, Source source)
       : runner_(std::move(runner)), source_(std::move(source)), idle_(0), running_(threads) {
-    for (int k = 0; k < threads; ++k) threads_.emplace_back([this] { pull_loop(); });
+    start(threads, [this] { pull_loop(); });
   }
   int running() {
     std::lock_guard<std::mutex> lock(m_);
@@ -83,6 +84,27 @@ class SweepPool {
   void wake() { done_cv_.notify_all(); }
 
  private:
+  // Starts up to `n` threads; when the system refuses one (std::system_error: an
+  // address-space limit, a thread limit; -j 2000 under ulimit -v aborted) the pool runs on
+  // the threads it has: threads() says how many (the caller reports it; 0 is an error).
+  template <class F>
+  void start(int n, F body) {
+    for (int k = 0; k < n; ++k) {
+      try {
+        threads_.emplace_back(body);
+      } catch (const std::system_error&) {
+        break;
+      }
+    }
+    const int missing = n - static_cast<int>(threads_.size());
+    if (missing == 0) return;
+    std::lock_guard<std::mutex> lock(m_);
+    if (source_)
+      running_ -= missing;
+    else
+      idle_ -= missing;
+  }
+
   void loop() {
     while (true) {
       long job = -1;

@@ -107,18 +107,20 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   }
   grow(nc_, m_);
   factored_ = false;
-  int lu_size = 0, lm_size = 0;
+  // Sizes in std::size_t: n links of k contacts each need n (3k)^2 doubles, beyond an int
+  // (this overflowed at ~15,500 contacts on one link before kMaxContactsPerLink).
+  std::size_t lu_size = 0, lm_size = 0;
   for (int i = 0; i < n_; ++i) {
-    const int nl = 3 * (link_start_[i + 1] - link_start_[i]);
+    const std::size_t nl = 3 * static_cast<std::size_t>(link_start_[i + 1] - link_start_[i]);
     row_offset_[i] = lu_size;
     mult_offset_[i] = lm_size;
-    lu_size += nl * (padded(nl) + 8);
+    lu_size += nl * (static_cast<std::size_t>(padded(static_cast<int>(nl))) + 8);
     lm_size += nl * nl;
   }
-  if (lu_size > static_cast<int>(augmented_.size())) augmented_.resize(lu_size);
-  if (lu_size > static_cast<int>(local_delassus_.size())) local_delassus_.resize(lu_size);
+  if (lu_size > augmented_.size()) augmented_.resize(lu_size);
+  if (lu_size > local_delassus_.size()) local_delassus_.resize(lu_size);
   if (18 * max_k > static_cast<int>(W_rows_.size())) W_rows_.resize(18 * max_k);
-  if (lm_size > static_cast<int>(multipliers_.size())) multipliers_.resize(lm_size);
+  if (lm_size > multipliers_.size()) multipliers_.resize(lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {

@@ -99,13 +99,13 @@ class ChainDelassus final : public DelassusOperator {
   // multipliers_. NL > 0: nl at compile time (k = NL / 3), 0: from the link's contact count.
   static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
   struct LinkRows {
-    int first = 0;        // the link's first entry in link_contacts_
-    int k = 0;            // its contacts
-    int nl = 0;           // its rows, 3 k
-    int pad = 0;          // padded(nl): where the right-hand columns start
-    int width = 0;        // row length, pad + 8
-    int offset = 0;       // its first row in local_delassus_ and augmented_
-    int mult_offset = 0;  // its multipliers in multipliers_
+    int first = 0;                // the link's first entry in link_contacts_
+    int k = 0;                    // its contacts
+    int nl = 0;                   // its rows, 3 k
+    int pad = 0;                  // padded(nl): where the right-hand columns start
+    int width = 0;                // row length, pad + 8
+    std::size_t offset = 0;       // its first row in local_delassus_ and augmented_
+    std::size_t mult_offset = 0;  // its multipliers in multipliers_
   };
   template <int NL>
   LinkRows link_rows(int i) const {
@@ -119,7 +119,7 @@ class ChainDelassus final : public DelassusOperator {
     L.mult_offset = mult_offset_[i];
     return L;
   }
-  std::vector<int> row_offset_, mult_offset_;  // LinkRows::offset, mult_offset of each link
+  std::vector<std::size_t> row_offset_, mult_offset_;  // LinkRows::offset, mult_offset of each link
   // Per link: T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0], setup()'s local Delassus rows.
   std::vector<double> local_delassus_;
   std::vector<double> W_rows_;  // scratch: W_i by rows (6 x nl)

@@ -60,6 +60,10 @@ const char* stop_reason_name(StopReason r) {
       return "interrupted";
     case StopReason::WriteFailed:
       return "write_failed";
+    case StopReason::ContactLimit:
+      return "contact_limit";
+    case StopReason::OutOfMemory:
+      return "out_of_memory";
   }
   return "unknown";
 }

@@ -25,6 +25,10 @@ struct StepReport {
   int active_obstacle = 0;     // obstacle contacts in the active set H
   double min_gap = 0.0;        // smallest gap of any contact at the step end (q_E) [m]
   double joint_gap = 0.0;      // largest |g_J| (translational, norm) at the step end [m]
+  // A link with more than kMaxContactsPerLink active contacts (engine/stepper.hpp), 0-based;
+  // -1 if none. The step then stopped before its contact problem and left the state as it was.
+  int contact_limit_link = -1;
+  int contact_limit_count = 0;  // that link's active contacts
   // The n - 1 joint commands of the step's controller, asked at its midpoint (kind says
   // whether references [rad] or torques [N m]), and the joint torques (tau_h, tau_v) applied
   // [N m]; they point into the stepper's workspace and stay valid until its next step.
@@ -58,7 +62,9 @@ enum class StopReason {
   JointGap,
   Penetration,
   Interrupted,
-  WriteFailed
+  WriteFailed,
+  ContactLimit,  // a link had more than kMaxContactsPerLink contacts (engine/stepper.hpp)
+  OutOfMemory    // a step could not get memory (std::bad_alloc); the last whole step is kept
 };
 const char* stop_reason_name(StopReason r);  // "completed", "non_finite_state", ...
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <new>
 #include <string>
 
 #include "engine/events.hpp"
@@ -72,6 +73,16 @@ bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDe
   const auto step0 = clock::now();
   step(model, opt, t_E - t_A, detector, state, ws, rep);
   res.step_seconds += std::chrono::duration<double>(clock::now() - step0).count();
+  if (rep.contact_limit_link >= 0) {
+    state = prev;  // the step stopped before it changed anything
+    res.reason = StopReason::ContactLimit;
+    res.message = "link " + std::to_string(rep.contact_limit_link + 1) + " has " +
+                  std::to_string(rep.contact_limit_count) +
+                  " contacts in the step ending at t = " + fmt_time(t_E) +
+                  ", more than the limit of " + std::to_string(kMaxContactsPerLink) +
+                  " contacts on one link";
+    return false;
+  }
   state.t = t_E;
   rep.t = t_E;
   if (!state.q.allFinite() || !state.u.allFinite()) {
@@ -153,33 +164,45 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
     }
     const double t_A = state.t;
     const double t_E = std::min(t0 + (k + 1) * opt.dt, t_end);
-    if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res)) break;
-    for (RunObserver* o : observers) o->on_step(model, state, rep);
-    if (!ledger_obs.empty()) {
-      step_ledger(model, opt, ws, t_A, t_E - t_A, ledger);
-      for (RunObserver* o : ledger_obs) o->on_ledger(model, state, ledger);
-    }
-
-    events.clear();
-    tracker.update(model, opt, ws, t_E, events);
-    for (const Event& e : events)
-      for (RunObserver* o : observers) o->on_event(e);
-
-    for (Schedule& s : sched) {
-      for (;;) {
-        double ts = s.next / s.rate;
-        if (ts > t_E + eps_t) break;
-        if (std::abs(ts - t_E) <= eps_t) {
-          s.obs->on_sample(model, state, ws.forces);
-          s.last_t = t_E;
-        } else {
-          interpolate(model, prev, state, (ts - t_A) / (t_E - t_A), interp);
-          interp.t = ts;
-          s.obs->on_sample(model, interp, ws.forces);
-          s.last_t = ts;
-        }
-        ++s.next;
+    bool stepped = false;  // the state is q_E (else still q_A when a step throws)
+    try {
+      if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res)) break;
+      stepped = true;
+      for (RunObserver* o : observers) o->on_step(model, state, rep);
+      if (!ledger_obs.empty()) {
+        step_ledger(model, opt, ws, t_A, t_E - t_A, ledger);
+        for (RunObserver* o : ledger_obs) o->on_ledger(model, state, ledger);
       }
+
+      events.clear();
+      tracker.update(model, opt, ws, t_E, events);
+      for (const Event& e : events)
+        for (RunObserver* o : observers) o->on_event(e);
+
+      for (Schedule& s : sched) {
+        for (;;) {
+          double ts = s.next / s.rate;
+          if (ts > t_E + eps_t) break;
+          if (std::abs(ts - t_E) <= eps_t) {
+            s.obs->on_sample(model, state, ws.forces);
+            s.last_t = t_E;
+          } else {
+            interpolate(model, prev, state, (ts - t_A) / (t_E - t_A), interp);
+            interp.t = ts;
+            s.obs->on_sample(model, interp, ws.forces);
+            s.last_t = ts;
+          }
+          ++s.next;
+        }
+      }
+    } catch (const std::bad_alloc&) {
+      // Out of memory in a step, an observer or a sample (a workspace that had to grow, the
+      // detector, a writer): the run ends like any other stop, so the observers keep what they
+      // wrote and the caller writes the summary.
+      if (!stepped) state = prev;
+      res.reason = StopReason::OutOfMemory;
+      res.message = "out of memory in the step ending at t = " + fmt_time(t_E);
+      break;
     }
 
     if (!keep_going(opt, rep, t_E, tally, res)) break;

@@ -49,6 +49,7 @@ Workspace::Workspace(const Model& model) {
   q_M.resize(7 * n);
   q_A.resize(7 * n);
   P_M.resize(n);
+  link_contacts.assign(n, 0);
   P_E.resize(n);
   h_M.resize(6 * n);
   tau_C.resize(6 * n);
@@ -422,6 +423,15 @@ void step(const Model& model, const Options& opt, double dt, ObstacleDetector* d
   clock.lap(Stage::Joints);
   stage_contacts(in, state, ws);  // 4.
   clock.lap(Stage::Detection);
+  report.contact_limit_link = -1;
+  std::fill(ws.link_contacts.begin(), ws.link_contacts.end(), 0);
+  for (const ContactPoint& cp : ws.active)
+    if (++ws.link_contacts[cp.link] > kMaxContactsPerLink) report.contact_limit_link = cp.link;
+  if (report.contact_limit_link >= 0) {  // stop here: the state is still q_A, u_A
+    report.contact_limit_count = ws.link_contacts[report.contact_limit_link];
+    report.t = state.t;
+    return;
+  }
   const SolveResult sr = stage_contact_problem(in, clock, ws);  // 5., 6.
 
   report.converged = sr.converged;

@@ -88,6 +88,7 @@ struct StepScratch {
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin
   std::vector<char> is_active;                  // by ground key: in this step's active set
+  std::vector<int> link_contacts;               // n: active contacts per link (the limit)
   // 5. contact problem
   std::vector<double> gap_offset;  // g / dt per active contact, 0 when resting (predictive only)
   ChainDelassus delassus;          // gamma = G Lambda + c on the chain
@@ -112,6 +113,13 @@ struct Workspace : StepOutput, WarmStartStore, StepScratch {
 };
 
 // Contact keys (contact_key, is_ground_key, pair_key): geometry/contact_point.hpp.
+
+/// The most active contacts one link may have in a step. The local solve of a link's contacts
+/// is cubic in their number (2,000 contacts took 15 s and 5,000 took 5.3 GB a step); a real
+/// scene has a handful (a link on a box face: 3; in rubble or on a fine mesh: a few dozen).
+/// A step that finds more stops before its contact problem (StepReport::contact_limit_link)
+/// and the run ends with StopReason::ContactLimit (README, "Reliability: what is guaranteed").
+constexpr int kMaxContactsPerLink = 256;
 
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the
 /// model has no obstacles.

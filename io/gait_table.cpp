@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <vector>
+
+#include "io/input_file.hpp"
+#include "io/scene_limits.hpp"
 
 namespace snake::io {
 namespace {
@@ -42,7 +46,9 @@ bool parse_number(const std::string& text, double& x) {
   char* end = nullptr;
   errno = 0;
   x = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(x);
+  // ERANGE with a finite result is an underflow (1e-320, a subnormal): a number; an overflow
+  // is inf.
+  return end == s.c_str() + s.size() && std::isfinite(x);
 }
 
 }  // namespace
@@ -53,11 +59,13 @@ bool load_gait_table(const std::string& path, const std::string& name, int n_joi
     error = name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
     return false;
   };
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = name + ": cannot open file";
+  // A regular file within the scene files' limit (a FIFO blocked, an 8 GB file was read).
+  std::string text;
+  if (!read_input_file(path, {kMaxSceneFileBytes, "gait tables"}, text, error)) {
+    error = name + ": " + error;
     return false;
   }
+  std::istringstream in(text);
   const std::size_t width = 1 + 2 * static_cast<std::size_t>(n_joints);
   std::vector<std::string> expected{"t"};
   for (int j = 1; j <= n_joints; ++j) expected.push_back("alpha_h_" + std::to_string(j));

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "io/input_file.hpp"
 #include "io/scene_limits.hpp"
 
 namespace snake::io {
@@ -49,6 +50,34 @@ void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     append_node(scene, *node.mChildren[c], T, scale, out);
 }
 
+// An OBJ file with only what load_mesh uses: vertices and faces. assimp's OBJ parser looks
+// every `o`/`g` object and `usemtl` material up by name in a list, quadratic in their number
+// (200k one-triangle groups took 170 s, deaf to signals); all meshes are merged into one
+// TriMesh here anyway, so names, groups, smoothing groups and materials are dropped first.
+std::string obj_geometry_only(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t nl = text.find('\n', at);
+    if (nl == std::string::npos) nl = text.size();
+    std::size_t b = at;
+    while (b < nl && (text[b] == ' ' || text[b] == '\t')) ++b;
+    const bool keep = b + 1 < nl && (text[b] == 'v' || text[b] == 'f') &&
+                      (text[b + 1] == ' ' || text[b + 1] == '\t' ||
+                       (text[b] == 'v' && (text[b + 1] == 'n' || text[b + 1] == 't')));
+    if (keep) out.append(text, at, nl - at).push_back('\n');
+    at = nl + 1;
+  }
+  return out;
+}
+
+bool has_obj_extension(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext.size() == 4 && (ext[1] == 'o' || ext[1] == 'O') && (ext[2] == 'b' || ext[2] == 'B') &&
+         (ext[3] == 'j' || ext[3] == 'J');
+}
+
 }  // namespace
 
 bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string& error) {
@@ -71,8 +100,20 @@ bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string&
     return false;
   }
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals);
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals;
+  const aiScene* scene = nullptr;
+  if (has_obj_extension(path)) {
+    std::string text;
+    if (!read_input_file(path, {kMaxMeshFileBytes, "meshes"}, text, error)) {
+      error = "\"" + path + "\": " + error;
+      return false;
+    }
+    const std::string geometry = obj_geometry_only(text);
+    scene = importer.ReadFileFromMemory(geometry.data(), geometry.size(), flags, "obj");
+  } else {
+    scene = importer.ReadFile(path, flags);
+  }
   if (scene == nullptr || scene->mRootNode == nullptr ||
       (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     error = importer.GetErrorString();
@@ -103,6 +144,28 @@ bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string&
     return false;
   }
   return true;
+}
+
+bool is_solid_enough(const TriMesh& mesh, std::string& why) {
+  if (mesh.vertices.size() < 4) {
+    why = "mesh has " + std::to_string(mesh.vertices.size()) + " vertices, at least 4 are needed";
+    return false;
+  }
+  Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const double tol = 1e-6 * std::max((hi - lo).norm(), 1e-300);
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<size_t>(t[0])];
+    if ((mesh.vertices[static_cast<size_t>(t[1])] - a)
+            .cross(mesh.vertices[static_cast<size_t>(t[2])] - a)
+            .norm() > tol * tol)
+      return true;
+  }
+  why = "every triangle of the mesh has zero area (its vertices lie on one line)";
+  return false;
 }
 
 bool is_convex(const TriMesh& mesh, std::string& why) {

@@ -18,6 +18,11 @@ struct TriMesh {
 /// (e.g. `Unable to open file "x.obj"`).
 bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string& error);
 
+/// False with `why` when the mesh cannot be a solid obstacle: fewer than 4 vertices, or no
+/// triangle of nonzero area (every vertex on one line). Such a mesh passed the validator and
+/// then stopped `run` in the contact detector's setup (exit 3 with no summary.json).
+bool is_solid_enough(const TriMesh& mesh, std::string& why);
+
 /// True when every triangle's plane has all vertices on one side (within 1e-6 of the mesh's
 /// size): the mesh bounds a convex body. Otherwise false, with `why` naming a triangle and
 /// how far a vertex lies beyond its plane. Degenerate triangles are skipped.

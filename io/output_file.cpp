@@ -165,11 +165,32 @@ bool OutputFile::commit(std::string& error) {
   return true;
 }
 
+bool OutputFile::commit_whole(std::string& error) {
+  if (fd_ < 0) {
+    error = path_ + ": not open";
+    return false;
+  }
+  if (!failed()) flush();
+  if (!failed()) {
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) fail(errno, "write failed (close)");
+    if (failed()) {
+      ::unlink(tmp_.c_str());
+    } else {
+      return rename_into_place(tmp_, path_, error);
+    }
+  }
+  discard();  // the older file under path_ (if any) stays as it was
+  error = error_ + " (the file was not replaced)";
+  return false;
+}
+
 bool write_file_atomic(const std::string& path, const std::string& text, std::string& error) {
   OutputFile f;
   if (!f.open(path, error)) return false;
   f.write(text);
-  return f.commit(error);
+  return f.commit_whole(error);
 }
 
 bool rename_into_place(const std::string& tmp, const std::string& path, std::string& error) {

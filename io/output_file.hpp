@@ -61,6 +61,11 @@ class OutputFile {
   /// back to its last complete record and still renamed, and commit() returns false with
   /// error() in `error`. False also when the flush, close or rename fails.
   bool commit(std::string& error);
+  /// Commits a file that is only meaningful whole (a rewritten table, a JSON document): the
+  /// rename happens only when every write, the flush and the close succeeded. After any
+  /// failure the temporary is removed, an older file under `path` is kept unchanged, and
+  /// false is returned with the reason in `error`.
+  bool commit_whole(std::string& error);
   /// Closes and removes the temporary (what the destructor does).
   void discard();
 

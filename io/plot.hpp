@@ -108,9 +108,12 @@ struct RunPlotOptions {
 /// Every figure as .png, .svg and .pdf, with its data as .csv. A figure whose input file is
 /// not in the folder is skipped and named in `skipped` (when given).
 /// `written`, when given, receives the paths of the files made.
+/// `tool_failed`, when given, says whether a failure was gnuplot's (missing, failing: exit 3)
+/// rather than the folder's (a missing column, text in a number, a ragged row, no rows, NaN:
+/// exit 2).
 bool plot_run(const std::string& run_dir, const std::string& out_dir, const RunPlotOptions& options,
               std::string& error, std::vector<std::string>* written = nullptr,
-              std::vector<std::string>* skipped = nullptr);
+              std::vector<std::string>* skipped = nullptr, bool* tool_failed = nullptr);
 
 /// joint_angles.{png,svg,pdf,csv} from joints.csv: alpha_h and alpha_v of every joint against
 /// their references, in degrees, one panel per joint. The CSV holds the plotted columns in deg.

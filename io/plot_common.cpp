@@ -31,6 +31,11 @@ std::string OutputSet::add(const std::string& final_path) {
   return files_.back().tmp;
 }
 
+bool& gnuplot_failed() {
+  thread_local bool failed = false;
+  return failed;
+}
+
 bool OutputSet::check(std::string& error) const {
   if (!reserve_error_.empty()) {
     error = reserve_error_;
@@ -40,6 +45,7 @@ bool OutputSet::check(std::string& error) const {
     std::error_code ec;
     if (!fs::is_regular_file(f.tmp, ec) || fs::file_size(f.tmp, ec) == 0) {
       error = f.final_path + ": gnuplot did not write it";
+      gnuplot_failed() = true;
       return false;
     }
   }
@@ -93,6 +99,7 @@ std::string join(const std::string& dir, const std::string& name) {
 bool need_gnuplot(std::string& error) {
   if (gnuplot_available()) return true;
   run_gnuplot("", error);  // not found: sets the standard "gnuplot is not installed" message
+  gnuplot_failed() = true;
   return false;
 }
 
@@ -128,6 +135,7 @@ bool draw_and_commit(const std::string& body, const std::string& png_tmp,
   std::string gp_error;
   if (!run_gnuplot(png_and_svg(body, png_tmp, svg_tmp, pdf_tmp), gp_error)) {
     error = png_final + ": " + gp_error;
+    gnuplot_failed() = true;
     return false;
   }
   return out.commit(error);

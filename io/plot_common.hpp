@@ -20,6 +20,11 @@ inline constexpr const char* kLineColour = "#1f4e99";
 inline std::string num(double v) { return format_number(v); }
 inline std::string q(const std::string& s) { return gnuplot_quote(s); }
 
+/// Whether the last failure of a figure on this thread was gnuplot's (not installed, failed,
+/// wrote nothing) rather than its input's: `plot` exits 3 for the one, 2 for the other.
+/// plot_run resets it; need_gnuplot, draw_and_commit and OutputSet::check set it.
+bool& gnuplot_failed();
+
 /// Colour of run (or series) k of a figure, cycling through a colour-blind safe set.
 const char* run_colour(std::size_t k);
 

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <tuple>
 
+#include "io/input_file.hpp"
+
 namespace snake::io {
 namespace {
 
@@ -44,7 +46,8 @@ bool parse_double(std::string_view s, double& v) {
   if (s.empty()) return false;
   if (s.front() == '+') s.remove_prefix(1);
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && ptr == s.data() + s.size();
+  // nan and inf are no sample of a run (a run stops before a non-finite state).
+  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
 }
 
 bool parse_int(std::string_view s, int& v) {
@@ -52,6 +55,10 @@ bool parse_int(std::string_view s, int& v) {
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   return ec == std::errc() && ptr == s.data() + s.size();
 }
+
+// What `plot` reads whole: a run's CSVs up to 2 GB (10^6 trajectory rows of the paper's snake
+// are 1.7 GB); an 8 GB file is refused by its size, not read until bad_alloc.
+const InputLimit kPlotInputLimit{std::uintmax_t{2} << 30, "the CSVs that plot reads"};
 
 // A CSV file read whole, split into lines; the header is the first non-empty line.
 struct CsvFile {
@@ -74,22 +81,10 @@ bool read_csv(const std::string& path, CsvFile& csv, std::string& error) {
     error = path + ": no such file";
     return false;
   }
-  if (std::filesystem::is_directory(path, ec)) {
-    error = path + ": is a directory, not a CSV file";
+  if (!read_input_file(path, kPlotInputLimit, csv.text, error)) {
+    error = path + ": " + error;
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open for reading";
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    error = path + ": read error";
-    return false;
-  }
-  csv.text = ss.str();
   std::string_view all(csv.text);
   std::size_t begin = 0;
   while (begin < all.size()) {
@@ -313,11 +308,12 @@ int CsvTable::column(const std::string& name) const {
 }
 
 bool read_csv_table(const std::string& path, CsvTable& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": no such file or cannot open it";
+  std::string text;
+  if (!read_input_file(path, kPlotInputLimit, text, error)) {
+    error = path + ": " + error;
     return false;
   }
+  std::istringstream in(text);
   auto split = [](const std::string& line) {
     std::vector<std::string> f;
     std::size_t a = 0;

@@ -10,9 +10,10 @@ namespace snake::io {
 using namespace plot_detail;
 namespace fs = std::filesystem;
 
-bool plot_run(const std::string& run_dir, const std::string& out_dir, const RunPlotOptions& options,
-              std::string& error, std::vector<std::string>* written,
-              std::vector<std::string>* skipped) {
+namespace {
+bool plot_run_impl(const std::string& run_dir, const std::string& out_dir,
+                   const RunPlotOptions& options, std::string& error,
+                   std::vector<std::string>* written, std::vector<std::string>* skipped) {
   const std::string trajectory = join(run_dir, "trajectory.csv");
   const std::string events = join(run_dir, "events.csv");
   CgSeries cg;
@@ -100,6 +101,17 @@ bool plot_run(const std::string& run_dir, const std::string& out_dir, const RunP
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool plot_run(const std::string& run_dir, const std::string& out_dir, const RunPlotOptions& options,
+              std::string& error, std::vector<std::string>* written,
+              std::vector<std::string>* skipped, bool* tool_failed) {
+  gnuplot_failed() = false;
+  const bool ok = plot_run_impl(run_dir, out_dir, options, error, written, skipped);
+  if (tool_failed) *tool_failed = !ok && gnuplot_failed();
+  return ok;
 }
 
 bool plot_run(const std::string& run_dir, const std::string& out_dir, int n_links, int n_obstacles,

@@ -5,6 +5,7 @@
 
 #include "engine/kinematics.hpp"
 #include "io/csv_number.hpp"
+#include "io/json_text.hpp"
 
 namespace snake::io {
 
@@ -108,7 +109,7 @@ std::string summary_json(const Model& model, const Options& opt, const RunResult
   const Vec3 d = r.cg_end - r.cg_start;
   j["distance"] = d.head<2>().norm();
   j["mean_speed"] = r.t_end > 0.0 ? d.head<2>().norm() / r.t_end : 0.0;
-  return j.dump(2) + "\n";
+  return json_text(j, 2) + "\n";
 }
 
 }  // namespace snake::io

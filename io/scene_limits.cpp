@@ -1,9 +1,12 @@
 #include "io/scene_limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include "io/input_file.hpp"
 
 namespace snake::io {
 
@@ -86,6 +89,30 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
     }
   }
 
+  // Terrain: every vertex of every piece (a heightfield's origin, cell and heights, a box, a
+  // placed mesh), named by the key that put it there.
+  for (std::size_t k = 0; k < m.terrain.size(); ++k) {
+    const TerrainPiece& p = m.terrain[k];
+    const std::string f = "terrain[" + std::to_string(k) + "]";
+    double reach = 0.0, height = 0.0;
+    for (const Eigen::Vector3d& v : p.vertices) {
+      reach = std::max({reach, std::abs(v.x()), std::abs(v.y())});
+      height = std::max(height, std::abs(v.z()));
+    }
+    if (reach <= kMaxCoordinate && height <= kMaxCoordinate) continue;
+    if (p.type == TerrainPiece::Type::Heightfield) {
+      if (!(std::abs(p.origin.x()) <= kMaxCoordinate && std::abs(p.origin.y()) <= kMaxCoordinate))
+        add(f + ".origin", coord + " (got [" + num(p.origin.x()) + ", " + num(p.origin.y()) + "])");
+      else if (!(reach <= kMaxCoordinate))
+        add(f + ".cell", "the heightfield " + coord + " (reaches " + num(reach) + " m)");
+      if (!(height <= kMaxCoordinate))
+        add(f + ".file", "heights " + coord + " (got " + num(height) + ")");
+    } else {
+      add(p.type == TerrainPiece::Type::Mesh ? f + ".position" : f + ".center",
+          "the piece " + coord + " (reaches " + num(std::max(reach, height)) + " m)");
+    }
+  }
+
   // Work: counts and their products.
   const double n = m.n, nu = static_cast<double>(m.obstacles.size());
   if (m.obstacles.size() > kMaxObstacles)
@@ -103,43 +130,7 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
 }
 
 bool read_scene_file(const std::string& path, std::string& text, std::string& error) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    error = "cannot open file";
-    return false;
-  }
-  const std::string too_big = "file is larger than the limit of 64 MB for scene files";
-  if (fs::is_regular_file(path, ec)) {
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (!ec && size > kMaxSceneFileBytes) {
-      error = too_big + " (" + std::to_string(size) + " bytes)";
-      return false;
-    }
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in.is_open()) {
-    error = "cannot open file";
-    return false;
-  }
-  // Read in chunks up to the limit: /dev/zero or a pipe has no size to check first.
-  text.clear();
-  char buf[1 << 16];
-  while (in) {
-    in.read(buf, sizeof buf);
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxSceneFileBytes) {
-      text.clear();
-      text.shrink_to_fit();
-      error = too_big;
-      return false;
-    }
-  }
-  if (in.bad()) {
-    error = "cannot read file";
-    return false;
-  }
-  return true;
+  return read_input_file(path, {kMaxSceneFileBytes, "scene files"}, text, error);
 }
 
 }  // namespace snake::io

@@ -63,6 +63,8 @@ bool read_obstacle(const json& value, const std::string& path, const std::string
         ok = false;
       } else if (!load_mesh(ob.mesh, ob.scale, mesh, message)) {
         ok = r.fail("file", message) && ok;
+      } else if (!is_solid_enough(mesh, message)) {
+        ok = r.fail("file", in_quotes(file) + ": " + message) && ok;
       } else if (!is_convex(mesh, message)) {  // the GJK contact needs a convex body
         ok = r.fail("file", in_quotes(file) + ": " + message +
                                 " (mesh obstacles must be convex; split it into convex pieces)") &&

@@ -5,6 +5,8 @@
 #include <cctype>
 #include <nlohmann/json.hpp>
 
+#include "io/json_text.hpp"
+
 namespace snake::io {
 namespace {
 
@@ -80,7 +82,7 @@ bool set_path(json& root, const std::string& path, const json& value, std::strin
       next = &(*node)[i];
       where += "[" + key + "]";
     } else {
-      error = where + " is not an object or an array (it is " + node->dump() + ")";
+      error = where + " is not an object or an array (it is " + json_text(*node) + ")";
       return false;
     }
     if (last) *next = value;
@@ -128,6 +130,14 @@ void attribute_errors(const std::string& name, const std::vector<SceneOverride>&
       if (field.size() > f.size() && field.compare(0, f.size(), f) == 0 &&
           (field[f.size()] == '.' || field[f.size()] == '[')) {
         line = label + it->path + ": " + rest;
+        break;
+      }
+      // An unknown section the override made on its way (snake.foo of --set snake.foo.bar):
+      // the override's key is unknown, not the scene file's.
+      if (rest.substr(colon) == ": unknown field" && f.size() > field.size() &&
+          f.compare(0, field.size(), field) == 0 &&
+          (f[field.size()] == '.' || f[field.size()] == '[')) {
+        line = label + it->path + ": unknown field";
         break;
       }
     }

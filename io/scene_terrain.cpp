@@ -7,13 +7,17 @@
 #include <sstream>
 
 #include "geometry/terrain_mesh.hpp"
+#include "io/input_file.hpp"
 #include "io/mesh.hpp"
+#include "io/scene_limits.hpp"
 #include "io/scene_reader.hpp"
 
 namespace snake::io {
 namespace {
 
-constexpr long kMaxTerrainTriangles = 20'000'000;  // per piece: beyond this memory runs out
+// Per piece: FCL's BVH holds ~500 bytes a triangle, so 2e6 (a 1000 x 1000 heightfield) is
+// ~1 GB; a 3160 x 3160 heightfield (2e7) ran out of memory in the BVH build and segfaulted.
+constexpr long kMaxTerrainTriangles = 2'000'000;
 
 // Reads terrain[k] into `p`; returns whether it is valid. Its keys are read and reported like
 // every other section's (io/scene_reader.hpp).
@@ -93,11 +97,13 @@ bool read_piece(const json& value, const std::string& path, const std::string& b
 
 bool read_heightfield_csv(const std::string& path, std::vector<double>& heights, int& rows,
                           int& cols, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = "cannot open file " + path;
+  // A regular file within the scene files' limit (a FIFO blocked, an 8 GB file was read).
+  std::string text;
+  if (!read_input_file(path, {kMaxSceneFileBytes, "heightfield files"}, text, error)) {
+    error = path + ": " + error;
     return false;
   }
+  std::istringstream in(text);
   heights.clear();
   rows = cols = 0;
   std::string line;
@@ -111,7 +117,7 @@ bool read_heightfield_csv(const std::string& path, std::vector<double>& heights,
     std::string cell;
     while (std::getline(ss, cell, ',')) {
       char* end = nullptr;
-      const double h = std::strtod(cell.c_str(), &end);
+      const double h = std::strtod(cell.c_str(), &end);  // a subnormal (1e-320) is a number
       while (end && (*end == ' ' || *end == '\t')) ++end;
       if (end == cell.c_str() || (end && *end != '\0') || !std::isfinite(h)) {
         error = path + ": line " + std::to_string(line_no) + ": not a number: \"" + cell + "\"";

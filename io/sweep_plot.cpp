@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/gnuplot.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "io/plot_common.hpp"
 #include "io/sweep_results.hpp"
@@ -66,18 +67,14 @@ struct AxisValues {
   }
 };
 
-std::string read_text(const std::string& path, bool& ok) {
-  std::ifstream in(path, std::ios::binary);
-  ok = static_cast<bool>(in);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
-                const std::string& basename, const SweepPlotOptions& opt, std::string& error) {
+                const std::string& basename, const SweepPlotOptions& opt, std::string& error,
+                SweepPlotReport* report) {
+  SweepPlotReport local;
+  SweepPlotReport& rep_out = report ? *report : local;
+  rep_out = SweepPlotReport();
   if (opt.metric != "distance" && opt.metric != "x_cg_end") {
     error = "--metric: expected distance or x_cg_end, got " + opt.metric;
     return false;
@@ -87,10 +84,9 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
     return false;
   }
   const std::string summary = sweep_dir + "/summary.csv";
-  bool ok = false;
-  const std::string text = read_text(summary, ok);
-  if (!ok) {
-    error = summary + ": cannot open file (is " + sweep_dir + " a finished sweep folder?)";
+  std::string text;
+  if (!read_input_file(summary, {std::uintmax_t{1} << 30, "sweep summaries"}, text, error)) {
+    error = summary + ": " + error + " (is " + sweep_dir + " a finished sweep folder?)";
     return false;
   }
   std::istringstream lines(text);
@@ -112,6 +108,7 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   }
   std::vector<AxisValues> axes(n_axes);
   for (size_t a = 0; a < n_axes; ++a) axes[a].key = header[a];
+  const auto miss = std::find(header.begin(), header.end(), "missing");
   std::vector<std::vector<std::string>> rows;
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
@@ -121,6 +118,15 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
               std::to_string(header.size());
       return false;
     }
+    ++rep_out.cases;
+    if (miss != header.end())
+      rep_out.missing_runs +=
+          std::strtol(f[static_cast<size_t>(miss - header.begin())].c_str(), nullptr, 10);
+    // A case none of whose runs completed has no statistics (nan): a gap in the line, a
+    // hole in the heat map; counted.
+    if (std::strtol(f[n_axes].c_str(), nullptr, 10) < 1 ||
+        !std::isfinite(std::strtod(f[m].c_str(), nullptr)))
+      ++rep_out.cases_without_data;
     for (size_t a = 0; a < n_axes; ++a)
       if (axes[a].index(f[a]) == static_cast<int>(axes[a].labels.size()))
         axes[a].labels.push_back(f[a]);
@@ -128,6 +134,12 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   }
   if (rows.empty()) {
     error = summary + ": no complete case yet";
+    return false;
+  }
+  if (rep_out.cases_without_data == rep_out.cases) {  // gnuplot fails on all-undefined data
+    error = summary + ": nothing to plot: none of the " + std::to_string(rep_out.cases) +
+            " cases has a completed run (" + std::to_string(rep_out.missing_runs) +
+            " runs missing: failed or invalid, see results.csv)";
     return false;
   }
   for (AxisValues& a : axes) a.finish();
@@ -212,9 +224,13 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   std::string gp_error;
   if (!run_gnuplot(script, gp_error)) {
     error = base + ".png: " + gp_error;
+    rep_out.tool_failed = true;
     return false;
   }
-  if (!files.check(error)) return false;
+  if (!files.check(error)) {
+    rep_out.tool_failed = true;  // gnuplot ended without writing its figures
+    return false;
+  }
   if (!write_file_atomic(base + ".csv", csv, error)) return false;
   if (!files.commit(error)) return false;
   return true;

@@ -17,7 +17,19 @@ struct SweepPlotOptions {
   std::string title;                // "" : the sweep folder's name
 };
 
+/// What plot_sweep found (for the command's message and exit code).
+struct SweepPlotReport {
+  long cases = 0;               // rows of summary.csv
+  long cases_without_data = 0;  // of them, cases none of whose runs completed (gaps)
+  long missing_runs = 0;        // summary.csv's `missing` summed: runs that did not complete
+  bool tool_failed = false;     // gnuplot missing or failing (exit 3); else bad input (exit 2)
+};
+
+/// Draws DIR/summary.csv into out_dir/<basename>.png, .svg, .pdf and .csv. Cases without a
+/// completed run are gaps (and counted in `report`); when no case has one it fails with
+/// "nothing to plot".
 bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
-                const std::string& basename, const SweepPlotOptions& options, std::string& error);
+                const std::string& basename, const SweepPlotOptions& options, std::string& error,
+                SweepPlotReport* report = nullptr);
 
 }  // namespace snake::io

@@ -15,17 +15,15 @@ std::string num(double x) {
   return buf;
 }
 
-std::string quote(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+// A cell: line breaks become spaces (a row is one line), then quoted when it holds a comma or
+// a quote. Reading the cell back and quoting it again gives the same text (the resume checks).
+std::string quote(const std::string& text) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  if (s.find_first_of(",\"") == std::string::npos) return s;
   std::string q = "\"";
-  for (char c : s) {
-    if (c == '"')
-      q += "\"\"";
-    else if (c == '\n' || c == '\r')
-      q += ' ';
-    else
-      q += c;
-  }
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
 
@@ -33,6 +31,52 @@ const char* const kOutcomeColumns =
     "status,stop_reason,x_cg_end,y_cg_end,distance,mean_speed,cost_of_transport,"
     "max_penetration,unconverged_steps,steps,message";
 constexpr size_t kOutcomeCount = 11;
+
+// A number cell as outcome_cells writes it: the whole text, finite or nan (never inf).
+bool number_cell(const std::string& s, double& x) {
+  if (s == "nan") {
+    x = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  char* end = nullptr;
+  x = std::strtod(s.c_str(), &end);
+  return !s.empty() && *end == '\0' && std::isfinite(x);
+}
+
+bool count_cell(const std::string& s, long& n) {
+  char* end = nullptr;
+  n = std::strtol(s.c_str(), &end, 10);
+  return !s.empty() && *end == '\0' && n >= 0;
+}
+
+// The outcome in cells[first ..] of a results.csv row, if it is one that outcome_cells could
+// have written: a known status with a stop reason that goes with it, numbers that read back
+// (no 1e400, no text), counts that agree with the status.
+bool parse_outcome(const std::vector<std::string>& cells, size_t first, CaseOutcome& o) {
+  if (cells.size() != first + kOutcomeCount) return false;
+  o.status = cells[first];
+  o.stop_reason = cells[first + 1];
+  double* numbers[] = {&o.x_cg_end,   &o.y_cg_end,          &o.distance,
+                       &o.mean_speed, &o.cost_of_transport, &o.max_penetration};
+  for (size_t k = 0; k < 6; ++k)
+    if (!number_cell(cells[first + 2 + k], *numbers[k])) return false;
+  if (!count_cell(cells[first + 8], o.unconverged_steps) || !count_cell(cells[first + 9], o.steps))
+    return false;
+  o.message = cells[first + 10];
+  const bool completed = o.stop_reason == "completed";
+  if (o.status == "ok") return completed && o.unconverged_steps == 0;
+  if (o.status == "unconverged") return completed && o.unconverged_steps > 0;
+  if (o.status == "failed") {
+    for (StopReason r : {StopReason::NonFinite, StopReason::Unconverged, StopReason::JointGap,
+                         StopReason::Penetration, StopReason::WriteFailed, StopReason::ContactLimit,
+                         StopReason::OutOfMemory})
+      if (o.stop_reason == stop_reason_name(r)) return true;
+    return false;
+  }
+  if (o.status == "invalid") return o.stop_reason == "invalid_scene";
+  if (o.status == "error") return o.stop_reason == "write_failed" || o.stop_reason == "exception";
+  return false;
+}
 
 }  // namespace
 
@@ -110,7 +154,7 @@ std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& 
   std::string out;
   for (const std::string& a : plan.axes) out += quote(a) + ",";
   out +=
-      "repeats,distance_mean,distance_std,distance_min,distance_max,"
+      "repeats,missing,distance_mean,distance_std,distance_min,distance_max,"
       "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max\n";
   const size_t first = 2 + plan.axes.size();  // index of status
   for (long c = 0; c < static_cast<long>(plan.cases.size()); ++c) {
@@ -131,7 +175,8 @@ std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& 
     }
     if (!complete) continue;
     for (const std::string& v : plan.cases[static_cast<size_t>(c)]) out += axis_cell(v) + ",";
-    out += std::to_string(dist.size());
+    // repeats: the runs that completed; missing: the others (failed, invalid, error).
+    out += std::to_string(dist.size()) + "," + std::to_string(plan.repeats - dist.size());
     for (const std::vector<double>* xs : {&dist, &xend}) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       double mean = nan, sd = nan, lo = nan, hi = nan;
@@ -205,9 +250,11 @@ std::map<long, JobRecord> read_complete_rows(const SweepPlan& plan, const std::s
     // The row must be exactly what this plan writes for (c, r) before the outcome.
     const std::string prefix = result_row(plan, c, static_cast<int>(r), "");
     if (line.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string& status = f[2 + plan.axes.size()];
-    if (status != "ok" && status != "unconverged" && status != "failed" && status != "invalid" &&
-        status != "error")
+    // ... and its outcome what outcome_cells writes, byte for byte: a hand-edited or
+    // damaged row (garbage, 1e400, failed with stop_reason completed) is run again.
+    CaseOutcome o;
+    if (!parse_outcome(f, 2 + plan.axes.size(), o) ||
+        line.compare(prefix.size(), std::string::npos, outcome_cells(o)) != 0)
       continue;
     JobRecord rec;
     rec.row = line;

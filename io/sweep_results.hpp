@@ -53,7 +53,8 @@ std::string result_row(const SweepPlan& plan, long case_index, int repeat,
 
 /// results.csv, timing.csv and summary.csv of the records held (jobs by index case * repeats
 /// + repeat, sorted). summary.csv has one row per case whose repeats are all recorded: its
-/// axis values, `repeats` (the runs that completed: status ok or unconverged), then mean,
+/// axis values, `repeats` (the runs that completed: status ok or unconverged), `missing` (the
+/// case's runs that did not: failed, invalid or error), then mean,
 /// std (sample, n - 1; 0 for one run), min and max of distance and of x_cg_end (nan when
 /// no run completed).
 std::string results_csv(const SweepPlan& plan, const std::map<long, JobRecord>& records);

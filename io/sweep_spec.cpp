@@ -11,6 +11,10 @@
 #include <set>
 #include <sstream>
 
+#include "io/input_file.hpp"
+#include "io/json_text.hpp"
+#include "io/scene_limits.hpp"
+
 namespace snake::io {
 namespace {
 
@@ -27,6 +31,16 @@ std::uint64_t mix(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
+}
+
+// FNV-1a, 64 bits: the fingerprint of the scene file's content in sweep.json (not a
+// security hash: it tells a resumed sweep that the scene was edited since).
+std::string fnv1a64_hex(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 struct Axis {
@@ -118,17 +132,12 @@ bool read_axis(const std::string& key, const ojson& v, bool random, Axis& a,
   return true;
 }
 
-std::string read_text(const std::string& path, std::string& error) {
-  std::error_code ec;
-  std::ifstream in;
-  if (!fs::is_directory(path, ec)) in.open(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open file";
-    return {};
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A sweep file or its scene: a regular file within the scene files' size limit
+// (io/input_file.hpp), so a FIFO, /dev/zero or an 8 GB file is refused before it is read.
+std::string read_text(const std::string& path, const char* kind, std::string& error) {
+  std::string text;
+  if (!read_input_file(path, {kMaxSceneFileBytes, kind}, text, error)) error = path + ": " + error;
+  return text;
 }
 
 }  // namespace
@@ -139,9 +148,13 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
   plan = SweepPlan();
   plan.sweep_path = path;
   std::string error;
-  const std::string text = read_text(path, error);
+  const std::string text = read_text(path, "sweep files", error);
   if (!error.empty()) {
     errors.push_back(error);
+    return false;
+  }
+  if (!check_json_depth(text, error)) {
+    errors.push_back(path + ": " + error);
     return false;
   }
   ojson root;
@@ -175,7 +188,7 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
     const fs::path abs = fs::absolute(p, ec);
     plan.scene_path = (ec ? p : abs).lexically_normal().string();
     std::string e;
-    plan.scene_text = read_text(plan.scene_path, e);
+    plan.scene_text = read_text(plan.scene_path, "scene files", e);
     if (!e.empty()) errors.push_back(path + ": scene: " + e);
   }
 
@@ -238,9 +251,10 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
       for (auto it = root["set"].begin(); it != root["set"].end(); ++it) set[it.key()] = it.value();
     }
   }
-  for (const SceneOverride& o : cli_set) set[o.path] = ojson::parse(override_value(o.value).dump());
+  for (const SceneOverride& o : cli_set)
+    set[o.path] = ojson::parse(json_text(override_value(o.value)));
   for (auto it = set.begin(); it != set.end(); ++it)
-    plan.set.push_back({it.key(), it.value().dump()});
+    plan.set.push_back({it.key(), json_text(it.value())});
 
   // axes
   std::vector<Axis> axes;
@@ -273,7 +287,7 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
       std::vector<std::string> values(axes.size());
       for (size_t k = axes.size(); k-- > 0;) {  // the last axis varies fastest
         const long m = static_cast<long>(axes[k].values.size());
-        values[k] = axes[k].values[static_cast<size_t>(rest % m)].dump();
+        values[k] = json_text(axes[k].values[static_cast<size_t>(rest % m)]);
         rest /= m;
       }
       plan.cases[static_cast<size_t>(c)] = std::move(values);
@@ -287,11 +301,11 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
         if (!a.range) {
           size_t k = static_cast<size_t>(u * static_cast<double>(a.values.size()));
           if (k >= a.values.size()) k = a.values.size() - 1;
-          values.push_back(a.values[k].dump());
+          values.push_back(json_text(a.values[k]));
         } else {
           const double x =
               a.log ? a.from * std::pow(a.to / a.from, u) : a.from + u * (a.to - a.from);
-          values.push_back(ojson(x).dump());
+          values.push_back(json_text(ojson(x)));
         }
       }
     }
@@ -300,6 +314,9 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
   // The resolved sweep: everything that decides the rows (not -j, not --keep-runs).
   ojson r;
   r["scene"] = plan.scene_path;
+  // The scene's content, not only its name: a rerun after the scene file changed is
+  // another sweep (cmd_sweep refuses to resume it, naming the difference).
+  r["scene_fnv1a64"] = fnv1a64_hex(plan.scene_text);
   r["set"] = set;
   ojson ax = ojson::object();
   for (const Axis& a : axes) {
@@ -326,12 +343,44 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
     cases.push_back(c);
   }
   r["cases"] = cases;
-  plan.resolved_json = r.dump(2) + "\n";
+  plan.resolved_json = json_text(r, 2) + "\n";
   if (plan.cases.empty()) {
     errors.push_back(path + ": the sweep has no cases");
     return false;
   }
+  if (plan.jobs() > kMaxSweepRuns) {
+    errors.push_back(path + ": repeats: " + std::to_string(plan.cases.size()) + " cases x " +
+                     std::to_string(plan.repeats) + " repeats = " + std::to_string(plan.jobs()) +
+                     " runs, more than the limit of " + std::to_string(kMaxSweepRuns) +
+                     " runs of one sweep");
+    return false;
+  }
   return true;
+}
+
+std::string sweep_difference(const std::string& before, const std::string& now) {
+  const ojson a = ojson::parse(before, nullptr, false), b = ojson::parse(now, nullptr, false);
+  if (a.is_discarded() || !a.is_object() || !b.is_object())
+    return "its sweep.json is not one that snakesim sweep wrote";
+  std::string why;
+  auto add = [&](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
+  auto text = [](const ojson& o, const char* k) {
+    return o.contains(k) ? (o[k].is_string() ? o[k].get<std::string>() : json_text(o[k])) : "none";
+  };
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    const std::string& k = it.key();
+    if (a.contains(k) && a[k] == it.value()) continue;
+    if (k == "scene_fnv1a64")
+      add("the scene file's content changed since (scene_fnv1a64 " + text(a, "scene_fnv1a64") +
+          ", now " + text(b, "scene_fnv1a64") + ")");
+    else if (k == "scene" || k == "mode" || k == "seed" || k == "repeats" || k == "samples")
+      add(k + ": " + text(a, k.c_str()) + ", now " + text(b, k.c_str()));
+    else
+      add(k + " differs");
+  }
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key())) add(it.key() + " differs");
+  return why.empty() ? "its sweep.json is formatted differently" : why;
 }
 
 void perturbation(const SweepPlan& plan, int repeat, double& dx, double& dy, double& dheading_deg) {
@@ -363,7 +412,11 @@ SceneLoad case_scene(const SweepPlan& plan, long case_index, int repeat) {
       if (seed.is_number_integer()) seed = seed.get<long long>() + repeat;
     }
     // The perturbed start, added to what the scene (after the overrides) says.
+    // A scene without snake.start starts at the defaults: perturb those (issue 25).
+    if (root.is_object() && !root.contains("snake")) root["snake"] = json::object();
+    if (!root.is_object() || !root["snake"].is_object()) return;  // validation reports it
     json& start = root["snake"]["start"];
+    if (start.is_null()) start = json::object();
     if (!start.is_object()) return;  // validation reports it
     json& pos = start["position"];
     if (pos.is_null()) pos = json::array({0.0, 0.0});
@@ -380,17 +433,24 @@ SceneLoad case_scene(const SweepPlan& plan, long case_index, int repeat) {
   return r;
 }
 
-std::string axis_cell(const std::string& json_text) {
-  const json v = json::parse(json_text, nullptr, false);
+std::string axis_cell(const std::string& value_json) {
+  const json v = json::parse(value_json, nullptr, false);
   std::string s;
   if (v.is_number_integer()) {
-    s = v.dump();
+    s = json_text(v);
   } else if (v.is_number_float()) {
-    s = v.dump();  // the shortest text that reads back as the same double (0.6, not 0.59999...)
+    s = json_text(v);  // the shortest text that reads back as the same double (0.6, not 0.59999...)
   } else if (v.is_string()) {
     s = v.get<std::string>();
+    // A line break or other control character stays escaped (the JSON text): a results.csv
+    // row is one line, so a resume can read it back (issue 26).
+    for (unsigned char c : s)
+      if (c < 0x20) {
+        s = json_text(v);
+        break;
+      }
   } else {
-    s = v.dump();
+    s = json_text(v);
   }
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";

@@ -47,11 +47,19 @@ struct SweepPlan {
 
 /// The most cases a sweep may have (a guard against typos such as steps 1e9).
 constexpr long kMaxSweepCases = 1000000;
+/// The most runs (cases x repeats) a sweep may have: each keeps a row in memory and in
+/// results.csv (1e6 x 10000 repeats allocated until bad_alloc before).
+constexpr long kMaxSweepRuns = 1000000;
 
 /// Reads and checks a sweep file; `cli_set` (from --set) are applied after the file's `set`.
 /// Problems are lines "<sweep file>: <field>: <message>" (or "--set ...").
 bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_set, SweepPlan& plan,
                 std::vector<std::string>& errors);
+
+/// Why two resolved sweep.json texts differ, for the refusal of a resume: "the scene file's
+/// content changed since (scene_fnv1a64 X, now Y)", "scene: A, now B", "set differs", ...
+/// (every top-level key that differs, in the order of `now`).
+std::string sweep_difference(const std::string& before, const std::string& now);
 
 /// The scene of one case and repeat: the base scene with the set, the case's axis values and
 /// the repeat's perturbation applied, validated like a scene file (errors name `--set KEY`
@@ -64,6 +72,6 @@ void perturbation(const SweepPlan& plan, int repeat, double& dx, double& dy, dou
 /// A CSV cell for an axis value (JSON text): numbers in the shortest form that reads back as
 /// the same double (0.6, 1e-05), strings as they are, anything
 /// else as compact JSON; quoted when it holds a comma, quote or line break.
-std::string axis_cell(const std::string& json_text);
+std::string axis_cell(const std::string& value_json);
 
 }  // namespace snake::io

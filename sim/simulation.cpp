@@ -6,6 +6,7 @@
 
 #include "engine/control.hpp"
 #include "engine/stepper.hpp"
+#include "io/json_text.hpp"
 #include "io/run_folder.hpp"
 #include "io/scene_override.hpp"
 #include "sim/detector.hpp"
@@ -160,7 +161,7 @@ std::string Simulation::summary_json() const {
     info.scene_path = ec ? scene_.path : abs.lexically_normal().string();
   }
   info.wall_seconds = result_.wall_seconds;
-  return io::run_summary(scene_, summary(), totals_, info).dump(2) + "\n";
+  return io::json_text(io::run_summary(scene_, summary(), totals_, info), 2) + "\n";
 }
 
 }  // namespace snake

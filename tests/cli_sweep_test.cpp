@@ -124,11 +124,12 @@ TEST(CliSweep, SameBytesForOneAndTwoThreadsFailingCasesAreRows) {
   EXPECT_EQ(invalid_json.code, 2) << invalid_json.out;
   const std::string good = sweep_file(
       d, "g.json", 0.4, 2, R"({"gait.amplitude_deg": [25, 35], "ground.friction": [0.05, -1]})");
+  // Every row is written; the invalid cases make it exit 3 (issue 25).
   Proc a = run({"sweep", good, "--out", d.file("a"), "-j", "1"});
-  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(a.code, 3) << a.out;
   EXPECT_NE(a.out.find("8/8 runs"), std::string::npos) << a.out;  // the progress line
   Proc b = run({"sweep", good, "--out", d.file("b"), "-j", "2", "--quiet", "--keep-runs"});
-  ASSERT_EQ(b.code, 0) << b.out;
+  ASSERT_EQ(b.code, 3) << b.out;
   for (const char* f : {"results.csv", "summary.csv"})
     EXPECT_EQ(read_file(d.file(std::string("a/") + f)), read_file(d.file(std::string("b/") + f)))
         << f;
@@ -144,13 +145,13 @@ TEST(CliSweep, SameBytesForOneAndTwoThreadsFailingCasesAreRows) {
   EXPECT_EQ(timing.rfind("case,repeat,wall_seconds,rank\n0,0,", 0), 0u) << timing;
   // rerun on the same folder: nothing to do, the same bytes
   Proc again = run({"sweep", good, "--out", d.file("a"), "--quiet"});
-  ASSERT_EQ(again.code, 0) << again.out;
+  ASSERT_EQ(again.code, 3) << again.out;
   EXPECT_EQ(read_file(d.file("a/results.csv")), results);
   // a torn results.csv: the complete rows stay, the rest run again
   std::ofstream(d.file("b/results.csv"), std::ios::binary | std::ios::trunc)
       << results.substr(0, results.find("\n3,0,") + 8);
   Proc resumed = run({"sweep", good, "--out", d.file("b"), "-j", "2"});
-  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  ASSERT_EQ(resumed.code, 3) << resumed.out;
   EXPECT_NE(resumed.out.find("6 complete from an earlier run"), std::string::npos) << resumed.out;
   EXPECT_EQ(read_file(d.file("b/results.csv")), results);
   EXPECT_EQ(read_file(d.file("b/summary.csv")), read_file(d.file("a/summary.csv")));
@@ -234,7 +235,7 @@ TEST(CliSweep, CostOfTransportIsTheRunsLedger) {
 
 // A case whose run folder cannot be written (here: a 100 KiB file size limit that the 3 s
 // case's trajectory.csv exceeds) is a row with status error and stop_reason write_failed; the
-// cases after it still run and the sweep exits 0.
+// cases after it still run, and the sweep exits 3 at the end (a case did not complete).
 TEST(CliSweep, AWriteFailureStopsOnlyItsCase) {
   Dir d;
   const std::string sw =
@@ -244,7 +245,7 @@ TEST(CliSweep, AWriteFailureStopsOnlyItsCase) {
   Proc p = run({"-c", "trap '' XFSZ; ulimit -f 100; exec \"$0\" \"$@\"", kExe, "sweep", sw, "--out",
                 out, "-j", "1", "--quiet", "--keep-runs"},
                "/bin/bash");
-  EXPECT_EQ(p.code, 0) << p.out;
+  EXPECT_EQ(p.code, 3) << p.out;
   const std::string results = read_file(out + "/results.csv");
   EXPECT_EQ(cell(results, "0,0,", "status"), "error") << results;
   EXPECT_EQ(cell(results, "0,0,", "stop_reason"), "write_failed") << results;

@@ -310,6 +310,40 @@ TEST(OutputFile, WriteFailureKeepsCompleteRecordsAndSaysWhy) {
     EXPECT_EQ(e.path().filename().string(), "rows.csv") << "a temporary was left";
 }
 
+// Issue 26, item 11: a whole-file rewrite that fails (full disk, file size limit) keeps the
+// older file under the final name; it was cut to its complete records (none) and renamed.
+TEST(OutputFile, FailedRewriteKeepsTheOldFile) {
+  test::TempDir dir("snakesim_outfile_");
+  const std::string path = dir.write("sweep.json", "{\"old\": \"and good\"}\n");
+  const std::string summary = dir.write("summary.json", "{\"summary\": 1}\n");
+  const int rc = with_file_size_limit(10, [&] {
+    std::string err;
+    if (io::write_file_atomic(path, std::string(100, 'x'), err)) return 10;
+    if (err.find("errno 27") == std::string::npos) return 11;
+    if (err.find("not replaced") == std::string::npos) return 12;
+    io::OutputFile f;  // a reserved file committed whole (summary.json)
+    if (!f.open(summary, err)) return 13;
+    f.write(std::string(100, 'y'));
+    if (f.commit_whole(err)) return 14;
+    return 0;
+  });
+  ASSERT_EQ(rc, 0);
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), "{\"old\": \"and good\"}\n");
+  std::ifstream in2(summary, std::ios::binary);
+  std::stringstream ss2;
+  ss2 << in2.rdbuf();
+  EXPECT_EQ(ss2.str(), "{\"summary\": 1}\n");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) {
+    ++files;
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(files, 2);
+}
+
 TEST(OutputFile, UniqueExclusiveTemporariesAndNoSymlinkFollowed) {
   test::TempDir dir("snakesim_outfile_");
   const std::string path = (dir.path / "a.csv").string();

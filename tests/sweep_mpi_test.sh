@@ -12,8 +12,10 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
 # Open MPI's memory patcher hooks the allocator, which the ASan build intercepts too; the
 # sweep needs no registration cache.
 export OMPI_MCA_memory="^patcher"
-"$exe" sweep "$sweep" --out "$tmp/j1" -j 1 --quiet
-"$exe" sweep "$sweep" --out "$tmp/j2" -j 2 --quiet
+# The sweep has invalid cases on purpose: every row is written and it exits 3 (issue 25).
+exit3() { local code=0; "$@" || code=$?; [ "$code" -eq 3 ] || { echo "exit $code, expected 3: $*"; exit 1; }; }
+exit3 "$exe" sweep "$sweep" --out "$tmp/j1" -j 1 --quiet
+exit3 "$exe" sweep "$sweep" --out "$tmp/j2" -j 2 --quiet
 cmp "$tmp/j1/results.csv" "$tmp/j2/results.csv"
 cmp "$tmp/j1/summary.csv" "$tmp/j2/summary.csv"
 grep -q ',invalid,invalid_scene,' "$tmp/j1/results.csv"
@@ -31,7 +33,7 @@ if [ "$have_mpi" != "ON" ] && [ "$have_mpi" != "1" ] && [ "$have_mpi" != "TRUE" 
   echo "SKIP: snakesim built without MPI (it says so under mpirun)"
   exit 77
 fi
-mpirun --oversubscribe -np 3 "$exe" sweep "$sweep" --out "$tmp/np3" --quiet
+exit3 mpirun --oversubscribe -np 3 "$exe" sweep "$sweep" --out "$tmp/np3" --quiet
 cmp "$tmp/j1/results.csv" "$tmp/np3/results.csv"
 cmp "$tmp/j1/summary.csv" "$tmp/np3/summary.csv"
 # which rank ran what (informative: on a loaded machine one rank may finish all before another starts)
