@@ -154,8 +154,8 @@ std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& 
   std::string out;
   for (const std::string& a : plan.axes) out += quote(a) + ",";
   out +=
-      "repeats,missing,distance_mean,distance_std,distance_min,distance_max,"
-      "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max\n";
+      "repeats,distance_mean,distance_std,distance_min,distance_max,"
+      "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max,missing\n";
   const size_t first = 2 + plan.axes.size();  // index of status
   for (long c = 0; c < static_cast<long>(plan.cases.size()); ++c) {
     std::vector<double> dist, xend;
@@ -175,8 +175,7 @@ std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& 
     }
     if (!complete) continue;
     for (const std::string& v : plan.cases[static_cast<size_t>(c)]) out += axis_cell(v) + ",";
-    // repeats: the runs that completed; missing: the others (failed, invalid, error).
-    out += std::to_string(dist.size()) + "," + std::to_string(plan.repeats - dist.size());
+    out += std::to_string(dist.size());  // repeats: the runs that completed
     for (const std::vector<double>* xs : {&dist, &xend}) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       double mean = nan, sd = nan, lo = nan, hi = nan;
@@ -195,7 +194,8 @@ std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& 
       }
       out += "," + num(mean) + "," + num(sd) + "," + num(lo) + "," + num(hi);
     }
-    out += "\n";
+    // missing: the case's runs that did not complete (failed, invalid, error)
+    out += "," + std::to_string(plan.repeats - static_cast<int>(dist.size())) + "\n";
   }
   return out;
 }

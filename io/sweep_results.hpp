@@ -53,10 +53,10 @@ std::string result_row(const SweepPlan& plan, long case_index, int repeat,
 
 /// results.csv, timing.csv and summary.csv of the records held (jobs by index case * repeats
 /// + repeat, sorted). summary.csv has one row per case whose repeats are all recorded: its
-/// axis values, `repeats` (the runs that completed: status ok or unconverged), `missing` (the
-/// case's runs that did not: failed, invalid or error), then mean,
+/// axis values, `repeats` (the runs that completed: status ok or unconverged), then mean,
 /// std (sample, n - 1; 0 for one run), min and max of distance and of x_cg_end (nan when
-/// no run completed).
+/// no run completed), and last `missing` (the case's runs that did not complete: failed,
+/// invalid or error).
 std::string results_csv(const SweepPlan& plan, const std::map<long, JobRecord>& records);
 std::string timing_csv(const std::map<long, JobRecord>& records, const SweepPlan& plan);
 std::string summary_csv(const SweepPlan& plan, const std::map<long, JobRecord>& records);

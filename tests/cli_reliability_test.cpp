@@ -686,7 +686,10 @@ TEST(CliReliability, NonUtf8PathsAndStringsAreAcceptedAndTheJsonStaysValid) {
     const std::string text = read_file(out / f);
     EXPECT_FALSE(json::parse(text, nullptr, false).is_discarded()) << f << ":\n" << text;
   }
-  EXPECT_NE(read_file(out / "scene.json").find("caf\xef\xbf\xbd \xef\xbf\xbd"), std::string::npos);
+  // The command line in summary.json holds the path and the string, each bad byte U+FFFD.
+  const std::string cmd = read_json((out / "summary.json").string()).value("command_line", "");
+  EXPECT_NE(cmd.find("outcaf\xef\xbf\xbd"), std::string::npos) << cmd;
+  EXPECT_NE(cmd.find("description=caf\xef\xbf\xbd \xef\xbf\xbd"), std::string::npos) << cmd;
   expect_no_temporaries(out);
   const std::string sw = tiny_sweep(dir, "s.json", "[0.05]");
   const Proc s = bash("exec \"$EXE\" sweep " + sq(sw) + " --out " + sq(out.string() + "_sweep") +
@@ -745,9 +748,13 @@ TEST(CliReliability, SweepsWithInvalidCasesExit3AndCountWhatIsMissing) {
   EXPECT_NE(rows.find("\n0,0,0.05,ok,"), std::string::npos) << rows;
   EXPECT_NE(rows.find("\n1,0,-1,invalid,"), std::string::npos) << rows;
   const std::string summary = read_file(out / "summary.csv");
-  EXPECT_EQ(summary.rfind("ground.friction,repeats,missing,", 0), 0u) << summary;
-  EXPECT_NE(summary.find("\n0.05,1,0,"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\n-1,0,1,nan,"), std::string::npos) << summary;
+  EXPECT_EQ(summary.substr(0, summary.find('\n')),
+            "ground.friction,repeats,distance_mean,distance_std,distance_min,distance_max,"
+            "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max,missing")
+      << summary;
+  EXPECT_NE(summary.find("\n0.05,1,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(",0\n-1,0,nan,nan,nan,nan,nan,nan,nan,nan,1\n"), std::string::npos)
+      << summary;
   // The rerun finds every row done and still says the sweep is not whole.
   const Proc again =
       bash("exec \"$EXE\" sweep " + sq(sw) + " --out " + sq(out.string()) + " --quiet -j 1");

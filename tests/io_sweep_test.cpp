@@ -289,9 +289,9 @@ TEST(SweepResults, TablesAndResume) {
   // case 1 has one of its two repeats: no summary row yet
   const std::string summary = summary_csv(p, rec);
   EXPECT_EQ(summary,
-            "gait.type,repeats,missing,distance_mean,distance_std,distance_min,distance_max,"
-            "x_cg_end_mean,x_cg_end_std,x_cg_end_min,x_cg_end_max\n"
-            "none,2,0,2.5,0.70710678118654757,2,3,1,0,1,1\n");
+            "gait.type,repeats,distance_mean,distance_std,distance_min,distance_max,x_cg_end_mean,"
+            "x_cg_end_std,x_cg_end_min,x_cg_end_max,missing\n"
+            "none,2,2.5,0.70710678118654757,2,3,1,0,1,1,0\n");
   // reading back: complete rows kept, a torn last line and foreign rows dropped
   const std::string timing = timing_csv(rec, p);
   const auto back = read_complete_rows(p, results + "1,1,\"a,b\",ok,compl", timing);

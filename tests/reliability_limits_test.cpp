@@ -202,12 +202,12 @@ TEST(SceneLimits, SceneFilesAndMeshesHaveASizeLimit) {
   ASSERT_EQ(l.errors.size(), 1u) << joined(l.errors);
   EXPECT_NE(l.errors[0].find("larger than the limit of 64 MB for scene files"), std::string::npos)
       << l.errors[0];
-  // Not a regular file: read up to the limit, then refused.
+  // Not a regular file: refused before it is opened (issue 26; it was read up to the limit).
   const auto t0 = std::chrono::steady_clock::now();
   l = io::load_scene("/dev/zero");
   EXPECT_FALSE(l.ok);
   ASSERT_EQ(l.errors.size(), 1u);
-  EXPECT_EQ(l.errors[0], "/dev/zero: file is larger than the limit of 64 MB for scene files");
+  EXPECT_EQ(l.errors[0], "/dev/zero: not a regular file (a character device)");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
 
   const auto mesh = dir.path / "huge.stl";
