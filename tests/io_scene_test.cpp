@@ -286,7 +286,8 @@ TEST(SceneLoad, MissingFile) {
   EXPECT_EQ(r.errors[0], path + ": cannot open file");
   const SceneLoad d = snake::io::load_scene(dir.path.string());
   ASSERT_EQ(d.errors.size(), 1u);
-  EXPECT_EQ(d.errors[0], dir.path.string() + ": cannot open file");
+  // A directory is refused before it is opened (io/input_file.hpp), saying what it is.
+  EXPECT_EQ(d.errors[0], dir.path.string() + ": not a regular file (a directory)");
 }
 
 TEST(SceneLoad, EmptyFileOnDisk) {
