@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/gnuplot.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "io/plot_common.hpp"
 #include "io/sweep_results.hpp"
@@ -67,12 +68,13 @@ struct AxisValues {
   }
 };
 
-std::string read_text(const std::string& path, bool& ok) {
-  std::ifstream in(path, std::ios::binary);
-  ok = static_cast<bool>(in);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A sweep folder's file, read as an input (regular files only, at most 1 GB: io/input_file.hpp);
+// `why` says why not.
+std::string read_text(const std::string& path, bool& ok, std::string* why = nullptr) {
+  std::string text, error;
+  ok = read_input_file(path, {std::uintmax_t{1} << 30, "sweep summaries"}, text, error);
+  if (why) *why = error;
+  return text;
 }
 
 // The README's name of a sweep axis with its unit ("gait amplitude A_h [deg]"); a key not in
@@ -155,9 +157,10 @@ bool metric_from_results(const std::string& sweep_dir, const std::string& metric
                          std::vector<std::vector<std::string>>& rows, std::string& error) {
   const std::string results = sweep_dir + "/results.csv";
   bool ok = false;
-  const std::string text = read_text(results, ok);
+  std::string why;
+  const std::string text = read_text(results, ok, &why);
   if (!ok) {
-    error = results + ": cannot open file (is " + sweep_dir + " a sweep folder?)";
+    error = results + ": " + why + " (is " + sweep_dir + " a sweep folder?)";
     return false;
   }
   std::istringstream lines(text);
@@ -242,7 +245,11 @@ bool metric_from_results(const std::string& sweep_dir, const std::string& metric
 }  // namespace
 
 bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
-                const std::string& basename, const SweepPlotOptions& opt, std::string& error) {
+                const std::string& basename, const SweepPlotOptions& opt, std::string& error,
+                SweepPlotReport* report) {
+  SweepPlotReport local;
+  SweepPlotReport& rep_out = report ? *report : local;
+  rep_out = SweepPlotReport();
   if (opt.bars != "minmax" && opt.bars != "std") {
     error = "--bars: expected minmax or std, got " + opt.bars;
     return false;
@@ -256,9 +263,10 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   std::vector<std::vector<std::string>> given;
   if (from_summary) {
     bool ok = false;
-    text = read_text(summary, ok);
+    std::string why;
+    text = read_text(summary, ok, &why);
     if (!ok) {
-      error = summary + ": cannot open file (is " + sweep_dir + " a finished sweep folder?)";
+      error = summary + ": " + why + " (is " + sweep_dir + " a finished sweep folder?)";
       return false;
     }
   } else if (!metric_from_results(sweep_dir, opt.metric, header, given, error)) {
@@ -284,6 +292,7 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   }
   std::vector<AxisValues> axes(n_axes);
   for (size_t a = 0; a < n_axes; ++a) axes[a].key = header[a];
+  const auto miss = std::find(header.begin(), header.end(), "missing");
   std::vector<std::vector<std::string>> rows;
   std::size_t next_given = 0;
   while (from_summary ? bool(std::getline(lines, line)) : next_given < given.size()) {
@@ -294,6 +303,15 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
               std::to_string(header.size());
       return false;
     }
+    ++rep_out.cases;
+    if (miss != header.end())
+      rep_out.missing_runs +=
+          std::strtol(f[static_cast<size_t>(miss - header.begin())].c_str(), nullptr, 10);
+    // A case none of whose runs completed has no statistics (nan): a gap in the line, a
+    // hole in the heat map; counted.
+    if (std::strtol(f[n_axes].c_str(), nullptr, 10) < 1 ||
+        !std::isfinite(std::strtod(f[m].c_str(), nullptr)))
+      ++rep_out.cases_without_data;
     for (size_t a = 0; a < n_axes; ++a)
       if (axes[a].index(f[a]) == static_cast<int>(axes[a].labels.size()))
         axes[a].labels.push_back(f[a]);
@@ -301,6 +319,12 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   }
   if (rows.empty()) {
     error = summary + ": no complete case yet";
+    return false;
+  }
+  if (rep_out.cases_without_data == rep_out.cases) {  // gnuplot fails on all-undefined data
+    error = summary + ": nothing to plot: none of the " + std::to_string(rep_out.cases) +
+            " cases has a completed run (" + std::to_string(rep_out.missing_runs) +
+            " runs missing: failed or invalid, see results.csv)";
     return false;
   }
   for (AxisValues& a : axes) a.finish();
@@ -390,9 +414,13 @@ bool plot_sweep(const std::string& sweep_dir, const std::string& out_dir,
   std::string gp_error;
   if (!run_gnuplot(script, gp_error)) {
     error = base + ".png: " + gp_error;
+    rep_out.tool_failed = true;
     return false;
   }
-  if (!files.check(error)) return false;
+  if (!files.check(error)) {
+    rep_out.tool_failed = true;  // gnuplot ended without writing its figures
+    return false;
+  }
   if (!write_file_atomic(base + ".csv", csv, error)) return false;
   if (!files.commit(error)) return false;
   return true;

@@ -6,6 +6,7 @@
 #include "engine/runner.hpp"
 #include "io/columns.hpp"
 #include "io/joint_writer.hpp"
+#include "io/json_text.hpp"
 #include "io/ledger_writers.hpp"
 #include "io/scene_json.hpp"
 #include "sim/detector.hpp"
@@ -42,9 +43,9 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   // What made the folder, before the run: a run that stops early still explains itself.
   nlohmann::json scene_json = io::scene_to_json(scene);
   if (req.controller) scene_json["external_controller"] = external_controller_json(req);
-  if (!io::write_file_atomic(dir + "/scene.json", scene_json.dump(2) + "\n", e)) error = e;
+  if (!io::write_file_atomic(dir + "/scene.json", io::json_text(scene_json, 2) + "\n", e)) error = e;
   if (!io::write_file_atomic(dir + "/columns.json",
-                             io::columns_json(scene.model, out, req.velocities).dump(2) + "\n", e))
+                             io::json_text(io::columns_json(scene.model, out, req.velocities), 2) + "\n", e))
     error = e;
   std::unique_ptr<io::TrajectoryWriter> traj;
   std::unique_ptr<io::EventWriter> events;
@@ -117,10 +118,10 @@ bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResul
     write_failure = req.write_failure.get();
   nlohmann::json summary = io::run_summary(scene, res, totals, info, write_failure);
   if (req.controller) summary["external_controller"] = external_controller_json(req);
-  const std::string text = summary.dump(2) + "\n";
+  const std::string text = io::json_text(summary, 2) + "\n";
   // Into the space reserved before the run when there is one (a full disk still gets it).
   if (req.summary_file && req.summary_file->is_open()) {
-    if (req.summary_file->write(text) && req.summary_file->commit(error)) return true;
+    if (req.summary_file->write(text) && req.summary_file->commit_whole(error)) return true;
     if (error.empty()) error = req.summary_file->error();
     return false;
   }

@@ -202,12 +202,12 @@ TEST(SceneLimits, SceneFilesAndMeshesHaveASizeLimit) {
   ASSERT_EQ(l.errors.size(), 1u) << joined(l.errors);
   EXPECT_NE(l.errors[0].find("larger than the limit of 64 MB for scene files"), std::string::npos)
       << l.errors[0];
-  // Not a regular file: read up to the limit, then refused.
+  // Not a regular file: refused before it is opened (issue 26; it was read up to the limit).
   const auto t0 = std::chrono::steady_clock::now();
   l = io::load_scene("/dev/zero");
   EXPECT_FALSE(l.ok);
   ASSERT_EQ(l.errors.size(), 1u);
-  EXPECT_EQ(l.errors[0], "/dev/zero: file is larger than the limit of 64 MB for scene files");
+  EXPECT_EQ(l.errors[0], "/dev/zero: not a regular file (a character device)");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
 
   const auto mesh = dir.path / "huge.stl";
@@ -308,6 +308,40 @@ TEST(OutputFile, WriteFailureKeepsCompleteRecordsAndSaysWhy) {
   EXPECT_EQ(text.back(), '\n');
   for (const auto& e : std::filesystem::directory_iterator(dir.path))
     EXPECT_EQ(e.path().filename().string(), "rows.csv") << "a temporary was left";
+}
+
+// Issue 26, item 11: a whole-file rewrite that fails (full disk, file size limit) keeps the
+// older file under the final name; it was cut to its complete records (none) and renamed.
+TEST(OutputFile, FailedRewriteKeepsTheOldFile) {
+  test::TempDir dir("snakesim_outfile_");
+  const std::string path = dir.write("sweep.json", "{\"old\": \"and good\"}\n");
+  const std::string summary = dir.write("summary.json", "{\"summary\": 1}\n");
+  const int rc = with_file_size_limit(10, [&] {
+    std::string err;
+    if (io::write_file_atomic(path, std::string(100, 'x'), err)) return 10;
+    if (err.find("errno 27") == std::string::npos) return 11;
+    if (err.find("not replaced") == std::string::npos) return 12;
+    io::OutputFile f;  // a reserved file committed whole (summary.json)
+    if (!f.open(summary, err)) return 13;
+    f.write(std::string(100, 'y'));
+    if (f.commit_whole(err)) return 14;
+    return 0;
+  });
+  ASSERT_EQ(rc, 0);
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), "{\"old\": \"and good\"}\n");
+  std::ifstream in2(summary, std::ios::binary);
+  std::stringstream ss2;
+  ss2 << in2.rdbuf();
+  EXPECT_EQ(ss2.str(), "{\"summary\": 1}\n");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) {
+    ++files;
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(files, 2);
 }
 
 TEST(OutputFile, UniqueExclusiveTemporariesAndNoSymlinkFollowed) {
