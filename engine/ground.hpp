@@ -13,13 +13,18 @@ namespace snake {
 /// or on an inclined ground n . S - L_SC [m].
 double ground_gap(const Model& model, const LinkPose& P, int link, bool front);
 
-/// The ground contact of one end sphere of link `link`: g_N (13), w_N (32), w_T (35)-(36) along
-/// e_x^I and e_y^I (the inclined plane: along its normal and tangents, Model::ground_frame), mu =
-/// mu_T. With FrictionPoint::ContactPoint the tangential directions take the velocity of the
-/// touching point S - L_SC e_z^I instead of the sphere centre. With Model::anisotropic the tangents
-/// are along and across the link's axis projected on the ground, mu is the larger of mu_along,
-/// mu_across and friction_scale the ellipse's axes.
+/// The ground contact of one end sphere of link `link`: g_N (13), w_N (32) along the plane's
+/// normal (e_z^I, or the inclined plane's, Model::ground_frame) and the friction of
+/// Model::ground_friction in its tangent plane (apply_friction_law, engine/friction_law.hpp: one
+/// code path for the flat and the inclined plane, isotropic or anisotropic, either friction
+/// point).
 ContactPoint ground_contact(const Model& model, FrictionPoint fp, const LinkPose& P, int link,
                             bool front);
+
+/// The same law on terrain contact `c` (a terrain piece's, from the detector: its gap, w_N,
+/// point, normal and tangent plane set): W_T of the friction point (the end sphere's centre or a
+/// cylinder-side contact's axis point, or the touching point), the law's tangents and scales,
+/// mu = the piece's friction (c.mu as detected) in place of the law's largest coefficient.
+void terrain_friction(const Model& model, FrictionPoint fp, const LinkPose& P, ContactPoint& c);
 
 }  // namespace snake

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/friction_law.hpp"
 #include "geometry/shapes.hpp"  // Obstacle, TerrainPiece, LinkShape
 
 namespace snake {
@@ -75,7 +76,10 @@ struct Model {
   double total_mass() const;
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // acceleration of gravity [m/s^2]
   bool has_ground = true;  // ground plane present: z = 0, or the inclined plane below
-  double mu_T = 0.05;      // ground Coulomb friction coefficient mu_T [-]
+  // The snake's friction law on the ground and the terrain (engine/friction_law.hpp): the
+  // paper's isotropic mu_T = 0.05 by default, or the anisotropic ellipse (beyond the paper; the
+  // paper's (58) allows it).
+  FrictionLaw ground_friction;
   // Inclined ground (beyond the paper): the plane through the origin with unit normal
   // ground_frame.col(2), tangents ground_frame.col(0), col(1) (the friction directions). It is
   // the identity (the paper's z = 0 plane, tangents e_x, e_y) unless ground_slope != 0; see
@@ -83,13 +87,6 @@ struct Model {
   double ground_slope = 0.0;     // angle of the plane to the horizontal [rad]
   double ground_downhill = 0.0;  // direction of steepest descent, from e_x^I about e_z^I [rad]
   Eigen::Matrix3d ground_frame = Eigen::Matrix3d::Identity();
-  // Anisotropic ground friction (beyond the paper; the paper's (58) allows it): when set, the
-  // friction set of a ground contact is the ellipse with semi-axes mu_along lambda_N along the
-  // link's axis projected on the ground and mu_across lambda_N across it, with maximum
-  // dissipation; mu_T is then unused.
-  bool anisotropic = false;
-  double mu_along = 0.05;             // [-]
-  double mu_across = 0.05;            // [-]
   std::vector<Obstacle> obstacles;    // nu obstacles, index j = 0..nu-1 (1-based in outputs)
   std::vector<TerrainPiece> terrain;  // static ground pieces, k = 0.. (terrain_K in outputs)
   ControlParams control;

@@ -266,6 +266,9 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
     const double terrain_margin =
         std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
     in.detector->detect(ws.P_M.data(), margin, terrain_margin, ws.candidates);
+    for (ContactPoint& cp : ws.candidates)
+      if (is_terrain_target(cp.target))
+        terrain_friction(model, opt.friction_point, ws.P_M[cp.link], cp);
     for (const ContactPoint& cp : ws.candidates)
       if (activates(cp)) ws.active.push_back(cp);
   }

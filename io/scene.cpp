@@ -129,12 +129,12 @@ std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::stri
   // A tilted gravity on a flat ground is a slope of tan(theta) = |g_xy| / |g_z|: with less
   // friction than that, nothing can stand still on it (the snake slides downhill).
   const double g_xy = m.gravity.head<2>().norm(), g_z = -m.gravity.z();
-  if (m.has_ground && g_xy > 0.0 && g_z > 0.0 && m.mu_T < g_xy / g_z) {
+  if (m.has_ground && g_xy > 0.0 && g_z > 0.0 && m.ground_friction.mu_T < g_xy / g_z) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "ground.friction %.4g is below the slope of the tilted gravity "
                   "(|g_xy| / |g_z| = %.4g, %.3g deg): the snake slides downhill",
-                  m.mu_T, g_xy / g_z, std::atan2(g_xy, g_z) / kDegToRad);
+                  m.ground_friction.mu_T, g_xy / g_z, std::atan2(g_xy, g_z) / kDegToRad);
     w.push_back(name + ": simulation.gravity: " + buf);
   }
   const double limit = pd_stability_dt(m);

@@ -14,7 +14,7 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
   }
   if (!model.has_ground) return;
   ObjectReader g(gv, "ground", err);  // gv == nullptr: the defaults
-  g.number("friction", model.mu_T, Bound::NonNegative);
+  g.number("friction", model.ground_friction.mu_T, Bound::NonNegative);
   double slope = 0.0, downhill = 0.0;
   if (g.number("slope_deg", slope, Bound::NonNegative) && !(slope < 90.0)) {
     g.fail("slope_deg", "must be < 90");
@@ -27,8 +27,8 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
   const bool along = g.get("friction_along") != nullptr,
              across = g.get("friction_across") != nullptr;
   if (along || across) {
-    const bool ok_a = g.number("friction_along", model.mu_along, Bound::Positive);
-    const bool ok_c = g.number("friction_across", model.mu_across, Bound::Positive);
+    const bool ok_a = g.number("friction_along", model.ground_friction.mu_along, Bound::Positive);
+    const bool ok_c = g.number("friction_across", model.ground_friction.mu_across, Bound::Positive);
     if (!along)
       g.fail("friction_along", "must be given with ground.friction_across");
     else if (!across)
@@ -36,7 +36,7 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
     else if (g.get("friction") != nullptr)
       g.fail("friction", "not together with ground.friction_along and friction_across");
     else if (ok_a && ok_c)
-      model.anisotropic = true;
+      model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
   }
   g.finish();
 }

@@ -118,8 +118,10 @@ json scene_to_json(const Scene& scene) {
   if (m.has_ground) {
     // The loader's keys: friction, or friction_along and friction_across (not both); the
     // inclined plane's slope_deg and downhill_deg.
-    json g = m.anisotropic ? json{{"friction_along", m.mu_along}, {"friction_across", m.mu_across}}
-                           : json{{"friction", m.mu_T}};
+    json g = m.ground_friction.anisotropic()
+                 ? json{{"friction_along", m.ground_friction.mu_along},
+                        {"friction_across", m.ground_friction.mu_across}}
+                 : json{{"friction", m.ground_friction.mu_T}};
     g["slope_deg"] = m.ground_slope * kRadToDeg;
     g["downhill_deg"] = m.ground_downhill * kRadToDeg;
     j["ground"] = g;

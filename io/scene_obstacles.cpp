@@ -109,7 +109,7 @@ void read_terrain_section(ObjectReader& top, const std::string& base_dir, Errors
                           Model& model) {
   // terrain: default none (io/scene_terrain.cpp).
   if (const json* tv = top.get("terrain"); tv != nullptr) {
-    read_terrain(*tv, base_dir, model.mu_T, model.terrain, err);
+    read_terrain(*tv, base_dir, model.ground_friction.max_mu(), model.terrain, err);
   }
 }
 

@@ -23,9 +23,9 @@ constexpr double kG = 9.81;
 Model aniso_snake(double mu_along, double mu_across) {
   Model m;
   m.gait.type = GaitParams::Type::None;
-  m.anisotropic = true;
-  m.mu_along = mu_along;
-  m.mu_across = mu_across;
+  m.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
+  m.ground_friction.mu_along = mu_along;
+  m.ground_friction.mu_across = mu_across;
   return m;
 }
 
@@ -148,7 +148,7 @@ TEST(AnisotropicFriction, EqualCoefficientsAreTheIsotropicLaw) {
   // differs, so not bit for bit).
   Model iso;
   iso.gait.type = GaitParams::Type::None;
-  iso.mu_T = 0.2;
+  iso.ground_friction.mu_T = 0.2;
   const Model an = aniso_snake(0.2, 0.2);
   Options opt;
   StartParams st;
@@ -162,7 +162,7 @@ TEST(AnisotropicFriction, PaperGaitMovesForwardOnOpenGround) {
   io::SceneLoad l =
       io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
   ASSERT_TRUE(l.ok);
-  ASSERT_TRUE(l.scene.model.anisotropic);
+  ASSERT_TRUE(l.scene.model.ground_friction.anisotropic());
   const Model& model = l.scene.model;
   const State s0 = initial_state(model, l.scene.start);
   const Sim r = simulate(model, l.scene.options, s0, 5.0);

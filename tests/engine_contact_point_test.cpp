@@ -17,7 +17,7 @@ namespace {
 TEST(ContactPointFriction, BroadsideSlideTurnsIntoRolling) {
   Model model;
   model.gait.type = GaitParams::Type::None;
-  model.mu_T = 0.3;
+  model.ground_friction.mu_T = 0.3;
   Options opt;
   opt.friction_point = FrictionPoint::ContactPoint;
   const double v0 = 0.5;

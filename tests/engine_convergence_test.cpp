@@ -34,9 +34,9 @@ Convergence run_scene(const std::string& name, FrictionPoint fp, Friction fr, do
   Options opt = l.scene.options;
   opt.friction_point = fp;
   if (fr == Friction::Anisotropic) {
-    model.anisotropic = true;
-    model.mu_along = 0.05;
-    model.mu_across = 0.5;
+    model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
+    model.ground_friction.mu_along = 0.05;
+    model.ground_friction.mu_across = 0.5;
   }
   std::unique_ptr<geometry::FclDetector> det;
   if (!model.obstacles.empty() || !model.terrain.empty())

@@ -156,7 +156,7 @@ TEST(LinkBodies, HeavyHeadTaperedTailKeepsItsJointsUnderThePaperGait) {
 TEST(LinkBodies, StraightSlideStopsAfterTheAnalyticDistanceWhateverTheMasses) {
   Model model = heavy_head_tapered_tail(false);
   model.gait.type = GaitParams::Type::None;
-  model.mu_T = 0.3;
+  model.ground_friction.mu_T = 0.3;
   Options opt;
   StartParams st;
   st.heading = 0.4;
@@ -164,10 +164,10 @@ TEST(LinkBodies, StraightSlideStopsAfterTheAnalyticDistanceWhateverTheMasses) {
   st.velocity = Vec3(v0 * std::cos(st.heading), v0 * std::sin(st.heading), 0.0);
   const State s0 = initial_state(model, st);
   RunStats stats;
-  const double t_stop = v0 / (model.mu_T * g);
+  const double t_stop = v0 / (model.ground_friction.mu_T * g);
   const State s = run(model, opt, s0, t_stop + 0.1, stats);
   const double d = (center_of_gravity(model, s.q) - center_of_gravity(model, s0.q)).norm();
-  const double d_ref = v0 * v0 / (2.0 * model.mu_T * g);
+  const double d_ref = v0 * v0 / (2.0 * model.ground_friction.mu_T * g);
   double v_max = 0.0;
   for (int i = 0; i < model.n; ++i) v_max = std::max(v_max, s.u.segment<6>(6 * i).norm());
   std::printf(

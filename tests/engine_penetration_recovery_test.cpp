@@ -111,7 +111,7 @@ TEST(PenetrationRecovery, CoarseStepImpactAddsNoEnergy) {
   // changes the kinetic energy.
   for (int shape = 0; shape < 2; ++shape) {
     Model model = straight();
-    model.mu_T = 0.0;
+    model.ground_friction.mu_T = 0.0;
     model.control = ControlParams{0.0, 0.0, 0.0, 0.0};
     Obstacle o;
     const double y0 = model.link.L_SC + 0.1;

@@ -23,12 +23,12 @@ std::string joined(const std::vector<std::string>& v) {
 TEST(SceneFriction, AlongAndAcrossMakeTheGroundAnisotropic) {
   const SceneLoad r = parse(R"({"ground": {"friction_along": 0.05, "friction_across": 0.5}})");
   ASSERT_TRUE(r.ok) << joined(r.errors);
-  EXPECT_TRUE(r.scene.model.anisotropic);
-  EXPECT_DOUBLE_EQ(r.scene.model.mu_along, 0.05);
-  EXPECT_DOUBLE_EQ(r.scene.model.mu_across, 0.5);
+  EXPECT_TRUE(r.scene.model.ground_friction.anisotropic());
+  EXPECT_DOUBLE_EQ(r.scene.model.ground_friction.mu_along, 0.05);
+  EXPECT_DOUBLE_EQ(r.scene.model.ground_friction.mu_across, 0.5);
   const SceneLoad iso = parse(R"({"ground": {"friction": 0.3}})");
   ASSERT_TRUE(iso.ok);
-  EXPECT_FALSE(iso.scene.model.anisotropic);
+  EXPECT_FALSE(iso.scene.model.ground_friction.anisotropic());
 }
 
 TEST(SceneFriction, BadCombinationsNameTheField) {
@@ -68,9 +68,9 @@ TEST(SceneFriction, ShippedAnisotropicScene) {
   const SceneLoad r =
       snake::io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/anisotropic_open_ground.json");
   ASSERT_TRUE(r.ok) << joined(r.errors);
-  EXPECT_TRUE(r.scene.model.anisotropic);
-  EXPECT_DOUBLE_EQ(r.scene.model.mu_along, 0.05);
-  EXPECT_DOUBLE_EQ(r.scene.model.mu_across, 0.5);
+  EXPECT_TRUE(r.scene.model.ground_friction.anisotropic());
+  EXPECT_DOUBLE_EQ(r.scene.model.ground_friction.mu_along, 0.05);
+  EXPECT_DOUBLE_EQ(r.scene.model.ground_friction.mu_across, 0.5);
   EXPECT_TRUE(r.scene.model.obstacles.empty());
 }
 

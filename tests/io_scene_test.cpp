@@ -83,9 +83,9 @@ TEST(SceneLoad, EmptyObjectGivesThePapersValues) {
   EXPECT_DOUBLE_EQ(m.gait.delta_h, 50.0 * kDeg);
   EXPECT_DOUBLE_EQ(m.gait.psi_h, 0.0);
   EXPECT_DOUBLE_EQ(m.gait.ramp_time, 0.0);
-  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(m.ground_friction.mu_T, 0.05);
   EXPECT_TRUE(m.has_ground);  // contract: an omitted ground is the paper's ground
-  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(m.ground_friction.mu_T, 0.05);
   EXPECT_TRUE(m.obstacles.empty());
   EXPECT_EQ(m.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
   const snake::Options& o = r.scene.options;
@@ -119,11 +119,11 @@ TEST(SceneLoad, GroundAbsentNullOrObject) {
   const SceneLoad empty_ground = parse(R"({"ground": {}})");
   ASSERT_TRUE(empty_ground.ok) << joined(empty_ground.errors);
   EXPECT_TRUE(empty_ground.scene.model.has_ground);
-  EXPECT_DOUBLE_EQ(empty_ground.scene.model.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(empty_ground.scene.model.ground_friction.mu_T, 0.05);
   const SceneLoad rough = parse(R"({"ground": {"friction": 0.3}})");
   ASSERT_TRUE(rough.ok) << joined(rough.errors);
   EXPECT_TRUE(rough.scene.model.has_ground);
-  EXPECT_DOUBLE_EQ(rough.scene.model.mu_T, 0.3);
+  EXPECT_DOUBLE_EQ(rough.scene.model.ground_friction.mu_T, 0.3);
 }
 
 TEST(SceneLoad, DegreesBecomeRadians) {
@@ -157,7 +157,7 @@ TEST(SceneLoad, ContractExampleParses) {
   ASSERT_TRUE(r.ok) << joined(r.errors);
   const snake::Model& m = r.scene.model;
   EXPECT_TRUE(m.has_ground);
-  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(m.ground_friction.mu_T, 0.05);
   ASSERT_EQ(m.obstacles.size(), 1u);
   EXPECT_EQ(m.obstacles[0].shape, snake::Obstacle::Shape::Cylinder);
   EXPECT_EQ(m.obstacles[0].center, Eigen::Vector2d(1.0, 0.35));
@@ -412,10 +412,10 @@ TEST(SceneLoad, ResolvedSceneKeepsTheGround) {
     ASSERT_TRUE(back.ok) << joined(back.errors);
     const snake::Model& a = r.scene.model;
     const snake::Model& b = back.scene.model;
-    EXPECT_EQ(b.anisotropic, a.anisotropic) << text;
-    EXPECT_EQ(b.mu_T, a.mu_T) << text;
-    EXPECT_EQ(b.mu_along, a.mu_along) << text;
-    EXPECT_EQ(b.mu_across, a.mu_across) << text;
+    EXPECT_EQ(b.ground_friction.anisotropic(), a.ground_friction.anisotropic()) << text;
+    EXPECT_EQ(b.ground_friction.mu_T, a.ground_friction.mu_T) << text;
+    EXPECT_EQ(b.ground_friction.mu_along, a.ground_friction.mu_along) << text;
+    EXPECT_EQ(b.ground_friction.mu_across, a.ground_friction.mu_across) << text;
     EXPECT_NEAR(b.ground_slope, a.ground_slope, 1e-15) << text;
     EXPECT_NEAR(b.ground_downhill, a.ground_downhill, 1e-15) << text;
     EXPECT_LT((b.ground_frame - a.ground_frame).cwiseAbs().maxCoeff(), 1e-15) << text;
@@ -443,7 +443,7 @@ TEST(SceneLoad, PaperSceneHasThePapersObstacles) {
     EXPECT_DOUBLE_EQ(m.obstacles[j].radius, radii[j]) << j;
   }
   EXPECT_TRUE(m.has_ground);
-  EXPECT_DOUBLE_EQ(m.mu_T, 0.05);
+  EXPECT_DOUBLE_EQ(m.ground_friction.mu_T, 0.05);
   EXPECT_DOUBLE_EQ(r.scene.options.duration, 20.0);
   EXPECT_DOUBLE_EQ(r.scene.options.dt, 1e-3);
 }

@@ -51,7 +51,7 @@ TEST(SceneOverride, ValuesArePathsIntoTheJsonValidatedLikeTheFile) {
   EXPECT_NEAR(r.scene.model.gait.A_h, 20.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(r.scene.model.gait.type, GaitParams::Type::None);  // "none" is no JSON: a string
   EXPECT_DOUBLE_EQ(r.scene.model.obstacles[2].radius, 0.07);
-  EXPECT_DOUBLE_EQ(r.scene.model.mu_T, 0.1);
+  EXPECT_DOUBLE_EQ(r.scene.model.ground_friction.mu_T, 0.1);
   ASSERT_EQ(r.scene.model.obstacles.size(), 11u);  // index 10 = one past the end appends
   EXPECT_DOUBLE_EQ(r.scene.model.obstacles[10].center.x(), 9.0);
   const SceneLoad none = load_scene(kPaper, sets({"ground=null"}));
@@ -207,7 +207,7 @@ TEST(SweepSpec, GridRandomAndPerturbations) {
   ASSERT_TRUE(s.ok) << joined(s.errors);
   EXPECT_DOUBLE_EQ(s.scene.options.dt, 0.002);  // the command line's --set
   EXPECT_DOUBLE_EQ(s.scene.options.duration, 1.0);
-  EXPECT_DOUBLE_EQ(s.scene.model.mu_T, 1.0);
+  EXPECT_DOUBLE_EQ(s.scene.model.ground_friction.mu_T, 1.0);
   EXPECT_EQ(s.scene.start.position, Eigen::Vector2d::Zero());  // repeat 0: unperturbed
   double dx = 0, dy = 0, dh = 0;
   perturbation(p, 2, dx, dy, dh);

@@ -46,7 +46,9 @@ struct Sim {
   Vec3 cg() const { return center_of_gravity(model, s.q); }
 };
 
-Model straight_snake(int links) { return scenes::straight_snake(Model{}.mu_T, links); }
+Model straight_snake(int links) {
+  return scenes::straight_snake(Model{}.ground_friction.mu_T, links);
+}
 
 // Rigid motion of a state: positions and orientations by R (about the origin), velocities too.
 void rotate_state(const Model& model, const Mat3& R, State& s) {
@@ -77,7 +79,7 @@ TEST(TerrainPhysics, RampSlideMatchesTiltedGravity) {
   // Reference: flat ground, gravity tilted into the ramp's frame.
   Sim flat;
   flat.model = straight_snake(11);
-  flat.model.mu_T = mu;
+  flat.model.ground_friction.mu_T = mu;
   flat.model.gravity = R.transpose() * Vec3(0, 0, -g);
   flat.s = initial_state(flat.model, start);
   flat.init();
@@ -148,7 +150,7 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
 TEST(TerrainPhysics, LinkRestsOnStepEdgeWithoutCreep) {
   Sim e;
   e.model = straight_snake(1);
-  e.model.mu_T = 1.0;
+  e.model.ground_friction.mu_T = 1.0;
   TerrainPiece step;
   step.type = TerrainPiece::Type::Box;
   step.center = Eigen::Vector2d(0.5, 0.0);

@@ -21,7 +21,7 @@ inline Model straight_snake(double mu_T = 0.05, int links = 11) {
   Model m;
   m.n = links;
   m.gait.type = GaitParams::Type::None;
-  m.mu_T = mu_T;
+  m.ground_friction.mu_T = mu_T;
   return m;
 }
 
