@@ -116,9 +116,39 @@ struct Feature {
   Vec3 x = Vec3::Zero(), q = Vec3::Zero();  // axis point, triangle point
 };
 
+// Whether the nearest point q of triangle abc to the sphere centre p is no feature of the surface:
+// q is on the triangle's boundary (p is not over the face: p - q is not along the face normal)
+// and every edge q lies on is flat (TriangleSurface::flat_edges). Then the coplanar neighbour
+// across that edge is as near to p (it contains q) and gives the surface's contact there: its
+// face's, or its own boundary's. Kept, the triangle's contact would be a look-ahead one with a
+// tilted normal (the next cell of a flat heightfield: 11 deg, 1.4 mm away), a constraint the
+// flat surface does not have, which brakes a sliding link and launches a fast one (issue 25).
+bool on_flat_boundary_only(const Vec3& p, const Vec3& q, const Vec3* corners[3], unsigned flat) {
+  if (flat == 0u) return false;
+  const Vec3 e1 = *corners[1] - *corners[0], e2 = *corners[2] - *corners[0];
+  const Vec3 n = e1.cross(e2);
+  const Vec3 d = p - q;
+  const double dn = d.norm() * n.norm();
+  if (!(dn > 0.0) || std::abs(n.dot(d)) >= (1.0 - 1e-12) * dn) return false;  // over the face
+  bool on_any = false;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& v0 = *corners[k];
+    const Vec3 e = *corners[(k + 1) % 3] - v0;
+    const double ee = e.squaredNorm();
+    if (!(ee > 0.0)) continue;
+    const double t = std::clamp((q - v0).dot(e) / ee, 0.0, 1.0);
+    const double dist = (v0 + t * e - q).norm();
+    if (dist > 1e-12 * std::sqrt(ee)) continue;  // q is not on edge k
+    if (!(flat & (1u << k))) return false;       // on a feature edge (or its end): a feature
+    on_any = true;
+  }
+  return on_any;
+}
+
 // The three features of the link axis [A, B] against triangle abc (d = INFINITY: none).
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
                        unsigned flat, Feature f[3]) {
+  const Vec3* corners[3] = {&a, &b, &c};
   f[1].x = A;
   f[1].q = closest_point_on_triangle(A, a, b, c);
   f[1].d = (A - f[1].q).norm();
@@ -126,7 +156,6 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
   f[2].q = closest_point_on_triangle(B, a, b, c);
   f[2].d = (B - f[2].q).norm();
   f[0].d = INFINITY;
-  const Vec3* corners[3] = {&a, &b, &c};
   double best = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
   for (int k = 0; k < 3; ++k) {
@@ -157,6 +186,10 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
       f[0].q = q_best;
     }
   }
+  // An end sphere's look-ahead contact on a flat edge is none (after the side test, which
+  // compares with the spheres' true distances).
+  for (int j = 1; j <= 2; ++j)
+    if (on_flat_boundary_only(f[j].x, f[j].q, corners, flat)) f[j].d = INFINITY;
 }
 
 }  // namespace

@@ -5,7 +5,11 @@
 // terrain exactly when it stays clear of every triangle, so every triangle near the link gives
 // contacts of its own, each the exact distance between a convex part of the link and T:
 //   feature 1 / 2: the rear / front end sphere (centre S_R / S_F): g = |S - q| - L_SC with q the
-//                  point of T nearest to S (Ericson 5.1.5), normal n = (S - q) / |S - q|;
+//                  point of T nearest to S (Ericson 5.1.5), normal n = (S - q) / |S - q|; none
+//                  when q is on T's boundary (S not over the face) and every edge q lies on is
+//                  flat (TriangleSurface::flat_edges): the coplanar neighbour, as near, gives the
+//                  surface's contact there (else the next cell of a flat stretch gave look-ahead
+//                  contacts with tilted normals that braked and launched a sliding link);
 //   feature 0:     the cylinder side, when the link axis' nearest point to T lies strictly inside
 //                  the axis (then it is on an edge of T: a point of the axis over the face is
 //                  never a strict interior minimum, the plane distance being linear along the

@@ -126,19 +126,35 @@ std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::stri
   std::vector<std::string> w;
   const Model& m = scene.model;
   const Options& o = scene.options;
-  // A tilted gravity on a flat ground is a slope of tan(theta) = |g_xy| / |g_z|: with less
-  // friction than that, nothing can stand still on it (the snake slides downhill).
-  const double g_xy = m.gravity.head<2>().norm(), g_z = -m.gravity.z();
-  if (m.has_ground && g_xy > 0.0 && g_z > 0.0 && m.ground_friction.mu_T < g_xy / g_z) {
-    char buf[256];
+  // The slope the snake lies on: the angle between gravity and the ground's normal n (a tilted
+  // gravity on the flat ground, an inclined plane, or both), tan(theta) = |g_t| / g_n. With a
+  // ground law whose largest coefficient is below it, nothing can stand still on it (the snake
+  // slides downhill). The warning names the keys in force: the field that makes the slope and
+  // the friction keys of the law.
+  const Vec3 n = m.ground_frame.col(2);
+  const double g_n = -m.gravity.dot(n), g_t = (m.gravity + g_n * n).norm();
+  const FrictionLaw& law = m.ground_friction;
+  if (m.has_ground && g_t > 0.0 && g_n > 0.0 && law.max_mu() < g_t / g_n) {
+    const bool plane = m.ground_slope != 0.0, tilted = m.gravity.head<2>().norm() > 0.0;
+    char friction[160];
+    if (law.anisotropic())
+      std::snprintf(friction, sizeof friction,
+                    "ground.friction_along %.4g and ground.friction_across %.4g are", law.mu_along,
+                    law.mu_across);
+    else
+      std::snprintf(friction, sizeof friction, "ground.friction %.4g is", law.mu_T);
+    const char* what = plane && tilted ? "the inclined plane under the tilted gravity"
+                       : plane         ? "the inclined plane"
+                                       : "the tilted gravity";
+    char buf[384];
     std::snprintf(buf, sizeof buf,
-                  "ground.friction %.4g is below the slope of the tilted gravity "
-                  "(|g_xy| / |g_z| = %.4g, %.3g deg): the snake slides downhill",
-                  m.ground_friction.mu_T, g_xy / g_z, std::atan2(g_xy, g_z) / kDegToRad);
-    w.push_back(name + ": simulation.gravity: " + buf);
+                  "%s below the slope of %s (|g_t| / g_n = %.4g, %.3g deg): the snake slides "
+                  "downhill",
+                  friction, what, g_t / g_n, std::atan2(g_t, g_n) / kDegToRad);
+    w.push_back(name + (plane ? ": ground.slope_deg: " : ": simulation.gravity: ") + buf);
   }
   const double limit = pd_stability_dt(m);
-  if (o.dt > limit) {
+  if (m.n > 1 && o.dt > limit) {  // no joint, no PD control to destabilise
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "dt = %.4g s is above the stability limit %.3g s of the PD joint control "

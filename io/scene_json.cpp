@@ -1,10 +1,71 @@
 #include "io/scene_json.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "io/scene_reader.hpp"
+
 namespace snake::io {
 
 namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 using json = nlohmann::json;
+
+// The degrees the loader turns back into exactly `rad` (it multiplies by kDegToRad): rad *
+// kRadToDeg, or a neighbour of it a few ulps away when that rounds to another double, so that a
+// run folder's scene.json repeats the run bit for bit.
+double deg(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", rad * kRadToDeg);  // 60, not 59.99999999999999
+  const double d15 = std::strtod(buf, nullptr);
+  if (d15 * kDegToRad == rad) return d15;
+  const double d0 = rad * kRadToDeg;
+  if (d0 * kDegToRad == rad) return d0;
+  double up = d0, down = d0;
+  for (int k = 0; k < 8; ++k) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, -INFINITY);
+    if (up * kDegToRad == rad) return up;
+    if (down * kDegToRad == rad) return down;
+  }
+  return d0;
+}
+
+const char* gait_name(GaitParams::Type t) {
+  switch (t) {
+    case GaitParams::Type::LateralUndulation:
+      return "lateral_undulation";
+    case GaitParams::Type::Sidewinding:
+      return "sidewinding";
+    case GaitParams::Type::Rolling:
+      return "rolling";
+    case GaitParams::Type::None:
+      return "none";
+    case GaitParams::Type::Reference:
+      return "reference";
+  }
+  return "lateral_undulation";
+}
+
+// Every gait field the loader reads, resolved (the type's defaults applied, the vertical wave's
+// frequency and phase offset as used), and the table's file for the reference gait (absolute:
+// it resolves from the run folder as from anywhere).
+json gait_json(const GaitParams& g) {
+  json j = {{"type", gait_name(g.type)},
+            {"amplitude_deg", deg(g.A_h)},
+            {"frequency_deg_per_s", deg(g.omega_h)},
+            {"phase_offset_deg", deg(g.delta_h)},
+            {"direction_deg", deg(g.psi_h)},
+            {"ramp_time", g.ramp_time},
+            {"vertical_amplitude_deg", deg(g.A_v)},
+            {"vertical_frequency_deg_per_s", deg(g.omega_v)},
+            {"vertical_phase_offset_deg", deg(g.delta_v)},
+            {"vertical_direction_deg", deg(g.psi_v)},
+            {"vertical_phase_deg", deg(g.phi_v)}};
+  if (g.type == GaitParams::Type::Reference) j["file"] = g.file;
+  return j;
+}
 
 template <class V>
 json array_of(const V& v) {
@@ -50,11 +111,11 @@ json obstacle_json(const Obstacle& ob) {
       break;
     case Obstacle::Shape::Box:
       o["size"] = array_of(ob.size);
-      o["yaw_deg"] = ob.yaw * kRadToDeg;
+      o["yaw_deg"] = deg(ob.yaw);
       break;
     case Obstacle::Shape::Mesh:
       o["file"] = ob.mesh;  // absolute (the loader resolves it against the scene's folder)
-      o["yaw_deg"] = ob.yaw * kRadToDeg;
+      o["yaw_deg"] = deg(ob.yaw);
       o["scale"] = ob.scale;
       break;
   }
@@ -67,7 +128,7 @@ json terrain_json(const TerrainPiece& t) {
       o["type"] = "box";
       o["center"] = array_of(t.center);
       o["size"] = array_of(t.size);
-      o["yaw_deg"] = t.yaw * kRadToDeg;
+      o["yaw_deg"] = deg(t.yaw);
       break;
     case TerrainPiece::Type::Heightfield:
       o["type"] = "heightfield";
@@ -79,7 +140,7 @@ json terrain_json(const TerrainPiece& t) {
       o["type"] = "mesh";
       o["file"] = t.file;
       o["position"] = array_of(t.position);
-      o["yaw_deg"] = t.yaw * kRadToDeg;
+      o["yaw_deg"] = deg(t.yaw);
       o["scale"] = t.scale;
       break;
   }
@@ -102,28 +163,23 @@ json scene_to_json(const Scene& scene) {
                 {"inertia_axial", link_values(m, m.link.Theta3, &LinkBody::Theta3)},
                 {"start",
                  {{"position", array_of(s.position)},
-                  {"heading_deg", s.heading * kRadToDeg},
+                  {"heading_deg", deg(s.heading)},
                   {"height", s.height},
                   {"velocity", array_of(s.velocity)}}}};
   j["control"] = {{"kp_h", m.control.K_hp},
                   {"kd_h", m.control.K_hd},
                   {"kp_v", m.control.K_vp},
                   {"kd_v", m.control.K_vd}};
-  j["gait"] = {{"type", m.gait.type == GaitParams::Type::None ? "none" : "lateral_undulation"},
-               {"amplitude_deg", m.gait.A_h * kRadToDeg},
-               {"frequency_deg_per_s", m.gait.omega_h * kRadToDeg},
-               {"phase_offset_deg", m.gait.delta_h * kRadToDeg},
-               {"direction_deg", m.gait.psi_h * kRadToDeg},
-               {"ramp_time", m.gait.ramp_time}};
+  j["gait"] = gait_json(m.gait);
   if (m.has_ground) {
     // The loader's keys: friction, or friction_along and friction_across (not both); the
     // inclined plane's slope_deg and downhill_deg.
-    json g = m.ground_friction.anisotropic()
-                 ? json{{"friction_along", m.ground_friction.mu_along},
-                        {"friction_across", m.ground_friction.mu_across}}
-                 : json{{"friction", m.ground_friction.mu_T}};
-    g["slope_deg"] = m.ground_slope * kRadToDeg;
-    g["downhill_deg"] = m.ground_downhill * kRadToDeg;
+    const FrictionLaw& law = m.ground_friction;
+    json g = law.anisotropic()
+                 ? json{{"friction_along", law.mu_along}, {"friction_across", law.mu_across}}
+                 : json{{"friction", law.mu_T}};
+    g["slope_deg"] = deg(m.ground_slope);
+    g["downhill_deg"] = deg(m.ground_downhill);
     j["ground"] = g;
   } else {
     j["ground"] = nullptr;

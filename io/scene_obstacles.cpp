@@ -1,5 +1,11 @@
 // The scene's obstacles (cylinders, boxes, convex meshes), the generated obstacle_field, and
 // the terrain pieces (io/scene_terrain.cpp).
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "geometry/box_contact.hpp"
 #include "io/mesh.hpp"
 #include "io/obstacle_field.hpp"
 #include "io/scene_sections.hpp"
@@ -78,6 +84,45 @@ bool read_obstacle(const json& value, const std::string& path, const std::string
   return ok && err.count() == before;
 }
 
+// On an inclined ground (ground.slope_deg) boxes and mesh obstacles stay vertical prisms in I,
+// placed as on the flat ground: a box reaches kBoxBelowFloor below z = 0, a mesh from its own
+// lowest vertex. Either must reach below the plane everywhere under it, else the snake could
+// slip under it (a combination that cannot work): an error naming the obstacle.
+void check_on_slope(const Model& model, const std::vector<Obstacle>& obstacles,
+                    const std::vector<bool>& valid, Errors& err) {
+  if (!model.has_ground || model.ground_slope == 0.0) return;
+  const Vec3 n = model.ground_frame.col(2);
+  auto plane_z = [&](const Vec3& x) { return -(n.x() * x.x() + n.y() * x.y()) / n.z(); };
+  for (size_t j = 0; j < obstacles.size(); ++j) {
+    const Obstacle& ob = obstacles[j];
+    if (j < valid.size() && !valid[j]) continue;
+    if (ob.shape == Obstacle::Shape::Cylinder) continue;  // infinitely tall both ways
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(ob.yaw, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 c(ob.center.x(), ob.center.y(), 0.0);
+    double bottom = -geometry::kBoxBelowFloor, lowest_plane = INFINITY;
+    if (ob.shape == Obstacle::Shape::Box) {
+      for (const double sx : {-0.5, 0.5})
+        for (const double sy : {-0.5, 0.5})
+          lowest_plane = std::min(lowest_plane,
+                                  plane_z(c + Rz * Vec3(sx * ob.size.x(), sy * ob.size.y(), 0.0)));
+    } else {
+      bottom = INFINITY;
+      for (const Vec3& v : ob.mesh_vertices) {
+        bottom = std::min(bottom, v.z());
+        lowest_plane = std::min(lowest_plane, plane_z(c + Rz * v));
+      }
+    }
+    if (bottom > lowest_plane) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "does not reach below the inclined ground under it (its bottom z = %.4g m, "
+                    "the plane down to z = %.4g m): the snake could slip under it",
+                    bottom, lowest_plane);
+      err.add("obstacles[" + std::to_string(j) + "]", buf);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<bool> read_obstacles(ObjectReader& top, const std::string& base_dir, bool geometry_ok,
@@ -102,6 +147,7 @@ std::vector<bool> read_obstacles(ObjectReader& top, const std::string& base_dir,
     expand_obstacle_field(*fv, "obstacle_field", model, start, model.obstacles, err);
     valid.resize(model.obstacles.size(), true);
   }
+  check_on_slope(model, model.obstacles, valid, err);
   return valid;
 }
 

@@ -3,6 +3,7 @@
 // gravity (warning), a dt above the PD control's stability limit (warning).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,95 @@ TEST(SceneChecks, DtAboveThePdStabilityLimitWarns) {
                                    "simulation": {"dt": 0.0025}})");
   EXPECT_GT(snake::io::pd_stability_dt(soft.scene.model), 0.0025);
   EXPECT_TRUE(soft.warnings.empty()) << joined(soft.warnings);
+}
+
+// Issue 25: the warnings follow the law in force (a real slope too, the anisotropic law's keys);
+// box and mesh obstacles on an inclined ground must reach below it.
+TEST(LawWarnings, RealSlopeSteeperThanTheFrictionAngleWarns) {
+  // 20 deg (tan 0.364) on friction 0.05: before, no warning at all.
+  const SceneLoad steep = parse(R"({"ground": {"slope_deg": 20}})");
+  ASSERT_TRUE(steep.ok) << joined(steep.errors);
+  ASSERT_EQ(steep.warnings.size(), 1u) << joined(steep.warnings);
+  EXPECT_EQ(steep.warnings[0].rfind("scene.json: ground.slope_deg: ground.friction 0.05 is below "
+                                    "the slope of the inclined plane",
+                                    0),
+            0u)
+      << steep.warnings[0];
+  EXPECT_NE(steep.warnings[0].find("20 deg"), std::string::npos) << steep.warnings[0];
+  // Enough friction: none.
+  EXPECT_TRUE(parse(R"({"ground": {"slope_deg": 20, "friction": 0.4}})").warnings.empty());
+  // The anisotropic law: its largest coefficient counts, and the warning names its keys.
+  EXPECT_TRUE(
+      parse(R"({"ground": {"slope_deg": 20, "friction_along": 0.05, "friction_across": 0.5}})")
+          .warnings.empty());
+  const SceneLoad aniso =
+      parse(R"({"ground": {"slope_deg": 20, "friction_along": 0.05, "friction_across": 0.3}})");
+  ASSERT_EQ(aniso.warnings.size(), 1u) << joined(aniso.warnings);
+  EXPECT_NE(aniso.warnings[0].find("ground.friction_along 0.05 and ground.friction_across 0.3"),
+            std::string::npos)
+      << aniso.warnings[0];
+  EXPECT_EQ(aniso.warnings[0].find("ground.friction "), std::string::npos) << aniso.warnings[0];
+}
+
+TEST(LawWarnings, TiltedGravityWithTheAnisotropicLawNamesItsKeys) {
+  // 10 deg of tilted gravity, anisotropic 0.05 / 0.1: before, the warning named
+  // ground.friction, a key this scene does not use.
+  const SceneLoad a = parse(
+      R"({"ground": {"friction_along": 0.05, "friction_across": 0.1},
+          "simulation": {"gravity": [1.7035, 0, -9.6609]}})");
+  ASSERT_TRUE(a.ok) << joined(a.errors);
+  ASSERT_EQ(a.warnings.size(), 1u) << joined(a.warnings);
+  EXPECT_EQ(a.warnings[0].rfind("scene.json: simulation.gravity: ground.friction_along 0.05 and "
+                                "ground.friction_across 0.1 are below the slope of the tilted "
+                                "gravity",
+                                0),
+            0u)
+      << a.warnings[0];
+  // Across 0.3 > tan 10 deg: the law can hold the snake, no warning.
+  EXPECT_TRUE(parse(R"({"ground": {"friction_along": 0.05, "friction_across": 0.3},
+                        "simulation": {"gravity": [1.7035, 0, -9.6609]}})")
+                  .warnings.empty());
+  // Gravity tilted against an inclined plane so that it is normal to it: no slope, no warning.
+  const double s = std::sin(20.0 * M_PI / 180.0), c = std::cos(20.0 * M_PI / 180.0);
+  const std::string g = "[" + std::to_string(-9.81 * s) + ", 0, " + std::to_string(-9.81 * c) + "]";
+  EXPECT_TRUE(parse(R"({"ground": {"slope_deg": 20}, "simulation": {"gravity": )" + g + "}}")
+                  .warnings.empty());
+}
+
+TEST(ObstaclesOnASlope, BoxesAndMeshesMustReachBelowThePlane) {
+  // A box near the origin of a 10 deg plane reaches below it (1 m below z = 0): valid.
+  EXPECT_TRUE(parse(R"({"ground": {"slope_deg": 10, "friction": 0.3},
+                        "obstacles": [{"shape": "box", "center": [2, 0.5], "size": [0.3, 0.3, 0.3]},
+                                      {"shape": "cylinder", "center": [-20, 0], "radius": 0.1}]})")
+                  .ok);
+  // 10 m downhill the plane is 1.76 m below z = 0: the snake could pass under the box.
+  const SceneLoad far = parse(R"({"ground": {"slope_deg": 10, "friction": 0.3},
+      "obstacles": [{"shape": "box", "center": [10, 0], "size": [0.3, 0.3, 0.3]}]})");
+  EXPECT_FALSE(far.ok);
+  ASSERT_FALSE(far.errors.empty());
+  EXPECT_NE(far.errors[0].find("obstacles[0]: does not reach below the inclined ground"),
+            std::string::npos)
+      << joined(far.errors);
+  // A mesh standing on z = 0 uphill of the origin: the plane under it is above its bottom; the
+  // same mesh downhill of the origin leaves a gap under it.
+  snake::test::TempDir dir("combo_checks_");
+  dir.write("cube.obj",
+            "v -0.1 -0.1 0\nv 0.1 -0.1 0\nv 0.1 0.1 0\nv -0.1 0.1 0\n"
+            "v -0.1 -0.1 0.2\nv 0.1 -0.1 0.2\nv 0.1 0.1 0.2\nv -0.1 0.1 0.2\n"
+            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  const std::string base = dir.path.string();
+  EXPECT_TRUE(parse_scene(R"({"ground": {"slope_deg": 10, "friction": 0.3},
+      "obstacles": [{"shape": "mesh", "file": "cube.obj", "center": [-1, 1]}]})",
+                          "s.json", base)
+                  .ok);
+  const SceneLoad gap = parse_scene(R"({"ground": {"slope_deg": 10, "friction": 0.3},
+      "obstacles": [{"shape": "mesh", "file": "cube.obj", "center": [1, 1]}]})",
+                                    "s.json", base);
+  EXPECT_FALSE(gap.ok);
+  ASSERT_FALSE(gap.errors.empty());
+  EXPECT_NE(gap.errors[0].find("s.json: obstacles[0]: does not reach below the inclined ground"),
+            std::string::npos)
+      << joined(gap.errors);
 }
 
 }  // namespace

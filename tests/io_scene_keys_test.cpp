@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "io/scene.hpp"
+#include "io/scene_json.hpp"
 #include "tests/support/files.hpp"
 
 namespace {
@@ -177,6 +178,74 @@ TEST(SceneKeys, EveryReadmeKeyIsReadByTheLoader) {
                   << "type), add a scene making that choice to kCoverageScenes in "
                   << "tests/io_scene_keys_test.cpp";
   }
+}
+
+// The keys scene_to_json writes (a run folder's scene.json), flattened as the loader names them:
+// "a.b", objects in arrays "obstacles[].radius"; arrays of numbers are values.
+void written_keys(const nlohmann::json& j, const std::string& prefix, std::set<std::string>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string k = prefix.empty() ? it.key() : prefix + "." + it.key();
+    out.insert(k);
+    if (it->is_object()) {
+      written_keys(*it, k, out);
+    } else if (it->is_array()) {
+      for (const auto& e : *it)
+        if (e.is_object()) written_keys(e, k + "[]", out);
+    }
+  }
+}
+
+// Valid scenes making every choice the loader branches on (every gait type, obstacle shape,
+// terrain type, both ground laws), with the files they need from assets/.
+std::vector<std::string> valid_coverage_scenes() {
+  const std::string a = SNAKESIM_ASSETS;
+  return {
+      R"({"gait": {"type": "none"}, "ground": {"friction_along": 0.1, "friction_across": 0.3}})",
+      R"({"gait": {"type": "sidewinding"}, "ground": null})",
+      R"({"gait": {"type": "rolling"}, "ground": {"slope_deg": 3}})",
+      R"({"gait": {"type": "reference", "file": ")" + a + R"(/scenes/reference_gait.csv"}})",
+      R"({"obstacles": [{"shape": "cylinder", "center": [2, 2], "radius": 0.1},
+          {"shape": "box", "center": [3, 3], "size": [1, 1, 1]},
+          {"shape": "mesh", "file": ")" +
+          a + R"(/meshes/hex_prism.obj", "center": [4, 4]}]})",
+      R"({"terrain": [{"type": "box", "center": [5, 5], "size": [1, 1, 0.1]},
+          {"type": "heightfield", "file": ")" +
+          a + R"(/scenes/rubble_heights.csv", "origin": [9, 9]},
+          {"type": "mesh", "file": ")" +
+          a + R"(/meshes/hex_prism.obj", "position": [6, 6, 0]}]})",
+  };
+}
+
+// scene.json repeats a run only if the writer writes every key the loader reads: the loader's
+// keys, the writer's keys and (above) the README's are one set. Not written: `description`
+// (free text) and `obstacle_field` (its cylinders are written as `obstacles`).
+TEST(SceneKeys, TheWriterWritesEveryKeyTheLoaderReads) {
+  std::set<std::string> read, written;
+  std::vector<snake::io::SceneLoad> loads;
+  for (const std::string& text : valid_coverage_scenes())
+    loads.push_back(snake::io::parse_scene(text, "coverage.json", "."));
+  for (const auto& e : fs::directory_iterator(kScenes))
+    if (e.path().extension() == ".json") loads.push_back(snake::io::load_scene(e.path().string()));
+  for (const snake::io::SceneLoad& r : loads) {
+    const std::string text = snake::io::scene_to_json(r.scene).dump();
+    ASSERT_TRUE(r.ok) << text;
+    for (const std::string& k : r.keys) read.insert(normalise(k));
+    std::set<std::string> w;
+    written_keys(snake::io::scene_to_json(r.scene), "", w);
+    for (const std::string& k : w) written.insert(normalise(k));
+    // The written scene reads back with no key left unread and none unknown.
+    const snake::io::SceneLoad back =
+        snake::io::parse_scene(snake::io::scene_to_json(r.scene).dump(), "back.json", ".");
+    EXPECT_TRUE(back.ok) << text;
+  }
+  for (const std::string& k : read) {
+    if (k == "description" || k.rfind("obstacle_field", 0) == 0 || is_section(k, read)) continue;
+    EXPECT_EQ(written.count(k), 1u)
+        << "the loader reads `" << k << "` but io/scene_json.cpp never writes it";
+  }
+  for (const std::string& k : written)
+    EXPECT_EQ(read.count(k), 1u) << "io/scene_json.cpp writes `" << k
+                                 << "`, a key the loader does not read";
 }
 
 }  // namespace

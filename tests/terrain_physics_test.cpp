@@ -17,34 +17,12 @@
 #include "io/scene.hpp"
 #include "sim/simulation.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/sim.hpp"
 
 namespace snake {
 namespace {
 
-struct Sim {
-  Model model;
-  Options opt;
-  State s;
-  std::unique_ptr<geometry::FclDetector> det;
-  std::unique_ptr<Workspace> ws;
-  StepReport rep;
-  double max_pen = 0.0;
-  long unconverged = 0;
-  void init() {
-    if (!model.terrain.empty() || !model.obstacles.empty())
-      det = std::make_unique<geometry::FclDetector>(contact_world(model));
-    ws = std::make_unique<Workspace>(model);
-  }
-  void run(double T) {
-    const long n = std::lround(T / opt.dt);
-    for (long k = 0; k < n; ++k) {
-      step(model, opt, opt.dt, det.get(), s, *ws, rep);
-      if (std::isfinite(rep.min_gap)) max_pen = std::max(max_pen, -rep.min_gap);
-      if (!rep.converged) ++unconverged;
-    }
-  }
-  Vec3 cg() const { return center_of_gravity(model, s.q); }
-};
+using test::Sim;
 
 Model straight_snake(int links) {
   return scenes::straight_snake(Model{}.ground_friction.mu_T, links);
