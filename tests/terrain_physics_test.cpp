@@ -17,36 +17,16 @@
 #include "io/scene.hpp"
 #include "sim/simulation.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/sim.hpp"
 
 namespace snake {
 namespace {
 
-struct Sim {
-  Model model;
-  Options opt;
-  State s;
-  std::unique_ptr<geometry::FclDetector> det;
-  std::unique_ptr<Workspace> ws;
-  StepReport rep;
-  double max_pen = 0.0;
-  long unconverged = 0;
-  void init() {
-    if (!model.terrain.empty() || !model.obstacles.empty())
-      det = std::make_unique<geometry::FclDetector>(contact_world(model));
-    ws = std::make_unique<Workspace>(model);
-  }
-  void run(double T) {
-    const long n = std::lround(T / opt.dt);
-    for (long k = 0; k < n; ++k) {
-      step(model, opt, opt.dt, det.get(), s, *ws, rep);
-      if (std::isfinite(rep.min_gap)) max_pen = std::max(max_pen, -rep.min_gap);
-      if (!rep.converged) ++unconverged;
-    }
-  }
-  Vec3 cg() const { return center_of_gravity(model, s.q); }
-};
+using test::Sim;
 
-Model straight_snake(int links) { return scenes::straight_snake(Model{}.mu_T, links); }
+Model straight_snake(int links) {
+  return scenes::straight_snake(Model{}.ground_friction.mu_T, links);
+}
 
 // Rigid motion of a state: positions and orientations by R (about the origin), velocities too.
 void rotate_state(const Model& model, const Mat3& R, State& s) {
@@ -77,7 +57,7 @@ TEST(TerrainPhysics, RampSlideMatchesTiltedGravity) {
   // Reference: flat ground, gravity tilted into the ramp's frame.
   Sim flat;
   flat.model = straight_snake(11);
-  flat.model.mu_T = mu;
+  flat.model.ground_friction.mu_T = mu;
   flat.model.gravity = R.transpose() * Vec3(0, 0, -g);
   flat.s = initial_state(flat.model, start);
   flat.init();
@@ -148,7 +128,7 @@ TEST(TerrainPhysics, VGrooveRestsWithoutSinkingOrJitter) {
 TEST(TerrainPhysics, LinkRestsOnStepEdgeWithoutCreep) {
   Sim e;
   e.model = straight_snake(1);
-  e.model.mu_T = 1.0;
+  e.model.ground_friction.mu_T = 1.0;
   TerrainPiece step;
   step.type = TerrainPiece::Type::Box;
   step.center = Eigen::Vector2d(0.5, 0.0);
