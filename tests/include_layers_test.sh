@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The layers of docs/architecture.md: geometry/ < engine/ < io/ < render/, sim/ < apps/.
+# The layers of docs/architecture.md: geometry/ < engine/ < base/ < scene/ < output/ < sweep/ <
+# figures/ (or the unsplit io/) < render/, sim/ < apps/.
 # Fails (exit 1) when a source file under one of them includes a header of a layer above it,
 # or when a file outside geometry/fcl_*.cpp (and the tests) includes FCL.
 # Usage: include_layers_test.sh <source tree>
@@ -20,13 +21,26 @@ check() {
     fail=1
   fi
 }
-check geometry 'engine|io|render|sim|apps|python'
-check engine 'io|render|sim|apps|python'
-check io 'render|sim|apps|python'
-check render 'sim|apps|python'
-check sim 'render|apps|python'
+# The layers, lowest first; a folder may include its own layer and those before it. io/ is the
+# folder that tools/split_io.sh splits into base/ < scene/ < output/ < sweep/ < figures/ (a tree
+# holds one or the other). render/ and sim/ are side by side: neither includes the other.
+layers=(geometry engine base scene output sweep figures io render sim apps python)
+above() { # the folders above layer index $1, as an alternation
+  local i out=""
+  for ((i = $1 + 1; i < ${#layers[@]}; i++)); do out+="${layers[$i]}|"; done
+  echo "${out%|}"
+}
+for ((k = 0; k < ${#layers[@]}; k++)); do
+  dir=${layers[$k]}
+  case $dir in
+    render) check render "$(above "$k")" ;;                 # sim|apps|python
+    sim) check sim "render|$(above "$k")" ;;                # render|apps|python
+    apps | python) ;;                                       # the top: anything below
+    *) check "$dir" "$(above "$k")" ;;
+  esac
+done
 fcl=$(grep -rlE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(fcl|ccd)/' \
-        geometry engine io render sim apps python --include='*.hpp' --include='*.cpp' 2>/dev/null |
+        geometry engine base scene output sweep figures io render sim apps python --include='*.hpp' --include='*.cpp' 2>/dev/null |
       grep -vE '^geometry/fcl_[^/]*\.cpp$' || true)
 if [ -n "$fcl" ]; then
   echo "FCL is only for geometry/fcl_*.cpp; also included by:"
