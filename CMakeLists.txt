@@ -81,7 +81,7 @@ function(snakesim_target t)
   endif()
 endfunction()
 
-# A library whose folder has no sources yet is an interface library, so the tree always builds.
+# A library given no sources is an interface library (a glob that matches nothing still builds).
 function(snakesim_library name)
   if(ARGN)
     add_library(${name} STATIC ${ARGN})
@@ -165,7 +165,9 @@ target_link_libraries(snakesim_sdk INTERFACE snake_sim snake_render snake_io sna
 target_compile_options(snakesim_sdk INTERFACE ${SNAKESIM_ABI_OPTIONS})
 target_compile_definitions(snakesim_sdk INTERFACE ${SNAKESIM_ABI_DEFINITIONS})
 target_compile_features(snakesim_sdk INTERFACE cxx_std_20)
-target_include_directories(snakesim_sdk INTERFACE
+# The public headers (include/snakesim/, as <snakesim/snakesim.hpp>) and, installed, the
+# source headers they include (cmake/SnakesimPackage.cmake).
+target_include_directories(snakesim_sdk INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/snakesim> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 add_library(snakesim::snakesim ALIAS snakesim_sdk)
 

@@ -109,6 +109,8 @@ std::atomic<bool>& install_stop_signals() {
   return g_stop;
 }
 
+std::atomic<bool>& stop_flag() { return g_stop; }
+
 int stop_signal() { return g_signal.load(); }
 
 int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
@@ -156,41 +158,30 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   std::unique_ptr<io::JointWriter> joints;
   std::unique_ptr<io::ContactWriter> contacts;
   std::unique_ptr<io::EnergyWriter> energy;
+  if (out.trajectory)
+    traj = std::make_unique<io::TrajectoryWriter>(dir + "/trajectory.csv", rate, req.velocities);
+  if (out.events) events = std::make_unique<io::EventWriter>(dir + "/events.csv");
+  if (out.joints) joints = std::make_unique<io::JointWriter>(dir + "/joints.csv", rate);
+  if (out.contacts) contacts = std::make_unique<io::ContactWriter>(dir + "/contacts.csv", rate);
+  if (out.energy) energy = std::make_unique<io::EnergyWriter>(dir + "/energy.csv", rate);
+  std::vector<io::CsvWriter*> writers;  // the selected ones, in this order
+  for (io::CsvWriter* w : std::initializer_list<io::CsvWriter*>{
+           traj.get(), events.get(), joints.get(), contacts.get(), energy.get()})
+    if (w) writers.push_back(w);
   LedgerTotals totals;
   std::vector<RunObserver*> obs{&totals};
-  if (out.trajectory)
-    obs.push_back((traj = std::make_unique<io::TrajectoryWriter>(dir + "/trajectory.csv", rate,
-                                                                 req.velocities))
-                      .get());
-  if (out.events)
-    obs.push_back((events = std::make_unique<io::EventWriter>(dir + "/events.csv")).get());
-  if (out.joints)
-    obs.push_back((joints = std::make_unique<io::JointWriter>(dir + "/joints.csv", rate)).get());
-  if (out.contacts)
-    obs.push_back(
-        (contacts = std::make_unique<io::ContactWriter>(dir + "/contacts.csv", rate)).get());
-  if (out.energy)
-    obs.push_back((energy = std::make_unique<io::EnergyWriter>(dir + "/energy.csv", rate)).get());
-  if (traj) traj->set_failure_flag(stop);
-  if (events) events->set_failure_flag(stop);
-  if (joints) joints->set_failure_flag(stop);
-  if (contacts) contacts->set_failure_flag(stop);
-  if (energy) energy->set_failure_flag(stop);
+  for (io::CsvWriter* w : writers) {
+    w->set_failure_flag(stop);
+    obs.push_back(w);
+  }
   obs.insert(obs.end(), req.extra_observers.begin(), req.extra_observers.end());
   std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, req.detector);
   State state = initial_state(scene.model, scene.start);
   RunResult res = run(scene.model, scene.options, state, det.get(), obs, stop);
   // The first output that failed (the writers have committed what they could by now).
   io::WriteFailure wf;
-  auto check = [&](const auto& w, const char* name) {
-    if (w && wf.message.empty() && !w->error().empty())
-      wf = {dir + "/" + name, w->error_number(), w->error()};
-  };
-  check(traj, "trajectory.csv");
-  check(events, "events.csv");
-  check(joints, "joints.csv");
-  check(contacts, "contacts.csv");
-  check(energy, "energy.csv");
+  for (const io::CsvWriter* w : writers)
+    if (wf.message.empty() && !w->error().empty()) wf = {w->path(), w->error_number(), w->error()};
   if (req.write_failure) *req.write_failure = wf;
   if (!wf.message.empty()) {
     if (wf.error_number != 0) {  // a write failed: the run stopped there (exit 3)

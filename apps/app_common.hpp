@@ -79,6 +79,8 @@ const std::string& command_line();
 /// run's stop flag and poll it between stages. stop_signal() is the signal that set it (0 if
 /// none), so the command exits 128 + it (130, 143).
 std::atomic<bool>& install_stop_signals();
+/// The same flag, without installing the handlers (for a file-scope reference to it).
+std::atomic<bool>& stop_flag();
 int stop_signal();
 /// 128 + the signal that set the stop flag (SIGINT if unknown).
 int interrupted_exit_code();

@@ -6,7 +6,6 @@
 // sweep leaves complete rows and a rerun runs only the rest.
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,12 +36,8 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::atomic<bool> g_interrupt{false};
-std::atomic<int> g_signal{0};
-void on_signal(int sig) {
-  g_signal.store(sig);
-  g_interrupt.store(true);
-}
+// The stop flag that SIGINT / SIGTERM raise (apps/app_common.hpp: the one signal handler).
+std::atomic<bool>& g_interrupt = stop_flag();
 
 struct SweepArgs {
   std::string sweep, out;
@@ -296,7 +291,7 @@ int coordinate(const io::SweepPlan& plan, const SweepArgs& a, int size, int thre
     std::cerr << "snakesim sweep: interrupted; " << records.size() << " of " << plan.jobs()
               << " runs are complete in " << a.out << "/results.csv (run the same command again to "
               << "run the rest)\n";
-    return 128 + (g_signal.load() ? g_signal.load() : SIGINT);
+    return interrupted_exit_code();
   }
   return 0;
 }
@@ -357,8 +352,7 @@ bool check_axes(const io::SweepPlan& plan, std::vector<std::string>& errors) {
 }
 
 int sweep_command(const SweepArgs& a) {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_signals();
   std::vector<io::SceneOverride> sets;
   for (const std::string& s : a.sets) {
     io::SceneOverride o;

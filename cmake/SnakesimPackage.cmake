@@ -1,4 +1,4 @@
-# cmake --install: the libraries, the public headers under include/snakesim/, the snakesim
+# cmake --install: the libraries, the public headers (include/snakesim/), the snakesim
 # executable, the scenes, and lib/cmake/snakesim/ (config, version and exported targets), so
 # that find_package(snakesim CONFIG REQUIRED) gives snakesim::snakesim.
 include(GNUInstallDirs)
@@ -6,13 +6,48 @@ include(CMakePackageConfigHelpers)
 
 set(SNAKESIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/snakesim)
 
-# Headers keep their folder (engine/, geometry/, io/, render/, sim/) under include/snakesim/,
-# so the sources' #include "engine/state.hpp" works unchanged in a consumer.
-foreach(dir engine geometry io render sim)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/snakesim/${dir}
-          FILES_MATCHING PATTERN "*.hpp")
+# The headers: the public ones of include/snakesim/ (the API: snakesim.hpp, scene, simulation,
+# controller, state, result), and the source headers they include, found by following their
+# #include "folder/x.hpp" lines, each under include/snakesim/<folder>/ so that the public
+# headers' includes resolve in a consumer. Nothing else is installed: the solver's, the
+# renderer's, the figures' and the apps' internals stay in the build.
+function(snakesim_header_closure out)
+  set(todo ${ARGN})
+  set(seen "")
+  while(todo)
+    list(POP_FRONT todo h)
+    if(h IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${h})
+    file(STRINGS ${PROJECT_SOURCE_DIR}/${h} incs REGEX "^[ \t]*#[ \t]*include[ \t]*\"[a-z_]+/[A-Za-z0-9_]+\\.hpp\"")
+    foreach(line IN LISTS incs)
+      string(REGEX REPLACE ".*\"([a-z_]+/[A-Za-z0-9_]+\\.hpp)\".*" "\\1" inc "${line}")
+      if(EXISTS ${PROJECT_SOURCE_DIR}/${inc})
+        list(APPEND todo ${inc})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+file(GLOB _public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/include/snakesim/*.hpp)
+set(_public_sources "")
+foreach(h IN LISTS _public_headers)
+  install(FILES ${PROJECT_SOURCE_DIR}/include/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/snakesim)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/include/${h} incs REGEX "^#include \"[a-z_]+/[A-Za-z0-9_]+\\.hpp\"")
+  foreach(line IN LISTS incs)
+    string(REGEX REPLACE ".*\"([a-z_]+/[A-Za-z0-9_]+\\.hpp)\".*" "\\1" inc "${line}")
+    list(APPEND _public_sources ${inc})
+  endforeach()
 endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/sim/snakesim.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/snakesim)
+snakesim_header_closure(SNAKESIM_INSTALLED_HEADERS ${_public_sources})
+foreach(h IN LISTS SNAKESIM_INSTALLED_HEADERS)
+  get_filename_component(_dir ${h} DIRECTORY)
+  install(FILES ${PROJECT_SOURCE_DIR}/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/snakesim/${_dir})
+endforeach()
+list(LENGTH SNAKESIM_INSTALLED_HEADERS _n)
+message(STATUS "snakesim: cmake --install puts the public headers and the ${_n} source headers they include")
 
 install(TARGETS snake_geometry snake_fcl snake_engine snake_io snake_render snake_sim snakesim_sdk
         EXPORT snakesimTargets

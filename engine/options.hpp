@@ -10,14 +10,14 @@ enum class FrictionPoint {
 };
 
 struct Options {
-  double dt = 1e-3;                    // time step Delta t [s]
-  double duration = 20.0;              // simulated time t_stop - t_start [s]
-  double sample_rate = 100.0;          // output samples per second [Hz]
-  double r_N = 2.0;                    // prox parameter, ground normal law (60) [kg, > 0]
-  double r_H = 2.0;                    // prox parameter, obstacle normal law (60) [kg]
-  double r_T = 0.5;                    // prox parameter, friction law (60) [kg]
-  double tolerance = 1e-10;            // max-norm residual of the prox equations (60) [N s]
-  int max_iterations = 100;            // Newton iterations before the fallback takes over [-]
+  double dt = 1e-3;            // time step Delta t [s]
+  double duration = 20.0;      // the run ends at t = duration (absolute, not t_start + it) [s]
+  double sample_rate = 100.0;  // output samples per second [Hz]
+  double r_N = 2.0;            // prox parameter, ground normal law (60) [kg, > 0]
+  double r_H = 2.0;            // prox parameter, obstacle normal law (60) [kg]
+  double r_T = 0.5;            // prox parameter, friction law (60) [kg]
+  double tolerance = 1e-10;    // max-norm residual of the prox equations (60) [N s]
+  int max_iterations = 100;    // Newton iterations before the fallback takes over [-]
   int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
   // Chord steps: once a full Newton step converged quadratically and no contact changed mode,
   // the next step solves with the same factored Newton matrix (about a third of the cost); it
@@ -59,8 +59,7 @@ struct Options {
   // point's travel in a step, and never above obstacle_margin. Smaller than the obstacles': a
   // contact farther than that travel cannot become active in the step (the contacts kept
   // within it do not depend on farther ones, geometry/terrain_contact.hpp), and 5 cm of a
-  // rubble field is ~150 triangles a link (rubble.json: 578 -> 96 us a step, the same
-  // trajectory bit for bit) [m].
+  // rubble field is ~150 triangles a link (docs/measurements.md) [m].
   double terrain_margin = 0.005;
   // Evaluate the gyroscopic term -omega~ Theta omega at a predicted midpoint rate (second order)
   // rather than at omega_A (first order: a free spinning link's energy drifts ~3e-3 in 1 s).

@@ -36,7 +36,7 @@ struct StepReport {
 /// Physical events, as written to events.csv.
 enum class EventKind { ContactClose, ContactOpen, Stick, Slip, Impact };
 const char* event_kind_name(EventKind k);  // "contact_close", ...
-/// "ground_front", "ground_rear" or "obstacle_J" (J 1-based).
+/// "ground_front", "ground_rear", "obstacle_J" or "terrain_K" (J, K 1-based).
 std::string target_name(int target);
 /// Writes target_name(target) into out[0 .. kTargetNameChars) and returns its end.
 inline constexpr int kTargetNameChars = 24;

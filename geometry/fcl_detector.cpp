@@ -366,7 +366,7 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
   fcl::DistanceResultd res;
   fcl::distance(capsule, tf_link, e.geometry.get(), e.tf, req, res);
   double g = res.min_distance;
-  if (g > margin) return;  // GJK distance is accurate to ~gjk_tolerance
+  if (g > margin) return;  // GJK distance: accurate to 1e-6 m (fcl_detector.hpp)
 
   Vec3 p_obs = res.nearest_points[1];
   double t = segment_parameter(A, B, p_obs);
@@ -399,8 +399,9 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
   c.w_N = point_force_direction(P, x, n);
   set_contact_frame(P, x - link.L_SC * n, n, c);
   // The end spheres (features 1, 2), exact: sphere-to-convex distance = sd(centre) - L_SC.
-  // Feature 0 is told from them with exact gaps: GJK's g is accurate to ~1e-7 m only, so when it
-  // was trusted the comparison uses sd(x) - L_SC at its axis point x instead.
+  // Feature 0 is told from them with exact gaps: GJK's g is accurate to 1e-6 m only
+  // (fcl_detector.hpp), so when it was trusted the comparison uses sd(x) - L_SC at its axis point x
+  // instead.
   Vec3 n_R, n_F;
   const double sd_R = mesh_signed_distance(e, A, &n_R), sd_F = mesh_signed_distance(e, B, &n_F);
   const double g_x = ok ? mesh_signed_distance(e, x, nullptr) - link.L_SC : g;

@@ -28,9 +28,9 @@ namespace snake::geometry {
 ///    continuous through touching and penetration (FCL's box distance is not needed). Up to
 ///    3 contacts per link: the nearest point and the two end spheres (ContactPoint::feature).
 ///  - Mesh (must be convex; FCL uses the convex hull of the vertices): fcl::distance with libccd
-///    GJK at tolerance Options::gjk_tolerance (1e-10) gives g (error ~1e-8 m; measured in
-///    tests/geometry_fcl_detector_test.cpp) and the nearest point p_obs on the mesh. The link
-///    point is then recomputed exactly as the point x of the link axis nearest to p_obs, the
+///    GJK at tolerance Options::gjk_tolerance (1e-10) gives g to within 1e-6 m (what
+///    tests/geometry_fcl_detector_test.cpp asserts) and the nearest point p_obs on the mesh. The
+///    link point is then recomputed exactly as the point x of the link axis nearest to p_obs, the
 ///    normal as n = (x - p_obs) / |x - p_obs| (obstacle -> link) and w_N = [n; R^T((x - r_G) x n)].
 ///    Guards against FCL's faults: when the unsigned distance is <= Options::touch_tolerance
 ///    (FCL returns -1 for a touch or penetration), or its nearest points disagree with the

@@ -32,9 +32,8 @@
 // give (nearly) the same normal and are merged into one row, so the contact problem never gets
 // (near-)duplicate rows. The link across two vertices of a bump keeps a side row at each (they
 // differ in the moment: with one of them the link turns about it into the other), and a side
-// contact deeper than an end sphere's next to it is the one kept (issue 20: both were merged
-// away before, 2.1e-3 m on rubble.json, 1.2e-4 m in the heightfield drop). Triangles whose
-// contact is farther than the margin are skipped.
+// contact deeper than an end sphere's next to it is the one kept (docs/measurements.md).
+// Triangles whose contact is farther than the margin are skipped.
 #pragma once
 
 #include <Eigen/Core>
@@ -52,9 +51,8 @@ inline constexpr double kTerrainNormalAngle = 10.0 * 3.14159265358979323846 / 18
 
 /// A side contact (feature 0) and another contact of about the same normal whose contact points
 /// are closer than this many L_GS are one row (the nearer is kept) [-]. 0.2 L_GS = 2 cm for the
-/// paper's links, half a rubble.json cell: side contacts at neighbouring vertices stay two rows.
-/// (rubble.json 20 s: 0.1 -> 0.2 took the Gauss-Seidel fallback steps from 176 to 109 and the
-/// penetration from 3.4e-5 to 2.3e-5 m; the heightfield drop is the same.)
+/// paper's links, half a rubble.json cell: side contacts at neighbouring vertices stay two rows
+/// (the measurement behind 0.2: docs/measurements.md).
 inline constexpr double kTerrainSideMergeDistance = 0.2;
 
 /// A triangle surface in I: vertices and index triples.

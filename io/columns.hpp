@@ -1,4 +1,5 @@
-// columns.json: unit and meaning of every column of every CSV a run wrote.
+// columns.json: unit and meaning of every column of every CSV a run wrote, from each writer's
+// columns() (the same list its header row is made from).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -6,24 +6,32 @@
 
 namespace snake::io {
 
-JointWriter::JointWriter(std::string path, double rate) : path_(std::move(path)), rate_(rate) {}
+JointWriter::JointWriter(std::string path, double rate) : CsvWriter(std::move(path), rate) {}
+
+Columns JointWriter::columns(const Model& model) {
+  Columns c{{"t", "s", "time of the sample"}};
+  for (int jn = 1; jn < model.n; ++jn) {
+    const std::string k = std::to_string(jn), l = " of joint " + k + " (between links " + k +
+                                                  " and " + std::to_string(jn + 1) + ")";
+    c.push_back({"alpha_h_" + k, "rad", "measured horizontal cardan angle" + l + " (eq. 53)"});
+    c.push_back({"alpha_v_" + k, "rad", "measured vertical cardan angle" + l + " (eq. 53)"});
+    c.push_back(
+        {"alpha_h_ref_" + k, "rad", "the gait's horizontal reference" + l + " at t (eq. 63)"});
+    c.push_back({"alpha_v_ref_" + k, "rad", "the gait's vertical reference" + l + " at t"});
+    c.push_back({"tau_h_" + k, "N m", "PD torque about e_y of the rear link" + l + " (eq. 61)"});
+    c.push_back({"tau_v_" + k, "N m", "PD torque about e_x of the front link" + l + " (eq. 62)"});
+  }
+  return c;
+}
 
 void JointWriter::on_start(const Model& model, const Options&, const State&) {
-  if (!file_.open(path_, error_)) return;
-  std::string h = "t";
-  for (int j = 1; j < model.n; ++j) {
-    const std::string k = std::to_string(j);
-    h += ",alpha_h_" + k + ",alpha_v_" + k + ",alpha_h_ref_" + k + ",alpha_v_ref_" + k + ",tau_h_" +
-         k + ",tau_v_" + k;
-  }
-  h += "\n";
-  file_.write(h);
+  if (!open(columns(model))) return;
   poses_.resize(static_cast<std::size_t>(model.n));
   line_.reserve(1 + 6 * static_cast<std::size_t>(model.n), 1);
 }
 
 void JointWriter::on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) {
-  if (!file_.is_open() || file_.failed()) return;
+  if (!writable()) return;
   link_poses(model, s.q, poses_.data());
   line_.clear();
   line_.number(s.t);
@@ -39,11 +47,7 @@ void JointWriter::on_sample(const Model& model, const State& s, const std::vecto
     for (double x : v) line_.field(x);
   }
   line_.put('\n');
-  file_.write(line_.view());
-}
-
-void JointWriter::on_finish(const Model&, const State&, const RunResult&) {
-  if (file_.is_open()) file_.commit(error_);
+  write_row(line_.view());
 }
 
 }  // namespace snake::io

@@ -24,7 +24,26 @@ ContactRow contact_row(const ContactImpulse& last, const Vec3& P_N, const Vec3& 
   return r;
 }
 
-ContactWriter::ContactWriter(std::string path, double rate) : path_(std::move(path)), rate_(rate) {}
+ContactWriter::ContactWriter(std::string path, double rate) : CsvWriter(std::move(path), rate) {}
+
+Columns ContactWriter::columns() {
+  Columns c{{"t", "s", "end of the sample interval (the previous sample's t to t)"},
+            {"link", "", "link, 1-based (1 = tail)"},
+            {"target", "", "ground_front, ground_rear, obstacle_J or terrain_K (1-based)"}};
+  for (const char* a : {"x", "y", "z"})
+    c.push_back(
+        {a, "m",
+         std::string(a) + " of the contact point in I (the contact's last step in the interval)"});
+  for (const char* a : {"nx", "ny", "nz"})
+    c.push_back(
+        {a, "1", "component of the unit normal (towards the link) of the summed normal impulse"});
+  c.push_back({"fn", "N", "normal impulse summed over the interval, divided by its length"});
+  for (const char* a : {"ft_x", "ft_y", "ft_z"})
+    c.push_back({a, "N", "friction impulse summed over the interval, divided by its length, in I"});
+  c.push_back({"gap", "m", "gap g(q_M) of the contact's last step in the interval"});
+  c.push_back({"mode", "", "stick, slip or open (no normal impulse) in the contact's last step"});
+  return c;
+}
 
 void ContactWriter::on_start(const Model& model, const Options&, const State& s) {
   const std::size_t per_step = 8 * static_cast<std::size_t>(model.n) + 16;  // as StepLedger
@@ -34,8 +53,7 @@ void ContactWriter::on_start(const Model& model, const Options&, const State& s)
   pending_.reserve(per_step);
   line_.reserve(11, 64);  // t, link, target, 11 numbers, mode
   t_last_ = s.t;
-  if (file_.open(path_, error_))
-    file_.write("t,link,target,x,y,z,nx,ny,nz,fn,ft_x,ft_y,ft_z,gap,mode\n");
+  open(columns());
 }
 
 void ContactWriter::add(double fraction) {
@@ -66,7 +84,7 @@ void ContactWriter::on_sample(const Model&, const State& s, const std::vector<Co
   add(split_.take(s.t));
   const double T = s.t - t_last_;
   t_last_ = s.t;
-  if (file_.is_open() && !file_.failed() && T > 0.0) {
+  if (writable() && T > 0.0) {
     for (const Sum& sum : sums_) {
       const ContactRow c = contact_row(sum.last, sum.P_N, sum.P_T, T);
       line_.clear();
@@ -84,29 +102,36 @@ void ContactWriter::on_sample(const Model&, const State& s, const std::vector<Co
       line_.put(',');
       line_.text(contact_mode_name(c.mode));
       line_.put('\n');
-      if (!file_.write(line_.view())) break;
+      if (!write_row(line_.view())) break;
     }
   }
   sums_.clear();
 }
 
-void ContactWriter::on_finish(const Model&, const State&, const RunResult&) {
-  if (file_.is_open()) file_.commit(error_);
-}
-
 // ---- energy.csv ----------------------------------------------------------------------------
 
-EnergyWriter::EnergyWriter(std::string path, double rate) : path_(std::move(path)), rate_(rate) {}
+EnergyWriter::EnergyWriter(std::string path, double rate) : CsvWriter(std::move(path), rate) {}
+
+Columns EnergyWriter::columns() {
+  return {
+      {"t", "s", "time of the sample"},
+      {"kinetic", "J", "kinetic energy 1/2 u^T M u"},
+      {"potential", "J", "potential energy of gravity -sum_i m_i g . r_Gi"},
+      {"actuator_work", "J", "net work of the joint torques from t = 0: sum dt u_mid^T tau_C"},
+      {"actuator_energy", "J", "sum dt sum_j |tau_j rate_j| from t = 0 (both axes of every joint)"},
+      {"friction_loss", "J", "-sum Lambda_T . gamma_T,mid from t = 0 (contact friction)"},
+      {"impact_loss", "J", "-sum Lambda_N gamma_N,mid from t = 0 (normal impulses)"},
+      {"balance_error", "J",
+       "kinetic + potential - (kinetic + potential at t = 0) - actuator_work + friction_loss + "
+       "impact_loss"}};
+}
 
 void EnergyWriter::on_start(const Model& model, const Options&, const State& s) {
   energy_start_ = kinetic_energy(model, s.u) + potential_energy(model, s.q);
   std::fill(sum_, sum_ + 4, 0.0);
   std::fill(pending_, pending_ + 4, 0.0);
   line_.reserve(8, 1);
-  if (file_.open(path_, error_))
-    file_.write(
-        "t,kinetic,potential,actuator_work,actuator_energy,friction_loss,impact_loss,"
-        "balance_error\n");
+  open(columns());
 }
 
 void EnergyWriter::add(double fraction) {
@@ -124,7 +149,7 @@ void EnergyWriter::on_ledger(const Model&, const State&, const StepLedger& l) {
 
 void EnergyWriter::on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) {
   add(split_.take(s.t));
-  if (!file_.is_open() || file_.failed()) return;
+  if (!writable()) return;
   const double T = kinetic_energy(model, s.u), V = potential_energy(model, s.q);
   line_.clear();
   line_.number(s.t);
@@ -133,11 +158,7 @@ void EnergyWriter::on_sample(const Model& model, const State& s, const std::vect
   for (double x : sum_) line_.field(x);
   line_.field(balance_error(T, V, energy_start_, sum_[0], sum_[2], sum_[3]));
   line_.put('\n');
-  file_.write(line_.view());
-}
-
-void EnergyWriter::on_finish(const Model&, const State&, const RunResult&) {
-  if (file_.is_open()) file_.commit(error_);
+  write_row(line_.view());
 }
 
 }  // namespace snake::io

@@ -3,14 +3,12 @@
 // file add up to the run's totals exactly (the forces integrate to the impulses).
 #pragma once
 
-#include <atomic>
 #include <string>
 #include <vector>
 
 #include "engine/ledger.hpp"
 #include "engine/run.hpp"
-#include "io/csv_number.hpp"
-#include "io/output_file.hpp"
+#include "io/csv_writer.hpp"
 
 namespace snake::io {
 
@@ -35,19 +33,14 @@ ContactRow contact_row(const ContactImpulse& last, const Vec3& P_N, const Vec3& 
 /// fn n is the summed normal impulse over the interval divided by its length (n its direction;
 /// the last step's normal when it is zero), ft the summed friction impulse divided by the
 /// length [N]; point, gap and mode are those of the contact's last step in the interval.
-class ContactWriter : public RunObserver {
+class ContactWriter : public CsvWriter {
  public:
   ContactWriter(std::string path, double rate);
-  double sample_rate() const override { return rate_; }
+  static Columns columns();
   bool wants_ledger() const override { return true; }
   void on_start(const Model& model, const Options&, const State& s) override;
   void on_ledger(const Model&, const State&, const StepLedger& l) override;
   void on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) override;
-  void on_finish(const Model&, const State&, const RunResult&) override;
-  const std::string& error() const { return error_; }
-  int error_number() const { return file_.error_number(); }
-  /// Raised when a write fails (the run then stops; see io/output_file.hpp).
-  void set_failure_flag(std::atomic<bool>* f) { file_.set_failure_flag(f); }
 
  private:
   struct Sum {
@@ -56,11 +49,6 @@ class ContactWriter : public RunObserver {
     ContactImpulse last;                          // the contact's last step in the interval
   };
   void add(double fraction);
-  std::string path_;
-  double rate_;
-  OutputFile file_;
-  std::string error_;
-  CsvRow line_;
   // The contacts with a share in the current interval, sorted by key (ground, then link,
   // target, element, feature), emptied at each sample: nothing is sized by link x obstacle
   // pairs, and after the first intervals nothing allocates (the capacity only grows when an
@@ -74,27 +62,17 @@ class ContactWriter : public RunObserver {
 /// energy.csv: t,kinetic,potential,actuator_work,actuator_energy,friction_loss,impact_loss,
 /// balance_error [J]: the energies of the sample's state and the ledger's terms summed from
 /// t = 0 to t.
-class EnergyWriter : public RunObserver {
+class EnergyWriter : public CsvWriter {
  public:
   EnergyWriter(std::string path, double rate);
-  double sample_rate() const override { return rate_; }
+  static Columns columns();
   bool wants_ledger() const override { return true; }
   void on_start(const Model& model, const Options&, const State& s) override;
   void on_ledger(const Model&, const State&, const StepLedger& l) override;
   void on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) override;
-  void on_finish(const Model&, const State&, const RunResult&) override;
-  const std::string& error() const { return error_; }
-  int error_number() const { return file_.error_number(); }
-  /// Raised when a write fails (the run then stops; see io/output_file.hpp).
-  void set_failure_flag(std::atomic<bool>* f) { file_.set_failure_flag(f); }
 
  private:
   void add(double fraction);
-  std::string path_;
-  double rate_;
-  OutputFile file_;
-  std::string error_;
-  CsvRow line_;
   double energy_start_ = 0.0;
   double sum_[4] = {0, 0, 0, 0};      // actuator work, energy, friction, impact up to now
   double pending_[4] = {0, 0, 0, 0};  // the last step's

@@ -1,5 +1,5 @@
-// Shared plumbing of the figures (io/plot_*.cpp, internal to io/): the house style, the files
-// of one figure written under temporary names and renamed together, and the gnuplot script
+// Shared plumbing of the figures (io/plot_*.cpp, internal to the figures): the house style, the
+// files of one figure written under temporary names and renamed together, and the gnuplot script
 // that draws one body into PNG, SVG and PDF.
 #pragma once
 

@@ -79,9 +79,53 @@ bool remove_owned_outputs(const std::string& dir, std::string& error) {
   return true;
 }
 
+namespace {
+
+// The run's own fields of summary.json (the contract's, then status, stop_reason, message,
+// t_end, distance, mean speed and solver.{longest_unconverged_run, max_residual_t}).
+json result_fields(const Model& model, const Options& opt, const RunResult& r,
+                   const std::string& scene_path, const WriteFailure* write_failure) {
+  auto vec = [](const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json j;
+  j["status"] = run_status(r);
+  j["stop_reason"] = stop_reason_name(r.reason);
+  j["message"] = r.message;
+  j["scene"] = scene_path;
+  j["links"] = model.n;
+  j["obstacles"] = model.obstacles.size();
+  j["dt"] = opt.dt;
+  j["duration"] = opt.duration;
+  j["t_end"] = r.t_end;
+  j["steps"] = r.steps;
+  j["wall_seconds"] = r.wall_seconds;
+  j["step_microseconds"] = r.steps > 0 ? 1e6 * r.wall_seconds / r.steps : 0.0;
+  j["max_penetration"] = r.max_penetration;
+  j["max_joint_gap"] = r.max_joint_gap;
+  j["solver"] = {{"max_residual", r.max_residual},
+                 {"mean_iterations", r.mean_iterations},
+                 {"max_iterations", r.max_iterations},
+                 {"unconverged_steps", r.unconverged_steps},
+                 {"longest_unconverged_run", r.longest_unconverged_run},
+                 {"max_residual_t", r.max_residual_t},
+                 {"fallback_steps", r.fallback_steps},
+                 {"tolerance", opt.tolerance}};
+  j["cg_start"] = vec(r.cg_start);
+  j["cg_end"] = vec(r.cg_end);
+  if (write_failure)
+    j["write_error"] = {{"file", write_failure->file},
+                        {"errno", write_failure->error_number},
+                        {"message", write_failure->message}};
+  const Vec3 d = r.cg_end - r.cg_start;
+  j["distance"] = d.head<2>().norm();
+  j["mean_speed"] = r.t_end > 0.0 ? d.head<2>().norm() / r.t_end : 0.0;
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json run_summary(const Scene& scene, const RunResult& r, const LedgerTotals& L,
                            const RunInfo& info, const WriteFailure* write_failure) {
-  json j = json::parse(summary_json(scene.model, scene.options, r, info.scene_path, write_failure));
+  json j = result_fields(scene.model, scene.options, r, info.scene_path, write_failure);
   const Model& model = scene.model;
   j["version"] = version();
   j["command_line"] = info.command_line;

@@ -36,10 +36,14 @@ struct RunInfo {
   double wall_seconds = 0.0;  // the whole command: load, run, outputs [s]
 };
 
-/// summary.json: summary_json()'s fields, then version, command_line, scene (absolute),
-/// wall_seconds (whole run) and step_microseconds (physics alone), distance (horizontal),
-/// distance_3d, energy (the ledger's totals), cost_of_transport, and propulsion (per source:
-/// the ground and each obstacle).
+/// summary.json, built here once: the contract's fields (steps, wall_seconds, max_penetration,
+/// max_joint_gap, solver.{max_residual, mean_iterations, max_iterations, unconverged_steps,
+/// fallback_steps}, cg_start, cg_end) plus status (run_status), stop_reason, message, t_end,
+/// mean_speed, solver.{longest_unconverged_run, max_residual_t} (the end time of the worst
+/// step) and `write_error` {file, errno, message} with reason WriteFailed; then version,
+/// command_line, scene (absolute), wall_seconds (whole run) and step_microseconds (physics alone),
+/// distance (horizontal), distance_3d, energy (the ledger's totals), cost_of_transport, and
+/// propulsion (per source: the ground and each obstacle).
 nlohmann::json run_summary(const Scene& scene, const RunResult& r, const LedgerTotals& totals,
                            const RunInfo& info, const WriteFailure* write_failure = nullptr);
 

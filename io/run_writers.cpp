@@ -1,7 +1,6 @@
 #include "io/run_writers.hpp"
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "engine/kinematics.hpp"
 #include "io/csv_number.hpp"
@@ -9,30 +8,43 @@
 namespace snake::io {
 
 TrajectoryWriter::TrajectoryWriter(std::string path, double rate, bool velocities)
-    : path_(std::move(path)), rate_(rate), velocities_(velocities) {}
+    : CsvWriter(std::move(path), rate), velocities_(velocities) {}
+
+Columns TrajectoryWriter::columns(const Model& model, bool velocities) {
+  Columns c{{"t", "s", "time of the sample"},
+            {"x_cg", "m", "x of the snake's centre of gravity, in I"},
+            {"y_cg", "m", "y of the snake's centre of gravity, in I"},
+            {"z_cg", "m", "z of the snake's centre of gravity, in I"}};
+  for (int i = 1; i <= model.n; ++i) {
+    const std::string k = std::to_string(i), l = " of link " + k + " (1 = tail)";
+    c.push_back({"x_" + k, "m", "x of the centre of gravity" + l + ", in I"});
+    c.push_back({"y_" + k, "m", "y of the centre of gravity" + l + ", in I"});
+    c.push_back({"z_" + k, "m", "z of the centre of gravity" + l + ", in I"});
+    for (int e = 0; e < 4; ++e)
+      c.push_back({"e" + std::to_string(e) + "_" + k, "1",
+                   "Euler parameter e" + std::to_string(e) + l + " (R_IB = H Hbar^T, eq. 3)"});
+  }
+  for (int i = 1; velocities && i <= model.n; ++i) {
+    const std::string k = std::to_string(i), l = " of link " + k;
+    c.push_back({"vx_" + k, "m/s", "x velocity of the centre of gravity" + l + ", in I"});
+    c.push_back({"vy_" + k, "m/s", "y velocity of the centre of gravity" + l + ", in I"});
+    c.push_back({"vz_" + k, "m/s", "z velocity of the centre of gravity" + l + ", in I"});
+    for (int e = 1; e <= 3; ++e)
+      c.push_back(
+          {"omega" + std::to_string(e) + "_" + k, "rad/s",
+           "angular velocity" + l + " about e_" + std::to_string(e) + " of its body frame B"});
+  }
+  return c;
+}
 
 void TrajectoryWriter::on_start(const Model& model, const Options&, const State&) {
-  if (!file_.open(path_, error_)) {
-    if (flag_) flag_->store(true);
-    return;
-  }
-  std::string h = "t,x_cg,y_cg,z_cg";
-  for (int i = 1; i <= model.n; ++i) {
-    const std::string k = std::to_string(i);
-    h += ",x_" + k + ",y_" + k + ",z_" + k + ",e0_" + k + ",e1_" + k + ",e2_" + k + ",e3_" + k;
-  }
-  for (int i = 1; velocities_ && i <= model.n; ++i) {
-    const std::string k = std::to_string(i);
-    h += ",vx_" + k + ",vy_" + k + ",vz_" + k + ",omega1_" + k + ",omega2_" + k + ",omega3_" + k;
-  }
-  h += "\n";
-  file_.write(h);
+  if (!open(columns(model, velocities_))) return;
   line_.reserve(4 + 13 * static_cast<std::size_t>(model.n), 1);
 }
 
 void TrajectoryWriter::on_sample(const Model& model, const State& s,
                                  const std::vector<ContactForce>&) {
-  if (!file_.is_open() || file_.failed()) return;
+  if (!writable()) return;
   line_.clear();
   line_.number(s.t);
   const Vec3 cg = center_of_gravity(model, s.q);
@@ -40,75 +52,30 @@ void TrajectoryWriter::on_sample(const Model& model, const State& s,
   for (int i = 0; i < 7 * model.n; ++i) line_.field(s.q(i));
   for (int i = 0; velocities_ && i < 6 * model.n; ++i) line_.field(s.u(i));
   line_.put('\n');
-  if (file_.write(line_.view())) ++rows_;
+  if (write_row(line_.view())) ++rows_;
 }
 
-void TrajectoryWriter::on_finish(const Model&, const State&, const RunResult&) {
-  if (file_.is_open()) file_.commit(error_);
+EventWriter::EventWriter(std::string path) : CsvWriter(std::move(path)) {}
+
+Columns EventWriter::columns() {
+  return {{"t", "s", "end of the step in which the event was detected"},
+          {"kind", "", "contact_close, contact_open, stick, slip or impact"},
+          {"link", "", "link, 1-based (1 = tail)"},
+          {"target", "", "ground_front, ground_rear, obstacle_J or terrain_K (1-based)"}};
 }
 
-EventWriter::EventWriter(std::string path) : path_(std::move(path)) {}
-
-void EventWriter::on_start(const Model&, const Options&, const State&) {
-  if (file_.open(path_, error_))
-    file_.write("t,kind,link,target\n");
-  else if (flag_)
-    flag_->store(true);
-}
+void EventWriter::on_start(const Model&, const Options&, const State&) { open(columns()); }
 
 void EventWriter::on_event(const Event& e) {
-  if (!file_.is_open() || file_.failed()) return;
+  if (!writable()) return;
   if (file_.printf("%.17g,%s,%d,%s\n", e.t, event_kind_name(e.kind), e.link + 1,
                    target_name(e.target).c_str()))
     ++count_;
 }
 
-void EventWriter::on_finish(const Model&, const State&, const RunResult&) {
-  if (file_.is_open()) file_.commit(error_);
-}
-
 const char* run_status(const RunResult& r) {
   if (r.reason != StopReason::Completed) return "stopped";
   return r.unconverged_steps > 0 ? "unconverged" : "ok";
-}
-
-std::string summary_json(const Model& model, const Options& opt, const RunResult& r,
-                         const std::string& scene_path, const WriteFailure* write_failure) {
-  using nlohmann::json;
-  auto vec = [](const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); };
-  json j;
-  j["status"] = run_status(r);
-  j["stop_reason"] = stop_reason_name(r.reason);
-  j["message"] = r.message;
-  j["scene"] = scene_path;
-  j["links"] = model.n;
-  j["obstacles"] = model.obstacles.size();
-  j["dt"] = opt.dt;
-  j["duration"] = opt.duration;
-  j["t_end"] = r.t_end;
-  j["steps"] = r.steps;
-  j["wall_seconds"] = r.wall_seconds;
-  j["step_microseconds"] = r.steps > 0 ? 1e6 * r.wall_seconds / r.steps : 0.0;
-  j["max_penetration"] = r.max_penetration;
-  j["max_joint_gap"] = r.max_joint_gap;
-  j["solver"] = {{"max_residual", r.max_residual},
-                 {"mean_iterations", r.mean_iterations},
-                 {"max_iterations", r.max_iterations},
-                 {"unconverged_steps", r.unconverged_steps},
-                 {"longest_unconverged_run", r.longest_unconverged_run},
-                 {"max_residual_t", r.max_residual_t},
-                 {"fallback_steps", r.fallback_steps},
-                 {"tolerance", opt.tolerance}};
-  j["cg_start"] = vec(r.cg_start);
-  j["cg_end"] = vec(r.cg_end);
-  if (write_failure)
-    j["write_error"] = {{"file", write_failure->file},
-                        {"errno", write_failure->error_number},
-                        {"message", write_failure->message}};
-  const Vec3 d = r.cg_end - r.cg_start;
-  j["distance"] = d.head<2>().norm();
-  j["mean_speed"] = r.t_end > 0.0 ? d.head<2>().norm() / r.t_end : 0.0;
-  return j.dump(2) + "\n";
 }
 
 }  // namespace snake::io

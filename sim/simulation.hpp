@@ -51,8 +51,9 @@ io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSe
 
 class Simulation {
  public:
-  /// `detector`: "fcl" (FCL's broad phase, the default of `snakesim run`) or "brute" (obstacles
-  /// only; terrain always goes through FCL), as `snakesim run --detector`.
+  /// `detector`: "fcl" (FCL's broad phase, the default of `snakesim run`) or "brute" (every
+  /// link-cylinder and link-box pair; a scene with terrain uses FCL whatever is asked, and mesh
+  /// obstacles throw std::invalid_argument under "brute"), as `snakesim run --detector`.
   explicit Simulation(io::Scene scene, const std::string& detector = "fcl");
   ~Simulation();
   Simulation(const Simulation&) = delete;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
+#include "tests/test_temp_dir.hpp"
 
 extern char** environ;
 
@@ -34,25 +35,7 @@ using Clock = std::chrono::steady_clock;
 const std::string kExe = SNAKESIM_EXE;
 const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string tmpl = (fs::path(::testing::TempDir()) / "snakesim_rel_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) ADD_FAILURE() << "mkdtemp: " << std::strerror(errno);
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return file(name);
-  }
-};
+using snake::test::TempDir;
 
 using snake::test::read_file;
 

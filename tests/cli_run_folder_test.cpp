@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace {
 
@@ -23,27 +24,9 @@ using nlohmann::json;
 const std::string kExe = SNAKESIM_EXE;
 const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "snakesim_folder_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) ADD_FAILURE() << "mkdtemp";
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
+using snake::test::first_line;
 using snake::test::read_file;
-
-std::string first_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string l;
-  std::getline(in, l);
-  return l;
-}
+using snake::test::TempDir;
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;

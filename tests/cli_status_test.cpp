@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tests/support/files.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace {
 
@@ -22,18 +23,7 @@ using nlohmann::json;
 
 using snake::test::read_file;
 
-struct Dir {
-  fs::path path;
-  Dir() {
-    std::string t = (fs::path(::testing::TempDir()) / "snakesim_status_XXXXXX").string();
-    if (::mkdtemp(t.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << t;
-    path = t;
-  }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using Dir = snake::test::TempDir;
 
 struct Outcome {
   int code = -1;

@@ -33,7 +33,6 @@ const std::string kPaper = std::string(SNAKESIM_ASSETS) + "/scenes/paper.json";
 
 struct Dir : snake::test::TempDir {
   Dir() : snake::test::TempDir("snakesim_cli_sweep_") {}
-  std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
 using snake::test::read_file;

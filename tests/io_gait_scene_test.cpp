@@ -17,9 +17,7 @@ using snake::io::SceneLoad;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-struct TempDir : snake::test::TempDir {
-  TempDir() : snake::test::TempDir("snakesim_gait_") {}
-};
+using snake::test::TempDir;
 
 std::string first_error(const SceneLoad& r) { return r.errors.empty() ? "" : r.errors[0]; }
 

@@ -13,9 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir : snake::test::TempDir {
-  TempDir() : snake::test::TempDir("snakesim_mesh_") {}
-};
+using snake::test::TempDir;
 
 // Unit cube, quads: 8 shared vertices, 12 triangles after triangulation.
 const char* kCubeObj = R"(# unit cube

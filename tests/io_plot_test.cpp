@@ -14,6 +14,7 @@
 #include "io/plot.hpp"
 #include "io/plot_data.hpp"
 #include "io/png_header.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace snake::io;
@@ -21,21 +22,7 @@ using namespace snake::io;
 namespace {
 
 // A fresh folder per test, removed at the end.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("snakesim_plot_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
+using snake::test::TempDir;
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
@@ -137,7 +124,7 @@ void expect_no_part_files(const std::string& dir) {
 }  // namespace
 
 TEST(PlotData, ReadsTrajectoryByColumnName) {
-  TempDir dir("read");
+  TempDir dir("snakesim_plot_read_");
   write_trajectory(dir / "trajectory.csv");
   CgSeries cg;
   std::string error;
@@ -159,7 +146,7 @@ TEST(PlotData, ReadsTrajectoryByColumnName) {
 }
 
 TEST(PlotData, BadInputsNameTheFile) {
-  TempDir dir("bad");
+  TempDir dir("snakesim_plot_bad_");
   CgSeries cg;
   std::vector<ContactEvent> events;
   std::string error;
@@ -207,7 +194,7 @@ TEST(PlotData, ObstacleNumbers) {
 }
 
 TEST(PlotData, ContactIntervalsFromKnownEvents) {
-  TempDir dir("intervals");
+  TempDir dir("snakesim_plot_intervals_");
   write(dir / "events.csv", kEvents);
   std::vector<ContactEvent> events;
   std::string error;
@@ -288,7 +275,7 @@ TEST(PlotGnuplot, Quoting) {
 
 TEST(PlotFigures, CgFigureLikeFig7) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("cg");
+  TempDir dir("snakesim_plot_cg_");
   write_trajectory(dir / "trajectory.csv");
   const std::string out = dir / "figs";  // created by plot_cg
   std::string error;
@@ -304,7 +291,7 @@ TEST(PlotFigures, CgFigureLikeFig7) {
 
 TEST(PlotFigures, CgPathsWithObstacles) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("paths");
+  TempDir dir("snakesim_plot_paths_");
   write_trajectory(dir / "a.csv");
   write_trajectory(dir / "b.csv", 0.3);
   std::string error;
@@ -331,7 +318,7 @@ TEST(PlotFigures, CgPathsWithObstacles) {
 // every height (grid 1.5..3.0 m, a box top at 3.5 m: tics 1.5 to 3.5, which no axis has here).
 TEST(PlotFigures, CgPathsDrawTerrainHeights) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("terrain");
+  TempDir dir("snakesim_plot_terrain_");
   write_trajectory(dir / "a.csv");
   PlotTerrain grid;
   grid.x0 = -0.2, grid.y0 = -0.3, grid.cell = 0.1;
@@ -372,7 +359,7 @@ TEST(PlotFigures, CgPathsDrawTerrainHeights) {
 
 TEST(PlotFigures, ContactTimelineIntervals) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("timeline");
+  TempDir dir("snakesim_plot_timeline_");
   write(dir / "events.csv", kEvents);
   std::string error;
   ASSERT_TRUE(
@@ -405,7 +392,7 @@ TEST(PlotFigures, ContactTimelineIntervals) {
 
 TEST(PlotFigures, ComposeSnapshotsLikeFig6) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("compose");
+  TempDir dir("snakesim_plot_compose_");
   std::vector<Snapshot> shots;
   for (int k = 0; k < 4; ++k) {
     const std::string png = dir / ("snap" + std::to_string(k) + ".png");
@@ -443,7 +430,7 @@ TEST(PlotFigures, ComposeSnapshotsLikeFig6) {
 
 TEST(PlotFigures, PlotRunFolder) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("run");
+  TempDir dir("snakesim_plot_run_");
   write_trajectory(dir / "trajectory.csv");
   write(dir / "events.csv", kEvents);
   std::string error;
@@ -468,7 +455,7 @@ TEST(PlotFigures, PlotRunFolder) {
 
 TEST(PlotFigures, QuotesInPaths) {
   SKIP_WITHOUT_GNUPLOT();
-  TempDir dir("quote");
+  TempDir dir("snakesim_plot_quote_");
   const std::string odd = dir / "it's a $dir @x";
   fs::create_directories(odd);
   write_trajectory(odd + "/trajectory.csv");

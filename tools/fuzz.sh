@@ -40,8 +40,8 @@ if [ -z "$CXX" ] || ! can_fuzz "$CXX"; then
 fi
 
 echo "fuzz: building $work/scene_fuzzer with $CXX"
-# The scene loader reaches into the rest of io/ (overrides, obstacle fields, terrain, limits,
-# gait tables) and the engine's model set-up: every io/, engine/ and analytic geometry/ source
+# The scene loader reaches into overrides, obstacle fields, terrain, limits, gait tables and
+# the engine's model set-up: every source of io/ (or of the folders split from it), engine/ and analytic geometry/
 # (FCL stays out: it is only in geometry/fcl_*.cpp).
 sources="$(ls io/*.cpp engine/*.cpp geometry/*.cpp | grep -v '^geometry/fcl_') fuzz/scene_fuzzer.cpp"
 flags="-std=c++20 -O1 -gline-tables-only -fno-omit-frame-pointer \

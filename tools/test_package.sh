@@ -17,6 +17,16 @@ for f in lib/cmake/snakesim/snakesimConfig.cmake lib/cmake/snakesim/snakesimConf
          include/snakesim/snakesim.hpp include/snakesim/sim/simulation.hpp bin/snakesim; do
   [[ -e $prefix/$f ]] || { echo "test_package: missing $f" >&2; exit 1; }
 done
+# Only the public headers and the source headers they include: no internals of the renderer,
+# the figures, the solver's dense LU or the command line.
+for f in include/snakesim/io/plot_common.hpp include/snakesim/render/osmesa_impl.hpp \
+         include/snakesim/engine/dense_lu.hpp include/snakesim/apps; do
+  [[ ! -e $prefix/$f ]] || { echo "test_package: $f is installed, but it is internal" >&2; exit 1; }
+done
+for f in snakesim scene simulation controller state result; do
+  [[ -e $prefix/include/snakesim/$f.hpp ]] || { echo "test_package: missing public $f.hpp" >&2; exit 1; }
+done
+echo "test_package: $(find "$prefix/include" -name '*.hpp' | wc -l) headers installed"
 
 # The examples, configured with nothing but the prefix.
 cmake -S examples/cpp -B "$work/examples" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \

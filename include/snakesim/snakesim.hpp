@@ -1,12 +1,11 @@
-// snakesim's public C++ API in one include: scenes, the Simulation facade, the engine's plain
-// structs (Model, Options, State) and the step. Link snakesim::snakesim (find_package(snakesim)).
+// snakesim's public C++ API in one include: scenes, the Simulation facade, controllers, the
+// state and the result types. Link snakesim::snakesim (find_package(snakesim)). Only the
+// headers of include/snakesim/ are the API; what they include from the source folders is
+// installed with them but is the implementation.
 #pragma once
 
-#include "engine/model.hpp"
-#include "engine/options.hpp"
-#include "engine/run.hpp"
-#include "engine/runner.hpp"
-#include "engine/state.hpp"
-#include "engine/stepper.hpp"
-#include "io/scene.hpp"
-#include "sim/simulation.hpp"
+#include <snakesim/controller.hpp>
+#include <snakesim/result.hpp>
+#include <snakesim/scene.hpp>
+#include <snakesim/simulation.hpp>
+#include <snakesim/state.hpp>

@@ -16,4 +16,12 @@ inline std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
+/// The file's first line, without its newline ("" when it cannot be opened).
+inline std::string first_line(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string l;
+  std::getline(in, l);
+  return l;
+}
+
 }  // namespace snake::test
