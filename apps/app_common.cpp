@@ -103,6 +103,8 @@ std::atomic<bool>& install_stop_signals() {
   return g_stop;
 }
 
+std::atomic<bool>& stop_flag() { return g_stop; }
+
 int stop_signal() { return g_signal.load(); }
 
 int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }

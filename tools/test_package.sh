@@ -26,6 +26,17 @@ test_tree() {
   done
   [[ -n $(find "$prefix" -path '*/cmake/snakesim/snakesimConfig.cmake') ]] \
     || { echo "test_package[$name]: missing lib/.../cmake/snakesim/snakesimConfig.cmake" >&2; exit 1; }
+  # Only the public headers and the source headers they include: no internals of the renderer,
+  # the figures, the solver's dense LU or the command line.
+  for f in include/snakesim/io/plot_common.hpp include/snakesim/render/osmesa_impl.hpp \
+           include/snakesim/engine/dense_lu.hpp include/snakesim/apps; do
+    [[ ! -e $prefix/$f ]] || { echo "test_package[$name]: $f is installed, but it is internal" >&2; exit 1; }
+  done
+  for f in snakesim scene simulation controller state result; do
+    [[ -e $prefix/include/snakesim/$f.hpp ]] \
+      || { echo "test_package[$name]: missing public $f.hpp" >&2; exit 1; }
+  done
+  echo "test_package[$name]: $(find "$prefix/include" -name '*.hpp' | wc -l) headers installed"
   # The examples, configured with nothing but the tree.
   local ex=$work/examples-$name
   cmake -S examples/cpp -B "$ex" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
