@@ -14,12 +14,25 @@ JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next) {
   return a;
 }
 
+JointRates joint_rates(const LinkPose& P_i, const LinkPose& P_next, const Vec3& omega_i,
+                       const Vec3& omega_next) {
+  const Mat3 R_rel = P_i.R.transpose() * P_next.R;  // R^Bi_B(i+1)
+  return JointRates{omega_i(1) - R_rel.row(1).dot(omega_next),
+                    R_rel.col(0).dot(omega_i) - omega_next(0)};
+}
+
 JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkPose& P_next,
                         const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref) {
   const JointAngles a = joint_angles(P_i.R, P_next.R);
   JointTorques tq;
-  tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * omega_i(1);     // (61)
-  tq.tau_v = k.K_vp * (a.alpha_v - ref.v) + k.K_vd * omega_next(0);  // (62)
+  if (k.damping == ControlParams::Damping::Joint) {
+    const JointRates r = joint_rates(P_i, P_next, omega_i, omega_next);
+    tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * r.rate_h;
+    tq.tau_v = k.K_vp * (a.alpha_v - ref.v) - k.K_vd * r.rate_v;
+  } else {
+    tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * omega_i(1);     // (61)
+    tq.tau_v = k.K_vp * (a.alpha_v - ref.v) + k.K_vd * omega_next(0);  // (62)
+  }
   return tq;
 }
 
@@ -34,12 +47,15 @@ void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorX
                      Controller::Kind kind, const JointCommand* command, Eigen::VectorXd& tau_C,
                      JointCommand* tau) {
   tau_C.setZero();
+  // With implicit damping the step applies the derivative terms at u_E (engine/joint_damping.hpp).
+  ControlParams k = model.control;
+  if (k.implicit_damping) k.K_hd = k.K_vd = 0.0;
   for (int i = 0; i + 1 < model.n; ++i) {
     const Vec3 w_i = u.segment<3>(6 * i + 3);
     const Vec3 w_next = u.segment<3>(6 * (i + 1) + 3);
     JointTorques tq;
     if (kind == Controller::Kind::References) {
-      tq = pd_torques(model.control, P[i], P[i + 1], w_i, w_next, command[i]);
+      tq = pd_torques(k, P[i], P[i + 1], w_i, w_next, command[i]);
     } else {
       tq.tau_h = command[i].h;
       tq.tau_v = command[i].v;

@@ -56,9 +56,12 @@ ContactPoint flat_contact(const Model& model, FrictionPoint fp, const LinkPose& 
       c.t1 = Vec3(cx, cy, 0.0);
       c.t2 = Vec3(-cy, cx, 0.0);
     }  // a vertical link: no axis in the plane, e_x and e_y (a measure-zero case)
-    c.mu = std::max(model.mu_along, model.mu_across);
-    if (c.mu > 0.0)
+    const double mu_back = model.scales ? model.mu_backward : model.mu_along;
+    c.mu = std::max({model.mu_along, mu_back, model.mu_across});
+    if (c.mu > 0.0) {
       c.friction_scale = Eigen::Vector2d(model.mu_along / c.mu, model.mu_across / c.mu);
+      if (model.scales) c.friction_scale_backward = mu_back / c.mu;  // t1 points to the head
+    }
   }
   return c;
 }

@@ -16,6 +16,16 @@ struct ControlParams {
   double K_hd = 20.0;   // horizontal derivative gain [N m s / rad]
   double K_vp = 200.0;  // vertical proportional gain [N m / rad]
   double K_vd = 10.0;   // vertical derivative gain [N m s / rad]
+  // What the derivative gains damp (beyond the paper): the body rates of (61)-(62),
+  // -K_hd (omega_i)_2 and +K_vd (omega_(i+1))_1, or the joints' relative rates, -K_hd rate_h
+  // and -K_vd rate_v (rate_h = (omega_i)_2 - (R_rel omega_(i+1))_2, rate_v = (R_rel^T omega_i)_1
+  // - (omega_(i+1))_1, the rates the torques (52) do work on): passive, it only dissipates.
+  enum class Damping { Body, Joint };
+  Damping damping = Damping::Body;
+  // Damping at the step's end velocity u_E instead of u_A (beyond the paper): the derivative
+  // torques become a soft joint constraint of compliance 1 / (K_d dt) in the joint stage
+  // (engine/joint_damping.hpp), stable at any K_d dt.
+  bool implicit_damping = false;
 };
 
 /// Reference joint angles (section V-B): serpenoid waves in both planes, or a table.
@@ -88,8 +98,15 @@ struct Model {
   // link's axis projected on the ground and mu_across lambda_N across it, with maximum
   // dissipation; mu_T is then unused.
   bool anisotropic = false;
-  double mu_along = 0.05;             // [-]
-  double mu_across = 0.05;            // [-]
+  double mu_along = 0.05;   // [-]
+  double mu_across = 0.05;  // [-]
+  // Scales (beyond the paper; Hu et al., PNAS 2009): sliding along the axis toward the head
+  // (forward, link n's end) meets mu_along, sliding backward mu_backward. The friction set is
+  // the union of two half-ellipses, semi-axes mu_along lambda_N (the force resisting forward
+  // sliding), mu_backward lambda_N (resisting backward sliding), mu_across lambda_N across,
+  // with maximum dissipation. Needs anisotropic; false: mu_backward unused (= mu_along).
+  bool scales = false;
+  double mu_backward = 0.05;          // [-]
   std::vector<Obstacle> obstacles;    // nu obstacles, index j = 0..nu-1 (1-based in outputs)
   std::vector<TerrainPiece> terrain;  // static ground pieces, k = 0.. (terrain_K in outputs)
   ControlParams control;

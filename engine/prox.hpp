@@ -19,4 +19,20 @@ inline Eigen::Vector2d prox_disk(const Eigen::Vector2d& x, double radius) {
   return n <= radius ? x : Eigen::Vector2d(x * (radius / n));
 }
 
+/// The friction set of scales, the union of two half-ellipses C = {x_1 <= 0 : (x_1 / (rho s_f))^2
+/// + (x_2 / (rho s_t))^2 <= 1} u {x_1 >= 0 : the same with s_b}: semi-axis rho s_f toward -e_1
+/// (the force resisting sliding toward +e_1), rho s_b toward +e_1, rho s_t across (convex: the
+/// halves meet with a common tangent). Its prox in the metric of the half that x lies in,
+///   prox(x) = S prox_disk(rho)(S^-1 x),  S = diag(x_1 < 0 ? s_f : s_b, s_t),
+/// keeps that half (S and the disk's radial step keep the sign of x_1), so it is idempotent and
+/// on each half the projection in the norm |S^-1 x| (non-expansive there); s_f = s_b is the
+/// ellipse. A radius rho <= 0 is the set {0}. The solver's friction law on scales
+/// (engine/solver.cpp) is Lambda_T = prox_scales(Lambda_T - r S^2 gamma_T) with S of the half.
+inline Eigen::Vector2d prox_scales(const Eigen::Vector2d& x, double rho, double s_f, double s_b,
+                                   double s_t) {
+  const double s_1 = x(0) < 0.0 ? s_f : s_b;
+  const Eigen::Vector2d p = prox_disk(Eigen::Vector2d(x(0) / s_1, x(1) / s_t), rho);
+  return Eigen::Vector2d(s_1 * p(0), s_t * p(1));
+}
+
 }  // namespace snake

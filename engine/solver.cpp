@@ -30,7 +30,7 @@ namespace {
 // (compressive), and kStick or kSlip for the friction law (neither: no friction force, rho <= 0
 // or no friction rows). The Newton matrix is constant on a branch for the normal law and for
 // stick; the Jacobian and the chord steps' test both read it from here.
-constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4;
+constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4, kBackwardHalf = 8;
 
 // The friction law (60) on the ellipse E = {Lambda_T : |S^-1 Lambda_T| <= mu Lambda_N},
 // S = diag(s1, s2), in the metric that maps it onto a disk: with Lambda' = S^-1 Lambda_T and
@@ -39,7 +39,29 @@ constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4;
 // so Phi_T = S (Lambda' - prox_disk(y')) with y' = S^-1 Lambda_T - r_T S gamma_T. This is the
 // law of maximum dissipation on the ellipse; with s1 = s2 = 1 it is Coulomb's disk, and the
 // code below then does exactly the isotropic arithmetic.
-bool anisotropic(const ContactRows& k) { return k.s1 != 1.0 || k.s2 != 1.0; }
+bool anisotropic(const ContactRows& k) { return k.s1 != 1.0 || k.s2 != 1.0 || k.s1b != k.s1; }
+bool scales(const ContactRows& k) { return k.s1b != k.s1; }
+
+// Scales (k.s1b != k.s1): the friction set is the union of two half-ellipses, semi-axis mu s1
+// lambda_N toward -t1, mu s1b lambda_N toward +t1, mu s2 lambda_N across; convex, and smooth
+// where the halves meet (both have the tangent of t1 at (0, +-mu s2 lambda_N)). The law there is
+// the ellipse's law of the half the force lies in, and the half is the sign of
+//   t = Lambda_1 - c gamma_1,  c = r_T s1 s1b
+// (at a solution: sliding toward +t1, gamma_1 > 0, needs Lambda_1 <= 0, so t < 0; sliding
+// toward -t1 the other way; sticking, gamma = 0, t is Lambda_1 itself; every root of the
+// residual so chosen solves the law on the union, since the normal of the wrong half at a point
+// of it points the wrong way along t1). Each half takes the prox parameter c / s^2, so that
+// y'_1 = t / s on both halves: the residual of a slip stays continuous where the half changes.
+// Returns the rows of the ellipse of that half (the rows themselves without scales).
+ContactRows half_rows(const ContactRows& k, double L_1, double g_1) {
+  if (k.s1b == k.s1) return k;
+  ContactRows h = k;
+  const double c = k.r_T * k.s1 * k.s1b;
+  h.s1 = L_1 - c * g_1 < 0.0 ? k.s1 : k.s1b;
+  h.s1b = h.s1;
+  h.r_T = c / (h.s1 * h.s1);
+  return h;
+}
 
 Eigen::Vector2d scaled_argument(const ContactRows& k, const Eigen::Vector2d& L_T,
                                 const Eigen::Vector2d& g_T) {
@@ -48,11 +70,13 @@ Eigen::Vector2d scaled_argument(const ContactRows& k, const Eigen::Vector2d& L_T
                          L_T(1) / k.s2 - k.r_T * k.s2 * g_T(1));
 }
 
-unsigned char contact_mode(const ContactRows& k, const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+unsigned char contact_mode(const ContactRows& rows, const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                            const Eigen::Ref<const Eigen::VectorXd>& gamma) {
-  const int a = k.row;
-  unsigned char mode = Lambda(a) - k.r_N * gamma(a) > 0.0 ? kNormalActive : 0;
-  if (k.nrows != 3) return mode;
+  const int a = rows.row;
+  unsigned char mode = Lambda(a) - rows.r_N * gamma(a) > 0.0 ? kNormalActive : 0;
+  if (rows.nrows != 3) return mode;
+  const ContactRows k = half_rows(rows, Lambda(a + 1), gamma(a + 1));
+  if (k.s1 != rows.s1) mode |= kBackwardHalf;  // a change of half is a change of branch
   const double rho = k.mu * Lambda(a);
   if (rho <= 0.0) return mode;
   const Eigen::Vector2d y = scaled_argument(k, Lambda.segment<2>(a + 1), gamma.segment<2>(a + 1));
@@ -63,11 +87,12 @@ unsigned char contact_mode(const ContactRows& k, const Eigen::Ref<const Eigen::V
 // S gamma_T) with Phi' the disk's law: stick Phi_T = r_T S^2 gamma_T; slip
 // dPhi_T = (I - S P S^-1) dLambda_T + r_T S P S dgamma_T - mu S y'/|y'| dLambda_N,
 // P = rho/|y'| (I - yh yh^T); the proximal term eps enters as in the isotropic law.
-void ellipse_jacobian(const ContactRows& k, unsigned char mode,
+void ellipse_jacobian(const ContactRows& rows, unsigned char mode,
                       const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                       const Eigen::Ref<const Eigen::VectorXd>& gamma, double eps,
                       Eigen::Matrix3d& Da, Eigen::Matrix3d& Db) {
-  const int a = k.row;
+  const int a = rows.row;
+  const ContactRows k = half_rows(rows, Lambda(a + 1), gamma(a + 1));  // scales: its half
   const Eigen::Vector2d s(k.s1, k.s2);
   if (mode & kStick) {
     const Eigen::Matrix2d S2 = (k.r_T * s.cwiseProduct(s)).asDiagonal();
@@ -104,7 +129,12 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
     worst = std::max(worst, std::abs(Phi(a)));
     if (k.nrows == 3) {
       const Eigen::Vector2d L_T = Lambda.segment<2>(a + 1);
-      if (anisotropic(k)) {
+      if (scales(k)) {  // the half-ellipses' prox (engine/prox.hpp) in the half's metric
+        const ContactRows h = half_rows(k, L_T(0), gamma(a + 1));
+        const Eigen::Vector2d x(L_T(0) - h.r_T * h.s1 * h.s1 * gamma(a + 1),
+                                L_T(1) - h.r_T * h.s2 * h.s2 * gamma(a + 2));
+        Phi.segment<2>(a + 1) = L_T - prox_scales(x, k.mu * L_N, k.s1, k.s1b, k.s2);
+      } else if (anisotropic(k)) {
         const Eigen::Vector2d p =
             prox_disk(scaled_argument(k, L_T, gamma.segment<2>(a + 1)), k.mu * L_N);
         Phi.segment<2>(a + 1) = L_T - Eigen::Vector2d(k.s1 * p(0), k.s2 * p(1));  // on the ellipse
@@ -287,12 +317,16 @@ void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
       const Eigen::Vector2d g_T(G.col(a + 1).dot(Lambda) + c(a + 1),
                                 G.col(a + 2).dot(Lambda) + c(a + 2));
       if (anisotropic(k)) {  // the disk's step in the scaled variables Lambda' = S^-1 Lambda_T
-        const double G_s = std::max(k.s1 * k.s1 * G(a + 1, a + 1), k.s2 * k.s2 * G(a + 2, a + 2));
-        const Eigen::Vector2d y(Lambda(a + 1) / k.s1 - k.s1 * g_T(0) / G_s,
-                                Lambda(a + 2) / k.s2 - k.s2 * g_T(1) / G_s);
-        const Eigen::Vector2d p = prox_disk(y, k.mu * Lambda(a));
-        Lambda(a + 1) = k.s1 * p(0);
-        Lambda(a + 2) = k.s2 * p(1);
+        // Scales: the half by the sign of the step along t1 in the halves' mean metric.
+        ContactRows mean = k;
+        mean.r_T = 1.0 / std::max(k.s1 * k.s1b * G(a + 1, a + 1), k.s2 * k.s2 * G(a + 2, a + 2));
+        const ContactRows h = half_rows(mean, Lambda(a + 1), g_T(0));
+        const double G_s = std::max(h.s1 * h.s1 * G(a + 1, a + 1), h.s2 * h.s2 * G(a + 2, a + 2));
+        const Eigen::Vector2d y(Lambda(a + 1) / h.s1 - h.s1 * g_T(0) / G_s,
+                                Lambda(a + 2) / h.s2 - h.s2 * g_T(1) / G_s);
+        const Eigen::Vector2d p = prox_disk(y, h.mu * Lambda(a));
+        Lambda(a + 1) = h.s1 * p(0);
+        Lambda(a + 2) = h.s2 * p(1);
         continue;
       }
       const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - g_T / G_tt;

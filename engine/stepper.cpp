@@ -57,6 +57,7 @@ Workspace::Workspace(const Model& model) {
   u_E.resize(6 * n);
   delta.resize(6 * n);
   joints.resize(model);
+  damping.resize(model);
   joint_rhs.resize(4 * nj);
   joint_command.assign(nj, JointCommand{});
   joint_torque.assign(nj, JointCommand{});
@@ -195,9 +196,12 @@ void stage_smooth_forces(const StepInput& in, const State& state, Controller& co
 // 3. joints: W_J and the factor of W_J^T M^-1 W_J at q_M, and the joint-consistent free
 // velocity u_free,J (which the predictive activation uses: the joints pass a push on one link
 // to its neighbours).
-void stage_joints(const StepInput& in, const StepOutput& out, StepScratch& s) {
+void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
   s.joints.factor(in.model, out.P_M.data());
-  s.joints.remove_violation(s.u_free, s.joint_rhs, s.Lambda_J);
+  if (in.model.control.implicit_damping && out.joint_command_kind == Controller::Kind::References)
+    s.damping.apply(in.model, in.dt, out.P_M.data(), s.joints, s.u_free, out.joint_torque.data());
+  else
+    s.joints.remove_violation(s.u_free, s.joint_rhs, s.Lambda_J);
 }
 
 // Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
@@ -209,6 +213,7 @@ void number_rows(const Options& opt, Workspace& ws) {
     r.mu = cp.mu;
     r.s1 = cp.friction_scale(0);
     r.s2 = cp.friction_scale(1);
+    r.s1b = cp.friction_scale_backward > 0.0 ? cp.friction_scale_backward : r.s1;
     r.nrows = cp.mu > 0.0 ? 3 : 1;
     const bool ground = cp.target < 0;
     r.r_N = ground ? opt.r_N : opt.r_H;
@@ -217,7 +222,8 @@ void number_rows(const Options& opt, Workspace& ws) {
     // velocity by 1 / (s1 s2) on average: the prox parameter follows, so that Newton weighs
     // impulses against velocities as on the disk (paper scene along 0.05, across 0.5: 2.29 ->
     // ~2.0 iterations a step). The solution does not depend on r.
-    r.r_T = opt.r_T / (r.s1 * r.s2);
+    // Scales: the geometric mean of the two halves' s1 (engine/solver.cpp, half_rows).
+    r.r_T = opt.r_T / ((r.s1b == r.s1 ? r.s1 : std::sqrt(r.s1 * r.s1b)) * r.s2);
     ws.rows.push_back(r);
     const ContactKey key = contact_key(cp);
     ws.active_key.push_back(key);

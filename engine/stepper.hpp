@@ -4,7 +4,8 @@
 //   2. smooth forces    h_M = h(q_M, u_A), tau_C(q_M, u_A, t_M), u_free = u_A + M^-1 (h_M + tau_C)
 //   dt
 //   3. joints           W_J at q_M, A = W_J^T M^-1 W_J (block tridiagonal), factored in O(n);
-//                       u_free made joint-consistent (u_free,J)
+//                       u_free made joint-consistent (u_free,J); with implicit damping also
+//                       the PD damping at that velocity (engine/joint_damping.hpp)
 //   4. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol
 //                       or about to close (predictive), their force directions W_N, W_T, W_H
 //   5. contact problem  gamma = G Lambda + c with G = W^T M_J^-1 W, c = W^T u_free,J, M_J^-1 the
@@ -25,6 +26,7 @@
 #include "engine/chain_delassus.hpp"
 #include "engine/contact.hpp"
 #include "engine/controller.hpp"
+#include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 #include "engine/model.hpp"
 #include "engine/options.hpp"
@@ -84,6 +86,7 @@ struct StepScratch {
   JointSystem joints;         // W_J (40), (42) and the factor of W_J^T M^-1 W_J
   Eigen::VectorXd joint_rhs;  // 4(n-1)
   Eigen::VectorXd Lambda_J;   // 4(n-1)
+  JointDamping damping;       // the implicit damping's soft joint rows (implicit_damping only)
   // 4. contacts
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin

@@ -61,6 +61,11 @@ struct ContactPoint {
   // disk. Scales are in (0, 1], mu is the larger coefficient. Any contact with a tangent frame
   // can use it: the solver sees only the scales (ContactRows::s1, s2).
   Eigen::Vector2d friction_scale = Eigen::Vector2d::Ones();
+  // Scales (forward, backward and across coefficients): when > 0, the semi-axis toward +t1
+  // (the force that resists sliding toward -t1) is mu * friction_scale_backward and the one
+  // toward -t1 stays mu * friction_scale(0): the friction set is the union of two half-ellipses.
+  // 0: the symmetric ellipse.
+  double friction_scale_backward = 0.0;
   Vec3 point = Vec3::Zero();    // contact point on the link surface, in I [m]
   Vec3 normal = Vec3::UnitZ();  // unit normal in I, from the fixed body towards the link
   Vec3 t1 = Vec3::UnitX();      // unit tangents in I matching w_T1, w_T2 (for force display)

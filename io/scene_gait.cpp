@@ -89,6 +89,18 @@ void read_control(ObjectReader& top, ControlParams& control) {
   c.number("kd_h", control.K_hd, Bound::NonNegative);
   c.number("kp_v", control.K_vp, Bound::NonNegative);
   c.number("kd_v", control.K_vd, Bound::NonNegative);
+  std::string damping;
+  bool present = false;
+  if (c.string("damping", damping, &present) && present) {
+    if (damping == "body") {
+      control.damping = ControlParams::Damping::Body;
+    } else if (damping == "joint") {
+      control.damping = ControlParams::Damping::Joint;
+    } else {
+      c.fail("damping", "unknown damping " + in_quotes(damping) + " (expected body, joint)");
+    }
+  }
+  c.boolean("implicit_damping", control.implicit_damping);
   c.finish();
 }
 

@@ -26,7 +26,27 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
   // friction (the ellipse's semi-axes; each > 0).
   const bool along = g.get("friction_along") != nullptr,
              across = g.get("friction_across") != nullptr;
-  if (along || across) {
+  // Scales: friction_forward, friction_backward and friction_across, all three (forward is
+  // toward the head), not with friction or friction_along.
+  const bool forward = g.get("friction_forward") != nullptr,
+             backward = g.get("friction_backward") != nullptr;
+  if (forward || backward) {
+    const bool ok_f = g.number("friction_forward", model.mu_along, Bound::Positive);
+    const bool ok_b = g.number("friction_backward", model.mu_backward, Bound::Positive);
+    const bool ok_c = across && g.number("friction_across", model.mu_across, Bound::Positive);
+    if (!forward)
+      g.fail("friction_forward", "must be given with ground.friction_backward");
+    else if (!backward)
+      g.fail("friction_backward", "must be given with ground.friction_forward");
+    else if (!across)
+      g.fail("friction_across", "must be given with ground.friction_forward and friction_backward");
+    else if (along)
+      g.fail("friction_along", "not together with ground.friction_forward and friction_backward");
+    else if (g.get("friction") != nullptr)
+      g.fail("friction", "not together with ground.friction_forward and friction_backward");
+    else if (ok_f && ok_b && ok_c)
+      model.anisotropic = model.scales = true;
+  } else if (along || across) {
     const bool ok_a = g.number("friction_along", model.mu_along, Bound::Positive);
     const bool ok_c = g.number("friction_across", model.mu_across, Bound::Positive);
     if (!along)

@@ -105,10 +105,13 @@ json scene_to_json(const Scene& scene) {
                   {"heading_deg", s.heading * kRadToDeg},
                   {"height", s.height},
                   {"velocity", array_of(s.velocity)}}}};
-  j["control"] = {{"kp_h", m.control.K_hp},
-                  {"kd_h", m.control.K_hd},
-                  {"kp_v", m.control.K_vp},
-                  {"kd_v", m.control.K_vd}};
+  j["control"] = {
+      {"kp_h", m.control.K_hp},
+      {"kd_h", m.control.K_hd},
+      {"kp_v", m.control.K_vp},
+      {"kd_v", m.control.K_vd},
+      {"damping", m.control.damping == ControlParams::Damping::Joint ? "joint" : "body"},
+      {"implicit_damping", m.control.implicit_damping}};
   j["gait"] = {{"type", m.gait.type == GaitParams::Type::None ? "none" : "lateral_undulation"},
                {"amplitude_deg", m.gait.A_h * kRadToDeg},
                {"frequency_deg_per_s", m.gait.omega_h * kRadToDeg},
@@ -118,8 +121,12 @@ json scene_to_json(const Scene& scene) {
   if (m.has_ground) {
     // The loader's keys: friction, or friction_along and friction_across (not both); the
     // inclined plane's slope_deg and downhill_deg.
-    json g = m.anisotropic ? json{{"friction_along", m.mu_along}, {"friction_across", m.mu_across}}
-                           : json{{"friction", m.mu_T}};
+    json g = m.scales ? json{{"friction_forward", m.mu_along},
+                             {"friction_backward", m.mu_backward},
+                             {"friction_across", m.mu_across}}
+             : m.anisotropic
+                 ? json{{"friction_along", m.mu_along}, {"friction_across", m.mu_across}}
+                 : json{{"friction", m.mu_T}};
     g["slope_deg"] = m.ground_slope * kRadToDeg;
     g["downhill_deg"] = m.ground_downhill * kRadToDeg;
     j["ground"] = g;

@@ -1,0 +1,242 @@
+// Friction of scales (issue 31): ground.friction_forward, friction_backward, friction_across.
+// The friction set is the union of two half-ellipses, semi-axes mu_f lambda_N (resisting
+// sliding toward the head), mu_b lambda_N (resisting sliding toward the tail) and mu_t lambda_N
+// across, and the force is the one of maximum dissipation on it. Checked: the prox's identities;
+// a straight snake sliding forward, backward and across stops after v^2 / (2 mu g) with each
+// coefficient; slides at 30 and 150 deg to the axis follow the 2-D maximum-dissipation ODE of
+// their half; lateral undulation with mu_b > mu_f moves forward, and Newton needs at most 1.5x
+// the isotropic iterations on the paper scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <utility>
+
+#include "engine/kinematics.hpp"
+#include "engine/prox.hpp"
+#include "engine/runner.hpp"
+#include "engine/stepper.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "engine/contact.hpp"
+#include "io/scene.hpp"
+#include "tests/support/scenes.hpp"
+
+namespace snake {
+namespace {
+
+constexpr double kG = 9.81;
+constexpr double kMuF = 0.1, kMuB = 0.3, kMuT = 0.5;
+
+Model scales_snake(double mu_f = kMuF, double mu_b = kMuB, double mu_t = kMuT) {
+  Model m;
+  m.gait.type = GaitParams::Type::None;
+  m.anisotropic = m.scales = true;
+  m.mu_along = mu_f;
+  m.mu_backward = mu_b;
+  m.mu_across = mu_t;
+  return m;
+}
+
+// In the union of half-ellipses (with a relative tolerance).
+bool in_set(const Eigen::Vector2d& x, double rho, double s_f, double s_b, double s_t) {
+  const double a = rho * (x(0) < 0.0 ? s_f : s_b), b = rho * s_t;
+  return std::pow(x(0) / a, 2) + std::pow(x(1) / b, 2) <= 1.0 + 1e-12;
+}
+
+TEST(ScalesProx, IdentitiesOfTheHalfEllipses) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(-3.0, 3.0), S(0.1, 1.0);
+  double worst_idem = 0.0, worst_inside = 0.0, worst_ratio = 0.0, worst_ellipse = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double rho = std::abs(U(rng)) + 0.1, s_f = S(rng), s_b = S(rng), s_t = S(rng);
+    const Eigen::Vector2d x(U(rng), U(rng)), y(U(rng), U(rng));
+    const Eigen::Vector2d p = prox_scales(x, rho, s_f, s_b, s_t);
+    ASSERT_TRUE(in_set(p, rho, s_f, s_b, s_t)) << "the prox lies in the set";
+    EXPECT_EQ(p(0) < 0.0, x(0) < 0.0) << "and in x's half";
+    // Idempotent.
+    worst_idem = std::max(worst_idem, (prox_scales(p, rho, s_f, s_b, s_t) - p).norm());
+    // A point of the set is its own prox.
+    const Eigen::Vector2d in = 0.999 * p;
+    worst_inside = std::max(worst_inside, (prox_scales(in, rho, s_f, s_b, s_t) - in).norm());
+    // Non-expansive where it holds: two points of one half, in that half's norm |S^-1 .|.
+    if ((x(0) < 0.0) == (y(0) < 0.0)) {
+      const Eigen::Vector2d si(1.0 / (x(0) < 0.0 ? s_f : s_b), 1.0 / s_t);
+      const Eigen::Vector2d q = prox_scales(y, rho, s_f, s_b, s_t);
+      const double num = (p - q).cwiseProduct(si).norm(), den = (x - y).cwiseProduct(si).norm();
+      if (den > 1e-12) worst_ratio = std::max(worst_ratio, num / den);
+    }
+    // s_f = s_b: the ellipse, S prox_disk(S^-1 x).
+    const Eigen::Vector2d e = prox_scales(x, rho, s_f, s_f, s_t);
+    const Eigen::Vector2d d = prox_disk(Eigen::Vector2d(x(0) / s_f, x(1) / s_t), rho);
+    worst_ellipse = std::max(worst_ellipse, (e - Eigen::Vector2d(s_f * d(0), s_t * d(1))).norm());
+  }
+  std::printf("prox_scales: idempotent %.1e, inside %.1e, Lipschitz (one half) %.6f, ellipse %.1e\n",
+              worst_idem, worst_inside, worst_ratio, worst_ellipse);
+  EXPECT_LT(worst_idem, 1e-12);
+  EXPECT_LT(worst_inside, 1e-12);
+  EXPECT_LE(worst_ratio, 1.0 + 1e-12);
+  EXPECT_EQ(worst_ellipse, 0.0);
+  // rho <= 0: the set {0}.
+  EXPECT_EQ(prox_scales(Eigen::Vector2d(1.0, -2.0), 0.0, 0.5, 0.7, 0.9).norm(), 0.0);
+}
+
+struct Slide {
+  Vec3 d;            // CG displacement [m]
+  double v_end = 0;  // largest speed at the end [m/s]
+  int unconverged = 0;
+  double mean_iterations = 0.0;
+};
+
+Slide slide(const Model& model, const Vec3& v0, double T) {
+  Options opt;
+  StartParams st;
+  st.velocity = v0;
+  State s = initial_state(model, st);
+  const Vec3 c0 = center_of_gravity(model, s.q);
+  Workspace ws(model);
+  StepReport rep;
+  Slide r;
+  const long n = std::lround(T / opt.dt);
+  for (long k = 0; k < n; ++k) {
+    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    r.unconverged += rep.converged ? 0 : 1;
+    r.mean_iterations += rep.iterations / static_cast<double>(n);
+  }
+  r.d = center_of_gravity(model, s.q) - c0;
+  r.v_end = s.u.cwiseAbs().maxCoeff();
+  return r;
+}
+
+// Straight along e_x, head at +x: forward is +x.
+TEST(ScalesFriction, StraightSlideStopsAfterEachCoefficientsDistance) {
+  const Model model = scales_snake();
+  struct Case {
+    const char* name;
+    Vec3 v0;
+    double mu;
+  };
+  for (const Case& c : {Case{"forward", Vec3(1, 0, 0), kMuF}, Case{"backward", Vec3(-1, 0, 0), kMuB},
+                        Case{"across", Vec3(0, 1, 0), kMuT}}) {
+    const double expected = 1.0 / (2.0 * c.mu * kG), t_stop = 1.0 / (c.mu * kG);
+    const Slide r = slide(model, c.v0, t_stop + 0.3);
+    const double dist = r.d.head<2>().norm();
+    std::printf("%s slide at 1 m/s: %.6f m, v^2/(2 mu g) = %.6f m (%.3f %%)\n", c.name, dist,
+                expected, 100.0 * (dist / expected - 1.0));
+    EXPECT_NEAR(dist / expected, 1.0, 0.005) << c.name;
+    EXPECT_GT(r.d.head<2>().dot(c.v0.head<2>()), 0.999 * dist) << c.name << ": straight on";
+    EXPECT_LT(r.v_end, 1e-9) << c.name << ": at rest";
+    EXPECT_EQ(r.unconverged, 0) << c.name;
+  }
+}
+
+// The maximum-dissipation law on one half-ellipse (semi-axes mu_a along, mu_c across) for a
+// point mass on the plane (per unit mass, normal force g): RK4 until it stops. The along
+// velocity keeps its sign while it decelerates, so a slide stays on one half.
+Eigen::Vector2d ode_slide(double mu_a, double mu_c, Eigen::Vector2d v, double* t_stop) {
+  auto acc = [&](const Eigen::Vector2d& w) {
+    const double d = std::hypot(mu_a * w(0), mu_c * w(1));
+    return Eigen::Vector2d(-kG * mu_a * mu_a * w(0) / d, -kG * mu_c * mu_c * w(1) / d);
+  };
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  const double h = 1e-6;
+  double t = 0.0;
+  for (;;) {
+    const Eigen::Vector2d a0 = acc(v);
+    if (v.norm() <= a0.norm() * h) {
+      const double tau = v.norm() / a0.norm();
+      x += 0.5 * v * tau;
+      t += tau;
+      break;
+    }
+    const Eigen::Vector2d k1v = a0, k1x = v;
+    const Eigen::Vector2d k2v = acc(v + 0.5 * h * k1v), k2x = v + 0.5 * h * k1v;
+    const Eigen::Vector2d k3v = acc(v + 0.5 * h * k2v), k3x = v + 0.5 * h * k2v;
+    const Eigen::Vector2d k4v = acc(v + h * k3v), k4x = v + h * k3v;
+    x += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    t += h;
+  }
+  *t_stop = t;
+  return x;
+}
+
+class ScalesSlide : public ::testing::TestWithParam<double> {};
+
+TEST_P(ScalesSlide, FollowsTheMaximumDissipationOdeOfItsHalf) {
+  const double deg = GetParam(), th = deg * M_PI / 180.0;
+  const Model model = scales_snake();
+  const Vec3 v0(std::cos(th), std::sin(th), 0.0);
+  const double mu_a = v0.x() > 0.0 ? kMuF : kMuB;  // toward the head: the forward half
+  double t_stop = 0.0;
+  const Eigen::Vector2d x_ode = ode_slide(mu_a, kMuT, v0.head<2>(), &t_stop);
+  const Slide r = slide(model, v0, t_stop + 0.3);
+  const double err = (r.d.head<2>() - x_ode).norm();
+  std::printf("scales slide at %g deg: (%.6f, %.6f) m, ODE (%.6f, %.6f) m, error %.2e m, %.2f "
+              "iterations\n",
+              deg, r.d.x(), r.d.y(), x_ode.x(), x_ode.y(), err, r.mean_iterations);
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_LT(err, 1e-3 * x_ode.norm()) << deg << " deg";
+  EXPECT_LT(r.v_end, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Angles, ScalesSlide, ::testing::Values(30.0, 150.0));
+
+// The paper's gait on open ground with backward friction above forward: it moves forward (+x,
+// the head's direction), and farther than with the two swapped (forward above backward).
+TEST(ScalesFriction, LateralUndulationWithBackwardAboveForwardMovesForward) {
+  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/scales.json");
+  ASSERT_TRUE(l.ok);
+  ASSERT_TRUE(l.scene.model.scales);
+  ASSERT_GT(l.scene.model.mu_backward, l.scene.model.mu_along);
+  Model sym = l.scene.model;  // swapped
+  std::swap(sym.mu_along, sym.mu_backward);
+  Options opt = l.scene.options;
+  opt.duration = 10.0;
+  double dx[2];
+  for (int k = 0; k < 2; ++k) {
+    const Model& model = k == 0 ? l.scene.model : sym;
+    State s = initial_state(model, l.scene.start);
+    const Vec3 c0 = center_of_gravity(model, s.q);
+    const RunResult r = run(model, opt, s, nullptr, {});
+    EXPECT_EQ(r.reason, StopReason::Completed);
+    EXPECT_EQ(r.unconverged_steps, 0);
+    dx[k] = center_of_gravity(model, s.q).x() - c0.x();
+  }
+  std::printf("scales.json 10 s: CG x %+.4f m; forward and backward swapped: %+.4f m\n", dx[0],
+              dx[1]);
+  EXPECT_GT(dx[0], 0.2);
+  EXPECT_GT(dx[0], dx[1] + 0.05);
+}
+
+// Newton on the half-ellipses converges as well as on the ellipse: the paper scene (3 s) with
+// scales needs at most 1.5x the isotropic iterations a step.
+TEST(ScalesFriction, NewtonIterationsWithinOneAndAHalfOfIsotropic) {
+  double it[3];
+  for (int k = 0; k < 3; ++k) {
+    io::Scene sc = scenes::paper_scene();
+    sc.options.duration = 3.0;
+    if (k == 1) {  // the ellipse
+      sc.model.anisotropic = true;
+      sc.model.mu_along = 0.05;
+      sc.model.mu_across = 0.2;
+    } else if (k == 2) {  // scales
+      sc.model.anisotropic = sc.model.scales = true;
+      sc.model.mu_along = 0.05;
+      sc.model.mu_backward = 0.15;
+      sc.model.mu_across = 0.2;
+    }
+    geometry::FclDetector det(contact_world(sc.model));
+    State s = initial_state(sc.model, sc.start);
+    const RunResult r = run(sc.model, sc.options, s, &det, {});
+    EXPECT_EQ(r.reason, StopReason::Completed);
+    EXPECT_EQ(r.unconverged_steps, 0) << k;
+    it[k] = r.mean_iterations;
+  }
+  std::printf("paper scene 3 s, Newton iterations a step: isotropic %.3f, ellipse %.3f, scales %.3f\n",
+              it[0], it[1], it[2]);
+  EXPECT_LE(it[2], 1.5 * it[0]);
+}
+
+}  // namespace
+}  // namespace snake
