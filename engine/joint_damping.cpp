@@ -30,10 +30,10 @@ void JointDamping::apply(const Model& model, double dt, const LinkPose* P,
     Mat12x6& L = left_[j];
     R.setZero();
     R.leftCols<4>() = joints.W_J[j];
-    R.block<3, 1>(3, 4) = e_y;                          // (52): +tau_h e_y^Bj on link j
-    R.block<3, 1>(9, 4) = -R_rel.transpose() * e_y;     // -tau_h on link j+1
-    R.block<3, 1>(3, 5) = R_rel * e_x;                  // +tau_v e_x^B(j+1) on link j
-    R.block<3, 1>(9, 5) = -e_x;                         // -tau_v on link j+1
+    R.block<3, 1>(3, 4) = e_y;                       // (52): +tau_h e_y^Bj on link j
+    R.block<3, 1>(9, 4) = -R_rel.transpose() * e_y;  // -tau_h on link j+1
+    R.block<3, 1>(3, 5) = R_rel * e_x;               // +tau_v e_x^B(j+1) on link j
+    R.block<3, 1>(9, 5) = -e_x;                      // -tau_v on link j+1
     L.setZero();
     L.leftCols<4>() = joints.W_J[j];
     if (joint_rates) {

@@ -14,7 +14,7 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
   }
   if (!model.has_ground) return;
   ObjectReader g(gv, "ground", err);  // gv == nullptr: the defaults
-  g.number("friction", model.mu_T, Bound::NonNegative);
+  g.number("friction", model.ground_friction.mu_T, Bound::NonNegative);
   double slope = 0.0, downhill = 0.0;
   if (g.number("slope_deg", slope, Bound::NonNegative) && !(slope < 90.0)) {
     g.fail("slope_deg", "must be < 90");
@@ -30,10 +30,11 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
   // toward the head), not with friction or friction_along.
   const bool forward = g.get("friction_forward") != nullptr,
              backward = g.get("friction_backward") != nullptr;
+  FrictionLaw& law = model.ground_friction;
   if (forward || backward) {
-    const bool ok_f = g.number("friction_forward", model.mu_along, Bound::Positive);
-    const bool ok_b = g.number("friction_backward", model.mu_backward, Bound::Positive);
-    const bool ok_c = across && g.number("friction_across", model.mu_across, Bound::Positive);
+    const bool ok_f = g.number("friction_forward", law.mu_along, Bound::Positive);
+    const bool ok_b = g.number("friction_backward", law.mu_backward, Bound::Positive);
+    const bool ok_c = across && g.number("friction_across", law.mu_across, Bound::Positive);
     if (!forward)
       g.fail("friction_forward", "must be given with ground.friction_backward");
     else if (!backward)
@@ -45,10 +46,10 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
     else if (g.get("friction") != nullptr)
       g.fail("friction", "not together with ground.friction_forward and friction_backward");
     else if (ok_f && ok_b && ok_c)
-      model.anisotropic = model.scales = true;
+      law.kind = FrictionLaw::Kind::Scales;
   } else if (along || across) {
-    const bool ok_a = g.number("friction_along", model.mu_along, Bound::Positive);
-    const bool ok_c = g.number("friction_across", model.mu_across, Bound::Positive);
+    const bool ok_a = g.number("friction_along", model.ground_friction.mu_along, Bound::Positive);
+    const bool ok_c = g.number("friction_across", model.ground_friction.mu_across, Bound::Positive);
     if (!along)
       g.fail("friction_along", "must be given with ground.friction_across");
     else if (!across)
@@ -56,7 +57,7 @@ void read_ground(ObjectReader& top, Errors& err, Model& model) {
     else if (g.get("friction") != nullptr)
       g.fail("friction", "not together with ground.friction_along and friction_across");
     else if (ok_a && ok_c)
-      model.anisotropic = true;
+      model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
   }
   g.finish();
 }

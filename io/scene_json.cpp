@@ -121,12 +121,13 @@ json scene_to_json(const Scene& scene) {
   if (m.has_ground) {
     // The loader's keys: friction, or friction_along and friction_across (not both); the
     // inclined plane's slope_deg and downhill_deg.
-    json g = m.scales ? json{{"friction_forward", m.mu_along},
-                             {"friction_backward", m.mu_backward},
-                             {"friction_across", m.mu_across}}
-             : m.anisotropic
-                 ? json{{"friction_along", m.mu_along}, {"friction_across", m.mu_across}}
-                 : json{{"friction", m.mu_T}};
+    const FrictionLaw& law = m.ground_friction;
+    json g = law.scales() ? json{{"friction_forward", law.mu_along},
+                                 {"friction_backward", law.mu_backward},
+                                 {"friction_across", law.mu_across}}
+             : law.anisotropic()
+                 ? json{{"friction_along", law.mu_along}, {"friction_across", law.mu_across}}
+                 : json{{"friction", law.mu_T}};
     g["slope_deg"] = m.ground_slope * kRadToDeg;
     g["downhill_deg"] = m.ground_downhill * kRadToDeg;
     j["ground"] = g;

@@ -67,11 +67,11 @@ TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
         th = -model.control.K_hd * r.rate_h;
         tv = -model.control.K_vd * r.rate_v;
       } else {
-        th = -model.control.K_hd * w(1);   // (61)
+        th = -model.control.K_hd * w(1);  // (61)
         tv = model.control.K_vd * wn(0);  // (62)
       }
-      worst = std::max({worst, std::abs(rep.joint_torque[j].h - th),
-                        std::abs(rep.joint_torque[j].v - tv)});
+      worst = std::max(
+          {worst, std::abs(rep.joint_torque[j].h - th), std::abs(rep.joint_torque[j].v - tv)});
       EXPECT_GT(std::abs(th), 1.0) << name(d) << " joint " << j;  // the test has torques
     }
     std::printf("%s: torque vs law at u_E %.2e N m, W_J^T u_E %.2e m/s\n", name(d), worst,
@@ -150,9 +150,9 @@ TEST(JointDamping, PassiveSnakeOnBumpsComesToRest) {
 double anisotropic_progress(Damping d, bool implicit, double dt, bool* completed) {
   Model model = scenes::straight_snake(0.05, 11);
   model.gait = GaitParams{};  // the paper's lateral undulation
-  model.anisotropic = true;
-  model.mu_along = 0.05;
-  model.mu_across = 0.5;
+  model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
+  model.ground_friction.mu_along = 0.05;
+  model.ground_friction.mu_across = 0.5;
   model.control.damping = d;
   model.control.implicit_damping = implicit;
   Options opt;

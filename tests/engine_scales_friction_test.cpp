@@ -13,12 +13,12 @@
 #include <random>
 #include <utility>
 
+#include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/prox.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "engine/contact.hpp"
 #include "io/scene.hpp"
 #include "tests/support/scenes.hpp"
 
@@ -31,10 +31,10 @@ constexpr double kMuF = 0.1, kMuB = 0.3, kMuT = 0.5;
 Model scales_snake(double mu_f = kMuF, double mu_b = kMuB, double mu_t = kMuT) {
   Model m;
   m.gait.type = GaitParams::Type::None;
-  m.anisotropic = m.scales = true;
-  m.mu_along = mu_f;
-  m.mu_backward = mu_b;
-  m.mu_across = mu_t;
+  m.ground_friction.kind = FrictionLaw::Kind::Scales;
+  m.ground_friction.mu_along = mu_f;
+  m.ground_friction.mu_backward = mu_b;
+  m.ground_friction.mu_across = mu_t;
   return m;
 }
 
@@ -71,8 +71,9 @@ TEST(ScalesProx, IdentitiesOfTheHalfEllipses) {
     const Eigen::Vector2d d = prox_disk(Eigen::Vector2d(x(0) / s_f, x(1) / s_t), rho);
     worst_ellipse = std::max(worst_ellipse, (e - Eigen::Vector2d(s_f * d(0), s_t * d(1))).norm());
   }
-  std::printf("prox_scales: idempotent %.1e, inside %.1e, Lipschitz (one half) %.6f, ellipse %.1e\n",
-              worst_idem, worst_inside, worst_ratio, worst_ellipse);
+  std::printf(
+      "prox_scales: idempotent %.1e, inside %.1e, Lipschitz (one half) %.6f, ellipse %.1e\n",
+      worst_idem, worst_inside, worst_ratio, worst_ellipse);
   EXPECT_LT(worst_idem, 1e-12);
   EXPECT_LT(worst_inside, 1e-12);
   EXPECT_LE(worst_ratio, 1.0 + 1e-12);
@@ -116,8 +117,9 @@ TEST(ScalesFriction, StraightSlideStopsAfterEachCoefficientsDistance) {
     Vec3 v0;
     double mu;
   };
-  for (const Case& c : {Case{"forward", Vec3(1, 0, 0), kMuF}, Case{"backward", Vec3(-1, 0, 0), kMuB},
-                        Case{"across", Vec3(0, 1, 0), kMuT}}) {
+  for (const Case& c :
+       {Case{"forward", Vec3(1, 0, 0), kMuF}, Case{"backward", Vec3(-1, 0, 0), kMuB},
+        Case{"across", Vec3(0, 1, 0), kMuT}}) {
     const double expected = 1.0 / (2.0 * c.mu * kG), t_stop = 1.0 / (c.mu * kG);
     const Slide r = slide(model, c.v0, t_stop + 0.3);
     const double dist = r.d.head<2>().norm();
@@ -127,6 +129,43 @@ TEST(ScalesFriction, StraightSlideStopsAfterEachCoefficientsDistance) {
     EXPECT_GT(r.d.head<2>().dot(c.v0.head<2>()), 0.999 * dist) << c.name << ": straight on";
     EXPECT_LT(r.v_end, 1e-9) << c.name << ": at rest";
     EXPECT_EQ(r.unconverged, 0) << c.name;
+  }
+}
+
+// The same law on a terrain piece (the friction-law seam, engine/friction_law.hpp): a flat mesh
+// under `ground: null`, the piece's friction the law's largest coefficient.
+TEST(ScalesFriction, TerrainSlideStopsAfterEachCoefficientsDistance) {
+  Model model = scales_snake();
+  model.has_ground = false;
+  TerrainPiece p;
+  p.type = TerrainPiece::Type::Mesh;
+  p.friction = model.ground_friction.max_mu();
+  for (const Vec3& c : {Vec3(-3, -3, 0), Vec3(3, -3, 0), Vec3(3, 3, 0), Vec3(-3, 3, 0)})
+    p.vertices.push_back(c);
+  p.triangles = {{0, 1, 2}, {0, 2, 3}};
+  model.terrain.push_back(p);
+  geometry::FclDetector det(contact_world(model));
+  for (const double sign : {1.0, -1.0}) {
+    const double mu = sign > 0 ? kMuF : kMuB;
+    Options opt;
+    StartParams st;
+    st.velocity = Vec3(sign, 0, 0);
+    State s = initial_state(model, st);
+    const Vec3 c0 = center_of_gravity(model, s.q);
+    Workspace ws(model);
+    StepReport rep;
+    int unconverged = 0;
+    const long n = std::lround((1.0 / (mu * kG) + 0.3) / opt.dt);
+    for (long k = 0; k < n; ++k) {
+      step(model, opt, opt.dt, &det, s, ws, rep);
+      unconverged += rep.converged ? 0 : 1;
+    }
+    const double dist = (center_of_gravity(model, s.q) - c0).head<2>().norm();
+    const double expected = 1.0 / (2.0 * mu * kG);
+    std::printf("terrain %s slide: %.6f m, v^2/(2 mu g) = %.6f m\n",
+                sign > 0 ? "forward" : "backward", dist, expected);
+    EXPECT_NEAR(dist / expected, 1.0, 0.005);
+    EXPECT_EQ(unconverged, 0);
   }
 }
 
@@ -172,9 +211,10 @@ TEST_P(ScalesSlide, FollowsTheMaximumDissipationOdeOfItsHalf) {
   const Eigen::Vector2d x_ode = ode_slide(mu_a, kMuT, v0.head<2>(), &t_stop);
   const Slide r = slide(model, v0, t_stop + 0.3);
   const double err = (r.d.head<2>() - x_ode).norm();
-  std::printf("scales slide at %g deg: (%.6f, %.6f) m, ODE (%.6f, %.6f) m, error %.2e m, %.2f "
-              "iterations\n",
-              deg, r.d.x(), r.d.y(), x_ode.x(), x_ode.y(), err, r.mean_iterations);
+  std::printf(
+      "scales slide at %g deg: (%.6f, %.6f) m, ODE (%.6f, %.6f) m, error %.2e m, %.2f "
+      "iterations\n",
+      deg, r.d.x(), r.d.y(), x_ode.x(), x_ode.y(), err, r.mean_iterations);
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_LT(err, 1e-3 * x_ode.norm()) << deg << " deg";
   EXPECT_LT(r.v_end, 1e-9);
@@ -187,10 +227,10 @@ INSTANTIATE_TEST_SUITE_P(Angles, ScalesSlide, ::testing::Values(30.0, 150.0));
 TEST(ScalesFriction, LateralUndulationWithBackwardAboveForwardMovesForward) {
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/scales.json");
   ASSERT_TRUE(l.ok);
-  ASSERT_TRUE(l.scene.model.scales);
-  ASSERT_GT(l.scene.model.mu_backward, l.scene.model.mu_along);
+  ASSERT_TRUE(l.scene.model.ground_friction.scales());
+  ASSERT_GT(l.scene.model.ground_friction.mu_backward, l.scene.model.ground_friction.mu_along);
   Model sym = l.scene.model;  // swapped
-  std::swap(sym.mu_along, sym.mu_backward);
+  std::swap(sym.ground_friction.mu_along, sym.ground_friction.mu_backward);
   Options opt = l.scene.options;
   opt.duration = 10.0;
   double dx[2];
@@ -217,14 +257,14 @@ TEST(ScalesFriction, NewtonIterationsWithinOneAndAHalfOfIsotropic) {
     io::Scene sc = scenes::paper_scene();
     sc.options.duration = 3.0;
     if (k == 1) {  // the ellipse
-      sc.model.anisotropic = true;
-      sc.model.mu_along = 0.05;
-      sc.model.mu_across = 0.2;
+      sc.model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
+      sc.model.ground_friction.mu_along = 0.05;
+      sc.model.ground_friction.mu_across = 0.2;
     } else if (k == 2) {  // scales
-      sc.model.anisotropic = sc.model.scales = true;
-      sc.model.mu_along = 0.05;
-      sc.model.mu_backward = 0.15;
-      sc.model.mu_across = 0.2;
+      sc.model.ground_friction.kind = FrictionLaw::Kind::Scales;
+      sc.model.ground_friction.mu_along = 0.05;
+      sc.model.ground_friction.mu_backward = 0.15;
+      sc.model.ground_friction.mu_across = 0.2;
     }
     geometry::FclDetector det(contact_world(sc.model));
     State s = initial_state(sc.model, sc.start);
@@ -233,9 +273,64 @@ TEST(ScalesFriction, NewtonIterationsWithinOneAndAHalfOfIsotropic) {
     EXPECT_EQ(r.unconverged_steps, 0) << k;
     it[k] = r.mean_iterations;
   }
-  std::printf("paper scene 3 s, Newton iterations a step: isotropic %.3f, ellipse %.3f, scales %.3f\n",
-              it[0], it[1], it[2]);
+  std::printf(
+      "paper scene 3 s, Newton iterations a step: isotropic %.3f, ellipse %.3f, scales %.3f\n",
+      it[0], it[1], it[2]);
   EXPECT_LE(it[2], 1.5 * it[0]);
+}
+
+// The scene keys: the three coefficients make the scales law (and scene.json's writer repeats
+// them); a missing or conflicting key is an error naming it; control.damping and
+// implicit_damping load, a bad damping is an error.
+TEST(ScalesScene, KeysLoadAndBadCombinationsNameTheField) {
+  auto parse = [](const std::string& t) { return io::parse_scene(t, "scene.json", "."); };
+  const io::SceneLoad r = parse(
+      R"({"ground": {"friction_forward": 0.05, "friction_backward": 0.2, "friction_across": 0.3},
+          "control": {"damping": "joint", "implicit_damping": true}})");
+  ASSERT_TRUE(r.ok) << (r.errors.empty() ? "" : r.errors[0]);
+  const FrictionLaw& law = r.scene.model.ground_friction;
+  EXPECT_TRUE(law.scales());
+  EXPECT_DOUBLE_EQ(law.mu_along, 0.05);
+  EXPECT_DOUBLE_EQ(law.mu_backward, 0.2);
+  EXPECT_DOUBLE_EQ(law.mu_across, 0.3);
+  EXPECT_DOUBLE_EQ(law.max_mu(), 0.3);
+  EXPECT_EQ(r.scene.model.control.damping, ControlParams::Damping::Joint);
+  EXPECT_TRUE(r.scene.model.control.implicit_damping);
+  const io::SceneLoad d = parse("{}");
+  ASSERT_TRUE(d.ok);
+  EXPECT_EQ(d.scene.model.control.damping, ControlParams::Damping::Body);  // the paper's
+  EXPECT_FALSE(d.scene.model.control.implicit_damping);
+  struct Case {
+    const char* text;
+    const char* line;
+  };
+  const Case cases[] = {
+      {R"({"ground": {"friction_forward": 0.05, "friction_across": 0.3}})",
+       "scene.json: ground.friction_backward: must be given with ground.friction_forward"},
+      {R"({"ground": {"friction_forward": 0.05, "friction_backward": 0.2}})",
+       "scene.json: ground.friction_across: must be given with ground.friction_forward and "
+       "friction_backward"},
+      {R"({"ground": {"friction_forward": 0.05, "friction_backward": 0.2, "friction_across": 0.3,
+                      "friction_along": 0.1}})",
+       "scene.json: ground.friction_along: not together with ground.friction_forward and "
+       "friction_backward"},
+      {R"({"ground": {"friction_forward": 0.05, "friction_backward": 0.2, "friction_across": 0.3,
+                      "friction": 0.1}})",
+       "scene.json: ground.friction: not together with ground.friction_forward and "
+       "friction_backward"},
+      {R"({"ground": {"friction_forward": 0, "friction_backward": 0.2, "friction_across": 0.3}})",
+       "scene.json: ground.friction_forward: must be > 0"},
+      {R"({"control": {"damping": "wheel"}})",
+       "scene.json: control.damping: unknown damping \"wheel\" (expected body, joint)"},
+  };
+  for (const Case& c : cases) {
+    const io::SceneLoad e = parse(c.text);
+    EXPECT_FALSE(e.ok) << c.text;
+    bool found = false;
+    for (const std::string& line : e.errors) found = found || line.rfind(c.line, 0) == 0;
+    EXPECT_TRUE(found) << c.text << "\n  wanted: " << c.line
+                       << "\n  got: " << (e.errors.empty() ? "(none)" : e.errors[0]);
+  }
 }
 
 }  // namespace
