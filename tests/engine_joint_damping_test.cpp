@@ -18,7 +18,6 @@
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "geometry/terrain_mesh.hpp"
 #include "tests/support/scenes.hpp"
 
 namespace snake {
@@ -94,20 +93,7 @@ BumpsRun passive_on_bumps(Damping d, bool implicit, double T) {
   model.has_ground = false;
   model.control.damping = d;
   model.control.implicit_damping = implicit;
-  TerrainPiece hf;
-  hf.type = TerrainPiece::Type::Heightfield;
-  hf.cell = 0.05;
-  hf.rows = 41;
-  hf.cols = 101;
-  hf.origin = Eigen::Vector2d(-2.5, -1.0);
-  hf.friction = 0.5;
-  for (int rr = 0; rr < hf.rows; ++rr)
-    for (int c = 0; c < hf.cols; ++c) {
-      const double x = hf.origin.x() + c * hf.cell, y = hf.origin.y() + rr * hf.cell;
-      hf.heights.push_back(0.01 * std::sin(2 * M_PI * x / 0.8) * std::cos(2 * M_PI * y / 0.6));
-    }
-  geometry::triangulate_heightfield(hf);
-  model.terrain.push_back(hf);
+  model.terrain.push_back(scenes::bump_field());  // 1 cm bumps, friction 0.5
   StartParams start;
   start.height = 0.02;
   Options opt;
@@ -133,10 +119,9 @@ BumpsRun passive_on_bumps(Damping d, bool implicit, double T) {
 }
 
 // The test: with joint rates and implicit damping the snake comes to rest (no link moves
-// more than 1e-6 m in the last second of 6 s; measured 3.6e-8 m). Measured on this field for the
-// other combinations (README, "Joint damping"): body explicit 4.9e-10 m, body implicit 2.6e-9 m,
-// joint explicit 2.0e-6 m. The run's unconverged steps are printed, not asserted (270 of 6000
-// here, resting contacts on the bumps' triangles, against 3-6 with body damping).
+// more than 1e-6 m in the last second of 6 s; measured 1.5e-9 m, 0 unconverged steps). Measured
+// on this field before the friction-law seam (README, "Joint damping"): body explicit 4.9e-10 m,
+// body implicit 2.6e-9 m, joint explicit 2.0e-6 m, joint implicit 3.6e-8 m.
 TEST(JointDamping, PassiveSnakeOnBumpsComesToRest) {
   const BumpsRun rest = passive_on_bumps(Damping::Joint, true, 6.0);
   std::printf("bumps, joint + implicit: last second %.3e m, kinetic %.3e J, unconverged %ld\n",

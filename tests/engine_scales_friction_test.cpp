@@ -21,6 +21,7 @@
 #include "geometry/fcl_detector.hpp"
 #include "io/scene.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/slide_ode.hpp"
 
 namespace snake {
 namespace {
@@ -169,36 +170,7 @@ TEST(ScalesFriction, TerrainSlideStopsAfterEachCoefficientsDistance) {
   }
 }
 
-// The maximum-dissipation law on one half-ellipse (semi-axes mu_a along, mu_c across) for a
-// point mass on the plane (per unit mass, normal force g): RK4 until it stops. The along
-// velocity keeps its sign while it decelerates, so a slide stays on one half.
-Eigen::Vector2d ode_slide(double mu_a, double mu_c, Eigen::Vector2d v, double* t_stop) {
-  auto acc = [&](const Eigen::Vector2d& w) {
-    const double d = std::hypot(mu_a * w(0), mu_c * w(1));
-    return Eigen::Vector2d(-kG * mu_a * mu_a * w(0) / d, -kG * mu_c * mu_c * w(1) / d);
-  };
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();
-  const double h = 1e-6;
-  double t = 0.0;
-  for (;;) {
-    const Eigen::Vector2d a0 = acc(v);
-    if (v.norm() <= a0.norm() * h) {
-      const double tau = v.norm() / a0.norm();
-      x += 0.5 * v * tau;
-      t += tau;
-      break;
-    }
-    const Eigen::Vector2d k1v = a0, k1x = v;
-    const Eigen::Vector2d k2v = acc(v + 0.5 * h * k1v), k2x = v + 0.5 * h * k1v;
-    const Eigen::Vector2d k3v = acc(v + 0.5 * h * k2v), k3x = v + 0.5 * h * k2v;
-    const Eigen::Vector2d k4v = acc(v + h * k3v), k4x = v + h * k3v;
-    x += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
-    v += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    t += h;
-  }
-  *t_stop = t;
-  return x;
-}
+using test::ode_slide;  // tests/support/slide_ode.hpp
 
 class ScalesSlide : public ::testing::TestWithParam<double> {};
 

@@ -190,20 +190,7 @@ TEST(TerrainPhysics, DropOntoHeightfieldWithoutBounce) {
   Sim d;
   d.model = straight_snake(11);
   d.model.has_ground = false;
-  TerrainPiece hf;
-  hf.type = TerrainPiece::Type::Heightfield;
-  hf.cell = 0.05;
-  hf.rows = 41;
-  hf.cols = 101;
-  hf.origin = Eigen::Vector2d(-2.5, -1.0);
-  hf.friction = 0.5;
-  for (int rr = 0; rr < hf.rows; ++rr)
-    for (int c = 0; c < hf.cols; ++c) {
-      const double x = hf.origin.x() + c * hf.cell, y = hf.origin.y() + rr * hf.cell;
-      hf.heights.push_back(0.01 * std::sin(2 * M_PI * x / 0.8) * std::cos(2 * M_PI * y / 0.6));
-    }
-  geometry::triangulate_heightfield(hf);
-  d.model.terrain.push_back(hf);
+  d.model.terrain.push_back(scenes::bump_field());
   StartParams start;
   start.height = 0.06;  // lowest points 6 cm up: at least 5 cm above the field
   d.s = initial_state(d.model, start);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/model.hpp"
+#include "geometry/terrain_mesh.hpp"
 #include "io/scene.hpp"
 
 namespace snake::scenes {
@@ -23,6 +24,25 @@ inline Model straight_snake(double mu_T = 0.05, int links = 11) {
   m.gait.type = GaitParams::Type::None;
   m.ground_friction.mu_T = mu_T;
   return m;
+}
+
+/// Smooth bumps: a heightfield of 0.01 sin(2 pi x / 0.8) cos(2 pi y / 0.6) m, cells of 5 cm over
+/// [-2.5, 2.5] x [-1, 1] m, friction 0.5, triangulated.
+inline TerrainPiece bump_field() {
+  TerrainPiece hf;
+  hf.type = TerrainPiece::Type::Heightfield;
+  hf.cell = 0.05;
+  hf.rows = 41;
+  hf.cols = 101;
+  hf.origin = Eigen::Vector2d(-2.5, -1.0);
+  hf.friction = 0.5;
+  for (int rr = 0; rr < hf.rows; ++rr)
+    for (int c = 0; c < hf.cols; ++c) {
+      const double x = hf.origin.x() + c * hf.cell, y = hf.origin.y() + rr * hf.cell;
+      hf.heights.push_back(0.01 * std::sin(2 * M_PI * x / 0.8) * std::cos(2 * M_PI * y / 0.6));
+    }
+  geometry::triangulate_heightfield(hf);
+  return hf;
 }
 
 /// A vertical cylinder obstacle (the paper's kind) at (x, y) of radius r [m].
