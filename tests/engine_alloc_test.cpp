@@ -168,6 +168,36 @@ TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc calls in 500 steps";
 }
 
+// The same with the friction of scales and implicit joint damping (engine/joint_damping.hpp).
+TEST(NoAllocation, ScalesAndImplicitDampingStepsAllocateNothing) {
+  if (!SNAKESIM_COUNT_ALLOCATIONS)
+    GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
+  ASSERT_TRUE(l.ok);
+  Model model = l.scene.model;
+  model.ground_friction.kind = FrictionLaw::Kind::Scales;
+  model.ground_friction.mu_along = 0.05;
+  model.ground_friction.mu_backward = 0.15;
+  model.ground_friction.mu_across = 0.3;
+  model.control.damping = ControlParams::Damping::Joint;
+  model.control.implicit_damping = true;
+  const Options& opt = l.scene.options;
+  geometry::FclDetector det(contact_world(model));
+  State s = initial_state(model, l.scene.start);
+  Workspace ws(model);
+  StepReport rep;
+  for (int k = 0; k < 3000; ++k) step(model, opt, opt.dt, &det, s, ws, rep);  // buffers grow
+  g_allocations = 0;
+  g_mallocs = 0;
+  allow_eigen_malloc(false);
+  g_counting = true;
+  for (int k = 0; k < 500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);
+  g_counting = false;
+  allow_eigen_malloc(true);
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new calls in 500 steps";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc calls in 500 steps";
+}
+
 // Switches the counters on at its first sample at or after t_on and off when the run finishes
 // (listed first, its on_sample and on_finish come before the other observers').
 class CountFrom : public RunObserver {
