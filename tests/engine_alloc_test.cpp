@@ -144,6 +144,20 @@ void allow_eigen_malloc(bool allowed) {
 namespace snake {
 namespace {
 
+// Counts the allocations of `steps` more steps; expects none.
+void expect_steps_allocate_nothing(const Model& model, const Options& opt, ObstacleDetector& det,
+                                   State& s, Workspace& ws, StepReport& rep, int steps) {
+  g_allocations = 0;
+  g_mallocs = 0;
+  allow_eigen_malloc(false);
+  g_counting = true;
+  for (int k = 0; k < steps; ++k) step(model, opt, opt.dt, &det, s, ws, rep);
+  g_counting = false;
+  allow_eigen_malloc(true);
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new calls in " << steps << " steps";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc calls in " << steps << " steps";
+}
+
 TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   if (!SNAKESIM_COUNT_ALLOCATIONS)
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
@@ -157,15 +171,7 @@ TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   StepReport rep;
   for (int k = 0; k < 1500; ++k)
     step(model, opt, opt.dt, &det, s, ws, rep);  // warm up: buffers grow
-  g_allocations = 0;
-  g_mallocs = 0;
-  allow_eigen_malloc(false);
-  g_counting = true;
-  for (int k = 0; k < 500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);
-  g_counting = false;
-  allow_eigen_malloc(true);
-  EXPECT_EQ(g_allocations.load(), 0) << "operator new calls in 500 steps";
-  EXPECT_EQ(g_mallocs.load(), 0) << "malloc calls in 500 steps";
+  expect_steps_allocate_nothing(model, opt, det, s, ws, rep, 500);
 }
 
 // The same with the friction of scales and implicit joint damping (engine/joint_damping.hpp).
@@ -187,15 +193,7 @@ TEST(NoAllocation, ScalesAndImplicitDampingStepsAllocateNothing) {
   Workspace ws(model);
   StepReport rep;
   for (int k = 0; k < 3000; ++k) step(model, opt, opt.dt, &det, s, ws, rep);  // buffers grow
-  g_allocations = 0;
-  g_mallocs = 0;
-  allow_eigen_malloc(false);
-  g_counting = true;
-  for (int k = 0; k < 500; ++k) step(model, opt, opt.dt, &det, s, ws, rep);
-  g_counting = false;
-  allow_eigen_malloc(true);
-  EXPECT_EQ(g_allocations.load(), 0) << "operator new calls in 500 steps";
-  EXPECT_EQ(g_mallocs.load(), 0) << "malloc calls in 500 steps";
+  expect_steps_allocate_nothing(model, opt, det, s, ws, rep, 500);
 }
 
 // Switches the counters on at its first sample at or after t_on and off when the run finishes
