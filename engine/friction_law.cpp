@@ -10,6 +10,8 @@ double FrictionLaw::max_mu() const {
   switch (kind) {
     case Kind::Anisotropic:
       return std::max(mu_along, mu_across);
+    case Kind::Scales:
+      return std::max({mu_along, mu_backward, mu_across});
     case Kind::Isotropic:
       break;
   }
@@ -42,7 +44,8 @@ void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, con
   switch (law.kind) {
     case FrictionLaw::Kind::Isotropic:
       break;
-    case FrictionLaw::Kind::Anisotropic: {
+    case FrictionLaw::Kind::Anisotropic:
+    case FrictionLaw::Kind::Scales: {
       // The tangent frame along and across the link's axis projected on the surface; the force
       // directions are linear in the tangent, so w_T(t) = t_1 w_T1 + t_2 w_T2.
       const double ax = f.t1.dot(P.e_z), ay = f.t2.dot(P.e_z), len = std::hypot(ax, ay);
@@ -57,6 +60,9 @@ void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, con
       const double top = law.max_mu();
       if (mu > 0.0 && top > 0.0)
         c.friction_scale = Eigen::Vector2d(law.mu_along / top, law.mu_across / top);
+      // Scales: t1 is e_z^B projected, toward the head: a force along -t1 resists forward
+      // sliding (mu_along), along +t1 backward sliding (mu_backward).
+      if (law.scales() && mu > 0.0 && top > 0.0) c.friction_scale_backward = law.mu_backward / top;
       break;
     }
   }

@@ -27,13 +27,20 @@ struct FrictionLaw {
     Isotropic,    // Coulomb's disk of radius mu_T lambda_N (the paper, (58))
     Anisotropic,  // the ellipse of semi-axes mu_along lambda_N along the link's axis projected
                   // on the surface and mu_across lambda_N across it, maximum dissipation
+    Scales,       // the union of two half-ellipses (Hu et al., PNAS 2009): semi-axes mu_along
+                  // lambda_N resisting sliding forward (toward the head, link n's end),
+                  // mu_backward lambda_N resisting sliding backward, mu_across lambda_N across;
+                  // maximum dissipation (prox_scales, engine/prox.hpp)
   };
   Kind kind = Kind::Isotropic;
-  double mu_T = 0.05;       // isotropic coefficient [-]
-  double mu_along = 0.05;   // anisotropic, along the axis [-]
-  double mu_across = 0.05;  // anisotropic, across the axis [-]
+  double mu_T = 0.05;         // isotropic coefficient [-]
+  double mu_along = 0.05;     // anisotropic, along the axis [-]
+  double mu_across = 0.05;    // anisotropic, across the axis [-]
+  double mu_backward = 0.05;  // scales: along the axis, sliding backward (mu_along: forward) [-]
 
-  bool anisotropic() const { return kind == Kind::Anisotropic; }
+  /// The ellipse or the scales: a law with the axis frame and friction_scale.
+  bool anisotropic() const { return kind == Kind::Anisotropic || kind == Kind::Scales; }
+  bool scales() const { return kind == Kind::Scales; }
   /// The law's largest coefficient: ContactPoint::mu of a ground contact, the default
   /// `friction` of a terrain piece (so that a piece without one is the ground's law) [-].
   double max_mu() const;
@@ -57,7 +64,9 @@ struct SurfaceFrame {
 ///   L_SC n (ContactPoint: adds -L_SC R^T (n x t) to the rotational part);
 /// - isotropic: t1, t2 = f.t1, f.t2, friction_scale (1, 1);
 /// - anisotropic: t1 along the link's axis projected on the tangent plane, t2 = n x t1 (f.t1,
-///   f.t2 when the axis is along n), friction_scale = (mu_along, mu_across) / max_mu().
+///   f.t2 when the axis is along n), friction_scale = (mu_along, mu_across) / max_mu();
+/// - scales: as anisotropic (t1 toward the head), and friction_scale_backward = mu_backward /
+///   max_mu().
 /// c.mu = mu. With n = e_z, t1 = e_x, t2 = e_y the arithmetic is the paper's closed form.
 void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
                         const SurfaceFrame& f, ContactPoint& c);

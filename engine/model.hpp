@@ -17,6 +17,16 @@ struct ControlParams {
   double K_hd = 20.0;   // horizontal derivative gain [N m s / rad]
   double K_vp = 200.0;  // vertical proportional gain [N m / rad]
   double K_vd = 10.0;   // vertical derivative gain [N m s / rad]
+  // What the derivative gains damp (beyond the paper): the body rates of (61)-(62),
+  // -K_hd (omega_i)_2 and +K_vd (omega_(i+1))_1, or the joints' relative rates, -K_hd rate_h
+  // and -K_vd rate_v (rate_h = (omega_i)_2 - (R_rel omega_(i+1))_2, rate_v = (R_rel^T omega_i)_1
+  // - (omega_(i+1))_1, the rates the torques (52) do work on): passive, it only dissipates.
+  enum class Damping { Body, Joint };
+  Damping damping = Damping::Body;
+  // Damping at the step's end velocity u_E instead of u_A (beyond the paper): the derivative
+  // torques become a soft joint constraint of compliance 1 / (K_d dt) in the joint stage
+  // (engine/joint_damping.hpp), stable at any K_d dt.
+  bool implicit_damping = false;
 };
 
 /// Reference joint angles (section V-B): serpenoid waves in both planes, or a table.

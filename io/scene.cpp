@@ -151,8 +151,13 @@ std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::stri
   const FrictionLaw& law = m.ground_friction;
   if (m.has_ground && g_t > 0.0 && g_n > 0.0 && law.max_mu() < g_t / g_n) {
     const bool plane = m.ground_slope != 0.0, tilted = m.gravity.head<2>().norm() > 0.0;
-    char friction[160];
-    if (law.anisotropic())
+    char friction[200];
+    if (law.scales())
+      std::snprintf(friction, sizeof friction,
+                    "ground.friction_forward %.4g, ground.friction_backward %.4g and "
+                    "ground.friction_across %.4g are",
+                    law.mu_along, law.mu_backward, law.mu_across);
+    else if (law.anisotropic())
       std::snprintf(friction, sizeof friction,
                     "ground.friction_along %.4g and ground.friction_across %.4g are", law.mu_along,
                     law.mu_across);
@@ -161,7 +166,7 @@ std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::stri
     const char* what = plane && tilted ? "the inclined plane under the tilted gravity"
                        : plane         ? "the inclined plane"
                                        : "the tilted gravity";
-    char buf[384];
+    char buf[448];
     std::snprintf(buf, sizeof buf,
                   "%s below the slope of %s (|g_t| / g_n = %.4g, %.3g deg): the snake slides "
                   "downhill",

@@ -166,16 +166,22 @@ json scene_to_json(const Scene& scene) {
                   {"heading_deg", deg(s.heading)},
                   {"height", s.height},
                   {"velocity", array_of(s.velocity)}}}};
-  j["control"] = {{"kp_h", m.control.K_hp},
-                  {"kd_h", m.control.K_hd},
-                  {"kp_v", m.control.K_vp},
-                  {"kd_v", m.control.K_vd}};
+  j["control"] = {
+      {"kp_h", m.control.K_hp},
+      {"kd_h", m.control.K_hd},
+      {"kp_v", m.control.K_vp},
+      {"kd_v", m.control.K_vd},
+      {"damping", m.control.damping == ControlParams::Damping::Joint ? "joint" : "body"},
+      {"implicit_damping", m.control.implicit_damping}};
   j["gait"] = gait_json(m.gait);
   if (m.has_ground) {
     // The loader's keys: friction, or friction_along and friction_across (not both); the
     // inclined plane's slope_deg and downhill_deg.
     const FrictionLaw& law = m.ground_friction;
-    json g = law.anisotropic()
+    json g = law.scales() ? json{{"friction_forward", law.mu_along},
+                                 {"friction_backward", law.mu_backward},
+                                 {"friction_across", law.mu_across}}
+             : law.anisotropic()
                  ? json{{"friction_along", law.mu_along}, {"friction_across", law.mu_across}}
                  : json{{"friction", law.mu_T}};
     g["slope_deg"] = deg(m.ground_slope);
