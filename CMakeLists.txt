@@ -30,7 +30,7 @@ find_package(CLI11 REQUIRED)
 include(cmake/SnakesimPython.cmake)
 snakesim_find_python()
 # The renderer, FCL, the mesh reader and the MPI transport are plugins of the command line
-# (io/plugin.hpp): shared objects, so the static libraries they are made of are position
+# (base/plugin.hpp): shared objects, so the static libraries they are made of are position
 # independent, as for the Python module (-fno-semantic-interposition: cmake/SnakesimPython.cmake).
 if(NOT SNAKESIM_PYTHON_ENABLED)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
@@ -113,7 +113,7 @@ endmacro()
 #   snake_geometry  geometry/ (analytic): shapes, poses, contact points, gaps. Eigen only.
 #   snake_fcl       geometry/fcl_*.cpp: FCL's broad and narrow phase behind ObstacleDetector.
 #   snake_engine    engine/: model, kinematics, dynamics, the stepper, the run loop. Eigen only.
-#   snake_io        io/: scene files, output writers.
+#   snake_io        base/ scene/ output/ sweep/ figures/: scene files, outputs, sweeps, figures.
 #   snake_render    render/: render scene, OSMesa, PNG, video.
 #   snake_sim       sim/: the Simulation facade.
 file(GLOB SNAKE_GEOM_SRC CONFIGURE_DEPENDS geometry/*.cpp)
@@ -133,20 +133,20 @@ snakesim_library(snake_engine ${SNAKE_ENGINE_SRC})
 snakesim_link(snake_engine PUBLIC snake_geometry Eigen3::Eigen)
 snakesim_target(snake_engine)
 
-# io/: scene files, output writers (CSV, JSON), mesh loading.
-file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
-list(FILTER SNAKE_IO_SRC EXCLUDE REGEX ".*/io/mesh(_plugin|_lazy)?\\.cpp$")
+# base/ < scene/ < output/ < sweep/ < figures/ (docs/architecture.md): one library, snake_io.
+file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS base/*.cpp scene/*.cpp output/*.cpp sweep/*.cpp figures/*.cpp)
+list(FILTER SNAKE_IO_SRC EXCLUDE REGEX ".*/scene/mesh(_plugin|_lazy)?\\.cpp$")
 snakesim_library(snake_io ${SNAKE_IO_SRC})
 # The mesh reader (assimp): linked as it is (snake_mesh_assimp), or, in a target whose property
 # SNAKESIM_LAZY_PLUGINS is on (the command line), the calls go to the plugin snakesim_mesh.so
 # (snake_mesh_lazy), loaded on the first mesh.
-add_library(snake_mesh_assimp STATIC io/mesh.cpp)
+add_library(snake_mesh_assimp STATIC scene/mesh.cpp)
 target_link_libraries(snake_mesh_assimp PUBLIC snake_io PRIVATE assimp::assimp)
 snakesim_target(snake_mesh_assimp)
-add_library(snake_mesh_lazy STATIC io/mesh_lazy.cpp)
+add_library(snake_mesh_lazy STATIC scene/mesh_lazy.cpp)
 target_link_libraries(snake_mesh_lazy PUBLIC snake_io)
 snakesim_target(snake_mesh_lazy)
-set_source_files_properties(io/plugin.cpp PROPERTIES
+set_source_files_properties(base/plugin.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 set(_lazy "$<BOOL:$<TARGET_PROPERTY:SNAKESIM_LAZY_PLUGINS>>")
 # (An installed snakesim::snakesim links the reader directly.)
@@ -164,7 +164,7 @@ if(GIT_FOUND)
     set(SNAKESIM_VERSION_STRING "${PROJECT_VERSION} (${_snakesim_git})")
   endif()
 endif()
-set_source_files_properties(io/version.cpp PROPERTIES
+set_source_files_properties(output/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_VERSION=\"${SNAKESIM_VERSION_STRING}\"")
 snakesim_link(snake_io PUBLIC snake_engine snake_geometry PRIVATE nlohmann_json::nlohmann_json)
 snakesim_target(snake_io)
@@ -222,7 +222,7 @@ target_link_libraries(snakesim PRIVATE snake_engine snake_geometry snake_io snak
 snakesim_target(snakesim)
 target_compile_definitions(snakesim PRIVATE SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Start-up (README, "Start-up"): the command line loads OSMesa (and LLVM), assimp and Open MPI
-# only when a run needs them, from plugins beside it (io/plugin.hpp). From snake_render it uses
+# only when a run needs them, from plugins beside it (base/plugin.hpp). From snake_render it uses
 # only GL-free objects (the render scene's options, video.cpp's ffmpeg): --as-needed drops the
 # libraries nothing of it calls. tests/startup_test.cpp checks what a run loads.
 set_target_properties(snakesim PROPERTIES SNAKESIM_LAZY_PLUGINS ON)
@@ -242,7 +242,7 @@ target_link_libraries(snakesim_render PRIVATE snake_render snake_io snake_engine
 snakesim_plugin(fcl geometry/fcl_plugin.cpp)
 target_link_libraries(snakesim_fcl PRIVATE snake_fcl)
 set_target_properties(snakesim_fcl PROPERTIES SNAKESIM_LAZY_PLUGINS OFF)
-snakesim_plugin(mesh io/mesh_plugin.cpp)
+snakesim_plugin(mesh scene/mesh_plugin.cpp)
 target_link_libraries(snakesim_mesh PRIVATE snake_mesh_assimp snake_io)
 set_target_properties(snakesim_mesh PROPERTIES SNAKESIM_LAZY_PLUGINS OFF)
 
@@ -279,6 +279,7 @@ if(SNAKESIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB SNAKESIM_TEST_SRC CONFIGURE_DEPENDS tests/*_test.cpp)
+  list(APPEND SNAKESIM_TEST_SRC apps/progress.cpp)
   add_executable(snakesim_tests ${SNAKESIM_TEST_SRC})
   target_link_libraries(snakesim_tests PRIVATE snake_engine snake_geometry snake_fcl snake_io
                         snake_render snake_sim GTest::gtest_main nlohmann_json::nlohmann_json fcl ccd)

@@ -7,9 +7,9 @@
 #include <iostream>
 #include <limits>
 
-#include "io/output_file.hpp"
-#include "io/run_writers.hpp"
-#include "io/scene_override.hpp"
+#include "output/output_file.hpp"
+#include "output/run_writers.hpp"
+#include "scene/scene_override.hpp"
 
 namespace snake::app {
 

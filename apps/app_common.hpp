@@ -12,10 +12,10 @@
 #include "engine/contact.hpp"
 #include "engine/ledger.hpp"
 #include "engine/run.hpp"
-#include "io/output_file.hpp"
-#include "io/run_folder.hpp"
-#include "io/run_writers.hpp"
-#include "io/scene.hpp"
+#include "output/output_file.hpp"
+#include "output/run_folder.hpp"
+#include "output/run_writers.hpp"
+#include "scene/scene.hpp"
 #include "sim/detector.hpp"
 #include "sim/run_dir.hpp"
 
@@ -33,7 +33,7 @@ extern const CLI::Validator kPositiveInt;
 /// Loads a scene; on failure prints every problem to stderr and returns false. Warnings
 /// (io::SceneLoad::warnings) go to stderr as "warning: <file>: <field>: ...".
 bool load_scene_or_report(const std::string& path, io::Scene& scene);
-/// The same with --set KEY.PATH=VALUE overrides (io/scene_override.hpp), given as typed.
+/// The same with --set KEY.PATH=VALUE overrides (scene/scene_override.hpp), given as typed.
 bool load_scene_or_report(const std::string& path, const std::vector<std::string>& sets,
                           io::Scene& scene);
 

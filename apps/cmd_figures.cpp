@@ -15,10 +15,10 @@
 #include "apps/commands.hpp"
 #include "apps/progress_observer.hpp"
 #include "apps/render_plugin.hpp"
-#include "io/footprint.hpp"
-#include "io/output_file.hpp"
-#include "io/plot.hpp"
-#include "io/run_writers.hpp"
+#include "figures/footprint.hpp"
+#include "figures/plot.hpp"
+#include "output/output_file.hpp"
+#include "output/run_writers.hpp"
 
 #ifndef SNAKESIM_ASSETS
 #define SNAKESIM_ASSETS "assets"

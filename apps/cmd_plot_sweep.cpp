@@ -1,10 +1,10 @@
-// snakesim plot-sweep DIR: the figure of a sweep folder (io/sweep_plot.hpp).
+// snakesim plot-sweep DIR: the figure of a sweep folder (figures/sweep_plot.hpp).
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "io/sweep_plot.hpp"
+#include "figures/sweep_plot.hpp"
 
 namespace snake::app {
 

@@ -14,11 +14,11 @@
 #include "apps/commands.hpp"
 #include "apps/progress_observer.hpp"
 #include "apps/render_plugin.hpp"
-#include "io/output_file.hpp"
-#include "io/scene_limits.hpp"
+#include "output/output_file.hpp"
 #include "render/replay.hpp"
 #include "render/video.hpp"
 #include "render/video_stream.hpp"
+#include "scene/scene_limits.hpp"
 
 namespace snake::app {
 
@@ -153,8 +153,7 @@ int run_command(const RunArgs& a) {
     }
     try {
       // --video alone writes no PNG files: the frames go to ffmpeg as they are.
-      recorder =
-          std::make_unique<Recorder>(a.frames ? a.out + "/frames" : "", ro, a.fps);
+      recorder = std::make_unique<Recorder>(a.frames ? a.out + "/frames" : "", ro, a.fps);
       if (a.video) {
         video =
             std::make_unique<render::VideoStream>(a.out + "/video.mp4", a.width, a.height, a.fps);

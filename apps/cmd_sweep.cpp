@@ -1,8 +1,8 @@
 // snakesim sweep SWEEP.json --out DIR [-j N]: runs every case and repeat of a sweep
-// (io/sweep_spec.hpp) in-process, N threads per process, and under mpirun / srun over the MPI
+// (sweep/sweep_spec.hpp) in-process, N threads per process, and under mpirun / srun over the MPI
 // ranks with dynamic scheduling: rank 0 hands out jobs, writes the files and runs jobs on its
 // own threads while it waits. DIR gets results.csv, timing.csv, summary.csv and sweep.json
-// (io/sweep_results.hpp), rewritten under temporary names as rows complete, so an interrupted
+// (sweep/sweep_results.hpp), rewritten under temporary names as rows complete, so an interrupted
 // sweep leaves complete rows and a rerun runs only the rest.
 #include <sys/stat.h>
 
@@ -25,14 +25,14 @@
 #include "apps/sweep_mpi.hpp"
 #include "apps/sweep_pool.hpp"
 #include "apps/sweep_progress.hpp"
+#include "base/input_file.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
-#include "io/input_file.hpp"
-#include "io/output_file.hpp"
-#include "io/scene_override.hpp"
-#include "io/sweep_results.hpp"
-#include "io/sweep_spec.hpp"
+#include "output/output_file.hpp"
+#include "scene/scene_override.hpp"
+#include "sweep/sweep_results.hpp"
+#include "sweep/sweep_spec.hpp"
 
 namespace snake::app {
 

@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "apps/progress.hpp"
 #include "engine/run.hpp"
-#include "io/progress.hpp"
 
 namespace snake::app {
 

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "io/plugin.hpp"
+#include "base/plugin.hpp"
 #include "render/renderer_plugin.hpp"
 
 namespace snake::app {

@@ -11,7 +11,7 @@
 namespace snake::render {
 struct RendererPlugin;
 class VideoStream;
-}
+}  // namespace snake::render
 
 namespace snake::app {
 

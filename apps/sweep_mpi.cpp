@@ -9,7 +9,7 @@
 #include <mpi.h>
 #endif
 #ifdef SNAKESIM_MPI_PLUGIN
-#include "io/plugin.hpp"
+#include "base/plugin.hpp"
 #endif
 
 // Built twice when CMake finds MPI: with SNAKESIM_HAVE_MPI into the plugin snakesim_mpi.so

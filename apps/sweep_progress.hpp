@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "io/progress.hpp"
+#include "apps/progress.hpp"
 
 namespace snake::app {
 

@@ -14,10 +14,10 @@
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/joint_writer.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/run_writers.hpp"
-#include "io/scene.hpp"
+#include "output/joint_writer.hpp"
+#include "output/ledger_writers.hpp"
+#include "output/run_writers.hpp"
+#include "scene/scene.hpp"
 
 #ifndef SNAKESIM_ASSETS
 #define SNAKESIM_ASSETS "assets"

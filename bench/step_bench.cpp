@@ -13,7 +13,7 @@
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/support/scenes.hpp"
 
 #ifndef SNAKESIM_ASSETS

@@ -1,6 +1,6 @@
 // Sizes of buffers computed from scene counts (links, obstacles, rows) in std::size_t, with
 // the product checked: an overflow throws std::length_error instead of wrapping to a small or
-// negative size. The scene validator's work limits (io/scene_limits.hpp) keep real scenes far
+// negative size. The scene validator's work limits (scene/scene_limits.hpp) keep real scenes far
 // below; this is the engine's own guard.
 #pragma once
 

@@ -1,5 +1,5 @@
 // FCL's detector made behind one function, so that the command line can take it from the
-// plugin snakesim_fcl.so (io/plugin.hpp) and load FCL only for a scene with obstacles or
+// plugin snakesim_fcl.so (base/plugin.hpp) and load FCL only for a scene with obstacles or
 // terrain: geometry/fcl_factory.cpp makes it directly (linked into the libraries, the tests
 // and snakesim::snakesim), sim/fcl_lazy.cpp through the plugin (the command line).
 #pragma once

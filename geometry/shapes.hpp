@@ -1,6 +1,6 @@
 // The fixed bodies a link can touch and the link's own contact shape: obstacles (the paper's
 // vertical cylinders, boxes, convex meshes), terrain pieces (triangle surfaces) and the link
-// capsule. Plain data, filled by the scene loader (io/scene.cpp) and read by the detectors
+// capsule. Plain data, filled by the scene loader (scene/scene.cpp) and read by the detectors
 // (geometry/); the engine's Model holds them (engine/model.hpp).
 #pragma once
 

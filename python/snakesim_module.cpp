@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "engine/run.hpp"
-#include "io/output_file.hpp"
-#include "io/run_folder.hpp"
-#include "io/scene_limits.hpp"
+#include "output/output_file.hpp"
+#include "output/run_folder.hpp"
 #include "render/osmesa_renderer.hpp"
 #include "render/render_scene.hpp"
+#include "scene/scene_limits.hpp"
 #include "sim/run_dir.hpp"
 #include "sim/simulation.hpp"
 

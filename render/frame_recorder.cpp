@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "io/mesh.hpp"
+#include "scene/mesh.hpp"
 
 namespace snake::render {
 

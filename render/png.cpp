@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "io/png_header.hpp"
+#include "base/png_header.hpp"
 
 namespace snake::render {
 namespace {

@@ -11,8 +11,8 @@
 #include <cstring>
 #include <memory>
 
-#include "io/output_file.hpp"
-#include "io/png_header.hpp"
+#include "base/png_header.hpp"
+#include "output/output_file.hpp"
 #include "render/png.hpp"
 
 namespace snake::render {
@@ -116,7 +116,7 @@ bool write_png(const std::string& path, int width, int height, const std::uint8_
     err = path + ": " + err;
     return false;
   }
-  // The one output-file scheme (io/output_file.hpp): unique temporary, no symlink followed.
+  // The one output-file scheme (output/output_file.hpp): unique temporary, no symlink followed.
   io::OutputFile f;
   if (!f.open(path, err)) return false;
   f.write(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));

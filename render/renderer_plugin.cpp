@@ -32,7 +32,12 @@ void set_video(RunObserver* r, VideoStream* v) { static_cast<FrameRecorder*>(r)-
 extern "C" __attribute__((visibility("default"))) const snake::render::RendererPlugin*
 snakesim_renderer_plugin_v1() {
   using namespace snake::render;
-  static const RendererPlugin api{
-      &OsmesaRenderer::check_frame_size, &make_recorder, &destroy, &finish, &error, &frames, &set_video};
+  static const RendererPlugin api{&OsmesaRenderer::check_frame_size,
+                                  &make_recorder,
+                                  &destroy,
+                                  &finish,
+                                  &error,
+                                  &frames,
+                                  &set_video};
   return &api;
 }

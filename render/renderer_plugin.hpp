@@ -1,4 +1,4 @@
-// The renderer as a plugin (io/plugin.hpp): snakesim_render.so holds render/ with OSMesa (and
+// The renderer as a plugin (base/plugin.hpp): snakesim_render.so holds render/ with OSMesa (and
 // through it LLVM), libpng and libdeflate; the command line loads it for --frames, --video and
 // `figures` only (apps/render_plugin.hpp). Programs that link snakesim::snakesim use
 // render/frame_recorder.hpp directly.

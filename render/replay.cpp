@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/output_file.hpp"
+#include "output/output_file.hpp"
 #include "render/replay_internal.hpp"
 
 namespace snake::render {

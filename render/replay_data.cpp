@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "io/plot_data.hpp"
-#include "io/scene.hpp"
+#include "figures/plot_data.hpp"
 #include "render/render_scene.hpp"
 #include "render/replay.hpp"
 #include "render/replay_internal.hpp"
+#include "scene/scene.hpp"
 
 namespace snake::render {
 namespace {

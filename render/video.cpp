@@ -15,7 +15,7 @@
 #include <sstream>
 #include <vector>
 
-#include "io/output_file.hpp"
+#include "output/output_file.hpp"
 
 extern char** environ;
 

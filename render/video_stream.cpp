@@ -16,7 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/output_file.hpp"
+#include "output/output_file.hpp"
 #include "render/video.hpp"
 
 extern char** environ;

@@ -2,8 +2,8 @@
 // loaded with the first scene that has obstacles or terrain.
 #include <stdexcept>
 
+#include "base/plugin.hpp"
 #include "geometry/fcl_factory.hpp"
-#include "io/plugin.hpp"
 
 namespace snake::geometry {
 

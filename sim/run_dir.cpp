@@ -2,13 +2,13 @@
 
 #include <filesystem>
 
+#include "base/json_text.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
-#include "io/columns.hpp"
-#include "io/joint_writer.hpp"
-#include "io/json_text.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/scene_json.hpp"
+#include "output/columns.hpp"
+#include "output/joint_writer.hpp"
+#include "output/ledger_writers.hpp"
+#include "scene/scene_json.hpp"
 #include "sim/detector.hpp"
 
 namespace snake {
@@ -43,9 +43,11 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   // What made the folder, before the run: a run that stops early still explains itself.
   nlohmann::json scene_json = io::scene_to_json(scene);
   if (req.controller) scene_json["external_controller"] = external_controller_json(req);
-  if (!io::write_file_atomic(dir + "/scene.json", io::json_text(scene_json, 2) + "\n", e)) error = e;
-  if (!io::write_file_atomic(dir + "/columns.json",
-                             io::json_text(io::columns_json(scene.model, out, req.velocities), 2) + "\n", e))
+  if (!io::write_file_atomic(dir + "/scene.json", io::json_text(scene_json, 2) + "\n", e))
+    error = e;
+  if (!io::write_file_atomic(
+          dir + "/columns.json",
+          io::json_text(io::columns_json(scene.model, out, req.velocities), 2) + "\n", e))
     error = e;
   std::unique_ptr<io::TrajectoryWriter> traj;
   std::unique_ptr<io::EventWriter> events;

@@ -13,10 +13,10 @@
 #include "engine/controller.hpp"
 #include "engine/ledger.hpp"
 #include "engine/run.hpp"
-#include "io/output_file.hpp"
-#include "io/run_folder.hpp"
-#include "io/run_writers.hpp"
-#include "io/scene.hpp"
+#include "output/output_file.hpp"
+#include "output/run_folder.hpp"
+#include "output/run_writers.hpp"
+#include "scene/scene.hpp"
 
 namespace snake {
 

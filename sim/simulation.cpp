@@ -4,11 +4,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "base/json_text.hpp"
 #include "engine/control.hpp"
 #include "engine/stepper.hpp"
-#include "io/json_text.hpp"
-#include "io/run_folder.hpp"
-#include "io/scene_override.hpp"
+#include "output/run_folder.hpp"
+#include "scene/scene_override.hpp"
 #include "sim/detector.hpp"
 
 namespace snake {

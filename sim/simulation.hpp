@@ -26,8 +26,8 @@
 #include "engine/run.hpp"
 #include "engine/runner.hpp"
 #include "engine/state.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/scene.hpp"
+#include "output/ledger_writers.hpp"
+#include "scene/scene.hpp"
 
 namespace snake {
 

@@ -1,6 +1,6 @@
 // End to end: `snakesim run --frames` writes PNGs of the requested size, and --video an mp4
 // when ffmpeg is on PATH (tests/support/cli.hpp spawns the built snakesim).
-#include "io/png_header.hpp"
+#include "base/png_header.hpp"
 #include "tests/support/cli.hpp"
 
 namespace {

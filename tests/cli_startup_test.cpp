@@ -1,5 +1,5 @@
 // Start-up (README, "Start-up"): the command line loads the renderer (OSMesa, LLVM), assimp
-// and Open MPI only when a run needs them, from its plugins (io/plugin.hpp). Checked with the
+// and Open MPI only when a run needs them, from its plugins (base/plugin.hpp). Checked with the
 // dynamic loader's own list of the files it opens (LD_DEBUG=files), not with a clock.
 #include <gtest/gtest.h>
 #include <unistd.h>

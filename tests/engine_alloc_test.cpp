@@ -22,10 +22,10 @@
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/joint_writer.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/run_writers.hpp"
-#include "io/scene.hpp"
+#include "output/joint_writer.hpp"
+#include "output/ledger_writers.hpp"
+#include "output/run_writers.hpp"
+#include "scene/scene.hpp"
 #include "test_temp_dir.hpp"
 
 // AddressSanitizer brings its own allocator (malloc and operator new in all their forms, which a

@@ -13,7 +13,7 @@
 #include "engine/kinematics.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/support/slide_ode.hpp"
 
 namespace snake {

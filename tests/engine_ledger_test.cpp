@@ -1,4 +1,4 @@
-// The step ledger (engine/ledger.hpp) and the files made from it (io/ledger_writers.hpp):
+// The step ledger (engine/ledger.hpp) and the files made from it (output/ledger_writers.hpp):
 // contact impulses that integrate exactly (the weight check), an energy balance that closes to
 // the scheme's accuracy, no losses without contacts, a slide's friction loss equal to its lost
 // kinetic energy.
@@ -17,8 +17,8 @@
 #include "engine/ledger.hpp"
 #include "engine/runner.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/scene.hpp"
+#include "output/ledger_writers.hpp"
+#include "scene/scene.hpp"
 #include "test_temp_dir.hpp"
 #include "tests/support/scenes.hpp"
 

@@ -19,7 +19,7 @@
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/support/slide_ode.hpp"
 

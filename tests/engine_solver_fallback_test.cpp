@@ -19,7 +19,7 @@
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace snake {
 namespace {

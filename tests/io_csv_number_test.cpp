@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-#include "io/csv_number.hpp"
+#include "base/csv_number.hpp"
 
 namespace snake::io {
 namespace {

@@ -1,5 +1,5 @@
-// The CsvWriter base (io/csv_writer.hpp): each writer's header row is its columns() names in
-// order, columns.json lists the same columns (io/columns.hpp), and a file that cannot be
+// The CsvWriter base (output/csv_writer.hpp): each writer's header row is its columns() names in
+// order, columns.json lists the same columns (output/columns.hpp), and a file that cannot be
 // created raises the failure flag and names the file, for every writer alike.
 #include <gtest/gtest.h>
 
@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "engine/kinematics.hpp"
-#include "io/columns.hpp"
-#include "io/joint_writer.hpp"
-#include "io/ledger_writers.hpp"
-#include "io/run_writers.hpp"
+#include "output/columns.hpp"
+#include "output/joint_writer.hpp"
+#include "output/ledger_writers.hpp"
+#include "output/run_writers.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/test_temp_dir.hpp"

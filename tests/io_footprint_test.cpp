@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "io/footprint.hpp"
-#include "io/scene.hpp"
+#include "figures/footprint.hpp"
+#include "scene/scene.hpp"
 
 namespace snake::io {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "engine/gait.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// io/mesh: OBJ and ASCII STL through assimp; errors name the file.
+// scene/mesh: OBJ and ASCII STL through assimp; errors name the file.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "io/mesh.hpp"
+#include "scene/mesh.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {

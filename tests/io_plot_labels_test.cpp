@@ -10,9 +10,9 @@
 #include <sstream>
 #include <vector>
 
-#include "io/plot.hpp"
-#include "io/plot_data.hpp"
-#include "io/sweep_plot.hpp"
+#include "figures/plot.hpp"
+#include "figures/plot_data.hpp"
+#include "figures/sweep_plot.hpp"
 #include "test_temp_dir.hpp"
 
 namespace fs = std::filesystem;

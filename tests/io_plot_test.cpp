@@ -1,4 +1,4 @@
-// Figures (io/plot.hpp) and their data (io/plot_data.hpp), on a small synthetic run:
+// Figures (figures/plot.hpp) and their data (figures/plot_data.hpp), on a small synthetic run:
 // 3 links, 101 samples over 1 s, and a known list of contact events.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "io/gnuplot.hpp"
-#include "io/plot.hpp"
-#include "io/plot_data.hpp"
-#include "io/png_header.hpp"
+#include "base/png_header.hpp"
+#include "figures/gnuplot.hpp"
+#include "figures/plot.hpp"
+#include "figures/plot_data.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace fs = std::filesystem;

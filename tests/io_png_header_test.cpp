@@ -1,11 +1,11 @@
-// The one PNG header reader (io/png_header.hpp): the encoder's header reads back, and each
+// The one PNG header reader (base/png_header.hpp): the encoder's header reads back, and each
 // way a header can be wrong is refused with a message naming the file.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <string>
 
-#include "io/png_header.hpp"
+#include "base/png_header.hpp"
 #include "render/png.hpp"
 #include "test_temp_dir.hpp"
 

@@ -1,4 +1,4 @@
-// Terminal progress (io/progress.hpp): formatting helpers and the output of each mode for
+// Terminal progress (apps/progress.hpp): formatting helpers and the output of each mode for
 // known update sequences, written to a temporary file.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/progress.hpp"
+#include "apps/progress.hpp"
 
 using snake::io::format_duration;
 using snake::io::Progress;

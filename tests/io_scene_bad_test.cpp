@@ -1,11 +1,11 @@
-// io/scene: a table of bad scenes, each with the exact (and only) error line it must produce.
+// scene/scene: a table of bad scenes, each with the exact (and only) error line it must produce.
 #include <gtest/gtest.h>
 
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace {
 

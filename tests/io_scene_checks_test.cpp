@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // every key the scene loader looks up), so the documentation cannot drift from the code.
 //
 // HOW TO ADD A SCENE KEY
-//   1. Read it in its section's file (io/scene_sections.hpp) with an ObjectReader getter (number,
-//   string, object, get...):
+//   1. Read it in its section's file (scene/scene_sections.hpp) with an ObjectReader getter
+//   (number, string, object, get...):
 //      the getter records it in SceneLoad::keys.
 //   2. Add a row to a README.md table whose header is exactly
 //        | field | default | unit | meaning |
@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
-#include "io/scene_json.hpp"
+#include "scene/scene.hpp"
+#include "scene/scene_json.hpp"
 #include "tests/support/files.hpp"
 
 namespace {
@@ -156,7 +156,7 @@ TEST(SceneKeys, EveryLoaderKeyIsDocumentedInTheReadme) {
   ASSERT_GT(accepted.size(), 40u);
   for (const std::string& k : accepted) {
     if (documented.count(k) != 0 || is_section(k, accepted)) continue;
-    ADD_FAILURE() << "scene key `" << k << "` is read by the loader (io/scene.cpp) but "
+    ADD_FAILURE() << "scene key `" << k << "` is read by the loader (scene/scene.cpp) but "
                   << kReadme.string() << " has no row for it: add one to a table headed "
                   << "'| field | default | unit | meaning |' (section \"Scene files\"); "
                   << "see the comment at the top of tests/io_scene_keys_test.cpp";
@@ -173,7 +173,7 @@ TEST(SceneKeys, EveryReadmeKeyIsReadByTheLoader) {
   for (const auto& [k, line] : documented) {
     if (accepted.count(k) != 0) continue;
     ADD_FAILURE() << kReadme.string() << ":" << line << ": documents scene key `" << k
-                  << "`, but the loader (io/scene.cpp) never reads it: fix or remove the row, "
+                  << "`, but the loader (scene/scene.cpp) never reads it: fix or remove the row, "
                   << "or, if the key is read only under a choice (an obstacle shape, a gait "
                   << "type), add a scene making that choice to kCoverageScenes in "
                   << "tests/io_scene_keys_test.cpp";
@@ -241,10 +241,10 @@ TEST(SceneKeys, TheWriterWritesEveryKeyTheLoaderReads) {
   for (const std::string& k : read) {
     if (k == "description" || k.rfind("obstacle_field", 0) == 0 || is_section(k, read)) continue;
     EXPECT_EQ(written.count(k), 1u)
-        << "the loader reads `" << k << "` but io/scene_json.cpp never writes it";
+        << "the loader reads `" << k << "` but scene/scene_json.cpp never writes it";
   }
   for (const std::string& k : written)
-    EXPECT_EQ(read.count(k), 1u) << "io/scene_json.cpp writes `" << k
+    EXPECT_EQ(read.count(k), 1u) << "scene/scene_json.cpp writes `" << k
                                  << "`, a key the loader does not read";
 }
 

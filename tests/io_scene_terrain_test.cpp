@@ -1,11 +1,11 @@
-// The scene's terrain section (io/scene_terrain.cpp): each piece's keys are checked and reported
+// The scene's terrain section (scene/scene_terrain.cpp): each piece's keys are checked and reported
 // as the other sections' are ("<file>: terrain[K].<field>: <message>"), and defaults hold.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace snake::io {

@@ -1,4 +1,4 @@
-// io/scene: defaults, unit conversion, the contract's example and the shipped scenes (the table
+// scene/scene: defaults, unit conversion, the contract's example and the shipped scenes (the table
 // of bad scenes, each with the exact error line it must produce: io_scene_bad_test.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
-#include "io/scene_json.hpp"
+#include "scene/scene.hpp"
+#include "scene/scene_json.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {
@@ -284,7 +284,7 @@ TEST(SceneLoad, MissingFile) {
   EXPECT_EQ(r.errors[0], path + ": cannot open file");
   const SceneLoad d = snake::io::load_scene(dir.path.string());
   ASSERT_EQ(d.errors.size(), 1u);
-  // A directory is refused before it is opened (io/input_file.hpp), saying what it is.
+  // A directory is refused before it is opened (base/input_file.hpp), saying what it is.
   EXPECT_EQ(d.errors[0], dir.path.string() + ": not a regular file (a directory)");
 }
 

@@ -1,5 +1,5 @@
-// io/scene_override (--set), io/obstacle_field (random and rows), io/sweep_spec and
-// io/sweep_results: paths, values and error lines; generated fields against their definitions;
+// scene/scene_override (--set), scene/obstacle_field (random and rows), sweep/sweep_spec and
+// sweep/sweep_results: paths, values and error lines; generated fields against their definitions;
 // grid and random cases, perturbations; the CSV tables and reading back complete rows.
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "io/obstacle_field.hpp"
-#include "io/scene.hpp"
-#include "io/scene_override.hpp"
-#include "io/sweep_results.hpp"
-#include "io/sweep_spec.hpp"
+#include "scene/obstacle_field.hpp"
+#include "scene/scene.hpp"
+#include "scene/scene_override.hpp"
+#include "sweep/sweep_results.hpp"
+#include "sweep/sweep_spec.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "tests/support/scenes.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)

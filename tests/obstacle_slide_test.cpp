@@ -18,7 +18,7 @@
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/mesh.hpp"
+#include "scene/mesh.hpp"
 #include "tests/support/scenes.hpp"
 
 namespace snake {

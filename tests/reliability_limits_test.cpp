@@ -1,4 +1,4 @@
-// Issue 18, in process: the scene validator's limits (io/scene_limits.hpp), the engine's
+// Issue 18, in process: the scene validator's limits (scene/scene_limits.hpp), the engine's
 // checked sizes, FCL kept away from non-finite boxes, the dense fallback allocated only when
 // it runs, and OutputFile's write-failure contract.
 #include <gtest/gtest.h>
@@ -20,9 +20,9 @@
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
-#include "io/output_file.hpp"
-#include "io/scene.hpp"
-#include "io/scene_limits.hpp"
+#include "output/output_file.hpp"
+#include "scene/scene.hpp"
+#include "scene/scene_limits.hpp"
 #include "test_temp_dir.hpp"
 
 namespace snake {

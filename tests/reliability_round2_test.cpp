@@ -13,18 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "base/input_file.hpp"
+#include "base/json_text.hpp"
 #include "engine/ground.hpp"
 #include "engine/runner.hpp"
 #include "engine/stepper.hpp"
-#include "io/gait_table.hpp"
-#include "io/input_file.hpp"
-#include "io/json_text.hpp"
-#include "io/mesh.hpp"
-#include "io/scene.hpp"
-#include "io/scene_limits.hpp"
-#include "io/scene_override.hpp"
-#include "io/sweep_results.hpp"
-#include "io/sweep_spec.hpp"
+#include "scene/gait_table.hpp"
+#include "scene/mesh.hpp"
+#include "scene/scene.hpp"
+#include "scene/scene_limits.hpp"
+#include "scene/scene_override.hpp"
+#include "sweep/sweep_results.hpp"
+#include "sweep/sweep_spec.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/test_temp_dir.hpp"
 

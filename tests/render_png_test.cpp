@@ -67,7 +67,7 @@ TEST(RenderPng, RefusesEmptyImages) {
 
 namespace {
 
-// read_png checks the file with the one header reader (io/png_header.hpp) before decoding.
+// read_png checks the file with the one header reader (base/png_header.hpp) before decoding.
 TEST(RenderPng, ReadRefusesNonPngThroughTheHeaderReader) {
   const fs::path d =
       fs::temp_directory_path() / ("snakesim_render_png_bad_" + std::to_string(::getpid()));

@@ -12,7 +12,7 @@
 #include <regex>
 #include <sstream>
 
-#include "io/plot_data.hpp"
+#include "figures/plot_data.hpp"
 #include "render/png.hpp"
 #include "render/render_scene.hpp"
 #include "render/replay.hpp"

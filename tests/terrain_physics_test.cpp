@@ -14,7 +14,7 @@
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_mesh.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/support/sim.hpp"

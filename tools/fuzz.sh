@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzes the scene parser: builds fuzz/scene_fuzzer.cpp with clang++ and libFuzzer (plus
-# AddressSanitizer and UndefinedBehaviorSanitizer) directly against io/scene.cpp and io/mesh.cpp,
+# AddressSanitizer and UndefinedBehaviorSanitizer) directly against scene/scene.cpp and scene/mesh.cpp,
 # seeds the corpus from assets/scenes/*.json and runs for a bounded time.
 #   SNAKESIM_FUZZ_SECONDS  total fuzzing time (default 60)
 #   SNAKESIM_FUZZ_DIR      work folder: binary, corpus, crash files (default build-fuzz)
@@ -43,7 +43,7 @@ echo "fuzz: building $work/scene_fuzzer with $CXX"
 # The scene loader reaches into overrides, obstacle fields, terrain, limits, gait tables and
 # the engine's model set-up: every source of io/ (or of the folders split from it), engine/ and analytic geometry/
 # (FCL stays out: it is only in geometry/fcl_*.cpp).
-sources="$(ls io/*.cpp engine/*.cpp geometry/*.cpp | grep -v '^geometry/fcl_') fuzz/scene_fuzzer.cpp"
+sources="$(ls base/*.cpp scene/*.cpp output/*.cpp sweep/*.cpp figures/*.cpp engine/*.cpp geometry/*.cpp | grep -v '^geometry/fcl_') fuzz/scene_fuzzer.cpp"
 flags="-std=c++20 -O1 -gline-tables-only -fno-omit-frame-pointer \
   -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -I. \
   -isystem /usr/include/eigen3"

@@ -28,7 +28,7 @@ test_tree() {
     || { echo "test_package[$name]: missing lib/.../cmake/snakesim/snakesimConfig.cmake" >&2; exit 1; }
   # Only the public headers and the source headers they include: no internals of the renderer,
   # the figures, the solver's dense LU or the command line.
-  for f in include/snakesim/io/plot_common.hpp include/snakesim/render/osmesa_impl.hpp \
+  for f in include/snakesim/figures/plot_common.hpp include/snakesim/render/osmesa_impl.hpp \
            include/snakesim/engine/dense_lu.hpp include/snakesim/apps; do
     [[ ! -e $prefix/$f ]] || { echo "test_package[$name]: $f is installed, but it is internal" >&2; exit 1; }
   done

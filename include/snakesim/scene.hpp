@@ -2,4 +2,4 @@
 // load_scene_or_throw (sim/simulation.hpp) to read one.
 #pragma once
 
-#include "io/scene.hpp"
+#include "scene/scene.hpp"

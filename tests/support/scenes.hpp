@@ -12,7 +12,7 @@
 
 #include "engine/model.hpp"
 #include "geometry/terrain_mesh.hpp"
-#include "io/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace snake::scenes {
 

@@ -1,8 +1,0 @@
-// snakesim_mesh.so's entry point (built with io/mesh.cpp and assimp; see io/mesh_plugin.hpp).
-#include "io/mesh_plugin.hpp"
-
-extern "C" __attribute__((visibility("default"))) const snake::io::MeshPlugin*
-snakesim_mesh_plugin_v1() {
-  static const snake::io::MeshPlugin api{&snake::io::load_mesh, &snake::io::is_convex};
-  return &api;
-}

@@ -1,0 +1,53 @@
+#include "output/joint_writer.hpp"
+
+#include "base/csv_number.hpp"
+#include "engine/control.hpp"
+#include "engine/gait.hpp"
+
+namespace snake::io {
+
+JointWriter::JointWriter(std::string path, double rate) : CsvWriter(std::move(path), rate) {}
+
+Columns JointWriter::columns(const Model& model) {
+  Columns c{{"t", "s", "time of the sample"}};
+  for (int jn = 1; jn < model.n; ++jn) {
+    const std::string k = std::to_string(jn), l = " of joint " + k + " (between links " + k +
+                                                  " and " + std::to_string(jn + 1) + ")";
+    c.push_back({"alpha_h_" + k, "rad", "measured horizontal cardan angle" + l + " (eq. 53)"});
+    c.push_back({"alpha_v_" + k, "rad", "measured vertical cardan angle" + l + " (eq. 53)"});
+    c.push_back(
+        {"alpha_h_ref_" + k, "rad", "the gait's horizontal reference" + l + " at t (eq. 63)"});
+    c.push_back({"alpha_v_ref_" + k, "rad", "the gait's vertical reference" + l + " at t"});
+    c.push_back({"tau_h_" + k, "N m", "PD torque about e_y of the rear link" + l + " (eq. 61)"});
+    c.push_back({"tau_v_" + k, "N m", "PD torque about e_x of the front link" + l + " (eq. 62)"});
+  }
+  return c;
+}
+
+void JointWriter::on_start(const Model& model, const Options&, const State&) {
+  if (!open(columns(model))) return;
+  poses_.resize(static_cast<std::size_t>(model.n));
+  line_.reserve(1 + 6 * static_cast<std::size_t>(model.n), 1);
+}
+
+void JointWriter::on_sample(const Model& model, const State& s, const std::vector<ContactForce>&) {
+  if (!writable()) return;
+  link_poses(model, s.q, poses_.data());
+  line_.clear();
+  line_.number(s.t);
+  for (int i = 0; i + 1 < model.n; ++i) {
+    const LinkPose& P_i = poses_[static_cast<std::size_t>(i)];
+    const LinkPose& P_n = poses_[static_cast<std::size_t>(i + 1)];
+    const JointAngles a = joint_angles(P_i.R, P_n.R);
+    const JointTorques tq = pd_torques(model, P_i, P_n, s.u.segment<3>(6 * i + 3),
+                                       s.u.segment<3>(6 * (i + 1) + 3), i, s.t);
+    const double v[6] = {
+        a.alpha_h, a.alpha_v, alpha_h_ref(model.gait, i, s.t), alpha_v_ref(model.gait, i, s.t),
+        tq.tau_h,  tq.tau_v};
+    for (double x : v) line_.field(x);
+  }
+  line_.put('\n');
+  write_row(line_.view());
+}
+
+}  // namespace snake::io
