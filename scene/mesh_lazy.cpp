@@ -1,5 +1,5 @@
-// scene/mesh.hpp for the command line: the calls go to the mesh plugin (scene/mesh_plugin.hpp),
-// loaded on the first mesh.
+// scene/mesh.hpp's load_mesh for the command line: the call goes to the mesh plugin
+// (scene/mesh_plugin.hpp), loaded on the first mesh.
 #include "base/plugin.hpp"
 #include "scene/mesh.hpp"
 #include "scene/mesh_plugin.hpp"
@@ -22,16 +22,6 @@ bool load_mesh(const std::string& path, double scale, TriMesh& out, std::string&
     return false;
   }
   return p->load_mesh(path, scale, out, error);
-}
-
-bool is_convex(const TriMesh& mesh, std::string& why) {
-  std::string error;
-  const MeshPlugin* p = mesh_plugin(error);
-  if (p == nullptr) {
-    why = "cannot check the mesh: " + error;
-    return false;
-  }
-  return p->is_convex(mesh, why);
 }
 
 }  // namespace snake::io

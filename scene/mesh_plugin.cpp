@@ -3,6 +3,6 @@
 
 extern "C" __attribute__((visibility("default"))) const snake::io::MeshPlugin*
 snakesim_mesh_plugin_v1() {
-  static const snake::io::MeshPlugin api{&snake::io::load_mesh, &snake::io::is_convex};
+  static const snake::io::MeshPlugin api{&snake::io::load_mesh};
   return &api;
 }

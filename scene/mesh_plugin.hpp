@@ -1,5 +1,5 @@
 // The mesh reader as a plugin (base/plugin.hpp): snakesim_mesh.so holds scene/mesh.cpp and
-// assimp; the command line's io::load_mesh and io::is_convex (scene/mesh_lazy.cpp) load it on the
+// assimp; the command line's io::load_mesh (scene/mesh_lazy.cpp) loads it on the
 // first mesh, so a run without meshes never loads assimp. Libraries and programs that link
 // snakesim::snakesim call scene/mesh.cpp directly.
 #pragma once
@@ -12,7 +12,6 @@ namespace snake::io {
 
 struct MeshPlugin {
   bool (*load_mesh)(const std::string& path, double scale, TriMesh& out, std::string& error);
-  bool (*is_convex)(const TriMesh& mesh, std::string& why);
 };
 
 }  // namespace snake::io
