@@ -218,7 +218,9 @@ std::vector<std::string> valid_coverage_scenes() {
 
 // scene.json repeats a run only if the writer writes every key the loader reads: the loader's
 // keys, the writer's keys and (above) the README's are one set. Not written: `description`
-// (free text) and `obstacle_field` (its cylinders are written as `obstacles`).
+// (free text), `obstacle_field` (its cylinders are written as `obstacles`) and
+// `external_controller` (written by sim/run_dir.cpp only into the scene.json of a run that a
+// program's controller drove, so that nobody mistakes it for a plain scene run).
 TEST(SceneKeys, TheWriterWritesEveryKeyTheLoaderReads) {
   std::set<std::string> read, written;
   std::vector<snake::io::SceneLoad> loads;
@@ -239,7 +241,9 @@ TEST(SceneKeys, TheWriterWritesEveryKeyTheLoaderReads) {
     EXPECT_TRUE(back.ok) << text;
   }
   for (const std::string& k : read) {
-    if (k == "description" || k.rfind("obstacle_field", 0) == 0 || is_section(k, read)) continue;
+    if (k == "description" || k == "external_controller" || k.rfind("obstacle_field", 0) == 0 ||
+        is_section(k, read))
+      continue;
     EXPECT_EQ(written.count(k), 1u)
         << "the loader reads `" << k << "` but scene/scene_json.cpp never writes it";
   }
