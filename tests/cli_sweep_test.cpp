@@ -232,6 +232,32 @@ TEST(CliSweep, CostOfTransportIsTheRunsLedger) {
   EXPECT_GT(std::abs(cot1 - cot0), 1e-3 * cot0) << results;
 }
 
+// A sweep case is its scene run alone (issue 25): the kept run's trajectory.csv has the bytes of
+// `snakesim run` with the case's values, and a perturbed repeat's own scene.json reruns to the
+// same bytes.
+TEST(CliSweep, ACaseIsItsSceneRunAlone) {
+  Dir d;
+  const std::string sw =
+      d.write("e.json", R"({"scene": ")" + kPaper +
+                            R"(", "set": {"simulation.duration": 1}, "axes": )"
+                            R"({"gait.amplitude_deg": [30]}, "repeats": 2, )"
+                            R"("perturb": {"position_m": 1e-3, "heading_deg": 0.1}})");
+  Proc kept = run({"sweep", sw, "--out", d.file("kept"), "-j", "2", "--quiet", "--keep-runs"});
+  ASSERT_EQ(kept.code, 0) << kept.out;
+  Proc single = run({"run", kPaper, "--out", d.file("run"), "--quiet", "--set",
+                     "simulation.duration=1", "--set", "gait.amplitude_deg=30"});
+  ASSERT_EQ(single.code, 0) << single.out;
+  const std::string r0 = read_file(d.file("kept/runs/case_000000_r0/trajectory.csv"));
+  ASSERT_GT(r0.size(), 1000u);
+  EXPECT_EQ(r0, read_file(d.file("run/trajectory.csv")));
+  Proc again =
+      run({"run", d.file("kept/runs/case_000000_r1/scene.json"), "--out", d.file("r1"), "--quiet"});
+  ASSERT_EQ(again.code, 0) << again.out;
+  const std::string r1 = read_file(d.file("kept/runs/case_000000_r1/trajectory.csv"));
+  EXPECT_NE(r1, r0);  // the perturbation acts
+  EXPECT_EQ(read_file(d.file("r1/trajectory.csv")), r1);
+}
+
 // A case whose run folder cannot be written (here: a 100 KiB file size limit that the 3 s
 // case's trajectory.csv exceeds) is a row with status error and stop_reason write_failed; the
 // cases after it still run, and the sweep exits 3 at the end (a case did not complete).
