@@ -22,6 +22,7 @@
 
 #include "apps/app_common.hpp"
 #include "apps/commands.hpp"
+#include "apps/sweep_job.hpp"
 #include "apps/sweep_mpi.hpp"
 #include "apps/sweep_pool.hpp"
 #include "apps/sweep_progress.hpp"
@@ -44,20 +45,8 @@ using Clock = std::chrono::steady_clock;
 // The stop flag that SIGINT / SIGTERM raise (apps/app_common.hpp: the one signal handler).
 std::atomic<bool>& g_interrupt = stop_flag();
 
-struct SweepArgs {
-  std::string sweep, out;
-  int jobs = 0;
-  std::vector<std::string> sets;
-  bool keep_runs = false, quiet = false;
-  std::string detector = "fcl";
-};
-
 // results.csv and timing.csv of a million runs are ~300 MB; larger is not our file.
 constexpr std::uintmax_t kMaxSweepTableBytes = 1u << 30;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // A file of the sweep folder that an earlier sweep wrote (sweep.json, results.csv,
 // timing.csv): absent is empty; anything but a regular file of at most 1 GB (a symlink, a
@@ -71,108 +60,6 @@ bool read_own_file(const std::string& path, std::string& text, std::string& erro
     return true;
   error = path + ": " + error + "; this folder was not written by snakesim sweep";
   return false;
-}
-
-// DIR/runs/case_..._rR of --keep-runs: made as a real folder. A symlink planted there (or at
-// DIR/runs) is removed, never followed, as rename replaces a symlink at an output's name.
-bool make_run_dir(const std::string& runs, const std::string& dir, std::string& error) {
-  for (const std::string& d : {runs, dir}) {
-    struct stat st {};
-    if (::lstat(d.c_str(), &st) == 0 && S_ISLNK(st.st_mode) && ::unlink(d.c_str()) != 0) {
-      error = d + ": cannot remove the symlink standing there: " + std::strerror(errno);
-      return false;
-    }
-    if (::mkdir(d.c_str(), 0777) != 0 && errno != EEXIST) {
-      error = d + ": cannot create directory: " + std::strerror(errno);
-      return false;
-    }
-    if (::lstat(d.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-      error = d + ": exists and is not a directory";
-      return false;
-    }
-  }
-  return true;
-}
-
-io::CaseOutcome error_outcome(const std::string& reason, const std::string& message) {
-  io::CaseOutcome o = io::invalid_outcome({message});
-  o.status = "error";
-  o.stop_reason = reason;
-  return o;
-}
-
-// Raises a case's own stop flag when the sweep is interrupted (checked every step), so that
-// the case's run stops on SIGINT / SIGTERM while a write failure of that case's run folder
-// stops only that case (README, "Sweeps").
-class ForwardInterrupt : public RunObserver {
- public:
-  explicit ForwardInterrupt(std::atomic<bool>& case_stop) : case_stop_(case_stop) {}
-  void on_step(const Model&, const State&, const StepReport&) override {
-    if (g_interrupt.load(std::memory_order_relaxed)) case_stop_.store(true);
-  }
-
- private:
-  std::atomic<bool>& case_stop_;
-};
-
-// Runs one job (case * repeats + repeat) in this process: its own scene, model, state and
-// detector; nothing shared with other threads but the plan (read only) and the interrupt flag.
-// cost_of_transport comes from the run's energy ledger (LedgerTotals), as in summary.json.
-JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int rank) {
-  const Clock::time_point t0 = Clock::now();
-  const long c = job / plan.repeats;
-  const int r = static_cast<int>(job % plan.repeats);
-  JobOutput out;
-  out.job = job;
-  out.rank = rank;
-  io::CaseOutcome o;
-  try {
-    io::SceneLoad load = io::case_scene(plan, c, r);
-    if (!load.ok) {
-      o = io::invalid_outcome(load.errors);
-    } else {
-      const io::Scene& scene = load.scene;
-      RunResult res;
-      LedgerTotals totals;
-      std::string err;
-      bool ran = false;
-      if (a.keep_runs) {
-        char name[64];
-        std::snprintf(name, sizeof name, "/runs/case_%06ld_r%d", c, r);
-        RunRequest req;
-        req.command_line = command_line();
-        req.out_dir = a.out + name;
-        req.detector = a.detector;
-        std::atomic<bool> case_stop{g_interrupt.load()};
-        ForwardInterrupt forward(case_stop);
-        req.extra_observers.push_back(&forward);
-        if (make_run_dir(a.out + "/runs", req.out_dir, err)) {
-          res = run_to_dir(scene, req, err, &case_stop, &totals);
-          ran = true;
-        }
-      } else {
-        std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, a.detector);
-        State state = initial_state(scene.model, scene.start);
-        res = run(scene.model, scene.options, state, det.get(), {&totals}, &g_interrupt);
-        ran = true;
-      }
-      // Stopped by the sweep's interrupt (not by its own write failure): not a result.
-      out.interrupted = ran && res.reason == StopReason::Interrupted;
-      if (!err.empty()) {
-        o = error_outcome("write_failed", err);
-      } else {
-        o = io::outcome_of(res);
-        o.cost_of_transport = cost_of_transport(scene.model, totals.actuator_energy, o.distance);
-      }
-    }
-  } catch (const std::bad_alloc&) {
-    o = error_outcome("exception", "out of memory");
-  } catch (const std::exception& e) {
-    o = error_outcome("exception", e.what());
-  }
-  out.cells = io::outcome_cells(o);
-  out.wall_seconds = seconds_since(t0);
-  return out;
 }
 
 // A job's output as an MPI message, and back.

@@ -20,6 +20,7 @@
 #include "geometry/analytic_obstacle.hpp"
 #include "geometry/box_contact.hpp"
 #include "geometry/contact_frame.hpp"
+#include "geometry/convex_mesh_distance.hpp"
 #include "geometry/convex_min.hpp"
 #include "geometry/cylinder_contact.hpp"
 #include "geometry/terrain_contact.hpp"
@@ -146,36 +147,10 @@ struct FclDetector::Impl {
   void mesh_contact(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
   // The narrow phase of link i against obstacle j.
   void narrow(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
-  static double mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad);
+  static double mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad) {
+    return convex_mesh_signed_distance(e.planes, e.corners, p, grad);
+  }
 };
-
-// The exact signed distance of p to the convex mesh of `e` (inside: max over the face planes;
-// outside: min over the triangles of the point-triangle distance); *grad (if not null) receives
-// its unit gradient (inside: the normal of the nearest face plane).
-double FclDetector::Impl::mesh_signed_distance(const Entry& e, const Vec3& p, Vec3* grad) {
-  double best = -INFINITY;
-  for (const Eigen::Vector4d& pl : e.planes) {
-    const double v = pl.head<3>().dot(p) - pl(3);
-    if (v > best) {
-      best = v;
-      if (grad) *grad = pl.head<3>();
-    }
-  }
-  if (best <= 0.0) return best;  // inside (or on the surface): the nearest face
-  double d2 = INFINITY;
-  Vec3 q = p;
-  for (std::size_t k = 0; k + 2 < e.corners.size(); k += 3) {
-    const Vec3 cq = closest_point_on_triangle(p, e.corners[k], e.corners[k + 1], e.corners[k + 2]);
-    const double dd = (p - cq).squaredNorm();
-    if (dd < d2) {
-      d2 = dd;
-      q = cq;
-    }
-  }
-  const double dist = std::sqrt(d2);
-  if (grad && dist > 0.0) *grad = (p - q) / dist;
-  return dist;
-}
 
 FclDetector::FclDetector(const ContactWorld& world) : FclDetector(world, Options{}) {}
 
