@@ -220,6 +220,11 @@ double pd_stability_dt(const Model& m) {
   // joints: stiffness w2 = 4 K_p / Theta_1; the damping of (61)-(62) acts on one link's own
   // rate, with the neighbour's in opposite sense: c = 2 K_d / Theta_1. The midpoint step with
   // the torques at (q_M, u_A) is stable for x'' = -c x' - w2 x while c dt + w2 dt^2 / 2 < 2.
+  // With control.implicit_damping the damping is taken at the step's end velocity
+  // (engine/joint_damping.hpp) and only the stiffness stays explicit: the same step is then
+  // stable while w2 dt^2 / 2 - c dt < 2 (the Jury conditions of its 2x2 map), dt < (c +
+  // sqrt(c^2 + 4 w2)) / w2; c = 2 K_d / Theta_1 is the smaller damping of the two modes of
+  // `body` and `joint`, so the limit holds for both.
   // Per-link bodies: the lightest link's Theta_1 (its mode is the fastest).
   double Theta1 = m.link.Theta1;
   if (!m.uniform()) {
@@ -228,6 +233,9 @@ double pd_stability_dt(const Model& m) {
   }
   auto limit = [&](double kp, double kd) {
     const double c = 2.0 * kd / Theta1, w2 = 4.0 * kp / Theta1;
+    if (m.control.implicit_damping)
+      return w2 > 0.0 ? (c + std::sqrt(c * c + 4.0 * w2)) / w2
+                      : std::numeric_limits<double>::infinity();
     if (w2 > 0.0) return (-c + std::sqrt(c * c + 4.0 * w2)) / w2;
     return c > 0.0 ? 2.0 / c : std::numeric_limits<double>::infinity();
   };

@@ -112,6 +112,30 @@ TEST(SceneChecks, DtAboveThePdStabilityLimitWarns) {
   EXPECT_TRUE(soft.warnings.empty()) << joined(soft.warnings);
 }
 
+// With control.implicit_damping only the stiffness is explicit: the limit is where
+// w2 dt^2 / 2 - c dt = 2 (52 ms for the paper's snake), and the README's dt 4e-3 runs of the
+// implicit damping (measured: the paper scene completes at dt 0.04 s) are not warned about.
+TEST(SceneChecks, ImplicitDampingMovesThePdStabilityLimit) {
+  const double c = 2.0 * 20 / 0.045, w2 = 4.0 * 400 / 0.045;
+  for (const char* damping : {"body", "joint"}) {
+    const SceneLoad s =
+        parse(std::string(R"({"control": {"implicit_damping": true, "damping": ")") + damping +
+              R"("}, "simulation": {"dt": 0.004, "sample_rate": 100}})");
+    ASSERT_TRUE(s.ok) << joined(s.errors);
+    EXPECT_TRUE(s.warnings.empty()) << damping << ": " << joined(s.warnings);
+    const double limit = snake::io::pd_stability_dt(s.scene.model);
+    EXPECT_NEAR(0.5 * w2 * limit * limit - c * limit, 2.0, 1e-12) << damping;
+    EXPECT_NEAR(limit, 0.05219, 1e-4) << damping;
+  }
+  const SceneLoad big = parse(R"({"control": {"implicit_damping": true},
+                                  "simulation": {"dt": 0.06, "sample_rate": 10}})");
+  ASSERT_TRUE(big.ok) << joined(big.errors);
+  EXPECT_TRUE(has_line(big.warnings,
+                       "scene.json: simulation.dt: dt = 0.06 s is above the "
+                       "stability limit 0.0522 s"))
+      << joined(big.warnings);
+}
+
 // Issue 25: the warnings follow the law in force (a real slope too, the anisotropic law's keys);
 // box and mesh obstacles on an inclined ground must reach below it.
 TEST(LawWarnings, RealSlopeSteeperThanTheFrictionAngleWarns) {
