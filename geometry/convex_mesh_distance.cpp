@@ -7,9 +7,9 @@
 
 namespace snake::geometry {
 
-// The exact signed distance of p to the convex mesh (planes, corners) (inside: max over the face planes;
-// outside: min over the triangles of the point-triangle distance); *grad (if not null) receives
-// its unit gradient (inside: the normal of the nearest face plane).
+// The exact signed distance of p to the convex mesh (planes, corners) (inside: max over the face
+// planes; outside: min over the triangles of the point-triangle distance); *grad (if not null)
+// receives its unit gradient (inside: the normal of the nearest face plane).
 double convex_mesh_signed_distance(const std::vector<Eigen::Vector4d>& planes,
                                    const std::vector<Vec3>& corners, const Vec3& p, Vec3* grad) {
   double best = -INFINITY;

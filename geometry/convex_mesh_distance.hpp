@@ -1,9 +1,8 @@
 // The exact signed distance of a point to a convex mesh given by its face planes and triangles.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "geometry/pose.hpp"
 
