@@ -42,8 +42,10 @@ fi
 echo "fuzz: building $work/scene_fuzzer with $CXX"
 # The scene loader reaches into overrides, obstacle fields, terrain, limits, gait tables and
 # the engine's model set-up: every source of io/ (or of the folders split from it), engine/ and analytic geometry/
-# (FCL stays out: it is only in geometry/fcl_*.cpp).
-sources="$(ls base/*.cpp scene/*.cpp output/*.cpp sweep/*.cpp figures/*.cpp engine/*.cpp geometry/*.cpp | grep -v '^geometry/fcl_') fuzz/scene_fuzzer.cpp"
+# (FCL stays out: it is only in geometry/fcl_*.cpp). The mesh reader is linked as it is
+# (scene/mesh.cpp with assimp), not through the command line's plugin (scene/mesh_lazy.cpp,
+# scene/mesh_plugin.cpp).
+sources="$(ls base/*.cpp scene/*.cpp output/*.cpp sweep/*.cpp figures/*.cpp engine/*.cpp geometry/*.cpp | grep -v -e '^geometry/fcl_' -e '^scene/mesh_lazy[.]cpp$' -e '^scene/mesh_plugin[.]cpp$') fuzz/scene_fuzzer.cpp"
 flags="-std=c++20 -O1 -gline-tables-only -fno-omit-frame-pointer \
   -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -I. \
   -isystem /usr/include/eigen3"
