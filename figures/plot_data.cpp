@@ -110,6 +110,16 @@ std::string where(const CsvFile& csv, std::size_t line_index) {
   return csv.path + ":" + std::to_string(line_index + 1);
 }
 
+// Line `i`'s fields; false with `error` naming the line when their count is not the header's.
+bool split_row(const CsvFile& csv, std::size_t i, std::vector<std::string_view>& fields,
+               std::string& error) {
+  split_fields(csv.lines[i], fields);
+  if (fields.size() == csv.header.size()) return true;
+  error = where(csv, i) + ": expected " + std::to_string(csv.header.size()) +
+          " fields as in the header, found " + std::to_string(fields.size());
+  return false;
+}
+
 int target_order(const std::string& target) {
   if (target == "ground_rear") return -2;
   if (target == "ground_front") return -1;
@@ -140,12 +150,7 @@ bool read_cg_series(const std::string& trajectory_csv, CgSeries& out, std::strin
   std::vector<std::string_view> fields;
   for (std::size_t i = csv.header_line + 1; i < csv.lines.size(); ++i) {
     if (trim(csv.lines[i]).empty()) continue;
-    split_fields(csv.lines[i], fields);
-    if (fields.size() != csv.header.size()) {
-      error = where(csv, i) + ": expected " + std::to_string(csv.header.size()) +
-              " fields as in the header, found " + std::to_string(fields.size());
-      return false;
-    }
+    if (!split_row(csv, i, fields, error)) return false;
     double t = 0, x = 0, y = 0, z = 0;
     for (auto [c, v, name] : {std::tuple{ct, &t, "t"}, std::tuple{cx, &x, "x_cg"},
                               std::tuple{cy, &y, "y_cg"}, std::tuple{cz, &z, "z_cg"}}) {
@@ -195,12 +200,7 @@ bool read_events(const std::string& events_csv, std::vector<ContactEvent>& out,
   std::vector<std::string_view> fields;
   for (std::size_t i = csv.header_line + 1; i < csv.lines.size(); ++i) {
     if (trim(csv.lines[i]).empty()) continue;
-    split_fields(csv.lines[i], fields);
-    if (fields.size() != csv.header.size()) {
-      error = where(csv, i) + ": expected " + std::to_string(csv.header.size()) +
-              " fields as in the header, found " + std::to_string(fields.size());
-      return false;
-    }
+    if (!split_row(csv, i, fields, error)) return false;
     auto field = [&](int c) { return fields[static_cast<std::size_t>(c)]; };
     if (!known_kind(field(ck))) continue;
     ContactEvent e;
