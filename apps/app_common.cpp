@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 
+#include "base/stop_signals.hpp"
 #include "output/output_file.hpp"
 #include "output/run_writers.hpp"
 #include "scene/scene_override.hpp"
@@ -84,30 +85,16 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
-namespace {
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-extern "C" void on_stop_signal(int sig) {
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-}  // namespace
-
 std::atomic<bool>& install_stop_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  return g_stop;
+  static io::StopSignalScope scope(/*restore=*/false);  // the whole process's
+  return io::stop_flag();
 }
 
-std::atomic<bool>& stop_flag() { return g_stop; }
+std::atomic<bool>& stop_flag() { return io::stop_flag(); }
 
-int stop_signal() { return g_signal.load(); }
+int stop_signal() { return io::stop_signal(); }
 
-int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
+int interrupted_exit_code() { return 128 + (io::stop_signal() ? io::stop_signal() : SIGINT); }
 
 bool make_dirs(const std::string& dir, std::string& error) {
   std::error_code ec;

@@ -37,7 +37,8 @@ macro(snakesim_find_python)
 endmacro()
 
 function(snakesim_add_python_module)
-  pybind11_add_module(snakesim_python MODULE python/snakesim_module.cpp)
+  pybind11_add_module(snakesim_python MODULE python/snakesim_module.cpp python/module_common.cpp
+                      python/render.cpp python/run_folder.cpp)
   set_target_properties(snakesim_python PROPERTIES
     OUTPUT_NAME snakesim
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)

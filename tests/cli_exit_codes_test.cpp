@@ -4,7 +4,6 @@
 // ground; tools/test.sh sets the options it relies on and checks every ctest run's count.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,8 +17,8 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
-
-extern char** environ;
+#include "tests/support/process.hpp"
+#include "tests/test_temp_dir.hpp"
 
 namespace {
 
@@ -29,24 +28,8 @@ const std::string kExe = SNAKESIM_EXE;
 const fs::path kSource = fs::path(SNAKESIM_ASSETS).parent_path();
 const std::string kOpen = (kSource / "assets/scenes/open_ground.json").string();
 
-struct Tmp {
-  fs::path path;
-  Tmp() {
-    std::string t = (fs::path(::testing::TempDir()) / "snakesim_exit_XXXXXX").string();
-    if (::mkdtemp(t.data()) == nullptr) ADD_FAILURE() << "mkdtemp: " << std::strerror(errno);
-    path = t;
-  }
-  ~Tmp() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return (path / name).string();
-  }
-};
-
 using snake::test::read_file;
+using snake::test::TempDir;
 
 struct Proc {
   int code = -1;
@@ -60,39 +43,14 @@ std::string describe(const Proc& p) {
 // Runs `program args` with stdin from /dev/null; `path_env` replaces PATH when not empty.
 Proc spawn_wait(const std::string& program, const std::vector<std::string>& args,
                 const std::string& path_env = "") {
-  static Tmp io;
+  static TempDir io("snakesim_exit_");
   static int counter = 0;
-  const std::string base = (io.path / ("p" + std::to_string(counter++))).string();
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e)
-    if (path_env.empty() || std::strncmp(*e, "PATH=", 5) != 0) env_s.push_back(*e);
-  if (!path_env.empty()) env_s.push_back("PATH=" + path_env);
-  std::vector<char*> envp;
-  for (std::string& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  std::vector<std::string> argv_s{program};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, (base + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (base + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  pid_t pid = -1;
+  const std::string base = io.file("p" + std::to_string(counter++));
+  snake::test::SpawnOptions o;
+  if (!path_env.empty()) o.env = snake::test::environment({"PATH:=" + path_env});
+  o.err_file = base + ".err";
   Proc p;
-  const int rc = posix_spawn(&pid, program.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << program << "): " << std::strerror(rc);
-    return p;
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) == pid)
-    p.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  p.code = snake::test::wait_code(snake::test::spawn_process(program, args, base + ".out", o));
   p.out = read_file(base + ".out");
   p.err = read_file(base + ".err");
   return p;
@@ -105,7 +63,7 @@ Proc snakesim(const std::vector<std::string>& args, const std::string& path_env 
 // ---- 2: exit codes of the command line ------------------------------------------------------
 
 TEST(CliExitCodes, CommandLineErrorsExit2WithAShortMessage) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   const std::string out = (t.path / "out").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"run", kOpen, "--out", out, "--width", "0"}, "--width"},        // was 105
@@ -136,7 +94,7 @@ TEST(CliExitCodes, CommandLineErrorsExit2WithAShortMessage) {
 }
 
 TEST(CliExitCodes, VideoWithoutFfmpegExits2BeforeSimulating) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   const fs::path out = t.path / "out";
   // A PATH with no ffmpeg; a long run (20 s of simulated time), so a run that simulated first
   // would leave a trajectory behind.
@@ -155,7 +113,7 @@ TEST(CliExitCodes, HelpStillExits0) {
 // ---- 3: the validator's warnings, and the stated dt limit holds --------------------------------
 
 TEST(CliValidate, WarningsGoToStderrAndExit0) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   const std::string scene = t.write("tilted.json", R"({"simulation": {"gravity": [1.7, 0, -9.66],
                                                        "dt": 0.003}})");
   const Proc p = snakesim({"validate", scene});
@@ -172,7 +130,7 @@ TEST(CliValidate, WarningsGoToStderrAndExit0) {
 // The limit the warning states (io::pd_stability_dt, 2.16 ms for the paper's snake) is where
 // runs start to fail: 5 % below it the gait runs, 30 % above it the run blows up (exit 3).
 TEST(CliValidate, StatedDtLimitSeparatesStableFromUnstableRuns) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   const Proc ok = snakesim({"run", kOpen, "--out", (t.path / "a").string(), "--dt", "0.00205",
                             "--duration", "3", "--quiet"});
   EXPECT_EQ(ok.code, 0) << describe(ok);
@@ -187,7 +145,7 @@ TEST(CliValidate, StatedDtLimitSeparatesStableFromUnstableRuns) {
 // ---- 1: the paper's ground by default --------------------------------------------------------
 
 TEST(CliGround, SceneWithoutGroundStaysOnThePapersGround) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   const std::string scene = t.write("no_ground_key.json", "{}");
   const fs::path out = t.path / "out";
   const Proc p = snakesim({"run", scene, "--out", out.string(), "--duration", "2", "--quiet"});
@@ -229,7 +187,7 @@ TEST(TestScript, SetsEveryOptionItReliesOnAndChecksEveryCtestRun) {
 }
 
 TEST(TestScript, CtestCheckFailsWhenNoTestRan) {
-  Tmp t;
+  TempDir t("snakesim_exit_");
   fs::create_directories(t.path / "none");
   fs::create_directories(t.path / "two");
   std::ofstream(t.path / "two" / "CTestTestfile.cmake")

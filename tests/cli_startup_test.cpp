@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/test_temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -42,17 +44,7 @@ Loaded run_traced(const std::string& args) {
   return r;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "snakesim_startup_XXXXXX").string();
-    path = mkdtemp(t.data()) ? t : "";
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using snake::test::TempDir;
 
 TEST(CliStartup, HelpValidateAndRunLoadNoRendererAssimpOrMpi) {
   TempDir d;

@@ -4,7 +4,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,9 +20,8 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
+#include "tests/support/process.hpp"
 #include "tests/test_temp_dir.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -37,41 +35,16 @@ struct Dir : snake::test::TempDir {
 
 using snake::test::read_file;
 
+// Starts snakesim (or `exe`) with stdout and stderr to `log`, without the launcher variables:
+// a test run under mpirun must not turn these into MPI sweeps.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log,
             const std::string& exe = kExe) {
-  std::vector<std::string> argv_s{exe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  // No launcher variables: a test run under mpirun must not turn these into MPI sweeps.
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string x = *e;
-    if (x.rfind("OMPI_", 0) != 0 && x.rfind("PMI", 0) != 0 && x.rfind("SLURM_", 0) != 0)
-      env_s.push_back(x);
-  }
-  std::vector<char*> envp;
-  for (std::string& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0);
-  return pid;
+  snake::test::SpawnOptions o;
+  o.env = snake::test::environment({}, {"OMPI_", "PMI", "SLURM_"});
+  return snake::test::spawn_process(exe, args, log, o);
 }
 
-int wait_code(pid_t pid) {
-  int status = 0;
-  if (pid <= 0 || ::waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
-}
+using snake::test::wait_code;
 
 struct Proc {
   int code = -1;

@@ -1,7 +1,7 @@
 // Issue 26 ("Nothing lost, nothing hung, second round") and the sweep items of issue 25, in
 // process: the contact limit of one link, out of memory in a step, input files that are not
 // regular or too large or too deep, sweeps on any valid scene, resumes keyed on content and
-// rows that must read back as their case. (End to end: tests/cli_reliability_test.cpp.)
+// rows that must read back as their case. (End to end: tests/cli_reliability_*_test.cpp.)
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>

@@ -28,9 +28,8 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
+#include "tests/support/process.hpp"
 #include "tests/test_temp_dir.hpp"
-
-extern char** environ;
 
 namespace snake::test::cli {
 
@@ -44,7 +43,12 @@ inline const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
 
 using snake::test::TempDir;
 
+using snake::test::environment;
 using snake::test::read_file;
+using snake::test::spawn_process;
+using snake::test::SpawnOptions;
+using snake::test::wait_code;
+using snake::test::wait_for;
 
 inline std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -73,50 +77,14 @@ struct Proc {
   std::string out, err;
 };
 
-// Starts snakesim with `args`, stdout and stderr to files in `io_dir`, stdin from /dev/null.
+// Starts snakesim with `args`, stdout and stderr to files, stdin from /dev/null; `extra_env`
+// entries NAME=VALUE are appended to an existing NAME (tests/support/process.hpp).
 inline pid_t spawn(const std::vector<std::string>& args, const std::string& out_file,
                    const std::string& err_file, const std::vector<std::string>& extra_env = {}) {
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) env_s.push_back(*e);
-  for (const std::string& x : extra_env) {
-    const std::string key = x.substr(0, x.find('=') + 1);
-    bool merged = false;
-    for (std::string& e : env_s)
-      if (e.rfind(key, 0) == 0) {  // an existing LSAN_OPTIONS etc.: append ours
-        e += ":" + x.substr(key.size());
-        merged = true;
-      }
-    if (!merged) env_s.push_back(x);
-  }
-  std::vector<char*> envp;
-  for (std::string& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  std::vector<std::string> argv_s{kExe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, kExe.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << kExe << "): " << std::strerror(rc);
-    return -1;
-  }
-  return pid;
-}
-
-inline int wait_code(pid_t pid) {
-  int status = 0;
-  if (pid <= 0 || ::waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  SpawnOptions o;
+  o.env = environment(extra_env);
+  o.err_file = err_file;
+  return spawn_process(kExe, args, out_file, o);
 }
 
 // Runs snakesim to completion. Its stdout/stderr go to files in a folder of their own, so
