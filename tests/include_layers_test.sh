@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The layers of docs/architecture.md: geometry/ < engine/ < base/ < scene/ < output/ < sweep/ <
-# figures/ (or the unsplit io/) < render/, sim/ < apps/.
+# figures/ < render/, sim/ < include/snakesim/ (the public headers) < apps/, python/.
 # Fails (exit 1) when a source file under one of them includes a header of a layer above it,
 # or when a file outside geometry/fcl_*.cpp (and the tests) includes FCL.
 # Usage: include_layers_test.sh <source tree>
@@ -21,10 +21,9 @@ check() {
     fail=1
   fi
 }
-# The layers, lowest first; a folder may include its own layer and those before it. io/ is the
-# folder that tools/split_io.sh splits into base/ < scene/ < output/ < sweep/ < figures/ (a tree
-# holds one or the other). render/ and sim/ are side by side: neither includes the other.
-layers=(geometry engine base scene output sweep figures io render sim apps python)
+# The layers, lowest first; a folder may include its own layer and those before it. render/ and
+# sim/ are side by side: neither includes the other.
+layers=(geometry engine base scene output sweep figures render sim include apps python)
 above() { # the folders above layer index $1, as an alternation
   local i out=""
   for ((i = $1 + 1; i < ${#layers[@]}; i++)); do out+="${layers[$i]}|"; done
@@ -33,14 +32,14 @@ above() { # the folders above layer index $1, as an alternation
 for ((k = 0; k < ${#layers[@]}; k++)); do
   dir=${layers[$k]}
   case $dir in
-    render) check render "$(above "$k")" ;;                 # sim|apps|python
-    sim) check sim "render|$(above "$k")" ;;                # render|apps|python
+    render) check render "$(above "$k")" ;;                 # sim|include|apps|python
+    sim) check sim "render|$(above "$k")" ;;                # render|include|apps|python
     apps | python) ;;                                       # the top: anything below
     *) check "$dir" "$(above "$k")" ;;
   esac
 done
 fcl=$(grep -rlE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(fcl|ccd)/' \
-        geometry engine base scene output sweep figures io render sim apps python --include='*.hpp' --include='*.cpp' 2>/dev/null |
+        geometry engine base scene output sweep figures render sim include apps python --include='*.hpp' --include='*.cpp' 2>/dev/null |
       grep -vE '^geometry/fcl_[^/]*\.cpp$' || true)
 if [ -n "$fcl" ]; then
   echo "FCL is only for geometry/fcl_*.cpp; also included by:"
