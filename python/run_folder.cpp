@@ -1,5 +1,7 @@
 // snakesim.run: a run folder written by the command line's writer (sim/run_dir.hpp), with
 // the command line's folder handling, a Python controller and SIGINT/SIGTERM as KeyboardInterrupt.
+#include "output/run_folder.hpp"
+
 #include <atomic>
 #include <csignal>
 #include <optional>
@@ -7,7 +9,6 @@
 #include "base/stop_signals.hpp"
 #include "engine/run.hpp"
 #include "output/output_file.hpp"
-#include "output/run_folder.hpp"
 #include "python/module_common.hpp"
 #include "scene/scene_limits.hpp"
 #include "sim/run_dir.hpp"

@@ -29,8 +29,6 @@ using Proc = BashProc;
 
 // ---- issue 26 (second round) and the sweep items of issue 25 ------------------------------
 
-
-
 // Item 11: a rewrite that fails on a full disk (here a file size limit of 0) keeps the old
 // file: sweep.json at 0 bytes made the folder unresumable, results.csv lost its header.
 TEST(CliReliability, FailedRewritesOnAFullDiskKeepTheOldFiles) {

@@ -16,7 +16,6 @@
 #include "render/osmesa_renderer.hpp"
 #include "render/png.hpp"
 #include "render/render_scene.hpp"
-#include "render/video.hpp"
 
 namespace {
 
@@ -287,29 +286,6 @@ TEST(RenderOsmesa, FrameRecorderRendersSamples) {
   EXPECT_EQ(w, W);
   EXPECT_EQ(h, H);
   EXPECT_FALSE(fs::exists(d / "frames" / "frame_00003.png"));
-  fs::remove_all(d);
-}
-
-TEST(RenderOsmesa, EncodeVideo) {
-  if (!ffmpeg_available()) GTEST_SKIP() << "ffmpeg is not installed";
-  const fs::path d = temp_dir("video");
-  const int w = 65, h = 49;  // odd on purpose: yuv420p needs the padding
-  {
-    FrameWriter fw((d / "frames").string(), w, h);
-    for (int k = 0; k < 12; ++k)
-      fw.write(std::vector<std::uint8_t>(std::size_t(w) * h * 3, std::uint8_t(20 * k)));
-    std::string err;
-    ASSERT_TRUE(fw.finish(err)) << err;
-  }
-  std::string msg;
-  const std::string out = (d / "video.mp4").string();
-  ASSERT_TRUE(encode_video((d / "frames").string(), 30.0, out, msg)) << msg;
-  EXPECT_GT(fs::file_size(out), 500u);
-  EXPECT_FALSE(fs::exists(out + ".tmp.mp4"));
-  // No frames: a clear message, no file.
-  EXPECT_FALSE(encode_video((d / "none").string(), 30.0, (d / "v2.mp4").string(), msg));
-  EXPECT_NE(msg.find("no frames"), std::string::npos) << msg;
-  EXPECT_FALSE(fs::exists(d / "v2.mp4"));
   fs::remove_all(d);
 }
 

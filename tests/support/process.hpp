@@ -51,8 +51,8 @@ inline std::vector<std::string> environment(const std::vector<std::string>& edit
 /// How spawn_process starts a program.
 struct SpawnOptions {
   std::vector<std::string> env = environment();
-  std::string err_file;     // "": stderr goes where stdout goes
-  bool own_group = false;   // a process group of its own: kill(-pid, SIGINT) is a terminal's Ctrl-C
+  std::string err_file;    // "": stderr goes where stdout goes
+  bool own_group = false;  // a process group of its own: kill(-pid, SIGINT) is a terminal's Ctrl-C
 };
 
 /// Starts `program args...` with stdin from /dev/null and stdout to `out_file`; -1 (and a test
