@@ -33,7 +33,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::vector<double> camera_position, camera_target;  // --camera fixed: X,Y,Z [m]
   double follow_distance = 4.6, follow_elevation = 35.0, follow_azimuth = -62.0;  // m, deg, deg
-  std::string detector = "fcl";
+  std::string detector = "auto";
   bool show_forces = false, no_timestamp = false;
   bool strict = false;  // exit 3 when a step did not converge
   std::string outputs = "trajectory,events,joints,energy";
@@ -309,9 +309,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--strict", a->strict, "Exit 3 when any step did not converge to solver.tolerance");
   cmd->add_flag("--show-forces", a->show_forces, "Frames: draw contact force arrows");
   cmd->add_flag("--no-timestamp", a->no_timestamp, "Frames: no time stamp overlay");
-  cmd->add_option("--detector", a->detector, "Obstacle detection: fcl or brute")
+  cmd->add_option("--detector", a->detector,
+                  "Obstacle detection: auto (brute for up to 16 cylinders and boxes, else fcl), "
+                  "fcl or brute; the same contacts, only the time differs")
       ->capture_default_str()
-      ->check(CLI::IsMember({"fcl", "brute"}));
+      ->check(CLI::IsMember({"auto", "fcl", "brute"}));
   cmd->add_option("--outputs", a->outputs,
                   "Comma list of trajectory, events, joints, contacts, energy, or all "
                   "(summary.json and scene.json are always written)")

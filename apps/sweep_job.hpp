@@ -15,7 +15,7 @@ struct SweepArgs {
   int jobs = 0;
   std::vector<std::string> sets;
   bool keep_runs = false, quiet = false;
-  std::string detector = "fcl";
+  std::string detector = "auto";
 };
 
 using SweepClock = std::chrono::steady_clock;

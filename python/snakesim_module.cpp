@@ -99,7 +99,7 @@ PYBIND11_MODULE(snakesim, m) {
              p->sim->set_poll(&python_signal_pending, 0.002);
              return p;
            }),
-           py::arg("scene"), py::arg("detector") = "fcl")
+           py::arg("scene"), py::arg("detector") = "auto")
       .def(
           "step",
           [](py::handle self, long n) {

@@ -22,7 +22,7 @@ namespace snake {
 
 struct RunRequest {
   std::string out_dir;
-  std::string detector = "fcl";
+  std::string detector = "auto";
   std::vector<RunObserver*> extra_observers;  // e.g. a frame recorder, a progress bar
   io::OutputSelection outputs;                // the CSVs to write (--outputs)
   bool velocities = false;                    // trajectory.csv with u (--velocities)

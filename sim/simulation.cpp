@@ -38,8 +38,8 @@ io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSe
 
 Simulation::Simulation(io::Scene scene, const std::string& detector)
     : scene_(std::move(scene)), ledger_(scene_.model) {
-  if (detector != "fcl" && detector != "brute")
-    throw std::invalid_argument("detector: expected fcl or brute, got " + detector);
+  if (!is_detector_kind(detector))
+    throw std::invalid_argument("detector: expected auto, fcl or brute, got " + detector);
   detector_ = make_detector(scene_.model, detector);  // as `snakesim run --detector`
   ws_ = std::make_unique<Workspace>(scene_.model);
   state_ = initial_state(scene_.model, scene_.start);

@@ -78,10 +78,10 @@ class Simulation {
     std::shared_ptr<const Data> d_;
   };
 
-  /// `detector`: "fcl" (FCL's broad phase, the default of `snakesim run`) or "brute" (every
-  /// link-cylinder and link-box pair; a scene with terrain uses FCL whatever is asked, and mesh
-  /// obstacles throw std::invalid_argument under "brute"), as `snakesim run --detector`.
-  explicit Simulation(io::Scene scene, const std::string& detector = "fcl");
+  /// `detector`: "auto" (the default of `snakesim run`), "fcl" or "brute", as
+  /// `snakesim run --detector` (sim/detector.hpp: the same contacts whichever is taken; mesh
+  /// obstacles throw std::invalid_argument under "brute", terrain always uses FCL).
+  explicit Simulation(io::Scene scene, const std::string& detector = "auto");
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

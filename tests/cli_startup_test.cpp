@@ -6,10 +6,12 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "tests/support/files.hpp"
 #include "tests/test_temp_dir.hpp"
 
 namespace {
@@ -51,11 +53,13 @@ TEST(CliStartup, HelpValidateAndRunLoadNoRendererAssimpOrMpi) {
   const std::string one_step = " --duration 0.001 --quiet --out " + (d.path / "one").string();
   struct Case {
     std::string args;
-    bool fcl;  // FCL's detector: for obstacles and terrain only
+    bool fcl;  // FCL's detector: terrain, meshes, more than 16 obstacles, or --detector fcl
   };
   for (const Case& c : {Case{"--help", false}, Case{"validate " + kScenes + "/paper.json", false},
                         Case{"run " + kScenes + "/open_ground.json" + one_step, false},
-                        Case{"run " + kScenes + "/paper.json" + one_step, true}}) {
+                        Case{"run " + kScenes + "/paper.json" + one_step, false},
+                        Case{"run " + kScenes + "/paper.json" + one_step + " --detector fcl", true},
+                        Case{"run " + kScenes + "/dense_field.json" + one_step, true}}) {
     const Loaded r = run_traced(c.args);
     EXPECT_EQ(r.code, 0) << c.args;
     EXPECT_TRUE(r.has("libc.so")) << c.args << ": LD_DEBUG=files traced nothing?\n" << r.files;
@@ -64,6 +68,37 @@ TEST(CliStartup, HelpValidateAndRunLoadNoRendererAssimpOrMpi) {
       EXPECT_FALSE(r.has(lib)) << c.args << " loaded " << lib << ":\n" << r.files;
     EXPECT_EQ(r.has("libfcl"), c.fcl) << c.args << ":\n" << r.files;
     EXPECT_EQ(r.has("snakesim_fcl.so"), c.fcl) << c.args << ":\n" << r.files;
+  }
+}
+
+// --detector auto takes every pair for a few cylinders and boxes, FCL for more: the same
+// contacts in the same order, so every output is the same bytes (sim/detector.hpp).
+TEST(CliStartup, AutoBruteAndFclDetectorsWriteTheSameBytes) {
+  TempDir d;
+  const fs::path boxes = d.path / "boxes.json";
+  // Two boxes and a cylinder that the paper gait touches within 1.5 s (each obstacle has
+  // 65-105 rows in contacts.csv).
+  std::ofstream(boxes) << R"({"obstacles": [
+      {"shape": "box", "center": [0.3, 0.32], "size": [0.3, 0.2, 0.3], "yaw_deg": 20},
+      {"shape": "box", "center": [-0.4, -0.3], "size": [0.4, 0.2, 0.05], "yaw_deg": -35},
+      {"shape": "cylinder", "center": [0.9, -0.3], "radius": 0.15}]})";
+  for (const std::string& scene : {kScenes + "/paper.json", boxes.string()}) {
+    std::string first;
+    for (const char* kind : {"auto", "brute", "fcl"}) {
+      const fs::path out = d.path / (fs::path(scene).stem().string() + "_" + kind);
+      const std::string cmd = "'" + kExe + "' run '" + scene + "' --duration 1.5 --quiet " +
+                              "--outputs all --detector " + kind + " --out '" + out.string() + "'";
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      const std::string bytes = snake::test::read_file(out / "contacts.csv");
+      const std::string all = bytes + snake::test::read_file(out / "trajectory.csv") +
+                              snake::test::read_file(out / "events.csv");
+      EXPECT_NE(bytes.find("obstacle_2"), std::string::npos) << scene << ": no obstacle contact";
+      if (first.empty()) {
+        first = all;
+      } else {
+        EXPECT_EQ(all, first) << scene << ": --detector " << kind << " differs from auto";
+      }
+    }
   }
 }
 
