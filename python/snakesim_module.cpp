@@ -15,6 +15,7 @@
 
 #include "engine/run.hpp"
 #include "python/module_common.hpp"
+#include "scene/scene_override.hpp"
 
 namespace py = pybind11;
 using namespace snakesim_py;
@@ -65,25 +66,27 @@ PYBIND11_MODULE(snakesim, m) {
   m.def(
       "load_scene",
       [](const std::string& path, const py::object& overrides) {
-        std::vector<std::pair<std::string, std::string>> sets;
+        std::vector<snake::io::SceneOverride> sets;
         if (!overrides.is_none()) {
           py::object dumps = py::module_::import("json").attr("dumps");
           for (auto item : py::cast<py::dict>(overrides))
-            sets.emplace_back(py::cast<std::string>(item.first),
-                              py::cast<std::string>(dumps(item.second)));
+            sets.push_back(
+                {py::cast<std::string>(item.first), py::cast<std::string>(dumps(item.second))});
         }
-        std::vector<std::string> warnings;
-        snake::io::Scene scene = snake::load_scene_or_throw(path, sets, &warnings);
+        // Validated like `--set KEY.PATH=VALUE`; an override's problem is named
+        // "overrides.KEY.PATH: ...".
+        snake::io::SceneLoad load = snake::io::load_scene(path, sets, "overrides.");
+        if (!load.ok) throw snake::SceneError(load.errors);
         // The loader's warnings (what `snakesim validate` prints as "warning: ...").
-        for (const std::string& w : warnings)
+        for (const std::string& w : load.warnings)
           if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
-        return scene;
+        return std::move(load.scene);
       },
       py::arg("path"), py::arg("overrides") = py::none(),
       "Reads and validates a scene file. overrides: {\"gait.amplitude_deg\": 20, ...}, as "
       "`--set KEY.PATH=VALUE` (values are written as JSON). A bad scene raises ValueError "
-      "(snakesim.SceneError) with the messages of `snakesim validate`, one per line; its "
-      "warnings come as UserWarning.");
+      "(snakesim.SceneError) with the messages of `snakesim validate`, one per line (an "
+      "override's problem named overrides.KEY.PATH); its warnings come as UserWarning.");
 
   py::class_<Simulation::Snapshot>(m, "Snapshot",
                                    "Everything that decides the next steps (Simulation.save)")

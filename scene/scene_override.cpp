@@ -92,11 +92,11 @@ bool set_path(json& root, const std::string& path, const json& value, std::strin
 }
 
 void apply_overrides(json& root, const std::vector<SceneOverride>& overrides,
-                     std::vector<std::string>& errors) {
+                     std::vector<std::string>& errors, const std::string& label) {
   for (const SceneOverride& o : overrides) {
     std::string e;
     if (!set_path(root, o.path, override_value(o.value), e))
-      errors.push_back("--set " + o.path + ": " + e);
+      errors.push_back(label + o.path + ": " + e);
   }
 }
 
@@ -145,24 +145,25 @@ void attribute_errors(const std::string& name, const std::vector<SceneOverride>&
 }
 
 namespace {
-SceneEdit override_edit(const std::vector<SceneOverride>& overrides) {
-  return [&overrides](json& root, std::vector<std::string>& errors) {
-    apply_overrides(root, overrides, errors);
+SceneEdit override_edit(const std::vector<SceneOverride>& overrides, const std::string& label) {
+  return [&overrides, &label](json& root, std::vector<std::string>& errors) {
+    apply_overrides(root, overrides, errors, label);
   };
 }
 }  // namespace
 
-SceneLoad load_scene(const std::string& path, const std::vector<SceneOverride>& overrides) {
+SceneLoad load_scene(const std::string& path, const std::vector<SceneOverride>& overrides,
+                     const std::string& label) {
   if (overrides.empty()) return load_scene(path);
-  SceneLoad r = load_scene(path, override_edit(overrides));
-  attribute_errors(path, overrides, r.errors);
+  SceneLoad r = load_scene(path, override_edit(overrides, label));
+  attribute_errors(path, overrides, r.errors, label);
   return r;
 }
 
 SceneLoad parse_scene(const std::string& text, const std::string& name, const std::string& base_dir,
-                      const std::vector<SceneOverride>& overrides) {
-  SceneLoad r = parse_scene(text, name, base_dir, override_edit(overrides));
-  attribute_errors(name, overrides, r.errors);
+                      const std::vector<SceneOverride>& overrides, const std::string& label) {
+  SceneLoad r = parse_scene(text, name, base_dir, override_edit(overrides, label));
+  attribute_errors(name, overrides, r.errors, label);
   return r;
 }
 

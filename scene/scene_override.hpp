@@ -32,9 +32,10 @@ nlohmann::json override_value(const std::string& text);
 bool set_path(nlohmann::json& root, const std::string& path, const nlohmann::json& value,
               std::string& error);
 
-/// Applies the overrides in order; one "--set KEY.PATH: ..." line per failure.
+/// Applies the overrides in order; one "--set KEY.PATH: ..." line per failure (`label`
+/// replaces "--set ").
 void apply_overrides(nlohmann::json& root, const std::vector<SceneOverride>& overrides,
-                     std::vector<std::string>& errors);
+                     std::vector<std::string>& errors, const std::string& label = "--set ");
 
 /// The scene's field name of a dotted path, as validation errors write it:
 /// "obstacles.2.radius" -> "obstacles[2].radius".
@@ -46,9 +47,12 @@ std::string field_of_path(const std::string& path);
 void attribute_errors(const std::string& name, const std::vector<SceneOverride>& overrides,
                       std::vector<std::string>& errors, const std::string& label = "--set ");
 
-/// load_scene / parse_scene with the overrides applied before validation.
-SceneLoad load_scene(const std::string& path, const std::vector<SceneOverride>& overrides);
+/// load_scene / parse_scene with the overrides applied before validation; their problems are
+/// named "<label>KEY.PATH: ..." (the Python module's load_scene uses "overrides.").
+SceneLoad load_scene(const std::string& path, const std::vector<SceneOverride>& overrides,
+                     const std::string& label = "--set ");
 SceneLoad parse_scene(const std::string& text, const std::string& name, const std::string& base_dir,
-                      const std::vector<SceneOverride>& overrides);
+                      const std::vector<SceneOverride>& overrides,
+                      const std::string& label = "--set ");
 
 }  // namespace snake::io

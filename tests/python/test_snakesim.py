@@ -119,8 +119,13 @@ def test_bad_scene_raises_value_error_with_the_validate_message(tmp_path, exe, s
 def test_missing_file_and_bad_override_raise(tmp_path, scenes):
     with pytest.raises(ValueError, match="cannot open file"):
         snakesim.load_scene(str(tmp_path / "none.json"))
-    with pytest.raises(ValueError, match="snake.radius"):
+    with pytest.raises(ValueError, match="snake.radius") as e:
         snakesim.load_scene(str(scenes / "paper.json"), overrides={"snake.radius": -0.1})
+    # An override's problem is named as the override, not as a command-line --set.
+    assert str(e.value).startswith("overrides.snake.radius: "), str(e.value)
+    with pytest.raises(snakesim.SceneError) as e:
+        snakesim.load_scene(str(scenes / "paper.json"), overrides={"gait.amplitude_degg": 3})
+    assert str(e.value) == "overrides.gait.amplitude_degg: unknown field"
 
 
 def test_overrides_change_the_scene(scenes):
