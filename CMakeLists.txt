@@ -136,6 +136,7 @@ snakesim_target(snake_engine)
 # base/ < scene/ < output/ < sweep/ < figures/ (docs/architecture.md): one library, snake_io.
 file(GLOB SNAKE_IO_SRC CONFIGURE_DEPENDS base/*.cpp scene/*.cpp output/*.cpp sweep/*.cpp figures/*.cpp)
 list(FILTER SNAKE_IO_SRC EXCLUDE REGEX ".*/scene/mesh(_plugin|_lazy)?\\.cpp$")
+list(FILTER SNAKE_IO_SRC EXCLUDE REGEX ".*/sweep/sweep_mpi\\.cpp$")
 snakesim_library(snake_io ${SNAKE_IO_SRC})
 # The mesh reader (assimp): linked as it is (snake_mesh_assimp), or, in a target whose property
 # SNAKESIM_LAZY_PLUGINS is on (the command line), the calls go to the plugin snakesim_mesh.so
@@ -166,8 +167,14 @@ if(GIT_FOUND)
 endif()
 set_source_files_properties(output/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SNAKESIM_VERSION=\"${SNAKESIM_VERSION_STRING}\"")
-snakesim_link(snake_io PUBLIC snake_engine snake_geometry PRIVATE nlohmann_json::nlohmann_json)
+snakesim_link(snake_io PUBLIC snake_engine snake_geometry Threads::Threads
+              PRIVATE nlohmann_json::nlohmann_json)
 snakesim_target(snake_io)
+# The sweep's MPI transport (sweep/sweep_mpi.hpp) for the command line: with MPI found, its calls
+# go to the plugin snakesim_mpi.so (below); without, it says that MPI is not built in.
+add_library(snake_sweep_mpi STATIC sweep/sweep_mpi.cpp)
+target_link_libraries(snake_sweep_mpi PUBLIC snake_io ${CMAKE_DL_LIBS})
+snakesim_target(snake_sweep_mpi)
 
 # render/: plain render scene, OSMesa back end, PNG, video.
 file(GLOB SNAKE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
@@ -186,7 +193,8 @@ target_sources(snake_render PRIVATE ${PROJECT_BINARY_DIR}/generated/replay_templ
 set_source_files_properties(${PROJECT_BINARY_DIR}/generated/replay_template.cpp PROPERTIES
                             COMPILE_OPTIONS -Wno-overlength-strings)
 
-# sim/: the Simulation facade (a scene, its state, detector and workspace, stepped as run() does).
+# sim/: the driver and the Simulation facade (a scene, its state, detector and workspace), the run
+# folder, a sweep's case.
 file(GLOB SNAKE_SIM_SRC CONFIGURE_DEPENDS sim/*.cpp)
 list(FILTER SNAKE_SIM_SRC EXCLUDE REGEX ".*/sim/fcl_lazy\\.cpp$")
 snakesim_library(snake_sim ${SNAKE_SIM_SRC})
@@ -199,6 +207,9 @@ snakesim_link(snake_sim PUBLIC snake_engine snake_geometry snake_io
               "$<BUILD_INTERFACE:$<${_lazy}:snake_fcl_lazy>>"
               "$<BUILD_INTERFACE:$<$<NOT:${_lazy}>:snake_fcl>>" "$<INSTALL_INTERFACE:snakesim::snake_fcl>")
 snakesim_target(snake_sim)
+# Simulation is declared in the public API (include/snakesim/simulation.hpp, pimpl): sim/ and what
+# uses it see include/ as well.
+target_include_directories(snake_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 
 # snakesim::snakesim: every library, with the layout-affecting options as usage requirements.
 add_library(snakesim_sdk INTERFACE)
@@ -218,7 +229,7 @@ add_library(snakesim::snakesim ALIAS snakesim_sdk)
 file(GLOB SNAKESIM_APP_SRC CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(snakesim ${SNAKESIM_APP_SRC})
 target_link_libraries(snakesim PRIVATE snake_engine snake_geometry snake_io snake_render snake_sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+                      snake_sweep_mpi CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 snakesim_target(snakesim)
 target_compile_definitions(snakesim PRIVATE SNAKESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Start-up (README, "Start-up"): the command line loads OSMesa (and LLVM), assimp and Open MPI
@@ -248,16 +259,17 @@ set_target_properties(snakesim_mesh PROPERTIES SNAKESIM_LAZY_PLUGINS OFF)
 
 # MPI (optional): `snakesim sweep` under mpirun / srun spreads its runs over the ranks. Built
 # whenever CMake finds an MPI (Debian: libopenmpi-dev); without it the sweep uses threads only
-# and says so when started under mpirun. Only apps/ sees MPI.
+# and says so when started under mpirun. Only sweep/sweep_mpi.cpp sees MPI.
 option(SNAKESIM_MPI "Build the sweep's MPI transport when CMake finds MPI" ON)
 set(SNAKESIM_HAVE_MPI OFF)
 if(SNAKESIM_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND)
     set(SNAKESIM_HAVE_MPI ON)
-    # apps/sweep_mpi.cpp twice: the plugin with MPI, the command line loading it under a launcher.
-    target_compile_definitions(snakesim PRIVATE SNAKESIM_MPI_PLUGIN=1)
-    snakesim_plugin(mpi apps/sweep_mpi.cpp)
+    # sweep/sweep_mpi.cpp twice: the plugin with MPI, the command line's transport loading it
+    # under a launcher.
+    target_compile_definitions(snake_sweep_mpi PRIVATE SNAKESIM_MPI_PLUGIN=1)
+    snakesim_plugin(mpi sweep/sweep_mpi.cpp)
     target_link_libraries(snakesim_mpi PRIVATE MPI::MPI_CXX)
     target_compile_definitions(snakesim_mpi PRIVATE SNAKESIM_HAVE_MPI=1)
     message(STATUS "snakesim: MPI ${MPI_CXX_VERSION} found: snakesim sweep runs under mpirun")

@@ -12,12 +12,12 @@
 #include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
-#include "engine/runner.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "output/joint_writer.hpp"
 #include "output/ledger_writers.hpp"
 #include "output/run_writers.hpp"
 #include "scene/scene.hpp"
+#include "sim/driver.hpp"
 
 #ifndef SNAKESIM_ASSETS
 #define SNAKESIM_ASSETS "assets"

@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <new>
 #include <string>
 
-#include "engine/events.hpp"
 #include "engine/kinematics.hpp"
-#include "engine/ledger.hpp"
 #include "engine/stepper.hpp"
 
 namespace snake {
@@ -21,13 +18,6 @@ void interpolate(const Model& model, const State& a, const State& b, double alph
 }
 
 namespace {
-
-struct Schedule {
-  RunObserver* obs = nullptr;
-  double rate = 0.0;
-  long next = 0;         // index of the next sample
-  double last_t = -1.0;  // time of the last sample emitted
-};
 
 std::string fmt_time(double t) {
   char buf[64];
@@ -119,104 +109,11 @@ bool keep_going(const Options& opt, const StepReport& rep, double t_E, const Run
   return true;
 }
 
-RunResult run(const Model& model, const Options& opt, State& state, ObstacleDetector* detector,
-              const std::vector<RunObserver*>& observers, const std::atomic<bool>* interrupt,
-              Controller* controller) {
-  using clock = std::chrono::steady_clock;
-  const auto wall0 = clock::now();
-  RunResult res;
-  res.cg_start = center_of_gravity(model, state.q);
-  Workspace ws(model);
-  ws.controller = controller;
-  ws.solver.set_stop_flag(interrupt);  // a long solve ends at once too (SIGINT in a fallback)
-  EventTracker tracker(model);
-  std::vector<Event> events;
-  events.reserve(256);
-  const std::vector<ContactForce> no_forces;
-
-  std::vector<Schedule> sched;
-  std::vector<RunObserver*> ledger_obs;
-  StepLedger ledger(model);
-  for (RunObserver* o : observers) {
-    if (o->wants_ledger()) ledger_obs.push_back(o);
-    o->on_start(model, opt, state);
-    if (o->sample_rate() > 0.0) sched.push_back({o, o->sample_rate(), 0, -1.0});
-  }
-  const double t0 = state.t;
-  const double t_end = opt.duration;
-  const double eps_t = 1e-9 * opt.dt;
-  for (Schedule& s : sched) {  // the sample at the start
-    s.obs->on_sample(model, state, no_forces);
-    s.last_t = state.t;
-    s.next = 1;
-  }
-
-  State prev = state, interp = state;
-  long k = 0;
-  RunTally tally;
-  StepReport rep;
-  const long n_steps = static_cast<long>(std::ceil((t_end - t0) / opt.dt - 1e-9));
-  for (k = 0; k < n_steps; ++k) {
-    if (interrupt && interrupt->load()) {
-      res.reason = StopReason::Interrupted;
-      res.message = "interrupted at t = " + fmt_time(state.t);
-      break;
-    }
-    const double t_A = state.t;
-    const double t_E = std::min(t0 + (k + 1) * opt.dt, t_end);
-    bool stepped = false;  // the state is q_E (else still q_A when a step throws)
-    try {
-      if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res)) break;
-      stepped = true;
-      for (RunObserver* o : observers) o->on_step(model, state, rep);
-      if (!ledger_obs.empty()) {
-        step_ledger(model, opt, ws, t_A, t_E - t_A, ledger);
-        for (RunObserver* o : ledger_obs) o->on_ledger(model, state, ledger);
-      }
-
-      events.clear();
-      tracker.update(model, opt, ws, t_E, events);
-      for (const Event& e : events)
-        for (RunObserver* o : observers) o->on_event(e);
-
-      for (Schedule& s : sched) {
-        for (;;) {
-          double ts = s.next / s.rate;
-          if (ts > t_E + eps_t) break;
-          if (std::abs(ts - t_E) <= eps_t) {
-            s.obs->on_sample(model, state, ws.forces);
-            s.last_t = t_E;
-          } else {
-            interpolate(model, prev, state, (ts - t_A) / (t_E - t_A), interp);
-            interp.t = ts;
-            s.obs->on_sample(model, interp, ws.forces);
-            s.last_t = ts;
-          }
-          ++s.next;
-        }
-      }
-    } catch (const std::bad_alloc&) {
-      // Out of memory in a step, an observer or a sample (a workspace that had to grow, the
-      // detector, a writer): the run ends like any other stop, so the observers keep what they
-      // wrote and the caller writes the summary.
-      if (!stepped) state = prev;
-      res.reason = StopReason::OutOfMemory;
-      res.message = "out of memory in the step ending at t = " + fmt_time(t_E);
-      break;
-    }
-
-    if (!keep_going(opt, rep, t_E, tally, res)) break;
-  }
-  // A sample at the final time for every observer that has not had one there.
-  for (Schedule& s : sched)
-    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws.forces);
-
-  res.t_end = state.t;
-  res.mean_iterations = res.steps > 0 ? tally.iter_sum / res.steps : 0.0;
-  res.cg_end = center_of_gravity(model, state.q);
-  res.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
-  for (RunObserver* o : observers) o->on_finish(model, state, res);
-  return res;
+void stop_run(StopReason reason, double t, RunResult& res) {
+  res.reason = reason;
+  res.message = reason == StopReason::OutOfMemory
+                    ? "out of memory in the step ending at t = " + fmt_time(t)
+                    : "interrupted at t = " + fmt_time(t);
 }
 
 }  // namespace snake

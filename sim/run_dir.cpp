@@ -1,15 +1,14 @@
 #include "sim/run_dir.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "base/json_text.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/runner.hpp"
 #include "output/columns.hpp"
 #include "output/joint_writer.hpp"
 #include "output/ledger_writers.hpp"
 #include "scene/scene_json.hpp"
-#include "sim/detector.hpp"
+#include "sim/simulation.hpp"
 
 namespace snake {
 
@@ -17,9 +16,9 @@ namespace {
 
 // scene.json's and summary.json's `external_controller`: what drove the joints instead of the
 // scene's gait, so that nobody takes the folder for a plain run of the scene.
-nlohmann::json external_controller_json(const RunRequest& req) {
-  return {{"kind", req.controller->kind() == Controller::Kind::Torques ? "torques" : "references"},
-          {"name", req.controller_name},
+nlohmann::json external_controller_json(const Controller& controller, const std::string& name) {
+  return {{"kind", controller.kind() == Controller::Kind::Torques ? "torques" : "references"},
+          {"name", name},
           {"note",
            "the joints were driven by an external controller, not by this scene's gait: the "
            "scene alone does not repeat the run"}};
@@ -42,7 +41,9 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   e.clear();
   // What made the folder, before the run: a run that stops early still explains itself.
   nlohmann::json scene_json = io::scene_to_json(scene);
-  if (req.controller) scene_json["external_controller"] = external_controller_json(req);
+  if (req.controller)
+    scene_json["external_controller"] =
+        external_controller_json(*req.controller, req.controller_name);
   if (!io::write_file_atomic(dir + "/scene.json", io::json_text(scene_json, 2) + "\n", e))
     error = e;
   if (!io::write_file_atomic(
@@ -64,16 +65,17 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   for (io::CsvWriter* w : std::initializer_list<io::CsvWriter*>{
            traj.get(), events.get(), joints.get(), contacts.get(), energy.get()})
     if (w) writers.push_back(w);
-  LedgerTotals totals;
-  std::vector<RunObserver*> obs{&totals};
+  Simulation sim(scene, req.detector);
+  if (req.controller) sim.set_controller(req.controller);
+  sim.set_stop_flag(stop);
   for (io::CsvWriter* w : writers) {
     w->set_failure_flag(stop);
-    obs.push_back(w);
+    sim.add_observer(w);
   }
-  obs.insert(obs.end(), req.extra_observers.begin(), req.extra_observers.end());
-  std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, req.detector);
-  State state = initial_state(scene.model, scene.start);
-  RunResult res = run(scene.model, scene.options, state, det.get(), obs, stop, req.controller);
+  for (RunObserver* o : req.extra_observers) sim.add_observer(o);
+  sim.run(std::max(0.0, scene.options.duration - sim.time()));  // to the scene's end time
+  RunResult res = sim.finish();
+  const LedgerTotals& totals = sim.totals();
   // The first output that failed (the writers have committed what they could by now).
   io::WriteFailure wf;
   for (const io::CsvWriter* w : writers)
@@ -93,23 +95,36 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   return res;
 }
 
-bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResult& res,
-                   const LedgerTotals& totals, std::string& error,
-                   const io::WriteFailure* write_failure) {
+std::string summary_text(const io::Scene& scene, const RunResult& res, const LedgerTotals& totals,
+                         const SummaryContext& context) {
   io::RunInfo info;
-  info.command_line = req.command_line;
-  std::error_code ec;
-  if (!scene.path.empty()) {
+  info.command_line = context.command_line;
+  if (!scene.path.empty()) {  // absolute, as `snakesim run` writes it
+    std::error_code ec;
     const std::filesystem::path abs = std::filesystem::absolute(scene.path, ec);
     info.scene_path = ec ? scene.path : abs.lexically_normal().string();
   }
-  info.wall_seconds =
+  info.wall_seconds = context.wall_seconds;
+  nlohmann::json summary = io::run_summary(scene, res, totals, info, context.write_failure);
+  if (context.controller)
+    summary["external_controller"] =
+        external_controller_json(*context.controller, context.controller_name);
+  return io::json_text(summary, 2) + "\n";
+}
+
+bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResult& res,
+                   const LedgerTotals& totals, std::string& error,
+                   const io::WriteFailure* write_failure) {
+  SummaryContext context;
+  context.command_line = req.command_line;
+  context.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - req.started).count();
   if (!write_failure && req.write_failure && !req.write_failure->message.empty())
     write_failure = req.write_failure.get();
-  nlohmann::json summary = io::run_summary(scene, res, totals, info, write_failure);
-  if (req.controller) summary["external_controller"] = external_controller_json(req);
-  const std::string text = io::json_text(summary, 2) + "\n";
+  context.write_failure = write_failure;
+  context.controller = req.controller;
+  context.controller_name = req.controller_name;
+  const std::string text = summary_text(scene, res, totals, context);
   // Into the space reserved before the run when there is one (a full disk still gets it).
   if (req.summary_file && req.summary_file->is_open()) {
     if (req.summary_file->write(text) && req.summary_file->commit_whole(error)) return true;

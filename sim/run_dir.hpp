@@ -1,6 +1,7 @@
 // The run folder a scene run writes (README.md, "Outputs"): the CSVs, scene.json, columns.json
-// and summary.json of `snakesim run`, written by one function for the command line (apps/) and
-// for Python's snakesim.run (python/), so both give the same bytes for the same scene.
+// and summary.json of `snakesim run`, written by one function for the command line (apps/), the
+// sweep's --keep-runs and Python's snakesim.run (python/), so all give the same bytes for the
+// same scene. The run itself is a Simulation (sim/simulation.hpp) with the writers as observers.
 #pragma once
 
 #include <atomic>
@@ -50,7 +51,22 @@ struct RunRequest {
 RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string& error,
                      std::atomic<bool>* stop = nullptr, LedgerTotals* totals = nullptr);
 
-/// Writes DIR/summary.json (io::run_summary) with wall_seconds from req.started to now.
+/// What summary.json says beside the run's result and ledger: the command line ("" from Python
+/// and the facade), the wall time [s], the output that could not be written, the external
+/// controller.
+struct SummaryContext {
+  std::string command_line;
+  double wall_seconds = 0.0;
+  const io::WriteFailure* write_failure = nullptr;
+  const Controller* controller = nullptr;
+  std::string controller_name;
+};
+/// summary.json's text (io::run_summary), the one place it is made: the scene's path made
+/// absolute, as `snakesim run` writes it. Used by write_summary and Simulation::summary_json.
+std::string summary_text(const io::Scene& scene, const RunResult& res, const LedgerTotals& totals,
+                         const SummaryContext& context);
+
+/// Writes DIR/summary.json (summary_text) with wall_seconds from req.started to now.
 /// `write_failure` (may be null): the output that could not be written.
 bool write_summary(const io::Scene& scene, const RunRequest& req, const RunResult& res,
                    const LedgerTotals& totals, std::string& error,

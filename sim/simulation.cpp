@@ -1,15 +1,16 @@
 #include "sim/simulation.hpp"
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
 
-#include "base/json_text.hpp"
 #include "engine/control.hpp"
+#include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
-#include "output/run_folder.hpp"
+#include "output/ledger_writers.hpp"
 #include "scene/scene_override.hpp"
 #include "sim/detector.hpp"
+#include "sim/driver.hpp"
+#include "sim/run_dir.hpp"
 
 namespace snake {
 
@@ -36,43 +37,89 @@ io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSe
   return std::move(load.scene);
 }
 
-Simulation::Simulation(io::Scene scene, const std::string& detector)
-    : scene_(std::move(scene)), ledger_(scene_.model) {
+namespace {
+
+// set_joint_reference's references, held until changed.
+class HeldReferences final : public Controller {
+ public:
+  std::vector<JointCommand> ref;
+  void command(const ControlInput&, JointCommand* out) override {
+    std::copy(ref.begin(), ref.end(), out);
+  }
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  Impl(io::Scene s, const std::string& detector_kind)
+      : scene(std::move(s)),
+        detector(make_detector(scene.model, detector_kind)),  // as `snakesim run --detector`
+        drv(scene.model, scene.options, detector.get(), initial_state(scene.model, scene.start)) {}
+  io::Scene scene;
+  std::unique_ptr<ObstacleDetector> detector;
+  Driver drv;  // the loop, the state and the run's statistics
+  HeldReferences held;
+  std::atomic<bool> busy{false};
+  std::thread::id user;
+};
+
+namespace {
+
+const std::string& checked_detector(const std::string& detector) {
   if (detector != "fcl" && detector != "brute")
     throw std::invalid_argument("detector: expected fcl or brute, got " + detector);
-  detector_ = make_detector(scene_.model, detector);  // as `snakesim run --detector`
-  ws_ = std::make_unique<Workspace>(scene_.model);
-  state_ = initial_state(scene_.model, scene_.start);
-  prev_ = state_;
-  t0_ = state_.t;
-  result_.cg_start = result_.cg_end = cg();
-  result_.t_end = t0_;
-  totals_.on_start(scene_.model, scene_.options, state_);
+  return detector;
 }
+
+}  // namespace
+
+Simulation::Simulation(io::Scene scene, const std::string& detector)
+    : impl_(std::make_unique<Impl>(std::move(scene), checked_detector(detector))) {}
 
 Simulation::~Simulation() = default;
 
 // Marks the simulation in use for one call (README, "Python": one call at a time).
 class Simulation::Busy {
  public:
-  explicit Busy(Simulation& s) : s_(s) {
+  explicit Busy(Simulation& s) : s_(*s.impl_) {
     bool expected = false;
-    if (!s_.busy_.compare_exchange_strong(expected, true))
+    if (!s_.busy.compare_exchange_strong(expected, true))
       throw SimulationBusy(
           "Simulation: in use by another call (step or run in another thread, or a call from "
           "inside the controller's command): one call at a time");
-    s_.user_ = std::this_thread::get_id();
+    s_.user = std::this_thread::get_id();
   }
   ~Busy() {
-    s_.user_ = std::thread::id();
-    s_.busy_.store(false);
+    s_.user = std::thread::id();
+    s_.busy.store(false);
   }
   Busy(const Busy&) = delete;
   Busy& operator=(const Busy&) = delete;
 
  private:
-  Simulation& s_;
+  Impl& s_;
 };
+
+const Model& Simulation::model() const { return impl_->scene.model; }
+const Options& Simulation::options() const { return impl_->scene.options; }
+const io::Scene& Simulation::scene() const { return impl_->scene; }
+const State& Simulation::state() const { return impl_->drv.state; }
+double Simulation::time() const { return impl_->drv.state.t; }
+int Simulation::links() const { return impl_->scene.model.n; }
+double Simulation::dt() const { return impl_->scene.options.dt; }
+double Simulation::next_step_end() const { return impl_->drv.next_step_end(); }
+double Simulation::next_midpoint() const {
+  const double t = impl_->drv.state.t;
+  return t + 0.5 * (next_step_end() - t);
+}
+long Simulation::steps() const { return impl_->drv.result.steps; }
+bool Simulation::stopped() const { return impl_->drv.stopped; }
+bool Simulation::interrupted() const { return impl_->drv.interrupted; }
+bool Simulation::busy() const { return impl_->busy.load(); }
+std::thread::id Simulation::user() const { return impl_->user; }
+Vec3 Simulation::cg() const { return center_of_gravity(impl_->scene.model, impl_->drv.state.q); }
+const StepReport& Simulation::last_report() const { return impl_->drv.report; }
+const LedgerTotals& Simulation::totals() const { return impl_->drv.totals; }
 
 struct Simulation::Snapshot::Data {
   State state;
@@ -95,55 +142,49 @@ double Simulation::Snapshot::time() const { return d_ ? d_->state.t : 0.0; }
 long Simulation::Snapshot::steps() const { return d_ ? d_->result.steps : 0; }
 
 Simulation::Snapshot Simulation::save() const {
+  const Driver& d = impl_->drv;
   Snapshot snap;
-  snap.d_ = std::make_shared<const Snapshot::Data>(
-      Snapshot::Data{state_, static_cast<const WarmStartStore&>(*ws_),
-                     static_cast<const StepOutput&>(*ws_), report_, result_, tally_, ledger_,
-                     totals_, held_.ref, t0_, grid_, stopped_, scene_.model.n, scene_.options.dt});
+  snap.d_ = std::make_shared<const Snapshot::Data>(Snapshot::Data{
+      d.state, static_cast<const WarmStartStore&>(*d.ws), static_cast<const StepOutput&>(*d.ws),
+      d.report, d.result, d.tally, d.ledger, d.totals, impl_->held.ref, d.t0, d.grid, d.stopped,
+      impl_->scene.model.n, impl_->scene.options.dt});
   return snap;
 }
 
 void Simulation::restore(const Snapshot& snap) {
   const Busy busy(*this);
   if (!snap.d_) throw std::invalid_argument("restore: an empty snapshot");
-  const Snapshot::Data& d = *snap.d_;
-  if (d.links != scene_.model.n || d.dt != scene_.options.dt)
+  const Snapshot::Data& s = *snap.d_;
+  const int n = impl_->scene.model.n;
+  const double dt = impl_->scene.options.dt;
+  if (s.links != n || s.dt != dt)
     throw std::invalid_argument("restore: the snapshot is of a snake of " +
-                                std::to_string(d.links) + " links at dt = " + std::to_string(d.dt) +
-                                " s, this simulation has " + std::to_string(scene_.model.n) +
-                                " links at dt = " + std::to_string(scene_.options.dt) + " s");
-  state_ = d.state;
-  prev_ = d.state;
-  static_cast<WarmStartStore&>(*ws_) = d.warm;
-  static_cast<StepOutput&>(*ws_) = d.out;
-  report_ = d.report;
-  if (report_.joint_command) report_.joint_command = ws_->joint_command.data();
-  if (report_.joint_torque) report_.joint_torque = ws_->joint_torque.data();
-  result_ = d.result;
-  tally_ = d.tally;
-  ledger_ = d.ledger;
-  totals_ = d.totals;
-  held_.ref = d.held;
-  t0_ = d.t0;
-  grid_ = d.grid;
-  stopped_ = d.stopped;
-  interrupted_ = false;
+                                std::to_string(s.links) + " links at dt = " + std::to_string(s.dt) +
+                                " s, this simulation has " + std::to_string(n) +
+                                " links at dt = " + std::to_string(dt) + " s");
+  Driver& d = impl_->drv;
+  d.state = s.state;
+  d.prev = s.state;
+  static_cast<WarmStartStore&>(*d.ws) = s.warm;
+  static_cast<StepOutput&>(*d.ws) = s.out;
+  d.report = s.report;
+  if (d.report.joint_command) d.report.joint_command = d.ws->joint_command.data();
+  if (d.report.joint_torque) d.report.joint_torque = d.ws->joint_torque.data();
+  d.result = s.result;
+  d.tally = s.tally;
+  d.ledger = s.ledger;
+  d.totals = s.totals;
+  impl_->held.ref = s.held;
+  d.t0 = s.t0;
+  d.grid = s.grid;
+  d.stopped = s.stopped;
+  d.interrupted = false;
 }
-
-namespace {
-
-void clear_warm_starts(WarmStartStore& w) {
-  w.Lambda_prev.setZero();
-  std::fill(w.Lambda_prev_step.begin(), w.Lambda_prev_step.end(), -1L);
-  w.warm.clear();
-  w.warm_next.clear();
-}
-
-}  // namespace
 
 void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const double* t) {
   const Busy busy(*this);
-  const int n = scene_.model.n;
+  const Model& model = impl_->scene.model;
+  const int n = model.n;
   if (q.size() != 7 * n)
     throw std::invalid_argument("set_state: q: expected " + std::to_string(7 * n) + " values (" +
                                 std::to_string(n) + " links x 7), got " + std::to_string(q.size()));
@@ -161,130 +202,68 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, c
                                   ": the Euler parameters (e0, e1, e2, e3) are zero");
     qn.segment<4>(7 * i + 3) /= norm;
   }
-  state_.q = qn;
-  state_.u = u;
+  Driver& d = impl_->drv;
+  d.state.q = qn;
+  d.state.u = u;
   if (t) {
-    state_.t = *t;
-    t0_ = *t;
-    grid_ = 0;
+    d.state.t = *t;
+    d.t0 = *t;
+    d.grid = 0;
   }
-  prev_ = state_;
-  clear_warm_starts(*ws_);
-  ledger_.contacts.clear();
-  stopped_ = false;
-  interrupted_ = false;
-  result_.reason = StopReason::Completed;
-  result_.message.clear();
-  totals_ = LedgerTotals();
-  totals_.on_start(scene_.model, scene_.options, state_);
+  d.prev = d.state;
+  clear_warm_starts(*d.ws);
+  d.ledger.contacts.clear();
+  d.stopped = false;
+  d.interrupted = false;
+  d.result.reason = StopReason::Completed;
+  d.result.message.clear();
+  d.totals = LedgerTotals();
+  d.totals.on_start(model, impl_->scene.options, d.state);
 }
 
 void Simulation::reset() {
   const Busy busy(*this);
-  state_ = initial_state(scene_.model, scene_.start);
-  prev_ = state_;
-  t0_ = state_.t;
-  grid_ = 0;
-  clear_warm_starts(*ws_);
-  ws_->step_count = 0;
-  report_ = StepReport();
-  result_ = RunResult();
-  result_.cg_start = result_.cg_end = cg();
-  result_.t_end = t0_;
-  tally_ = RunTally();
-  ledger_ = StepLedger(scene_.model);
-  totals_ = LedgerTotals();
-  totals_.on_start(scene_.model, scene_.options, state_);
-  stopped_ = false;
-  interrupted_ = false;
+  impl_->drv.restart(initial_state(impl_->scene.model, impl_->scene.start));
 }
 
 void Simulation::set_poll(std::function<bool()> poll, double interval) {
-  poll_ = std::move(poll);
-  poll_interval_ = interval;
+  impl_->drv.set_poll(std::move(poll), interval);
 }
 
-bool Simulation::poll_due() {
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - poll_last_).count() < poll_interval_) return false;
-  poll_last_ = now;
-  return true;
+void Simulation::set_stop_flag(const std::atomic<bool>* stop) { impl_->drv.set_stop_flag(stop); }
+
+void Simulation::add_observer(RunObserver* observer) {
+  const Busy busy(*this);
+  impl_->drv.add_observer(observer);
+}
+
+RunResult Simulation::finish() {
+  const Busy busy(*this);
+  return impl_->drv.finish();
 }
 
 void Simulation::set_controller(Controller* controller) {
   const Busy busy(*this);
-  ws_->controller = controller;
+  impl_->drv.set_controller(controller);
 }
 
 void Simulation::set_joint_reference(const double* alpha_h, long n_h, const double* alpha_v,
                                      long n_v) {
-  const long nj = std::max(scene_.model.n - 1, 0);
+  const long nj = std::max(impl_->scene.model.n - 1, 0);
   for (const auto& [name, size] : {std::pair{"alpha_h", n_h}, std::pair{"alpha_v", n_v}})
     if (size != nj)
       throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(nj) +
                                   " values, got " + std::to_string(size));
   const Busy busy(*this);
-  held_.ref.resize(static_cast<std::size_t>(nj));
-  for (long j = 0; j < nj; ++j) held_.ref[j] = {alpha_h[j], alpha_v[j]};
-  ws_->controller = &held_;
+  impl_->held.ref.resize(static_cast<std::size_t>(nj));
+  for (long j = 0; j < nj; ++j) impl_->held.ref[j] = {alpha_h[j], alpha_v[j]};
+  impl_->drv.set_controller(&impl_->held);
 }
-
-// One step to t_E, with run()'s bookkeeping (engine/runner.hpp) and its always-on ledger
-// (LedgerTotals: summary.json's energy and propulsion).
-bool Simulation::advance(double t_E) {
-  const Model& model = scene_.model;
-  const Options& opt = scene_.options;
-  const double t_A = state_.t;
-  const double grid_end = next_step_end();
-  bool ok = false;
-  try {
-    ok = advance_step(model, opt, t_E, detector_.get(), state_, prev_, *ws_, report_, tally_,
-                      result_);
-  } catch (...) {  // the controller threw (a Python exception): back to the step's start
-    state_ = prev_;
-    throw;
-  }
-  if (!ok) {
-    stopped_ = true;
-    return false;
-  }
-  if (std::abs(t_E - grid_end) <= 1e-9 * opt.dt) ++grid_;
-  step_ledger(model, opt, *ws_, t_A, t_E - t_A, ledger_);
-  totals_.on_ledger(model, state_, ledger_);
-  if (!keep_going(opt, report_, t_E, tally_, result_)) {
-    stopped_ = true;
-    return false;
-  }
-  return true;
-}
-
-namespace {
-
-// Adds the wall time of a call to wall_seconds however it ends (a controller may throw).
-struct WallClock {
-  double& total;
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  ~WallClock() {
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-};
-
-}  // namespace
 
 bool Simulation::step(long n) {
   if (n < 0) throw std::invalid_argument("step: n must be >= 0, got " + std::to_string(n));
   const Busy busy(*this);
-  interrupted_ = false;
-  if (stopped_) return false;
-  const WallClock wall{result_.wall_seconds};
-  poll_last_ = wall.t0;
-  for (long k = 0; k < n && advance(next_step_end()); ++k) {
-    if (poll_ && poll_due() && poll_()) {
-      interrupted_ = k + 1 < n;
-      break;
-    }
-  }
-  return !stopped_;
+  return impl_->drv.steps(n);
 }
 
 bool Simulation::run(double duration) {
@@ -292,29 +271,21 @@ bool Simulation::run(double duration) {
     throw std::invalid_argument("run: duration must be a finite number >= 0 [s], got " +
                                 std::to_string(duration));
   const Busy busy(*this);
-  interrupted_ = false;
-  if (stopped_) return false;
-  if (!(duration > 0.0)) return true;
-  const WallClock wall{result_.wall_seconds};
-  poll_last_ = wall.t0;
-  // run()'s steps: ends at t_0 + (k + 1) dt, the last one cut to t_end.
-  const double t_end = state_.t + duration;
-  const double eps_t = 1e-9 * scene_.options.dt;
-  while (state_.t < t_end - eps_t && advance(std::min(next_step_end(), t_end))) {
-    if (poll_ && poll_due() && poll_()) {
-      interrupted_ = state_.t < t_end - eps_t;
-      break;
-    }
+  Driver& d = impl_->drv;
+  if (!(duration > 0.0)) {
+    d.interrupted = false;
+    return !d.stopped;
   }
-  return !stopped_;
+  return d.run_until(d.state.t + duration);
 }
 
 Eigen::MatrixX2d Simulation::joint_angles() const {
-  const Model& model = scene_.model;
+  const Model& model = impl_->scene.model;
+  const State& state = impl_->drv.state;
   Eigen::MatrixX2d a(std::max(model.n - 1, 0), 2);
   for (int i = 0; i + 1 < model.n; ++i) {
     const JointAngles ja =
-        snake::joint_angles(link_pose(state_.q, i).R, link_pose(state_.q, i + 1).R);
+        snake::joint_angles(link_pose(state.q, i).R, link_pose(state.q, i + 1).R);
     a(i, 0) = ja.alpha_h;
     a(i, 1) = ja.alpha_v;
   }
@@ -322,15 +293,16 @@ Eigen::MatrixX2d Simulation::joint_angles() const {
 }
 
 std::vector<io::ContactRow> Simulation::contacts() const {
+  const Driver& d = impl_->drv;
   std::vector<io::ContactRow> out;
-  if (result_.steps == 0) return out;
+  if (d.result.steps == 0) return out;
   // contacts.csv with one step per interval: in key order, impulses over the step's length.
   std::vector<const ContactImpulse*> by_key;
-  by_key.reserve(ledger_.contacts.size());
-  for (const ContactImpulse& c : ledger_.contacts) by_key.push_back(&c);
+  by_key.reserve(d.ledger.contacts.size());
+  for (const ContactImpulse& c : d.ledger.contacts) by_key.push_back(&c);
   std::sort(by_key.begin(), by_key.end(),
             [](const ContactImpulse* a, const ContactImpulse* b) { return a->id < b->id; });
-  const double T = report_.t - ledger_.t_A;
+  const double T = d.report.t - d.ledger.t_A;
   out.reserve(by_key.size());
   for (const ContactImpulse* c : by_key) {
     // Summed from zero like ContactWriter's interval sums (so a -0 impulse reads as 0 there too).
@@ -344,26 +316,15 @@ std::vector<io::ContactRow> Simulation::contacts() const {
 
 const std::vector<ContactForce>& Simulation::forces() const {
   static const std::vector<ContactForce> none;
-  return result_.steps > 0 ? ws_->forces : none;
+  return impl_->drv.result.steps > 0 ? impl_->drv.ws->forces : none;
 }
 
-RunResult Simulation::summary() const {
-  RunResult r = result_;
-  r.t_end = state_.t;
-  r.cg_end = cg();
-  r.mean_iterations = r.steps > 0 ? tally_.iter_sum / static_cast<double>(r.steps) : 0.0;
-  return r;
-}
+RunResult Simulation::summary() const { return impl_->drv.summary(); }
 
 std::string Simulation::summary_json() const {
-  io::RunInfo info;
-  if (!scene_.path.empty()) {  // absolute, as `snakesim run` writes it
-    std::error_code ec;
-    const std::filesystem::path abs = std::filesystem::absolute(scene_.path, ec);
-    info.scene_path = ec ? scene_.path : abs.lexically_normal().string();
-  }
-  info.wall_seconds = result_.wall_seconds;
-  return io::json_text(io::run_summary(scene_, summary(), totals_, info), 2) + "\n";
+  SummaryContext context;
+  context.wall_seconds = impl_->drv.result.wall_seconds;
+  return summary_text(impl_->scene, summary(), impl_->drv.totals, context);
 }
 
 }  // namespace snake

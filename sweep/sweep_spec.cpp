@@ -458,4 +458,26 @@ std::string axis_cell(const std::string& value_json) {
   return q + "\"";
 }
 
+bool check_sweep_axes(const SweepPlan& plan, std::vector<std::string>& errors) {
+  SceneLoad base =
+      parse_scene(plan.scene_text, plan.scene_path,
+                  std::filesystem::path(plan.scene_path).parent_path().string(), plan.set);
+  if (!base.ok) {
+    errors.insert(errors.end(), base.errors.begin(), base.errors.end());
+    return false;
+  }
+  for (size_t k = 0; k < plan.axes.size(); ++k) {
+    std::vector<SceneOverride> set = plan.set;
+    set.push_back({plan.axes[k], plan.cases[0][k]});
+    SceneLoad one = parse_scene(plan.scene_text, plan.scene_path,
+                                std::filesystem::path(plan.scene_path).parent_path().string(), set);
+    const std::string unknown = "--set " + plan.axes[k] + ": unknown field";
+    for (const std::string& e : one.errors)
+      if (e == unknown)
+        errors.push_back(plan.sweep_path + ": axes." + plan.axes[k] +
+                         ": not a field of the scene (" + plan.scene_path + ")");
+  }
+  return errors.empty();
+}
+
 }  // namespace snake::io

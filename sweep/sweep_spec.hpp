@@ -59,6 +59,10 @@ bool load_sweep(const std::string& path, const std::vector<SceneOverride>& cli_s
 /// Why two resolved sweep.json texts differ, for the refusal of a resume: "the scene file's
 /// content changed since (scene_fnv1a64 X, now Y)", "scene: A, now B", "set differs", ...
 /// (every top-level key that differs, in the order of `now`).
+/// The base scene (file + set) must be valid, and every axis must name a scene field: false with
+/// the messages in `errors`.
+bool check_sweep_axes(const SweepPlan& plan, std::vector<std::string>& errors);
+
 std::string sweep_difference(const std::string& before, const std::string& now);
 
 /// The scene of one case and repeat: the base scene with the set, the case's axis values and

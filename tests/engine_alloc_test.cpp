@@ -19,13 +19,13 @@
 #include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
-#include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "output/joint_writer.hpp"
 #include "output/ledger_writers.hpp"
 #include "output/run_writers.hpp"
 #include "scene/scene.hpp"
+#include "sim/driver.hpp"
 #include "test_temp_dir.hpp"
 
 // AddressSanitizer brings its own allocator (malloc and operator new in all their forms, which a

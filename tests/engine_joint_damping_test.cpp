@@ -15,9 +15,9 @@
 #include "engine/control.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
-#include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
+#include "sim/driver.hpp"
 #include "tests/support/scenes.hpp"
 
 namespace snake {

@@ -15,10 +15,10 @@
 #include "engine/dynamics.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/ledger.hpp"
-#include "engine/runner.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "output/ledger_writers.hpp"
 #include "scene/scene.hpp"
+#include "sim/driver.hpp"
 #include "test_temp_dir.hpp"
 #include "tests/support/scenes.hpp"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/kinematics.hpp"
-#include "engine/runner.hpp"
+#include "sim/driver.hpp"
 
 namespace snake {
 namespace {
@@ -89,6 +89,33 @@ TEST(EngineRunner, InterruptStopsBeforeTheNextStep) {
   EXPECT_EQ(r.steps, 10);
   EXPECT_NEAR(r.t_end, 0.010, 1e-15);
   EXPECT_EQ(rec.finishes, 1);
+}
+
+// An observer that joins the driver mid-run: its first sample at the join, then k / rate from
+// there and the final time; free fall is exact, so every sample is z0 - g t^2 / 2.
+TEST(EngineRunner, ObserverJoiningMidRunSamplesFromThere) {
+  const Model model = falling_snake();
+  Options opt;
+  const State s0 = initial_state(model, StartParams{});
+  const double z0 = center_of_gravity(model, s0.q).z(), g = -model.gravity.z();
+  Driver d(model, opt, nullptr, s0);
+  ASSERT_TRUE(d.steps(25));  // t = 0.025 s
+  Recorder rec;
+  rec.rate = 40.0;
+  d.add_observer(&rec);
+  ASSERT_TRUE(d.run_until(0.1));
+  const RunResult r = d.finish();
+  EXPECT_EQ(r.steps, 100);
+  EXPECT_EQ(rec.starts, 1);
+  EXPECT_EQ(rec.steps, 75);
+  EXPECT_EQ(rec.finishes, 1);
+  const std::vector<double> want{0.025, 0.05, 0.075, 0.1};
+  ASSERT_EQ(rec.sample_t.size(), want.size());
+  for (size_t k = 0; k < want.size(); ++k) {
+    EXPECT_NEAR(rec.sample_t[k], want[k], 1e-12) << k;
+    const double t = rec.sample_t[k];
+    EXPECT_NEAR(rec.sample_z[k], z0 - 0.5 * g * t * t, 1e-12) << "t = " << t;
+  }
 }
 
 // keep_going: each stop check on its own.

@@ -16,10 +16,10 @@
 #include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/prox.hpp"
-#include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "scene/scene.hpp"
+#include "sim/driver.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/support/slide_ode.hpp"
 

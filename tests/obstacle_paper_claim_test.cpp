@@ -9,10 +9,10 @@
 
 #include "engine/contact.hpp"
 #include "engine/kinematics.hpp"
-#include "engine/runner.hpp"
 #include "engine/stepper.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "scene/scene.hpp"
+#include "sim/driver.hpp"
 #include "tests/support/scenes.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)

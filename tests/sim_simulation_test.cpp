@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -10,8 +11,8 @@
 #include "engine/contact.hpp"
 #include "engine/gait.hpp"
 #include "engine/kinematics.hpp"
-#include "engine/runner.hpp"
 #include "geometry/fcl_detector.hpp"
+#include "sim/driver.hpp"
 #include "sim/simulation.hpp"
 #include "test_temp_dir.hpp"
 
@@ -24,6 +25,57 @@ struct LastState : RunObserver {
   State s;
   void on_finish(const Model&, const State& st, const RunResult&) override { s = st; }
 };
+
+// Samples at k / rate and the final time, each with its state.
+struct Samples : RunObserver {
+  std::vector<State> at;
+  int finishes = 0;
+  double sample_rate() const override { return 30.0; }
+  void on_sample(const Model&, const State& st, const std::vector<ContactForce>&) override {
+    at.push_back(st);
+  }
+  void on_finish(const Model&, const State&, const RunResult&) override { ++finishes; }
+};
+
+// Observers on the Simulation (the driver of `snakesim run`) get the samples run() gives, bit
+// for bit, including the interpolated ones between step ends and the last one at the end.
+TEST(Simulation, ObserversSampleExactlyAsRun) {
+  io::Scene scene = load_scene_or_throw(kPaper);
+  scene.options.duration = 0.2505;  // the last step cut short, the last sample there
+  State ref = initial_state(scene.model, scene.start);
+  geometry::FclDetector det(contact_world(scene.model));
+  Samples a, b;
+  run(scene.model, scene.options, ref, &det, {&a});
+  Simulation sim(scene);
+  sim.add_observer(&b);
+  ASSERT_TRUE(sim.run(0.2505));
+  const RunResult r = sim.finish();
+  EXPECT_EQ(r.steps, 251);
+  EXPECT_EQ(b.finishes, 1);
+  ASSERT_EQ(a.at.size(), 9u);  // 0, 1/30, ..., 7/30, then 0.2505
+  ASSERT_EQ(b.at.size(), a.at.size());
+  for (size_t k = 0; k < a.at.size(); ++k) {
+    EXPECT_EQ(b.at[k].t, a.at[k].t) << k;
+    EXPECT_TRUE(b.at[k].q == a.at[k].q) << k;
+  }
+  EXPECT_DOUBLE_EQ(b.at.back().t, 0.2505);
+  sim.finish();  // detached: no second on_finish
+  EXPECT_EQ(b.finishes, 1);
+}
+
+// The stop flag ends the run before its next step, as a signal does for `snakesim run`.
+TEST(Simulation, StopFlagInterruptsTheRun) {
+  Simulation sim(load_scene_or_throw(kPaper));
+  std::atomic<bool> stop{false};
+  sim.set_stop_flag(&stop);
+  ASSERT_TRUE(sim.step(10));
+  stop.store(true);
+  EXPECT_FALSE(sim.run(1.0));
+  EXPECT_EQ(sim.steps(), 10);
+  EXPECT_EQ(sim.summary().reason, StopReason::Interrupted);
+  EXPECT_NE(sim.summary().message.find("interrupted at t = 0.01 s"), std::string::npos)
+      << sim.summary().message;
+}
 
 TEST(Simulation, StepsExactlyAsRun) {
   io::Scene scene = load_scene_or_throw(kPaper);

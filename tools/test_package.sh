@@ -21,15 +21,22 @@ test_tree() {
   local prefix=$1 name=$2
   echo "test_package[$name]: $prefix ($(find "$prefix" -type f | wc -l) files):"
   ( cd "$prefix" && find . -maxdepth 3 -not -path './include/snakesim/*/*' | sort | sed 's/^/  /' )
-  for f in include/snakesim/snakesim.hpp include/snakesim/sim/simulation.hpp bin/snakesim; do
+  for f in include/snakesim/snakesim.hpp include/snakesim/simulation.hpp bin/snakesim; do
     [[ -e $prefix/$f ]] || { echo "test_package[$name]: missing $f" >&2; exit 1; }
   done
   [[ -n $(find "$prefix" -path '*/cmake/snakesim/snakesimConfig.cmake') ]] \
     || { echo "test_package[$name]: missing lib/.../cmake/snakesim/snakesimConfig.cmake" >&2; exit 1; }
-  # Only the public headers and the source headers they include: no internals of the renderer,
-  # the figures, the solver's dense LU or the command line.
-  for f in include/snakesim/figures/plot_common.hpp include/snakesim/render/osmesa_impl.hpp \
-           include/snakesim/engine/dense_lu.hpp include/snakesim/apps; do
+  # Only the public headers and the few model, state and result headers they include: no
+  # internals of the engine's step (the stepper, the chain Delassus, block Thomas, the stage
+  # clock, the solver), the driver, the renderer, the figures, the outputs' writers or the
+  # command line.
+  for f in include/snakesim/figures include/snakesim/render include/snakesim/apps \
+           include/snakesim/sim include/snakesim/sweep include/snakesim/base \
+           include/snakesim/engine/dense_lu.hpp include/snakesim/engine/stepper.hpp \
+           include/snakesim/engine/chain_delassus.hpp include/snakesim/engine/block_thomas.hpp \
+           include/snakesim/engine/stage_clock.hpp include/snakesim/engine/solver.hpp \
+           include/snakesim/engine/runner.hpp include/snakesim/engine/ledger.hpp \
+           include/snakesim/output/ledger_writers.hpp include/snakesim/output/csv_writer.hpp; do
     [[ ! -e $prefix/$f ]] || { echo "test_package[$name]: $f is installed, but it is internal" >&2; exit 1; }
   done
   for f in snakesim scene simulation controller state result; do

@@ -1,6 +1,6 @@
 // What a run reports: RunResult and StopReason, StepReport (a step's forces and commands),
-// events, and the energy ledger's LedgerTotals.
+// events, the observers' interface (RunObserver), and the energy ledger's LedgerTotals.
 #pragma once
 
-#include "engine/ledger.hpp"
 #include "engine/run.hpp"
+#include "engine/run_ledger.hpp"

@@ -1,29 +1,23 @@
-// The sweep's case runner (apps/sweep_job.hpp): one job's scene, run and outcome cells.
-#include "apps/sweep_job.hpp"
+#include "sim/sweep_case.hpp"
 
 #include <sys/stat.h>
 
-#include <atomic>
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <memory>
 #include <new>
 
-#include "apps/app_common.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/ledger.hpp"
-#include "engine/runner.hpp"
+#include "sim/run_dir.hpp"
+#include "sim/simulation.hpp"
 #include "sweep/sweep_results.hpp"
 
-namespace snake::app {
+namespace snake {
 
 namespace {
 
-using Clock = SweepClock;
-
-// The stop flag that SIGINT / SIGTERM raise (apps/app_common.hpp: the one signal handler).
-std::atomic<bool>& g_interrupt = stop_flag();
+using Clock = std::chrono::steady_clock;
 
 // DIR/runs/case_..._rR of --keep-runs: made as a real folder. A symlink planted there (or at
 // DIR/runs) is removed, never followed, as rename replaces a symlink at an output's name.
@@ -58,25 +52,27 @@ io::CaseOutcome error_outcome(const std::string& reason, const std::string& mess
 // stops only that case (README, "Sweeps").
 class ForwardInterrupt : public RunObserver {
  public:
-  explicit ForwardInterrupt(std::atomic<bool>& case_stop) : case_stop_(case_stop) {}
+  ForwardInterrupt(const std::atomic<bool>& interrupt, std::atomic<bool>& case_stop)
+      : interrupt_(interrupt), case_stop_(case_stop) {}
   void on_step(const Model&, const State&, const StepReport&) override {
-    if (g_interrupt.load(std::memory_order_relaxed)) case_stop_.store(true);
+    if (interrupt_.load(std::memory_order_relaxed)) case_stop_.store(true);
   }
 
  private:
+  const std::atomic<bool>& interrupt_;
   std::atomic<bool>& case_stop_;
 };
 
 }  // namespace
 
-// Runs one job (case * repeats + repeat) in this process: its own scene, model, state and
-// detector; nothing shared with other threads but the plan (read only) and the interrupt flag.
-// cost_of_transport comes from the run's energy ledger (LedgerTotals), as in summary.json.
-JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int rank) {
+// Its own scene, model, state and detector. cost_of_transport comes from the run's energy
+// ledger (LedgerTotals), as in summary.json.
+io::JobOutput run_sweep_case(const io::SweepPlan& plan, const SweepCaseSettings& a, long job,
+                             int rank, const std::atomic<bool>& interrupt) {
   const Clock::time_point t0 = Clock::now();
   const long c = job / plan.repeats;
   const int r = static_cast<int>(job % plan.repeats);
-  JobOutput out;
+  io::JobOutput out;
   out.job = job;
   out.rank = rank;
   io::CaseOutcome o;
@@ -94,20 +90,22 @@ JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int r
         char name[64];
         std::snprintf(name, sizeof name, "/runs/case_%06ld_r%d", c, r);
         RunRequest req;
-        req.command_line = command_line();
+        req.command_line = a.command_line;
         req.out_dir = a.out + name;
         req.detector = a.detector;
-        std::atomic<bool> case_stop{g_interrupt.load()};
-        ForwardInterrupt forward(case_stop);
+        std::atomic<bool> case_stop{interrupt.load()};
+        ForwardInterrupt forward(interrupt, case_stop);
         req.extra_observers.push_back(&forward);
         if (make_run_dir(a.out + "/runs", req.out_dir, err)) {
           res = run_to_dir(scene, req, err, &case_stop, &totals);
           ran = true;
         }
       } else {
-        std::unique_ptr<ObstacleDetector> det = make_detector(scene.model, a.detector);
-        State state = initial_state(scene.model, scene.start);
-        res = run(scene.model, scene.options, state, det.get(), {&totals}, &g_interrupt);
+        Simulation sim(scene, a.detector);
+        sim.set_stop_flag(&interrupt);
+        sim.run(std::max(0.0, scene.options.duration - sim.time()));
+        res = sim.finish();
+        totals = sim.totals();
         ran = true;
       }
       // Stopped by the sweep's interrupt (not by its own write failure): not a result.
@@ -125,8 +123,8 @@ JobOutput run_job(const io::SweepPlan& plan, const SweepArgs& a, long job, int r
     o = error_outcome("exception", e.what());
   }
   out.cells = io::outcome_cells(o);
-  out.wall_seconds = seconds_since(t0);
+  out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
 
-}  // namespace snake::app
+}  // namespace snake

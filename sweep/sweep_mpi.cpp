@@ -1,4 +1,4 @@
-#include "apps/sweep_mpi.hpp"
+#include "sweep/sweep_mpi.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -12,11 +12,10 @@
 #include "base/plugin.hpp"
 #endif
 
-// Built twice when CMake finds MPI: with SNAKESIM_HAVE_MPI into the plugin snakesim_mpi.so
-// (Open MPI's libraries), and with SNAKESIM_MPI_PLUGIN into the command line, whose calls go
-// to the plugin, loaded only when init() is called (a sweep under a launcher).
+// Built twice when CMake finds MPI (sweep/sweep_mpi.hpp): the plugin's calls with
+// SNAKESIM_HAVE_MPI, the transport that loads the plugin with SNAKESIM_MPI_PLUGIN.
 
-namespace snake::app::mpi {
+namespace snake::io::mpi {
 
 namespace {
 int env_int(const char* name) {
@@ -49,7 +48,8 @@ int launcher_rank() {
 }
 
 namespace {
-// The plugin's functions, in the order of sweep_mpi.hpp.
+constexpr int kJob = SweepTransport::kJob;
+// The plugin's functions.
 struct MpiPlugin {
   bool (*init)(int& rank, int& size, std::string& error);
   void (*finalize)();
@@ -128,65 +128,61 @@ long wait_job() {
   return static_cast<long>(j);
 }
 
-}  // namespace snake::app::mpi
+}  // namespace snake::io::mpi
 
-extern "C" __attribute__((visibility("default"))) const snake::app::mpi::MpiPlugin*
+extern "C" __attribute__((visibility("default"))) const snake::io::mpi::MpiPlugin*
 snakesim_mpi_plugin_v1() {
-  using namespace snake::app::mpi;
+  using namespace snake::io::mpi;
   static const MpiPlugin api{&init, &finalize, &abort, &poll, &send_job, &send, &wait_job};
   return &api;
 }
 
-namespace snake::app::mpi {
+namespace snake::io::mpi {
 
 #elif defined(SNAKESIM_MPI_PLUGIN)  // the command line: MPI from the plugin
 
-namespace {
-const MpiPlugin* g_plugin = nullptr;  // set by a successful init()
-}  // namespace
-
 bool built_with_mpi() { return true; }
 
-bool init(int& rank, int& size, std::string& error) {
-  void* entry = io::plugin_symbol("mpi", "snakesim_mpi_plugin_v1", error);
-  if (entry == nullptr) return false;
+namespace {
+
+class MpiTransport final : public SweepTransport {
+ public:
+  MpiTransport(const MpiPlugin* p, int rank, int size) : p_(p), rank_(rank), size_(size) {}
+  ~MpiTransport() override { p_->finalize(); }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  bool poll(int& source, int& tag, std::string& payload) override {
+    return p_->poll(source, tag, payload);
+  }
+  void send_job(int dest, long job) override { p_->send_job(dest, job); }
+  void send(int tag, const std::string& payload) override { p_->send(tag, payload); }
+  long wait_job() override { return p_->wait_job(); }
+  void abort(int code) override { p_->abort(code); }
+
+ private:
+  const MpiPlugin* p_;
+  int rank_, size_;
+};
+
+}  // namespace
+
+std::unique_ptr<SweepTransport> start_mpi(std::string& error) {
+  void* entry = plugin_symbol("mpi", "snakesim_mpi_plugin_v1", error);
+  if (entry == nullptr) return nullptr;
   const auto* p = reinterpret_cast<const MpiPlugin* (*)()>(entry)();
-  if (!p->init(rank, size, error)) return false;
-  g_plugin = p;
-  return true;
+  int rank = 0, size = 1;
+  if (!p->init(rank, size, error)) return nullptr;
+  return std::make_unique<MpiTransport>(p, rank, size);
 }
-void finalize() {
-  if (g_plugin) g_plugin->finalize();
-}
-void abort(int code) {
-  if (g_plugin) g_plugin->abort(code);
-  std::_Exit(code);
-}
-bool poll(int& source, int& tag, std::string& payload) {
-  return g_plugin && g_plugin->poll(source, tag, payload);
-}
-void send_job(int dest, long job) {
-  if (g_plugin) g_plugin->send_job(dest, job);
-}
-void send(int tag, const std::string& payload) {
-  if (g_plugin) g_plugin->send(tag, payload);
-}
-long wait_job() { return g_plugin ? g_plugin->wait_job() : -1; }
 
 #else  // built without MPI
 
 bool built_with_mpi() { return false; }
-bool init(int&, int&, std::string& error) {
+std::unique_ptr<SweepTransport> start_mpi(std::string& error) {
   error = "this snakesim was built without MPI";
-  return false;
+  return nullptr;
 }
-void finalize() {}
-void abort(int code) { std::_Exit(code); }
-bool poll(int&, int&, std::string&) { return false; }
-void send_job(int, long) {}
-void send(int, const std::string&) {}
-long wait_job() { return -1; }
 
 #endif
 
-}  // namespace snake::app::mpi
+}  // namespace snake::io::mpi

@@ -1,5 +1,5 @@
 // The threads of one sweep process: N workers that run jobs handed to them and queue what
-// they produced for the main thread (which alone talks to MPI and writes files).
+// they produced for the main thread (which alone talks to the transport and writes files).
 #pragma once
 
 #include <atomic>
@@ -13,15 +13,9 @@
 #include <thread>
 #include <vector>
 
-namespace snake::app {
+#include "sweep/sweep_transport.hpp"
 
-struct JobOutput {
-  long job = -1;
-  std::string cells;  // the outcome cells of results.csv (io::outcome_cells)
-  double wall_seconds = 0.0;
-  bool interrupted = false;  // not a result: the job runs again next time
-  int rank = 0;
-};
+namespace snake::io {
 
 class SweepPool {
  public:
@@ -155,4 +149,4 @@ class SweepPool {
   bool stop_ = false;
 };
 
-}  // namespace snake::app
+}  // namespace snake::io
