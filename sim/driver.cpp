@@ -80,8 +80,8 @@ void Driver::add_observer(RunObserver* o) {
     // The sample at the current state, then k / rate for the k after it.
     const std::vector<ContactForce> no_forces;
     o->on_sample(model, state, result.steps > 0 ? ws->forces : no_forces);
-    schedule_.push_back({o, rate, static_cast<long>(std::floor(state.t * rate + 1e-9)) + 1,
-                         state.t});
+    schedule_.push_back(
+        {o, rate, static_cast<long>(std::floor(state.t * rate + 1e-9)) + 1, state.t});
   }
 }
 

@@ -99,7 +99,7 @@ class Driver {
     double last_t = -1.0;  // time of the last sample emitted
   };
   void begin_run();  // a fresh run from `state`
-  bool may_step();  // false (and stopped) when the stop flag is set
+  bool may_step();   // false (and stopped) when the stop flag is set
   bool advance(double t_E);
   void observe(double t_A, double t_E);
   bool poll_says_stop();

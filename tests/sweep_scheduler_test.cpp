@@ -2,6 +2,8 @@
 // simulation: every job run once over the threads, results.csv in job order whatever the
 // thread count, a resumed folder runs only the rest, a stop leaves complete rows; and the
 // transport's message codec (sweep/sweep_transport.hpp) round trip.
+#include "sweep/sweep_scheduler.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "support/files.hpp"
-#include "sweep/sweep_scheduler.hpp"
 #include "test_temp_dir.hpp"
 
 namespace snake::io {
