@@ -76,8 +76,8 @@ class Simulation {
   };
 
   /// `detector`: "fcl" (FCL's broad phase, the default of `snakesim run`) or "brute" (every
-  /// link-obstacle pair, analytic cylinders and boxes; terrain and mesh obstacles still need
-  /// FCL's narrow phase: a scene with them uses FCL whatever is asked), as
+  /// link-obstacle pair of analytic cylinders and boxes; a scene with terrain uses FCL whatever
+  /// is asked, and mesh obstacles throw std::invalid_argument under "brute"), as
   /// `snakesim run --detector`.
   explicit Simulation(io::Scene scene, const std::string& detector = "fcl");
   ~Simulation();
