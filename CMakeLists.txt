@@ -112,10 +112,10 @@ endmacro()
 # tests/include_layers_test.sh fails when a source file includes a layer above its own.
 #   snake_geometry  geometry/ (analytic): shapes, poses, contact points, gaps. Eigen only.
 #   snake_fcl       geometry/fcl_*.cpp: FCL's broad and narrow phase behind ObstacleDetector.
-#   snake_engine    engine/: model, kinematics, dynamics, the stepper, the run loop. Eigen only.
+#   snake_engine    engine/: model, kinematics, dynamics, the stepper, a run's pieces. Eigen only.
 #   snake_io        base/ scene/ output/ sweep/ figures/: scene files, outputs, sweeps, figures.
 #   snake_render    render/: render scene, OSMesa, PNG, video.
-#   snake_sim       sim/: the Simulation facade.
+#   snake_sim       sim/: the driver and the Simulation facade, the run folder, a sweep's case.
 file(GLOB SNAKE_GEOM_SRC CONFIGURE_DEPENDS geometry/*.cpp)
 list(FILTER SNAKE_GEOM_SRC EXCLUDE REGEX ".*/fcl_[^/]*\\.cpp$")
 snakesim_library(snake_geometry ${SNAKE_GEOM_SRC})

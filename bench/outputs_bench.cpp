@@ -1,8 +1,9 @@
-// What the outputs cost: 2 s of the paper scene run through engine::run() with the writers of
-// `snakesim run`: `--outputs trajectory` (arg 0: trajectory.csv and the ledger totals that
-// summary.json always has), the default outputs (arg 1), all of them with contacts.csv (arg 2),
-// and trajectory.csv without the step ledger (arg 3, what a run cost before it). The files go to a
-// temporary folder (page cache, no fsync).
+// What the outputs cost: 2 s of the paper scene run through the driver's run() (sim/driver.hpp)
+// with the writers of `snakesim run`: `--outputs trajectory` (arg 0: trajectory.csv and the ledger
+// totals that summary.json always has), the default outputs (arg 1), all of them with contacts.csv
+// (arg 2). The step ledger and its totals are always on (the driver keeps them for the summary),
+// so there is no run without them to compare with any more. The files go to a temporary folder
+// (page cache, no fsync).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -48,9 +49,8 @@ void BM_PaperRunOutputs(benchmark::State& st) {
     io::JointWriter joints(dir + "/joints.csv", rate);
     io::EnergyWriter energy(dir + "/energy.csv", rate);
     io::ContactWriter contacts(dir + "/contacts.csv", rate);
-    LedgerTotals totals;  // always on in snakesim run (summary.json)
-    std::vector<RunObserver*> obs{&traj};
-    if (which <= 2) obs.push_back(&totals);
+    LedgerTotals totals;  // as run_to_dir's summary (the driver keeps its own too)
+    std::vector<RunObserver*> obs{&traj, &totals};
     if (which == 1 || which == 2) obs.insert(obs.end(), {&events, &joints, &energy});
     if (which == 2) obs.push_back(&contacts);
     geometry::FclDetector det(contact_world(s.model));
@@ -61,15 +61,8 @@ void BM_PaperRunOutputs(benchmark::State& st) {
   std::filesystem::remove_all(dir);
   st.SetLabel(which == 0   ? "--outputs trajectory"
               : which == 1 ? "default outputs"
-              : which == 2 ? "--outputs all"
-                           : "trajectory, no step ledger (before the ledger)");
+                           : "--outputs all");
 }
-BENCHMARK(BM_PaperRunOutputs)
-    ->Arg(3)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+BENCHMARK(BM_PaperRunOutputs)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -1,6 +1,7 @@
-// run() and its pieces (engine/runner.cpp) on their own: the sample schedule and observer
-// calls on a free fall (exact for the Moreau midpoint scheme), the interrupt flag, the stop
-// checks and the interpolation between step ends.
+// The driver (sim/driver.hpp: run() and an observer joining mid-run) and the engine's pieces of a
+// run (engine/runner.hpp) on their own: the sample schedule and observer calls on a free fall
+// (exact for the Moreau midpoint scheme), the interrupt flag, the stop checks and the
+// interpolation between step ends.
 #include <gtest/gtest.h>
 
 #include <atomic>
