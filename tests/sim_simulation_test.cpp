@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,9 @@
 #include "engine/kinematics.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "sim/driver.hpp"
+#include "sim/run_dir.hpp"
 #include "sim/simulation.hpp"
+#include "support/files.hpp"
 #include "test_temp_dir.hpp"
 
 namespace snake {
@@ -75,6 +78,30 @@ TEST(Simulation, StopFlagInterruptsTheRun) {
   EXPECT_EQ(sim.summary().reason, StopReason::Interrupted);
   EXPECT_NE(sim.summary().message.find("interrupted at t = 0.01 s"), std::string::npos)
       << sim.summary().message;
+}
+
+// summary.json is made in one place (sim/run_dir.hpp's summary_text): the run folder's and the
+// facade's are the same JSON but for the timing fields (and the command line, empty here too).
+TEST(Simulation, SummaryJsonIsTheRunFoldersSummary) {
+  io::Scene scene = load_scene_or_throw(kPaper);
+  scene.options.duration = 0.3;
+  test::TempDir d;
+  RunRequest req;
+  req.out_dir = d.str();
+  std::string error;
+  const RunResult r = run_to_dir(scene, req, error);
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_EQ(r.steps, 300);
+  Simulation sim(scene);
+  ASSERT_TRUE(sim.run(0.3));
+  nlohmann::json folder = nlohmann::json::parse(test::read_file(d.file("summary.json")));
+  nlohmann::json facade = nlohmann::json::parse(sim.summary_json());
+  for (nlohmann::json* j : {&folder, &facade}) {
+    j->erase("wall_seconds");
+    j->erase("step_microseconds");
+  }
+  EXPECT_EQ(folder["steps"], 300);
+  EXPECT_EQ(folder, facade) << folder.dump(1) << "\n" << facade.dump(1);
 }
 
 TEST(Simulation, StepsExactlyAsRun) {
