@@ -50,6 +50,9 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   response_s_.resize(n_);
   joint_thomas_.resize(nj);
   joint_impulse_.resize(nj);
+  damped_thomas_.resize(nj);
+  damped_impulse_.resize(nj);
+  damp_x_.resize(6 * nj);
   row_offset_.resize(n_ + 1);
   mult_offset_.resize(n_ + 1);
   augmented_.resize(12 * (padded(12) + 8) * n_);  // up to 4 contacts on every link without growing
@@ -82,10 +85,11 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
 
 void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contacts,
                           const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
-                          const double* normal_offset) {
+                          const double* normal_offset, const JointDamping* damping) {
   assert(n_contacts >= 0 && (n_contacts == 0 || (contacts != nullptr && rows != nullptr)));
   assert(u_free.size() == 6 * n_ && joints.nj == std::max(n_ - 1, 0));
   joints_ = &joints;
+  damping_ = damping;
   rows_ = rows;
   u_free_ = &u_free;
   nc_ = n_contacts;
@@ -190,7 +194,10 @@ void ChainDelassus::mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda) {
     else
       v_.segment<6>(6 * contact_link_[k]) += Y3_[k].col(0) * Lambda(b.row);
   }
-  joints_->remove_violation(v_, rhs_, lam_);
+  if (damping_ != nullptr)
+    damping_->remove_violation(v_, damp_x_);
+  else
+    joints_->remove_violation(v_, rhs_, lam_);
   Lambda_v_.head(m_) = Lambda.head(m_);
   v_valid_ = true;
 }
@@ -211,6 +218,10 @@ void ChainDelassus::gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u) {
   if (!v_valid_ || Lambda.head(m_) != Lambda_v_.head(m_)) mobility(Lambda);
   u = *u_free_ + v_;
+}
+
+void ChainDelassus::add_damping_torques(double dt, JointCommand* torque) const {
+  if (damping_ != nullptr && v_valid_ && nc_ > 0) damping_->add_torques(damp_x_, dt, torque);
 }
 
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
@@ -320,6 +331,11 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
     }
     by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
   }
+  if (damping_ != nullptr) {
+    damped_joint_impulses(true);
+    factored_ = true;
+    return contact_steps(d, dgamma);
+  }
 
   // 2. The joint impulses x: W_J^T u = 0 with u_i = S_i f_i + s_i, f = W_J x, is block
   //    tridiagonal, D_j = Wa_j^T S_j Wa_j + Wb_j^T S_j+1 Wb_j, L_j = Wa_j^T S_j Wb_j-1,
@@ -394,6 +410,10 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   for (int i = 0; i < n_; ++i)
     if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
       by_link_rows(k, [&](auto NL) { solve_link<decltype(NL)::value>(rhs, i); });
+  if (damping_ != nullptr) {
+    damped_joint_impulses(false);
+    return contact_steps(d, dgamma);
+  }
   // 2. The joint impulses with the stored block Thomas factors.
   joint_thomas_.solve(
       nj,
@@ -405,6 +425,26 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   return contact_steps(d, dgamma);
 }
 
+// Step 2 with damping: (L^T S R + C) x = -L^T s, the joint's six rows read L_j, its impulses
+// act along R_j (engine/joint_damping.hpp), S_i and s_i the links' responses of step 1.
+void ChainDelassus::damped_joint_impulses(bool factor) {
+  const int nj = joints_->nj;
+  if (factor) damping_->factor_system(response_S_.data(), damped_thomas_);
+  damped_thomas_.solve(
+      nj,
+      [&](int j) -> JointDamping::Vec6d {
+        return -damping_->rows_times(j, response_s_[j], response_s_[j + 1]);
+      },
+      [&](int j) -> JointDamping::Vec6d& { return damped_impulse_[j]; });
+}
+
+Vec6 ChainDelassus::damped_joint_force(int i) const {
+  Vec6 f = Vec6::Zero();
+  if (i > 0) f += damping_->force_rear(i - 1, damped_impulse_[i - 1]);
+  if (i < joints_->nj) f += damping_->force_front(i, damped_impulse_[i]);
+  return f;
+}
+
 bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
                                   Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int nj = joints_->nj;
@@ -412,8 +452,12 @@ bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
   for (int i = 0; i < n_; ++i) {
     if (link_start_[i + 1] == link_start_[i]) continue;
     Vec6 f = Vec6::Zero();
-    if (i > 0) f += joints_->rear(i - 1).times(joint_impulse_[i - 1]);
-    if (i < nj) f += joints_->front(i).times(joint_impulse_[i]);
+    if (damping_ != nullptr) {
+      f = damped_joint_force(i);
+    } else {
+      if (i > 0) f += joints_->rear(i - 1).times(joint_impulse_[i - 1]);
+      if (i < nj) f += joints_->front(i).times(joint_impulse_[i]);
+    }
     Vec6 du = Minv(i).cwiseProduct(f);
     for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
       const int k = link_contacts_[a];

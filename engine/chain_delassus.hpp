@@ -10,6 +10,10 @@
 //     dense LU of the m x m Newton matrix gives, without ever forming G (which is dense: a push on
 //     the tail moves the head).
 // The dense G is built only on request, for the projected Gauss-Seidel fallback.
+// With implicit damping (engine/joint_damping.hpp) each joint has two soft rows besides its four
+// bilateral ones, and M_J^-1 becomes the damped M_D^-1: the same elimination with 6x6 joint
+// blocks (L^T S R + C) in step 2, so that u_E meets the damping law with the contact impulses
+// included. G is then not symmetric for Damping::Body.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,6 +22,7 @@
 #include "engine/block_thomas.hpp"
 #include "engine/contact.hpp"
 #include "engine/delassus.hpp"
+#include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 
 namespace snake {
@@ -33,9 +38,12 @@ class ChainDelassus final : public DelassusOperator {
   /// The problem of one step: `joints` factored at the step's configuration, the active
   /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
   /// pointers to all of them until the next setup. `normal_offset` (may be null) adds a
-  /// constant to each contact's gamma_N (the predictive contacts' g / dt).
+  /// constant to each contact's gamma_N (the predictive contacts' g / dt). `damping` (null: the
+  /// paper's explicit damping) factored at the same configuration, when u_free met its soft
+  /// rows: the contact impulses' velocities then meet them too.
   void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
-             int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr);
+             int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr,
+             const JointDamping* damping = nullptr);
 
   int rows() const override { return m_; }
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -59,6 +67,9 @@ class ChainDelassus final : public DelassusOperator {
   /// u = u_free + M_J^-1 W Lambda: the end velocities the impulses give (6n). Reuses the
   /// last gamma() evaluation when it was at the same Lambda (the solver's last call is).
   void velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u);
+  /// With damping: adds to `torque` (n - 1) the damping torques [N m] the contact impulses of
+  /// the last velocity() add (the soft rows' impulses in M_D^-1 W Lambda, over dt).
+  void add_damping_torques(double dt, JointCommand* torque) const;
 
  private:
   using Mat63 = Eigen::Matrix<double, 6, 3>;
@@ -73,10 +84,18 @@ class ChainDelassus final : public DelassusOperator {
   void solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
   // Step 3 of a Newton solve: the contact steps d and dgamma = G d from the joint impulses.
   bool contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma);
-  // v_ = M_J^-1 W Lambda.
+  // v_ = M_J^-1 W Lambda (M_D^-1 with damping).
   void mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda);
+  // Step 2 of a Newton solve with damping: the joint and soft-row impulses from the link
+  // responses (the system factored first when `factor`).
+  void damped_joint_impulses(bool factor);
+  // The force on link i of those impulses.
+  Vec6 damped_joint_force(int i) const;
+  // dense_G with damping, column by column from the mobility of each row.
+  void dense_G_damped(Eigen::Ref<Eigen::MatrixXd> G);
 
   const JointSystem* joints_ = nullptr;
+  const JointDamping* damping_ = nullptr;  // null: the bilateral joint rows only
   const ContactRows* rows_ = nullptr;
   const Eigen::VectorXd* u_free_ = nullptr;
   int n_ = 0, nc_ = 0, m_ = 0;
@@ -136,9 +155,12 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<Vec6> response_s_;
   BlockThomas4 joint_thomas_;                   // the joint impulses' block-tridiagonal system
   std::vector<Eigen::Vector4d> joint_impulse_;  // its right-hand side, then the joint impulses
+  BlockThomas6 damped_thomas_;                  // the same with damping's soft rows (6x6)
+  std::vector<JointDamping::Vec6d> damped_impulse_;
 
   // gamma scratch; v_ = M_J^-1 W Lambda_v_ of the last evaluation
   Eigen::VectorXd v_, rhs_, lam_, Lambda_v_;
+  Eigen::VectorXd damp_x_;  // 6 (n-1): with damping, the joint and soft-row impulses of v_
   bool v_valid_ = false;
 
   // dense fallback

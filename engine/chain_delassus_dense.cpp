@@ -25,6 +25,11 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
   }
   auto G = G_.topLeftCorner(m_, m_);
   if (dense_valid_) return G;
+  if (damping_ != nullptr) {
+    dense_G_damped(G);
+    dense_valid_ = true;
+    return G;
+  }
   auto Qt = Qt_.leftCols(m_);
   Qt.setZero();
   // z = L^-1 W_J^T M^-1 w per row (A = L D L^T): link l is the rear side of joint l-1, the
@@ -79,6 +84,24 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
   }
   dense_valid_ = true;
   return G;
+}
+
+// With damping M_D^-1 has no symmetric L D L^T factor to share between columns: column by
+// column, G e_r = W^T M_D^-1 w_r, one chain solve each (m O(n + m), still below the undamped
+// path's m^2 n / 2 for long chains).
+void ChainDelassus::dense_G_damped(Eigen::Ref<Eigen::MatrixXd> G) {
+  for (int k = 0; k < nc_; ++k)
+    for (int j = 0; j < rows_[k].nrows; ++j) {
+      v_.setZero();
+      v_.segment<6>(6 * contact_link_[k]) = Y3_[k].col(j);
+      damping_->remove_violation(v_, damp_x_);
+      for (int k2 = 0; k2 < nc_; ++k2) {
+        const Vec6 v = v_.segment<6>(6 * contact_link_[k2]);
+        for (int r = 0; r < rows_[k2].nrows; ++r)
+          G(rows_[k2].row + r, rows_[k].row + j) = W3_[k2].col(r).dot(v);
+      }
+    }
+  v_valid_ = false;  // v_ and damp_x_ no longer hold the last mobility
 }
 
 }  // namespace snake

@@ -10,14 +10,14 @@ void JointDamping::resize(const Model& model) {
   const auto n = static_cast<std::size_t>(nj_);
   left_.resize(n);
   right_.resize(n);
-  lower_.resize(n);
-  D_inv_.resize(n);
-  X_.resize(n);
-  x_.resize(n);
+  Minv_.resize(static_cast<std::size_t>(std::max(model.n, 0)));
+  thomas_.resize(nj_);
+  x_.resize(6 * nj_);
 }
 
-void JointDamping::apply(const Model& model, double dt, const LinkPose* P,
-                         const JointSystem& joints, Eigen::VectorXd& u, JointCommand* torque) {
+void JointDamping::factor(const Model& model, double dt, const LinkPose* P,
+                          const JointSystem& joints) {
+  joints_ = &joints;
   if (nj_ == 0) return;
   const ControlParams& k = model.control;
   const bool joint_rates = k.damping == ControlParams::Damping::Joint;
@@ -46,46 +46,63 @@ void JointDamping::apply(const Model& model, double dt, const LinkPose* P,
     L.col(4) *= k.K_hd * dt;
     L.col(5) *= k.K_vd * dt;
   }
-  auto Minv = [&](int i) { return joints.Minv[static_cast<std::size_t>(i)].asDiagonal(); };
-  // Block Thomas: D'_j = A_jj - A_(j,j-1) X_(j-1), X_j = D'_j^-1 A_(j,j+1),
-  // y_j = D'_j^-1 (b_j - A_(j,j-1) y_(j-1)), b_j = -L_j^T u; then x_j = y_j - X_j x_(j+1).
+  for (std::size_t i = 0; i < Minv_.size(); ++i) Minv_[i] = joints.Minv[i].asDiagonal();
+  factor_system(Minv_.data(), thomas_);
+}
+
+// Block Thomas on A = L^T S R + C: A_jj = La_j^T S_j Ra_j + Lb_j^T S_(j+1) Rb_j + C,
+// A_(j,j-1) = La_j^T S_j Rb_(j-1), A_(j,j+1) = Lb_j^T S_(j+1) Ra_(j+1) (a: rows 0-5, link j;
+// b: rows 6-11, link j+1). A general LU inverse of each pivot: with Damping::Body A is not
+// symmetric.
+void JointDamping::factor_system(const Mat6* S, BlockThomas6& thomas) const {
   for (int j = 0; j < nj_; ++j) {
     const Mat12x6& L = left_[j];
     const Mat12x6& R = right_[j];
+    const Mat6 LbS = L.bottomRows<6>().transpose() * S[j + 1];
+    const Mat6 LaS = L.topRows<6>().transpose() * S[j];
     Mat6 D;
-    D.noalias() = L.topRows<6>().transpose() * Minv(j) * R.topRows<6>();
-    D.noalias() += L.bottomRows<6>().transpose() * Minv(j + 1) * R.bottomRows<6>();
+    D.noalias() = LaS * R.topRows<6>();
+    D.noalias() += LbS * R.bottomRows<6>();
     D(4, 4) += 1.0;
     D(5, 5) += 1.0;
-    Vec6d b = -(L.topRows<6>().transpose() * u.segment<6>(6 * j) +
-                L.bottomRows<6>().transpose() * u.segment<6>(6 * (j + 1)));
-    if (j > 0) {
-      D.noalias() -= lower_[j] * X_[j - 1];
-      b.noalias() -= lower_[j] * x_[j - 1];
-    }
-    D_inv_[j] = D.inverse();
-    x_[j] = D_inv_[j] * b;
-    if (j + 1 < nj_) {
-      // A_(j,j+1) = L_j(link j+1)^T M^-1 R_(j+1)(link j+1), A_(j+1,j) the other way round.
-      const Mat6 upper = L.bottomRows<6>().transpose() * Minv(j + 1) * right_[j + 1].topRows<6>();
-      X_[j].noalias() = D_inv_[j] * upper;
-    }
-    if (j + 1 < nj_) {
-      // left_[j + 1] is filled above: the lower block of the next row.
-      lower_[j + 1].noalias() =
-          left_[j + 1].topRows<6>().transpose() * Minv(j + 1) * R.bottomRows<6>();
-    }
+    if (j > 0) thomas.set_lower(j, LaS * right_[j - 1].bottomRows<6>());
+    thomas.eliminate(j, D);
+    const Mat6 D_inv = D.inverse();
+    thomas.set_pivot_inverse(j, D_inv);
+    if (j + 1 < nj_) thomas.set_upper(j, D_inv, LbS * right_[j + 1].topRows<6>());
   }
-  for (int j = nj_ - 2; j >= 0; --j) x_[j].noalias() -= X_[j] * x_[j + 1];
+}
+
+void JointDamping::remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& x) const {
+  if (nj_ == 0) return;
+  const std::vector<Vec6>& Minv = joints_->Minv;
+  thomas_.solve(
+      nj_,
+      [&](int j) -> Vec6d {
+        return -rows_times(j, v.segment<6>(6 * j), v.segment<6>(6 * (j + 1)));
+      },
+      [&](int j) { return x.segment<6>(6 * j); });
   for (int j = 0; j < nj_; ++j) {
-    const Mat12x6& R = right_[j];
-    u.segment<6>(6 * j) += Minv(j) * (R.topRows<6>() * x_[j]);
-    u.segment<6>(6 * (j + 1)) += Minv(j + 1) * (R.bottomRows<6>() * x_[j]);
-    if (torque != nullptr) {
-      torque[j].h += x_[j](4) / dt;
-      torque[j].v += x_[j](5) / dt;
-    }
+    const Vec6d x_j = x.segment<6>(6 * j);
+    v.segment<6>(6 * j) += Minv[static_cast<std::size_t>(j)].cwiseProduct(force_front(j, x_j));
+    v.segment<6>(6 * (j + 1)) +=
+        Minv[static_cast<std::size_t>(j) + 1].cwiseProduct(force_rear(j, x_j));
   }
+}
+
+void JointDamping::add_torques(const Eigen::VectorXd& x, double dt, JointCommand* torque) const {
+  if (torque == nullptr) return;
+  for (int j = 0; j < nj_; ++j) {
+    torque[j].h += x(6 * j + 4) / dt;
+    torque[j].v += x(6 * j + 5) / dt;
+  }
+}
+
+void JointDamping::apply(const Model& model, double dt, const LinkPose* P,
+                         const JointSystem& joints, Eigen::VectorXd& u, JointCommand* torque) {
+  factor(model, dt, P, joints);
+  remove_violation(u, x_);
+  add_torques(x_, dt, torque);
 }
 
 }  // namespace snake

@@ -194,12 +194,19 @@ void stage_smooth_forces(const StepInput& in, const State& state, Controller& co
                                         dt;
 }
 
+// Implicit damping applies to the step: the PD law's derivative terms at u_E
+// (engine/joint_damping.hpp), in the joint stage and in the contact problem.
+bool implicit_damping(const StepInput& in, const StepOutput& out) {
+  return in.model.control.implicit_damping &&
+         out.joint_command_kind == Controller::Kind::References;
+}
+
 // 3. joints: W_J and the factor of W_J^T M^-1 W_J at q_M, and the joint-consistent free
 // velocity u_free,J (which the predictive activation uses: the joints pass a push on one link
 // to its neighbours).
 void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
   s.joints.factor(in.model, out.P_M.data());
-  if (in.model.control.implicit_damping && out.joint_command_kind == Controller::Kind::References)
+  if (implicit_damping(in, out))
     s.damping.apply(in.model, in.dt, out.P_M.data(), s.joints, s.u_free, out.joint_torque.data());
   else
     s.joints.remove_violation(s.u_free, s.joint_rhs, s.Lambda_J);
@@ -285,10 +292,11 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
 }
 
 // 5. contact problem, on the joint-consistent free velocity u_free,J, warm-started by contact
-// key; 6. velocities u_E = u_free,J + M_J^-1 W Lambda. With predictive contacts, an inactive
-// contact that u_E (not only the free motion) drives through its surface by the next midpoint
-// joins the active set and the problem is solved again (rarely: a link pushed down by its
-// neighbours; at most twice more).
+// key; 6. velocities u_E = u_free,J + M_J^-1 W Lambda (with implicit damping M_D^-1, which
+// keeps the damping law at u_E, and the damping torques the contact impulses add). With predictive
+// contacts, an inactive contact that u_E (not only the free motion) drives through its surface by
+// the next midpoint joins the active set and the problem is solved again (rarely: a link pushed
+// down by its neighbours; at most twice more).
 SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Workspace& ws) {
   const Options& opt = in.opt;
   const double dt = in.dt;
@@ -317,7 +325,8 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Worksp
             resting(opt, cp.g) ? 0.0 : std::max(cp.g / dt, -opt.max_correction_speed));
     ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(),
                       static_cast<int>(ws.active.size()), ws.u_free,
-                      opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
+                      opt.predictive_contacts ? ws.gap_offset.data() : nullptr,
+                      implicit_damping(in, ws) ? &ws.damping : nullptr);
     clock.lap(Stage::Assembly);
     const SolveResult r = ws.solver.solve(ws.delassus, ws.rows.data(),
                                           static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
@@ -347,6 +356,7 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Worksp
     if (ws.active.size() == before) break;
     number_rows(opt, ws);
   }
+  ws.delassus.add_damping_torques(dt, ws.joint_torque.data());
   return sr;
 }
 

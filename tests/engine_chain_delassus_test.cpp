@@ -9,6 +9,7 @@
 
 #include "engine/chain_delassus.hpp"
 #include "engine/dynamics.hpp"
+#include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 #include "engine_test_util.hpp"
 
@@ -223,6 +224,117 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
         << "chord, n " << n << " seed " << seed;
     EXPECT_LT(max_abs(dg - p.G * d), 1e-9 * (1.0 + max_abs(dg)));
     EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-9) << "chord residual, n " << n << " seed " << seed;
+  }
+}
+
+// With implicit damping (engine/joint_damping.hpp) the chain operator is G_D = W^T M_D^-1 W,
+//   M_D^-1 = M^-1 - M^-1 R (L^T M^-1 R + C)^-1 L^T M^-1,
+// R the joints' force directions (W_J, and the torque directions f_h, f_v of (52)), L their rows
+// read (W_J, and K_d dt times the damped rate's direction: f for `joint`, the body rates of
+// (61)-(62) for `body`), C = diag(0, 0, 0, 0, 1, 1) per joint: built here densely from the
+// paper's formulas. gamma, the end velocities, the damping torques the contact impulses add, the
+// dense G (not symmetric for `body`) and the Newton direction against dense linear algebra.
+TEST_P(ChainDelassusTest, DampedOperatorMatchesBruteForce) {
+  const int n = GetParam();
+  if (n < 2) GTEST_SKIP() << "no joints";
+  const double dt = 1e-3;
+  for (ControlParams::Damping damping :
+       {ControlParams::Damping::Body, ControlParams::Damping::Joint}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Problem p = make_problem(n, seed);
+      p.model.control.damping = damping;
+      p.model.control.K_hd = 300.0;
+      p.model.control.K_vd = 150.0;
+      const int nj = n - 1;
+      JointDamping damp;
+      damp.resize(p.model);
+      std::vector<JointCommand> torque_free(nj), torque(nj);
+      damp.apply(p.model, dt, p.P.data(), p.joints, p.u_free, torque_free.data());
+      Eigen::MatrixXd Minv = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+      for (int i = 0; i < n; ++i)
+        Minv.block<6, 6>(6 * i, 6 * i) = inverse_mass_diagonal(p.model, i).asDiagonal();
+      Eigen::MatrixXd L = Eigen::MatrixXd::Zero(6 * n, 6 * nj), R = L;
+      Eigen::VectorXd C = Eigen::VectorXd::Zero(6 * nj);
+      const bool joint = damping == ControlParams::Damping::Joint;
+      for (int j = 0; j < nj; ++j) {
+        const Mat3 R_rel = p.P[j].R.transpose() * p.P[j + 1].R;
+        R.block<12, 4>(6 * j, 6 * j) = p.joints.W_J[j];
+        R.block<3, 1>(6 * j + 3, 6 * j + 4) = Vec3::UnitY();
+        R.block<3, 1>(6 * j + 9, 6 * j + 4) = -R_rel.transpose() * Vec3::UnitY();
+        R.block<3, 1>(6 * j + 3, 6 * j + 5) = R_rel * Vec3::UnitX();
+        R.block<3, 1>(6 * j + 9, 6 * j + 5) = -Vec3::UnitX();
+        L.block<12, 4>(6 * j, 6 * j) = p.joints.W_J[j];
+        if (joint) {
+          L.block<12, 2>(6 * j, 6 * j + 4) = R.block<12, 2>(6 * j, 6 * j + 4);
+        } else {
+          L(6 * j + 4, 6 * j + 4) = 1.0;   // (61): (omega_j)_2
+          L(6 * j + 9, 6 * j + 5) = -1.0;  // (62): -(omega_(j+1))_1
+        }
+        L.col(6 * j + 4) *= 300.0 * dt;
+        L.col(6 * j + 5) *= 150.0 * dt;
+        C(6 * j + 4) = C(6 * j + 5) = 1.0;
+      }
+      const Eigen::MatrixXd A = L.transpose() * Minv * R + Eigen::MatrixXd(C.asDiagonal());
+      const Eigen::MatrixXd X = A.partialPivLu().solve(L.transpose() * Minv);  // x = -X f
+      const Eigen::MatrixXd MDinv = Minv - Minv * R * X;
+      const Eigen::MatrixXd G = p.W.transpose() * MDinv * p.W;
+      const Eigen::VectorXd c = p.W.transpose() * p.u_free;
+      const std::string at = std::string(joint ? "joint" : "body") + ", n " + std::to_string(n) +
+                             " seed " + std::to_string(seed);
+
+      ChainDelassus chain;
+      chain.reserve(p.model, 4, 4);
+      chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
+                  p.u_free, nullptr, &damp);
+      std::mt19937 rng(300 + seed);
+      std::normal_distribution<double> N(0.0, 1.0);
+      Eigen::VectorXd Lambda(p.m), gamma(p.m), u;
+      for (int k = 0; k < p.m; ++k) Lambda(k) = N(rng);
+      chain.gamma(Lambda, gamma);
+      const Eigen::VectorXd gamma_ref = G * Lambda + c;
+      EXPECT_LT(max_abs(gamma - gamma_ref), 1e-11 * (1.0 + max_abs(gamma_ref))) << at;
+      chain.velocity(Lambda, u);
+      EXPECT_LT(max_abs(u - (p.u_free + MDinv * p.W * Lambda)), 1e-11) << at;
+      // The damping law at u: L^T u + C x = 0 for the whole step's x (free part and contacts').
+      chain.add_damping_torques(dt, torque.data());
+      const Eigen::VectorXd x_contacts = -X * p.W * Lambda;
+      Eigen::VectorXd Lu = L.transpose() * u;
+      for (int j = 0; j < nj; ++j) {
+        EXPECT_NEAR(torque[j].h, x_contacts(6 * j + 4) / dt, 1e-8 * (1.0 + std::abs(torque[j].h)))
+            << at;
+        EXPECT_NEAR(torque[j].v, x_contacts(6 * j + 5) / dt, 1e-8 * (1.0 + std::abs(torque[j].v)))
+            << at;
+        const double mu_h = (torque_free[j].h + torque[j].h) * dt;
+        const double mu_v = (torque_free[j].v + torque[j].v) * dt;
+        EXPECT_LT(std::abs(Lu(6 * j + 4) + mu_h), 1e-12) << at << " joint " << j;
+        EXPECT_LT(std::abs(Lu(6 * j + 5) + mu_v), 1e-12) << at << " joint " << j;
+        EXPECT_LT(Lu.segment<4>(6 * j).cwiseAbs().maxCoeff(), 1e-11) << at;  // W_J^T u = 0
+      }
+      const Eigen::MatrixXd Gd = chain.dense_G();
+      EXPECT_LT(max_abs(Gd - G), 1e-12 * (1.0 + max_abs(G))) << at;
+      if (!joint && p.m > 1) {
+        EXPECT_GT(max_abs(G - G.transpose()), 1e-6) << at;  // not symmetric
+      }
+
+      DenseDelassus dense(G, c);
+      p.MJinv = MDinv;
+      p.G = G;
+      p.c = c;
+      const Blocks B = random_blocks(p, rng);
+      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                           B.D_b.data()};
+      Eigen::VectorXd rhs = random_rhs(p.m, rng);
+      Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+      ASSERT_TRUE(chain.solve_newton(J, rhs, d, dg)) << at;
+      ASSERT_TRUE(dense.solve_newton(J, rhs, d_ref, dg_ref)) << at;
+      EXPECT_LT(max_abs(d - d_ref), 1e-8 * (1.0 + max_abs(d_ref))) << at;
+      EXPECT_LT(max_abs(dg - G * d), 1e-9 * (1.0 + max_abs(dg))) << at;
+      rhs = random_rhs(p.m, rng);
+      ASSERT_TRUE(chain.resolve_newton(rhs, d, dg)) << at;
+      ASSERT_TRUE(dense.resolve_newton(rhs, d_ref, dg_ref)) << at;
+      EXPECT_LT(max_abs(d - d_ref), 1e-8 * (1.0 + max_abs(d_ref))) << "chord, " << at;
+      EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-9) << "chord residual, " << at;
+    }
   }
 }
 

@@ -80,6 +80,62 @@ TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
   }
 }
 
+// The damping law at a velocity, per joint: -K_d times the damped rates of (61)-(62) or of the
+// joints (control.damping), and the torques' largest distance from it [N m].
+double distance_from_law(const Model& model, const std::vector<LinkPose>& P,
+                         const Eigen::VectorXd& u, const JointCommand* torque) {
+  double worst = 0.0;
+  for (int j = 0; j + 1 < model.n; ++j) {
+    const Vec3 w = u.segment<3>(6 * j + 3), wn = u.segment<3>(6 * (j + 1) + 3);
+    const JointRates r = joint_rates(P[j], P[j + 1], w, wn);
+    const bool joint = model.control.damping == Damping::Joint;
+    const double th = -model.control.K_hd * (joint ? r.rate_h : w(1));                      // (61)
+    const double tv = joint ? -model.control.K_vd * r.rate_v : model.control.K_vd * wn(0);  // (62)
+    worst = std::max({worst, std::abs(torque[j].h - th), std::abs(torque[j].v - tv)});
+  }
+  return worst;
+}
+
+// Links pinned by contacts: a snake lying on ground of friction 1 whose links fall onto it at
+// 0.5 m/s while turning, so the step's contact impulses stop them (and change the joint rates).
+// The damping torques the step reports are -K_d times the joint rates at u_E to round-off (the
+// soft rows W_D^T u_E + Lambda_D / (K_d dt) = 0 with the contact impulses included: the chain
+// solver's M_D^-1). The damping at the joint stage alone met the law at u_free,J only: the test
+// checks that the two differ here by far more than its tolerance.
+TEST(JointDamping, ImplicitTorquesMeetTheLawWithTheContactImpulses) {
+  for (Damping d : {Damping::Body, Damping::Joint}) {
+    Model model = scenes::straight_snake(1.0, 5);
+    model.control.K_hp = model.control.K_vp = 0.0;  // the torques are the damping alone
+    model.control.K_hd = 300.0;
+    model.control.K_vd = 150.0;
+    model.control.damping = d;
+    model.control.implicit_damping = true;
+    Options opt;
+    State s = initial_state(model, StartParams{});
+    for (int i = 0; i < model.n; ++i) {
+      s.u(6 * i + 2) = -0.5;                        // falling onto the ground
+      s.u(6 * i + 4) = (i % 2 ? 1.0 : -1.0) * 2.0;  // yaw
+      s.u(6 * i + 3) = (i % 3 ? 0.5 : -0.7);        // pitch
+    }
+    Workspace ws(model);
+    StepReport rep;
+    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    ASSERT_TRUE(rep.converged) << name(d);
+    double Lambda_N = 0.0;
+    for (std::size_t k = 0; k < ws.rows.size(); ++k) Lambda_N += ws.Lambda(ws.rows[k].row);
+    const double at_end = distance_from_law(model, ws.P_M, ws.u_E, rep.joint_torque);
+    const double at_free = distance_from_law(model, ws.P_M, ws.u_free, rep.joint_torque);
+    std::printf(
+        "%s, %d contacts, normal impulse %.3f N s: torque vs law at u_E %.2e N m, at u_free,J "
+        "%.2e N m\n",
+        name(d), static_cast<int>(ws.active.size()), Lambda_N, at_end, at_free);
+    EXPECT_GE(ws.active.size(), 8u) << name(d);
+    EXPECT_GT(Lambda_N, 0.1) << name(d);
+    EXPECT_LT(at_end, 1e-9) << name(d);
+    EXPECT_GT(at_free, 1e-3) << name(d);  // the contacts changed the damped rates
+  }
+}
+
 // The largest distance any link's centre of gravity moves from where it was at t = T - 1 during
 // the last second of a T s run of a passive snake (gait none) dropped onto smooth bumps.
 struct BumpsRun {
