@@ -88,7 +88,10 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
 
 // With damping M_D^-1 has no symmetric L D L^T factor to share between columns: column by
 // column, G e_r = W^T M_D^-1 w_r, one chain solve each (m O(n + m), still below the undamped
-// path's m^2 n / 2 for long chains).
+// path's m^2 n / 2 for long chains). Stored transposed: with Damping::Body G is not symmetric,
+// and the fallback's Gauss-Seidel (engine/solver.cpp) reads row a of G as column a (measured,
+// passive snake on bumps, body + implicit, 10 s: 10 and 68 unconverged steps at dt 1e-3 and
+// 2.5e-4 with G stored as is, 0 and 0 transposed).
 void ChainDelassus::dense_G_damped(Eigen::Ref<Eigen::MatrixXd> G) {
   for (int k = 0; k < nc_; ++k)
     for (int j = 0; j < rows_[k].nrows; ++j) {
@@ -98,7 +101,7 @@ void ChainDelassus::dense_G_damped(Eigen::Ref<Eigen::MatrixXd> G) {
       for (int k2 = 0; k2 < nc_; ++k2) {
         const Vec6 v = v_.segment<6>(6 * contact_link_[k2]);
         for (int r = 0; r < rows_[k2].nrows; ++r)
-          G(rows_[k2].row + r, rows_[k].row + j) = W3_[k2].col(r).dot(v);
+          G(rows_[k].row + j, rows_[k2].row + r) = W3_[k2].col(r).dot(v);  // G^T (above)
       }
     }
   v_valid_ = false;  // v_ and damp_x_ no longer hold the last mobility

@@ -233,7 +233,8 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
 // read (W_J, and K_d dt times the damped rate's direction: f for `joint`, the body rates of
 // (61)-(62) for `body`), C = diag(0, 0, 0, 0, 1, 1) per joint: built here densely from the
 // paper's formulas. gamma, the end velocities, the damping torques the contact impulses add, the
-// dense G (not symmetric for `body`) and the Newton direction against dense linear algebra.
+// dense G (not symmetric for `body`: handed out by rows) and the Newton direction against dense
+// linear algebra.
 TEST_P(ChainDelassusTest, DampedOperatorMatchesBruteForce) {
   const int n = GetParam();
   if (n < 2) GTEST_SKIP() << "no joints";
@@ -311,7 +312,8 @@ TEST_P(ChainDelassusTest, DampedOperatorMatchesBruteForce) {
         EXPECT_LT(Lu.segment<4>(6 * j).cwiseAbs().maxCoeff(), 1e-11) << at;  // W_J^T u = 0
       }
       const Eigen::MatrixXd Gd = chain.dense_G();
-      EXPECT_LT(max_abs(Gd - G), 1e-12 * (1.0 + max_abs(G))) << at;
+      const Eigen::MatrixXd Gt = G.transpose();  // column a: row a of G (the sweep's access)
+      EXPECT_LT(max_abs(Gd - Gt), 1e-12 * (1.0 + max_abs(G))) << at;
       if (!joint && p.m > 1) {
         EXPECT_GT(max_abs(G - G.transpose()), 1e-6) << at;  // not symmetric
       }

@@ -26,60 +26,6 @@ namespace {
 using Damping = ControlParams::Damping;
 const char* name(Damping d) { return d == Damping::Joint ? "joint" : "body"; }
 
-// One step of a free chain (no gravity, no ground, no stiffness) turning at joint rates: the
-// damping torques the step reports are -K_d times the joint rates of the velocity it ends with
-// (the soft rows' law), and that velocity keeps the joints closed (W_J^T u_E = 0).
-TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
-  for (Damping d : {Damping::Body, Damping::Joint}) {
-    Model model = scenes::straight_snake(0.05, 5);
-    model.has_ground = false;
-    model.gravity.setZero();
-    model.control.K_hp = model.control.K_vp = 0.0;
-    model.control.K_hd = 300.0;  // K_d dt / Theta_1 = 6.7 at dt 1e-3: explicit would overshoot
-    model.control.K_vd = 150.0;
-    model.control.damping = d;
-    model.control.implicit_damping = true;
-    Options opt;
-    State s = initial_state(model, StartParams{});
-    // Alternating yaw and pitch rates, made joint-consistent below by the step itself.
-    for (int i = 0; i < model.n; ++i) {
-      s.u(6 * i + 4) = (i % 2 ? 1.0 : -1.0) * 2.0;  // about e_y^B: yaw of a flat link
-      s.u(6 * i + 3) = (i % 3 ? 0.5 : -0.7);        // about e_x^B: pitch
-    }
-    Workspace ws(model);
-    StepReport rep;
-    step(model, opt, opt.dt, nullptr, s, ws, rep);
-    double worst = 0.0, worst_gap = 0.0;
-    Eigen::VectorXd b(4 * (model.n - 1));
-    JointSystem at_M;  // the step's W_J (ws.joints ends factored at q_E by the projection)
-    at_M.resize(model);
-    at_M.factor(model, ws.P_M.data());
-    at_M.velocities(ws.u_E, b);
-    worst_gap = b.cwiseAbs().maxCoeff();
-    for (int j = 0; j + 1 < model.n; ++j) {
-      const LinkPose& P = ws.P_M[j];
-      const LinkPose& Pn = ws.P_M[j + 1];
-      const Vec3 w = ws.u_E.segment<3>(6 * j + 3), wn = ws.u_E.segment<3>(6 * (j + 1) + 3);
-      const JointRates r = joint_rates(P, Pn, w, wn);
-      double th, tv;
-      if (d == Damping::Joint) {
-        th = -model.control.K_hd * r.rate_h;
-        tv = -model.control.K_vd * r.rate_v;
-      } else {
-        th = -model.control.K_hd * w(1);  // (61)
-        tv = model.control.K_vd * wn(0);  // (62)
-      }
-      worst = std::max(
-          {worst, std::abs(rep.joint_torque[j].h - th), std::abs(rep.joint_torque[j].v - tv)});
-      EXPECT_GT(std::abs(th), 1.0) << name(d) << " joint " << j;  // the test has torques
-    }
-    std::printf("%s: torque vs law at u_E %.2e N m, W_J^T u_E %.2e m/s\n", name(d), worst,
-                worst_gap);
-    EXPECT_LT(worst, 1e-9) << name(d);
-    EXPECT_LT(worst_gap, 1e-12) << name(d);
-  }
-}
-
 // The damping law at a velocity, per joint: -K_d times the damped rates of (61)-(62) or of the
 // joints (control.damping), and the torques' largest distance from it [N m].
 double distance_from_law(const Model& model, const std::vector<LinkPose>& P,
@@ -96,6 +42,59 @@ double distance_from_law(const Model& model, const std::vector<LinkPose>& P,
   return worst;
 }
 
+// A 5-link snake with stiff implicit damping alone (K_d dt / Theta_1 = 6.7 at dt 1e-3: explicit
+// damping would overshoot), on ground of friction mu.
+Model damped_snake(Damping d, double mu) {
+  Model model = scenes::straight_snake(mu, 5);
+  model.control.K_hp = model.control.K_vp = 0.0;  // the torques are the damping alone
+  model.control.K_hd = 300.0;
+  model.control.K_vd = 150.0;
+  model.control.damping = d;
+  model.control.implicit_damping = true;
+  return model;
+}
+
+// The snake lying straight with alternating yaw and pitch rates (made joint-consistent by the
+// step itself) and every link moving at vz [m/s].
+State turning(const Model& model, double vz) {
+  State s = initial_state(model, StartParams{});
+  for (int i = 0; i < model.n; ++i) {
+    s.u(6 * i + 2) = vz;
+    s.u(6 * i + 4) = (i % 2 ? 1.0 : -1.0) * 2.0;  // about e_y^B: yaw of a flat link
+    s.u(6 * i + 3) = (i % 3 ? 0.5 : -0.7);        // about e_x^B: pitch
+  }
+  return s;
+}
+
+// One step of a free chain (no gravity, no ground, no stiffness) turning at joint rates: the
+// damping torques the step reports are -K_d times the joint rates of the velocity it ends with
+// (the soft rows' law), and that velocity keeps the joints closed (W_J^T u_E = 0).
+TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
+  for (Damping d : {Damping::Body, Damping::Joint}) {
+    Model model = damped_snake(d, 0.05);
+    model.has_ground = false;
+    model.gravity.setZero();
+    Options opt;
+    State s = turning(model, 0.0);
+    Workspace ws(model);
+    StepReport rep;
+    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    Eigen::VectorXd b(4 * (model.n - 1));
+    JointSystem at_M;  // the step's W_J (ws.joints ends factored at q_E by the projection)
+    at_M.resize(model);
+    at_M.factor(model, ws.P_M.data());
+    at_M.velocities(ws.u_E, b);
+    const double worst_gap = b.cwiseAbs().maxCoeff();
+    const double worst = distance_from_law(model, ws.P_M, ws.u_E, rep.joint_torque);
+    for (int j = 0; j + 1 < model.n; ++j)  // the test has torques
+      EXPECT_GT(std::abs(rep.joint_torque[j].h), 1.0) << name(d) << " joint " << j;
+    std::printf("%s: torque vs law at u_E %.2e N m, W_J^T u_E %.2e m/s\n", name(d), worst,
+                worst_gap);
+    EXPECT_LT(worst, 1e-9) << name(d);
+    EXPECT_LT(worst_gap, 1e-12) << name(d);
+  }
+}
+
 // Links pinned by contacts: a snake lying on ground of friction 1 whose links fall onto it at
 // 0.5 m/s while turning, so the step's contact impulses stop them (and change the joint rates).
 // The damping torques the step reports are -K_d times the joint rates at u_E to round-off (the
@@ -104,19 +103,9 @@ double distance_from_law(const Model& model, const std::vector<LinkPose>& P,
 // checks that the two differ here by far more than its tolerance.
 TEST(JointDamping, ImplicitTorquesMeetTheLawWithTheContactImpulses) {
   for (Damping d : {Damping::Body, Damping::Joint}) {
-    Model model = scenes::straight_snake(1.0, 5);
-    model.control.K_hp = model.control.K_vp = 0.0;  // the torques are the damping alone
-    model.control.K_hd = 300.0;
-    model.control.K_vd = 150.0;
-    model.control.damping = d;
-    model.control.implicit_damping = true;
+    const Model model = damped_snake(d, 1.0);
     Options opt;
-    State s = initial_state(model, StartParams{});
-    for (int i = 0; i < model.n; ++i) {
-      s.u(6 * i + 2) = -0.5;                        // falling onto the ground
-      s.u(6 * i + 4) = (i % 2 ? 1.0 : -1.0) * 2.0;  // yaw
-      s.u(6 * i + 3) = (i % 3 ? 0.5 : -0.7);        // pitch
-    }
+    State s = turning(model, -0.5);  // falling onto the ground
     Workspace ws(model);
     StepReport rep;
     step(model, opt, opt.dt, nullptr, s, ws, rep);
@@ -175,9 +164,9 @@ BumpsRun passive_on_bumps(Damping d, bool implicit, double T) {
 }
 
 // The test: with joint rates and implicit damping the snake comes to rest (no link moves
-// more than 1e-6 m in the last second of 6 s; measured 1.5e-9 m, 0 unconverged steps). Measured
-// on this field before the friction-law seam (README, "Joint damping"): body explicit 4.9e-10 m,
-// body implicit 2.6e-9 m, joint explicit 2.0e-6 m, joint implicit 3.6e-8 m.
+// more than 1e-6 m in the last second of 6 s; measured 4.4e-9 m, 0 unconverged steps). The four
+// combinations of damping and implicit_damping on this field over 10 s, at three steps:
+// docs/measurements.md (with `body` the motion grows, at every dt).
 TEST(JointDamping, PassiveSnakeOnBumpsComesToRest) {
   const BumpsRun rest = passive_on_bumps(Damping::Joint, true, 6.0);
   std::printf("bumps, joint + implicit: last second %.3e m, kinetic %.3e J, unconverged %ld\n",
