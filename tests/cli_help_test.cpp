@@ -31,7 +31,7 @@ TEST(CliHelp, EachSubcommandListsItsOptionsWithDefaults) {
   const std::vector<Want> wants = {
       {"run",
        {"--out", "--duration", "--dt", "--sample-rate", "--frames", "--fps", "--width", "--height",
-        "--video", "--quiet", "--camera", "--detector", "=30", "=1280", "=720", "=follow", "=fcl",
+        "--video", "--quiet", "--camera", "--detector", "=30", "=1280", "=720", "=follow", "=auto",
         "default: the scene's"},
        {"--fps", "--width", "--height", "--camera", "--detector"}},
       {"validate", {"scene", "Scene file (JSON)"}, {}},
