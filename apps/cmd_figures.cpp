@@ -78,7 +78,8 @@ int run_quiet(const io::Scene& scene, const std::string& dir, std::vector<RunObs
   }
   std::unique_ptr<ProgressObserver> progress;
   if (!quiet) {
-    progress = std::make_unique<ProgressObserver>(scene.options.duration, io::ProgressMode::Auto);
+    progress =
+        std::make_unique<ProgressObserver>(scene.options.run.duration, io::ProgressMode::Auto);
     extra.push_back(progress.get());
   }
   RunRequest req;
@@ -112,8 +113,8 @@ int figures_command(const FiguresArgs& a) {
   };
   io::Scene paper, open;
   if (!load_scene_or_report(a.scene, paper) || !load_scene_or_report(a.open_scene, open)) return 2;
-  if (a.duration > 0.0) paper.options.duration = open.options.duration = a.duration;
-  const double D = paper.options.duration;
+  if (a.duration > 0.0) paper.options.run.duration = open.options.run.duration = a.duration;
+  const double D = paper.options.run.duration;
   std::string err;
   io::FolderLock out_lock;
   if (!out_lock.acquire(a.out, err)) {

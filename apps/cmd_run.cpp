@@ -56,15 +56,16 @@ int run_command(const RunArgs& a) {
   }
   io::Scene scene;
   if (!load_scene_or_report(a.scene, a.sets, scene)) return 2;
-  if (a.duration > 0.0) scene.options.duration = a.duration;
-  if (a.dt > 0.0) scene.options.dt = a.dt;
+  if (a.duration > 0.0) scene.options.run.duration = a.duration;
+  if (a.dt > 0.0) scene.options.step.dt = a.dt;
   if (a.dt > 0.0 && a.dt > io::pd_stability_dt(scene.model))
     std::fprintf(stderr,
                  "warning: --dt %g s is above the stability limit %.3g s of the PD joint "
                  "control (README, \"Time step\"): expect the run to blow up\n",
                  a.dt, io::pd_stability_dt(scene.model));
-  if (a.sample_rate > 0.0) scene.options.sample_rate = a.sample_rate;
-  if (scene.options.duration / scene.options.dt > 1e12) {  // the step count must fit a long
+  if (a.sample_rate > 0.0) scene.options.run.sample_rate = a.sample_rate;
+  if (scene.options.run.duration / scene.options.step.dt >
+      1e12) {  // the step count must fit a long
     std::cerr << "snakesim run: " << a.scene << ": simulation.duration / simulation.dt: more than "
               << "1e12 steps\n";
     return 2;
@@ -167,7 +168,8 @@ int run_command(const RunArgs& a) {
   }
   std::unique_ptr<ProgressObserver> progress;
   if (!a.quiet) {
-    progress = std::make_unique<ProgressObserver>(scene.options.duration, io::ProgressMode::Auto);
+    progress =
+        std::make_unique<ProgressObserver>(scene.options.run.duration, io::ProgressMode::Auto);
     req.extra_observers.push_back(progress.get());
   }
   RunResult r;
@@ -240,8 +242,8 @@ int run_command(const RunArgs& a) {
                  "snakesim run: warning: %ld of %ld steps did not converge to solver.tolerance "
                  "%.3g N s (longest run %ld steps in a row; worst residual %.3g N s in the step "
                  "ending at t = %.6g s); the results are not accurate to it%s\n",
-                 r.unconverged_steps, r.steps, scene.options.tolerance, r.longest_unconverged_run,
-                 r.max_residual, r.max_residual_t,
+                 r.unconverged_steps, r.steps, scene.options.step.tolerance,
+                 r.longest_unconverged_run, r.max_residual, r.max_residual_t,
                  a.strict && r.reason == StopReason::Completed ? " (--strict: exit 3)" : "");
   }
   if (r.reason != StopReason::Completed) {

@@ -26,7 +26,8 @@ void add_validate_command(CLI::App& app) {
       return;
     }
     std::cout << *scene << ": ok (" << s.model.n << " links, " << s.model.obstacles.size()
-              << " obstacles, " << s.options.duration << " s at dt = " << s.options.dt << " s)\n";
+              << " obstacles, " << s.options.run.duration << " s at dt = " << s.options.step.dt
+              << " s)\n";
   });
 }
 

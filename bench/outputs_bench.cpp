@@ -35,14 +35,14 @@ void BM_PaperRunOutputs(benchmark::State& st) {
   }
   const io::Scene& s = l.scene;
   Options opt = s.options;
-  opt.duration = 2.0;
+  opt.run.duration = 2.0;
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("snakesim_bench_" + std::to_string(::getpid())))
           .string();
   std::filesystem::create_directories(dir);
   const int which = static_cast<int>(st.range(0));
   for (auto _ : st) {
-    const double rate = opt.sample_rate;
+    const double rate = opt.run.sample_rate;
     io::TrajectoryWriter traj(dir + "/trajectory.csv", rate);
     io::EventWriter events(dir + "/events.csv");
     io::JointWriter joints(dir + "/joints.csv", rate);

@@ -47,7 +47,7 @@ std::vector<Obstacle> field(int count) {
   return v;
 }
 
-void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
+void run_steps(benchmark::State& st, Model model, StepOptions opt, double warmup,
                bool stage_shares = false, StartParams start = StartParams{}) {
   std::unique_ptr<ObstacleDetector> det;
   if (!model.obstacles.empty() || !model.terrain.empty())
@@ -90,7 +90,7 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
 
 void BM_PaperStep(benchmark::State& st) {
   const io::Scene sc = paper_scene();
-  run_steps(st, sc.model, sc.options, 2.0);
+  run_steps(st, sc.model, sc.options.step, 2.0);
 }
 // A fixed 20 s of simulated time (t = 2 s to 22 s), so every run times the same steps.
 BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repetitions(3);
@@ -98,8 +98,8 @@ BENCHMARK(BM_PaperStep)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repet
 // The paper's own activation, g(q_M) <= tol with the law on gamma_N (predictive_contacts off).
 void BM_PaperStepPaperActivation(benchmark::State& st) {
   io::Scene sc = paper_scene();
-  sc.options.predictive_contacts = false;
-  run_steps(st, sc.model, sc.options, 2.0);
+  sc.options.step.predictive_contacts = false;
+  run_steps(st, sc.model, sc.options.step, 2.0);
 }
 BENCHMARK(BM_PaperStepPaperActivation)
     ->Unit(benchmark::kMicrosecond)
@@ -110,7 +110,7 @@ void BM_OpenGroundStepLinks(benchmark::State& st) {
   io::Scene sc = paper_scene();
   sc.model.obstacles.clear();
   sc.model.n = static_cast<int>(st.range(0));
-  run_steps(st, sc.model, sc.options, 1.0);
+  run_steps(st, sc.model, sc.options.step, 1.0);
 }
 BENCHMARK(BM_OpenGroundStepLinks)
     ->Arg(5)
@@ -123,7 +123,7 @@ BENCHMARK(BM_OpenGroundStepLinks)
 void BM_StepObstacles(benchmark::State& st) {
   io::Scene sc = paper_scene();
   sc.model.obstacles = field(static_cast<int>(st.range(0)));
-  run_steps(st, sc.model, sc.options, 1.0);
+  run_steps(st, sc.model, sc.options.step, 1.0);
 }
 BENCHMARK(BM_StepObstacles)->Arg(0)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
@@ -149,7 +149,7 @@ std::vector<Obstacle> far_field(int count) {
 void BM_StepFarObstacles(benchmark::State& st) {
   io::Scene sc = paper_scene();
   sc.model.obstacles = far_field(static_cast<int>(st.range(0)));
-  run_steps(st, sc.model, sc.options, 0.2);
+  run_steps(st, sc.model, sc.options.step, 0.2);
 }
 BENCHMARK(BM_StepFarObstacles)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
@@ -157,7 +157,7 @@ BENCHMARK(BM_StepFarObstacles)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchma
 // triangles), after 2 s, with the stage shares (detect% is the terrain detection's share).
 void BM_RubbleStep(benchmark::State& st) {
   const io::Scene sc = load("rubble.json");
-  run_steps(st, sc.model, sc.options, 2.0, true, sc.start);
+  run_steps(st, sc.model, sc.options.step, 2.0, true, sc.start);
 }
 BENCHMARK(BM_RubbleStep)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 
@@ -165,14 +165,14 @@ BENCHMARK(BM_RubbleStep)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 // contacts) after 2 s, with the stage shares; `fallbacks` and `unconverged` count its hard steps.
 void BM_RollingStep(benchmark::State& st) {
   const io::Scene sc = load("rolling.json");
-  run_steps(st, sc.model, sc.options, 2.0, true, sc.start);
+  run_steps(st, sc.model, sc.options.step, 2.0, true, sc.start);
 }
 BENCHMARK(BM_RollingStep)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 
 // Share of a paper-scene step by stage, timed inside the step (the clock adds ~5 % to the step).
 void BM_PaperStepStages(benchmark::State& st) {
   const io::Scene sc = paper_scene();
-  run_steps(st, sc.model, sc.options, 2.0, true);
+  run_steps(st, sc.model, sc.options.step, 2.0, true);
 }
 BENCHMARK(BM_PaperStepStages)->Unit(benchmark::kMicrosecond)->Iterations(20000);
 
@@ -197,7 +197,7 @@ BENCHMARK(BM_PaperDetectionOnly)->Unit(benchmark::kMicrosecond);
 void BM_PaperStepNoObstacleDetection(benchmark::State& st) {
   io::Scene sc = paper_scene();
   sc.model.obstacles.clear();
-  run_steps(st, sc.model, sc.options, 2.0);
+  run_steps(st, sc.model, sc.options.step, 2.0);
 }
 BENCHMARK(BM_PaperStepNoObstacleDetection)->Unit(benchmark::kMicrosecond);
 

@@ -14,7 +14,7 @@ EventTracker::EventTracker(const Model& model) {
   ground_next_.assign(n_ground, -1);
 }
 
-void EventTracker::update(const Model&, const Options& opt, const Workspace& ws, double t,
+void EventTracker::update(const Model&, const RunOptions& opt, const Workspace& ws, double t,
                           std::vector<Event>& out) {
   // The index of pair key `key` in `v` (ground keys through `slots`), or -1.
   auto find = [&](const std::vector<Entry>& v, const std::vector<int>& slots, ContactKey key) {

@@ -22,7 +22,7 @@ class EventTracker {
  public:
   explicit EventTracker(const Model& model);
   /// Compares the step just taken (in ws) with the previous one; appends events to `out`.
-  void update(const Model& model, const Options& opt, const Workspace& ws, double t,
+  void update(const Model& model, const RunOptions& opt, const Workspace& ws, double t,
               std::vector<Event>& out);
   /// How many contacts are closed after the last update() (it changes nothing; for summaries).
   int closed_count() const;

@@ -22,8 +22,8 @@ const char* contact_mode_name(ContactMode m) {
 
 StepLedger::StepLedger(const Model& model) { contacts.reserve(8 * model.n + 16); }
 
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
-                 StepLedger& out) {
+void step_ledger(const Model& model, const RunOptions& opt, const Workspace& ws, double t_A,
+                 double dt, StepLedger& out) {
   out.t_A = t_A;
   out.t_E = t_A + dt;
   // Actuator work and energy: the joint torques the step applied (Workspace::joint_torque:

@@ -30,7 +30,7 @@
 namespace snake {
 
 /// How an active contact ended its step: no normal impulse (open), or carrying force while its
-/// tangential velocity gamma_T,E is at most Options::stick_velocity (stick) or above (slip).
+/// tangential velocity gamma_T,E is at most RunOptions::stick_velocity (stick) or above (slip).
 /// Frictionless contacts that carry force slip.
 enum class ContactMode { Open, Stick, Slip };
 const char* contact_mode_name(ContactMode m);  // "open", "stick", "slip"
@@ -60,8 +60,8 @@ struct StepLedger {
 
 /// Fills `out` from the workspace of the step just taken (from t_A, length dt). Allocates
 /// nothing unless the step had more active contacts than any before (like the Workspace).
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
-                 StepLedger& out);
+void step_ledger(const Model& model, const RunOptions& opt, const Workspace& ws, double t_A,
+                 double dt, StepLedger& out);
 
 /// The part of a step [t_A, t_E] that falls into sample intervals: a sample at t_s takes the
 /// fraction of the step between the last sample (or t_A) and t_s, and the rest goes to the next

@@ -1,4 +1,6 @@
-// Numerical options of a run: time step, solver and stepper settings (section VI).
+// The options of a run: StepOptions, what one Moreau step reads (time step, solver and stepper
+// settings, section VI), and RunOptions, what the run loop reads around the steps (time span,
+// sample rate, event thresholds, stop limits). A scene holds both in Options.
 #pragma once
 
 namespace snake {
@@ -9,15 +11,14 @@ enum class FrictionPoint {
   ContactPoint,  // the point of the sphere touching the ground (adds omega x (-L_SC e_z^I))
 };
 
-struct Options {
-  double dt = 1e-3;            // time step Delta t [s]
-  double duration = 20.0;      // the run ends at t = duration (absolute, not t_start + it) [s]
-  double sample_rate = 100.0;  // output samples per second [Hz]
-  double r_N = 2.0;            // prox parameter, ground normal law (60) [kg, > 0]
-  double r_H = 2.0;            // prox parameter, obstacle normal law (60) [kg]
-  double r_T = 0.5;            // prox parameter, friction law (60) [kg]
-  double tolerance = 1e-10;    // max-norm residual of the prox equations (60) [N s]
-  int max_iterations = 100;    // Newton iterations before the fallback takes over [-]
+/// What step() (engine/stepper.hpp) and the solver read.
+struct StepOptions {
+  double dt = 1e-3;                    // time step Delta t [s]
+  double r_N = 2.0;                    // prox parameter, ground normal law (60) [kg, > 0]
+  double r_H = 2.0;                    // prox parameter, obstacle normal law (60) [kg]
+  double r_T = 0.5;                    // prox parameter, friction law (60) [kg]
+  double tolerance = 1e-10;            // max-norm residual of the prox equations (60) [N s]
+  int max_iterations = 100;            // Newton iterations before the fallback takes over [-]
   int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
   // Chord steps: once a full Newton step converged quadratically and no contact changed mode,
   // the next step solves with the same factored Newton matrix (about a third of the cost); it
@@ -67,13 +68,25 @@ struct Options {
   bool joint_projection = true;         // project q_E back onto g_J = 0 after each step
   int joint_projection_iterations = 3;  // Gauss-Newton iterations of that projection [-]
   FrictionPoint friction_point = FrictionPoint::SphereCentre;
-  double stick_velocity = 1e-6;  // |gamma_T| below this counts as stick (events only) [m/s]
-  double impact_velocity =
-      1e-2;  // closing with gamma_N below -this counts as impact (events) [m/s]
+};
+
+/// What the run loop (engine/runner.hpp), the event tracker, the ledger and the stop checks read.
+struct RunOptions {
+  double duration = 20.0;      // the run ends at t = duration (absolute, not t_start + it) [s]
+  double sample_rate = 100.0;  // output samples per second [Hz]
+  // |gamma_T| below this counts as stick, gamma_N below it as closed (events, ledger) [m/s]
+  double stick_velocity = 1e-6;
+  double impact_velocity = 1e-2;  // closing with gamma_N below -this counts as impact [m/s]
   // A run stops (and says why) when any of these is exceeded:
   int stop_unconverged_steps = 200;  // unconverged solver steps in a row [-]
   double stop_joint_gap = 1e-2;      // max |g_J| at a step end [m]
   double stop_penetration = 5e-2;    // max penetration depth at a step end [m]
+};
+
+/// Both halves, as a scene file gives them (the `simulation` and `solver` sections).
+struct Options {
+  StepOptions step;
+  RunOptions run;
 };
 
 }  // namespace snake

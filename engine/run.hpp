@@ -16,7 +16,7 @@ namespace snake {
 /// What one Moreau step did (section VI), for diagnostics.
 struct StepReport {
   double t = 0.0;              // time at the end of the step t_E [s]
-  bool converged = true;       // residual of (60) below Options::tolerance
+  bool converged = true;       // residual of (60) below StepOptions::tolerance
   bool used_fallback = false;  // Newton stalled; projected Gauss-Seidel finished the job
   int iterations = 0;          // Newton iterations (+ fallback sweeps)
   int chord_steps = 0;         // of them, chord steps (engine/solver.hpp)
@@ -81,7 +81,7 @@ struct RunResult {
   double max_residual_t = 0.0;   // end time of the step with that residual [s]
   double mean_iterations = 0.0;
   int max_iterations = 0;
-  long unconverged_steps = 0;        // steps whose residual stayed above Options::tolerance
+  long unconverged_steps = 0;        // steps whose residual stayed above StepOptions::tolerance
   long longest_unconverged_run = 0;  // most unconverged steps in a row
   long fallback_steps = 0;
   Vec3 cg_start = Vec3::Zero();

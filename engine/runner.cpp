@@ -62,9 +62,9 @@ void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& r
 
 }  // namespace
 
-bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
-                  State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res) {
+bool advance_step(const Model& model, const StepOptions& opt, double t_E,
+                  ObstacleDetector* detector, State& state, State& prev, Workspace& ws,
+                  StepReport& rep, RunTally& tally, RunResult& res) {
   using clock = std::chrono::steady_clock;
   const double t_A = state.t;
   prev.t = state.t;
@@ -95,7 +95,7 @@ bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDe
   return true;
 }
 
-bool keep_going(const Options& opt, const StepReport& rep, double t_E, const RunTally& tally,
+bool keep_going(const RunOptions& opt, const StepReport& rep, double t_E, const RunTally& tally,
                 RunResult& res) {
   if (tally.unconverged_run >= opt.stop_unconverged_steps) {
     res.reason = StopReason::Unconverged;
@@ -143,8 +143,8 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
     if (o->sample_rate() > 0.0) sched.push_back({o, o->sample_rate(), 0, -1.0});
   }
   const double t0 = state.t;
-  const double t_end = opt.duration;
-  const double eps_t = 1e-9 * opt.dt;
+  const double t_end = opt.run.duration;
+  const double eps_t = 1e-9 * opt.step.dt;
   for (Schedule& s : sched) {  // the sample at the start
     s.obs->on_sample(model, state, no_forces);
     s.last_t = state.t;
@@ -155,7 +155,7 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
   long k = 0;
   RunTally tally;
   StepReport rep;
-  const long n_steps = static_cast<long>(std::ceil((t_end - t0) / opt.dt - 1e-9));
+  const long n_steps = static_cast<long>(std::ceil((t_end - t0) / opt.step.dt - 1e-9));
   for (k = 0; k < n_steps; ++k) {
     if (interrupt && interrupt->load()) {
       res.reason = StopReason::Interrupted;
@@ -163,19 +163,19 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
       break;
     }
     const double t_A = state.t;
-    const double t_E = std::min(t0 + (k + 1) * opt.dt, t_end);
+    const double t_E = std::min(t0 + (k + 1) * opt.step.dt, t_end);
     bool stepped = false;  // the state is q_E (else still q_A when a step throws)
     try {
-      if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res)) break;
+      if (!advance_step(model, opt.step, t_E, detector, state, prev, ws, rep, tally, res)) break;
       stepped = true;
       for (RunObserver* o : observers) o->on_step(model, state, rep);
       if (!ledger_obs.empty()) {
-        step_ledger(model, opt, ws, t_A, t_E - t_A, ledger);
+        step_ledger(model, opt.run, ws, t_A, t_E - t_A, ledger);
         for (RunObserver* o : ledger_obs) o->on_ledger(model, state, ledger);
       }
 
       events.clear();
-      tracker.update(model, opt, ws, t_E, events);
+      tracker.update(model, opt.run, ws, t_E, events);
       for (const Event& e : events)
         for (RunObserver* o : observers) o->on_event(e);
 
@@ -205,7 +205,7 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
       break;
     }
 
-    if (!keep_going(opt, rep, t_E, tally, res)) break;
+    if (!keep_going(opt.run, rep, t_E, tally, res)) break;
   }
   // A sample at the final time for every observer that has not had one there.
   for (Schedule& s : sched)

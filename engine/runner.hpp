@@ -1,4 +1,4 @@
-// The run loop: steps the Moreau scheme from t = 0 to Options::duration, feeds observers at
+// The run loop: steps the Moreau scheme from t = 0 to RunOptions::duration, feeds observers at
 // their sample times (states between step ends are interpolated, so a sample shows exactly its
 // time stamp), reports physical events, and stops early, saying why, when the state goes bad.
 #pragma once
@@ -15,7 +15,8 @@
 
 namespace snake {
 
-/// Runs from `state` (its t is taken as the start, normally 0) to opt.duration. `detector` may
+/// Runs from `state` (its t is taken as the start, normally 0) to opt.run.duration in steps of
+/// opt.step.dt (the last one shorter when the span is not a whole number of steps). `detector` may
 /// be null when there are no obstacles. `interrupt`, if given, ends the run cleanly when set.
 /// `controller`, if given, drives the joints instead of the model's gait (engine/controller.hpp).
 RunResult run(const Model& model, const Options& opt, State& state, ObstacleDetector* detector,
@@ -34,12 +35,12 @@ struct Workspace;  // engine/stepper.hpp
 /// `prev` (the last good state) and res.reason / res.message say so: false. A finite one is
 /// counted in res (steps, iterations, residual, gaps, penetration, fallback and unconverged
 /// steps): true.
-bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
-                  State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res);
+bool advance_step(const Model& model, const StepOptions& opt, double t_E,
+                  ObstacleDetector* detector, State& state, State& prev, Workspace& ws,
+                  StepReport& rep, RunTally& tally, RunResult& res);
 /// The stop checks after a counted step: false, with res.reason and res.message set, when the
-/// run must stop (Options::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
-bool keep_going(const Options& opt, const StepReport& rep, double t_E, const RunTally& tally,
+/// run must stop (RunOptions::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
+bool keep_going(const RunOptions& opt, const StepReport& rep, double t_E, const RunTally& tally,
                 RunResult& res);
 
 /// The state between two step ends at fraction alpha in [0, 1] (positions and velocities

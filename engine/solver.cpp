@@ -149,7 +149,7 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 }
 
 bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
-                        Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt, int max_iter,
+                        Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
                         SolveResult& res) {
   const Index m = op.rows();
   auto gamma = gamma_.head(m);
@@ -337,7 +337,7 @@ void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
 
 SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                               Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
-                              const Options& opt) {
+                              const StepOptions& opt) {
   SolveResult res;
   const Index m = op.rows();
   if (m == 0) {

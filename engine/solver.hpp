@@ -44,7 +44,7 @@ class ProxSolver {
   /// blocks[k] are the rows of contact k, in row order.
   SolveResult solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                     Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
-                    const Options& opt);
+                    const StepOptions& opt);
 
   /// Phi(Lambda) of (60) for given gamma; returns max |Phi|.
   static double residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -54,7 +54,7 @@ class ProxSolver {
  private:
   // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly.
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
-              Eigen::Ref<Eigen::VectorXd> Lambda, const Options& opt, int max_iter,
+              Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
               SolveResult& res);
   void gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
                     const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,

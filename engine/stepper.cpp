@@ -21,7 +21,7 @@ namespace {
 // no gap correction. Redundant resting contacts (a flat snake has 2n ground contacts for n + 1
 // vertical freedoms) then ask for consistent normal velocities; their tiny gaps (the curvature
 // of the motion over a step, ~1e-7 m) would otherwise ask for different ones.
-bool resting(const Options& opt, double g) {
+bool resting(const StepOptions& opt, double g) {
   return std::abs(g) <= std::max(opt.activation_tol, opt.contact_slop);
 }
 
@@ -144,7 +144,7 @@ namespace {
 // The step's fixed inputs, passed to every stage.
 struct StepInput {
   const Model& model;
-  const Options& opt;
+  const StepOptions& opt;
   double dt;
   ObstacleDetector* detector;  // null without obstacles and terrain
   bool detects() const { return detector && (!model.obstacles.empty() || !model.terrain.empty()); }
@@ -206,7 +206,7 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
 }
 
 // Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
-void number_rows(const Options& opt, Workspace& ws) {
+void number_rows(const StepOptions& opt, Workspace& ws) {
   for (std::size_t k = ws.rows.size(); k < ws.active.size(); ++k) {
     const ContactPoint& cp = ws.active[k];
     ContactRows r;
@@ -238,7 +238,7 @@ void number_rows(const Options& opt, Workspace& ws) {
 // rows.
 void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
   const Model& model = in.model;
-  const Options& opt = in.opt;
+  const StepOptions& opt = in.opt;
   const int n = model.n;
   const double dt = in.dt;
   ws.active.clear();
@@ -290,7 +290,7 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
 // joins the active set and the problem is solved again (rarely: a link pushed down by its
 // neighbours; at most twice more).
 SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Workspace& ws) {
-  const Options& opt = in.opt;
+  const StepOptions& opt = in.opt;
   const double dt = in.dt;
   SolveResult sr;
   std::size_t solved = 0;  // contacts whose Lambda comes from the previous round
@@ -419,7 +419,7 @@ double min_gap_at_end(const StepInput& in, StepOutput& out, const StepScratch& s
 
 }  // namespace
 
-void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
+void step(const Model& model, const StepOptions& opt, double dt, ObstacleDetector* detector,
           State& state, Workspace& ws, StepReport& report) {
   const StepInput in{model, opt, dt, detector};
   StageClock clock(ws.stage_times);

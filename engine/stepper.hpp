@@ -126,7 +126,7 @@ constexpr int kMaxContactsPerLink = 256;
 
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the
 /// model has no obstacles.
-void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
+void step(const Model& model, const StepOptions& opt, double dt, ObstacleDetector* detector,
           State& state, Workspace& ws, StepReport& report);
 
 /// Projects q onto the joint manifold g_J(q) = 0 with mass-weighted Gauss-Newton iterations

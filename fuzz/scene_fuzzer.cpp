@@ -28,9 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       std::abort();
     }
   }
-  if (r.ok && (r.scene.model.n < 1 || !(r.scene.options.dt > 0.0))) {
+  if (r.ok && (r.scene.model.n < 1 || !(r.scene.options.step.dt > 0.0))) {
     std::fprintf(stderr, "parse_scene: accepted a scene with n = %d, dt = %g\n", r.scene.model.n,
-                 r.scene.options.dt);
+                 r.scene.options.step.dt);
     std::abort();
   }
   return 0;

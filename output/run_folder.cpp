@@ -93,8 +93,8 @@ json result_fields(const Model& model, const Options& opt, const RunResult& r,
   j["scene"] = scene_path;
   j["links"] = model.n;
   j["obstacles"] = model.obstacles.size();
-  j["dt"] = opt.dt;
-  j["duration"] = opt.duration;
+  j["dt"] = opt.step.dt;
+  j["duration"] = opt.run.duration;
   j["t_end"] = r.t_end;
   j["steps"] = r.steps;
   j["wall_seconds"] = r.wall_seconds;
@@ -108,7 +108,7 @@ json result_fields(const Model& model, const Options& opt, const RunResult& r,
                  {"longest_unconverged_run", r.longest_unconverged_run},
                  {"max_residual_t", r.max_residual_t},
                  {"fallback_steps", r.fallback_steps},
-                 {"tolerance", opt.tolerance}};
+                 {"tolerance", opt.step.tolerance}};
   j["cg_start"] = vec(r.cg_start);
   j["cg_end"] = vec(r.cg_end);
   if (write_failure)

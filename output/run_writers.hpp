@@ -42,7 +42,7 @@ class EventWriter : public CsvWriter {
 };
 
 /// summary.json's `status`: "ok" only when the run completed and every step converged to
-/// Options::tolerance, "unconverged" when it completed with unconverged steps, else "stopped".
+/// StepOptions::tolerance, "unconverged" when it completed with unconverged steps, else "stopped".
 const char* run_status(const RunResult& r);
 
 /// With reason WriteFailed, summary.json's `write_error` {file, errno, message} says which

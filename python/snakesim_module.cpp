@@ -357,9 +357,9 @@ py::object run_folder(const py::object& scene_obj, const py::object& out,
     const double d = py::cast<double>(duration);
     if (!std::isfinite(d) || d <= 0.0)
       throw py::value_error("run: duration: must be a finite number > 0 [s]");
-    scene.options.duration = d;
+    scene.options.run.duration = d;
   }
-  if (scene.options.duration / scene.options.dt > 1e12)
+  if (scene.options.run.duration / scene.options.step.dt > 1e12)
     throw py::value_error("run: simulation.duration / simulation.dt: more than 1e12 steps");
   for (const auto& [field, message] : snake::io::check_scene_limits(scene))
     throw py::value_error("run: " + field + ": " + message);
@@ -477,11 +477,11 @@ PYBIND11_MODULE(snakesim, m) {
       .def_property_readonly("links", [](const snake::io::Scene& s) { return s.model.n; })
       .def_property_readonly("obstacles",
                              [](const snake::io::Scene& s) { return s.model.obstacles.size(); })
-      .def_property_readonly("dt", [](const snake::io::Scene& s) { return s.options.dt; })
+      .def_property_readonly("dt", [](const snake::io::Scene& s) { return s.options.step.dt; })
       .def_property_readonly("duration",
-                             [](const snake::io::Scene& s) { return s.options.duration; })
+                             [](const snake::io::Scene& s) { return s.options.run.duration; })
       .def_property_readonly("sample_rate",
-                             [](const snake::io::Scene& s) { return s.options.sample_rate; })
+                             [](const snake::io::Scene& s) { return s.options.run.sample_rate; })
       .def("__repr__", [](const snake::io::Scene& s) {
         return "<snakesim.Scene " + s.path + ": " + std::to_string(s.model.n) + " links, " +
                std::to_string(s.model.obstacles.size()) + " obstacles>";

@@ -50,7 +50,7 @@ void read_scene(const json& root, const std::string& base_dir, Errors& err, Scen
   read_gait(top, base_dir, model.n, err, model.gait);
   read_ground(top, err, model);
   read_simulation(top, opt, model);
-  read_solver(top, opt);
+  read_solver(top, opt.step);
   const std::vector<bool> valid = read_obstacles(top, base_dir, geometry_ok, start, err, model);
   read_terrain_section(top, base_dir, err, model);
   top.finish();
@@ -175,12 +175,12 @@ std::vector<std::string> scene_warnings_impl(const Scene& scene, const std::stri
     w.push_back(name + (plane ? ": ground.slope_deg: " : ": simulation.gravity: ") + buf);
   }
   const double limit = pd_stability_dt(m);
-  if (m.n > 1 && o.dt > limit) {  // no joint, no PD control to destabilise
+  if (m.n > 1 && o.step.dt > limit) {  // no joint, no PD control to destabilise
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "dt = %.4g s is above the stability limit %.3g s of the PD joint control "
                   "(README, \"Time step\"): expect the run to blow up",
-                  o.dt, limit);
+                  o.step.dt, limit);
     w.push_back(name + ": simulation.dt: " + buf);
   }
   return w;

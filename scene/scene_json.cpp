@@ -194,32 +194,32 @@ json scene_to_json(const Scene& scene) {
   for (const Obstacle& ob : m.obstacles) j["obstacles"].push_back(obstacle_json(ob));
   j["terrain"] = json::array();
   for (const TerrainPiece& t : m.terrain) j["terrain"].push_back(terrain_json(t));
-  j["simulation"] = {{"duration", o.duration},
-                     {"dt", o.dt},
-                     {"sample_rate", o.sample_rate},
+  j["simulation"] = {{"duration", o.run.duration},
+                     {"dt", o.step.dt},
+                     {"sample_rate", o.run.sample_rate},
                      {"gravity", array_of(m.gravity)},
-                     {"activation_tol", o.activation_tol},
-                     {"predictive_contacts", o.predictive_contacts},
-                     {"max_correction_speed", o.max_correction_speed},
-                     {"contact_slop", o.contact_slop},
-                     {"joint_projection", o.joint_projection},
-                     {"joint_projection_iterations", o.joint_projection_iterations},
-                     {"obstacle_margin", o.obstacle_margin},
-                     {"terrain_margin", o.terrain_margin},
-                     {"stick_velocity", o.stick_velocity},
-                     {"impact_velocity", o.impact_velocity},
-                     {"stop_unconverged_steps", o.stop_unconverged_steps},
-                     {"stop_joint_gap", o.stop_joint_gap},
-                     {"stop_penetration", o.stop_penetration}};
+                     {"activation_tol", o.step.activation_tol},
+                     {"predictive_contacts", o.step.predictive_contacts},
+                     {"max_correction_speed", o.step.max_correction_speed},
+                     {"contact_slop", o.step.contact_slop},
+                     {"joint_projection", o.step.joint_projection},
+                     {"joint_projection_iterations", o.step.joint_projection_iterations},
+                     {"obstacle_margin", o.step.obstacle_margin},
+                     {"terrain_margin", o.step.terrain_margin},
+                     {"stick_velocity", o.run.stick_velocity},
+                     {"impact_velocity", o.run.impact_velocity},
+                     {"stop_unconverged_steps", o.run.stop_unconverged_steps},
+                     {"stop_joint_gap", o.run.stop_joint_gap},
+                     {"stop_penetration", o.run.stop_penetration}};
   j["solver"] = {
-      {"r_N", o.r_N},
-      {"r_H", o.r_H},
-      {"r_T", o.r_T},
-      {"tolerance", o.tolerance},
-      {"max_iterations", o.max_iterations},
-      {"max_fallback_iterations", o.max_fallback_iterations},
+      {"r_N", o.step.r_N},
+      {"r_H", o.step.r_H},
+      {"r_T", o.step.r_T},
+      {"tolerance", o.step.tolerance},
+      {"max_iterations", o.step.max_iterations},
+      {"max_fallback_iterations", o.step.max_fallback_iterations},
       {"friction_point",
-       o.friction_point == FrictionPoint::ContactPoint ? "contact_point" : "sphere_centre"}};
+       o.step.friction_point == FrictionPoint::ContactPoint ? "contact_point" : "sphere_centre"}};
   return j;
 }
 

@@ -33,18 +33,18 @@ std::vector<std::pair<std::string, std::string>> check_scene_limits(const Scene&
   };
 
   // Time: steps and samples.
-  if (o.dt > 0.0 && o.duration / o.dt > kMaxSteps)
+  if (o.step.dt > 0.0 && o.run.duration / o.step.dt > kMaxSteps)
     add("simulation.duration", "more than 1e12 steps of dt (duration / dt too large)");
   // (dt > duration is reported by the reader already.)
-  if (o.dt > 0.0 && o.dt <= o.duration && o.sample_rate * o.dt > 1.0 + 1e-9)
-    add("simulation.sample_rate", "must be <= 1 / simulation.dt = " + num(1.0 / o.dt) +
-                                      " Hz (one row per step at most; got " + num(o.sample_rate) +
-                                      ")");
-  if (o.max_fallback_iterations > kMaxFallbackIterations)
+  if (o.step.dt > 0.0 && o.step.dt <= o.run.duration && o.run.sample_rate * o.step.dt > 1.0 + 1e-9)
+    add("simulation.sample_rate", "must be <= 1 / simulation.dt = " + num(1.0 / o.step.dt) +
+                                      " Hz (one row per step at most; got " +
+                                      num(o.run.sample_rate) + ")");
+  if (o.step.max_fallback_iterations > kMaxFallbackIterations)
     add("solver.max_fallback_iterations",
         "must be <= " + std::to_string(kMaxFallbackIterations) +
             " (Gauss-Seidel sweeps per step; more could keep one step busy for hours)");
-  if (o.max_iterations > kMaxNewtonIterations)
+  if (o.step.max_iterations > kMaxNewtonIterations)
     add("solver.max_iterations",
         "must be <= " + std::to_string(kMaxNewtonIterations) + " (Newton iterations per step)");
 

@@ -31,10 +31,12 @@ void read_gait(ObjectReader& top, const std::string& base_dir, int n, Errors& er
 /// (scene/scene_ground.cpp).
 void read_ground(ObjectReader& top, Errors& err, Model& model);
 
-/// simulation and solver: the Options of a run (scene/scene_options.cpp); simulation.gravity
-/// goes to the model.
+/// simulation and solver: the Options of a run (scene/scene_options.cpp). simulation holds
+/// both halves (the time span and event and stop thresholds of RunOptions, the time step and
+/// stepper settings of StepOptions); simulation.gravity goes to the model; solver is all
+/// StepOptions.
 void read_simulation(ObjectReader& top, Options& opt, Model& model);
-void read_solver(ObjectReader& top, Options& opt);
+void read_solver(ObjectReader& top, StepOptions& opt);
 
 /// obstacles, then obstacle_field's generated cylinders (it needs the snake's start, only read
 /// when `geometry_ok`), then terrain (scene/scene_obstacles.cpp). Returns, per obstacle, whether it

@@ -32,7 +32,7 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   std::atomic<bool> local_stop{false};
   if (stop == nullptr) stop = &local_stop;
   const std::string dir = req.out_dir;
-  const double rate = scene.options.sample_rate;
+  const double rate = scene.options.run.sample_rate;
   const io::OutputSelection& out = req.outputs;
   std::string e;
   // summary.json is opened first with its space reserved: on a disk the other outputs fill,

@@ -96,10 +96,10 @@ long Simulation::Snapshot::steps() const { return d_ ? d_->result.steps : 0; }
 
 Simulation::Snapshot Simulation::save() const {
   Snapshot snap;
-  snap.d_ = std::make_shared<const Snapshot::Data>(
-      Snapshot::Data{state_, static_cast<const WarmStartStore&>(*ws_),
-                     static_cast<const StepOutput&>(*ws_), report_, result_, tally_, ledger_,
-                     totals_, held_.ref, t0_, grid_, stopped_, scene_.model.n, scene_.options.dt});
+  snap.d_ = std::make_shared<const Snapshot::Data>(Snapshot::Data{
+      state_, static_cast<const WarmStartStore&>(*ws_), static_cast<const StepOutput&>(*ws_),
+      report_, result_, tally_, ledger_, totals_, held_.ref, t0_, grid_, stopped_, scene_.model.n,
+      scene_.options.step.dt});
   return snap;
 }
 
@@ -107,11 +107,11 @@ void Simulation::restore(const Snapshot& snap) {
   const Busy busy(*this);
   if (!snap.d_) throw std::invalid_argument("restore: an empty snapshot");
   const Snapshot::Data& d = *snap.d_;
-  if (d.links != scene_.model.n || d.dt != scene_.options.dt)
+  if (d.links != scene_.model.n || d.dt != scene_.options.step.dt)
     throw std::invalid_argument("restore: the snapshot is of a snake of " +
                                 std::to_string(d.links) + " links at dt = " + std::to_string(d.dt) +
                                 " s, this simulation has " + std::to_string(scene_.model.n) +
-                                " links at dt = " + std::to_string(scene_.options.dt) + " s");
+                                " links at dt = " + std::to_string(scene_.options.step.dt) + " s");
   state_ = d.state;
   prev_ = d.state;
   static_cast<WarmStartStore&>(*ws_) = d.warm;
@@ -238,7 +238,7 @@ bool Simulation::advance(double t_E) {
   const double grid_end = next_step_end();
   bool ok = false;
   try {
-    ok = advance_step(model, opt, t_E, detector_.get(), state_, prev_, *ws_, report_, tally_,
+    ok = advance_step(model, opt.step, t_E, detector_.get(), state_, prev_, *ws_, report_, tally_,
                       result_);
   } catch (...) {  // the controller threw (a Python exception): back to the step's start
     state_ = prev_;
@@ -248,10 +248,10 @@ bool Simulation::advance(double t_E) {
     stopped_ = true;
     return false;
   }
-  if (std::abs(t_E - grid_end) <= 1e-9 * opt.dt) ++grid_;
-  step_ledger(model, opt, *ws_, t_A, t_E - t_A, ledger_);
+  if (std::abs(t_E - grid_end) <= 1e-9 * opt.step.dt) ++grid_;
+  step_ledger(model, opt.run, *ws_, t_A, t_E - t_A, ledger_);
   totals_.on_ledger(model, state_, ledger_);
-  if (!keep_going(opt, report_, t_E, tally_, result_)) {
+  if (!keep_going(opt.run, report_, t_E, tally_, result_)) {
     stopped_ = true;
     return false;
   }
@@ -299,7 +299,7 @@ bool Simulation::run(double duration) {
   poll_last_ = wall.t0;
   // run()'s steps: ends at t_0 + (k + 1) dt, the last one cut to t_end.
   const double t_end = state_.t + duration;
-  const double eps_t = 1e-9 * scene_.options.dt;
+  const double eps_t = 1e-9 * scene_.options.step.dt;
   while (state_.t < t_end - eps_t && advance(std::min(next_step_end(), t_end))) {
     if (poll_ && poll_due() && poll_()) {
       interrupted_ = state_.t < t_end - eps_t;

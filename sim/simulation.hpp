@@ -87,6 +87,7 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   const Model& model() const { return scene_.model; }
+  /// The step's and the run's options: options().step.dt, options().run.duration.
   const Options& options() const { return scene_.options; }
   const io::Scene& scene() const { return scene_; }
   const State& state() const { return state_; }
@@ -94,9 +95,11 @@ class Simulation {
   /// Links n of the snake (link 0 the tail, n - 1 the head).
   int links() const { return scene_.model.n; }
   /// The time step dt [s].
-  double dt() const { return scene_.options.dt; }
+  double dt() const { return scene_.options.step.dt; }
   /// The end of the next full step, t_0 + (k + 1) dt [s].
-  double next_step_end() const { return t0_ + static_cast<double>(grid_ + 1) * scene_.options.dt; }
+  double next_step_end() const {
+    return t0_ + static_cast<double>(grid_ + 1) * scene_.options.step.dt;
+  }
   /// The midpoint t_A + dt/2 of the next full step, where controllers and gaits are evaluated [s].
   double next_midpoint() const { return state_.t + 0.5 * (next_step_end() - state_.t); }
   long steps() const { return result_.steps; }

@@ -145,8 +145,9 @@ namespace snake {
 namespace {
 
 // Counts the allocations of `steps` more steps; expects none.
-void expect_steps_allocate_nothing(const Model& model, const Options& opt, ObstacleDetector& det,
-                                   State& s, Workspace& ws, StepReport& rep, int steps) {
+void expect_steps_allocate_nothing(const Model& model, const StepOptions& opt,
+                                   ObstacleDetector& det, State& s, Workspace& ws, StepReport& rep,
+                                   int steps) {
   g_allocations = 0;
   g_mallocs = 0;
   allow_eigen_malloc(false);
@@ -164,7 +165,7 @@ TEST(NoAllocation, PaperSceneStepsAllocateNothing) {
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
-  const Options& opt = l.scene.options;
+  const StepOptions& opt = l.scene.options.step;
   geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
@@ -187,7 +188,7 @@ TEST(NoAllocation, ScalesAndImplicitDampingStepsAllocateNothing) {
   model.ground_friction.mu_across = 0.3;
   model.control.damping = ControlParams::Damping::Joint;
   model.control.implicit_damping = true;
-  const Options& opt = l.scene.options;
+  const StepOptions& opt = l.scene.options.step;
   geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
@@ -234,10 +235,10 @@ TEST(NoAllocation, PaperRunWithAllOutputsAllocatesNothingAfterWarmUp) {
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
   Options opt = l.scene.options;
-  opt.duration = 2.5;
+  opt.run.duration = 2.5;
   const test::TempDir dir("snakesim_alloc_");
   const std::string d = dir.path.string();
-  const double rate = opt.sample_rate;
+  const double rate = opt.run.sample_rate;
   CountFrom counter(rate, 1.5);
   LedgerTotals totals;
   io::TrajectoryWriter traj(d + "/trajectory.csv", rate, true);

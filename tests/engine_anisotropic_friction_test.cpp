@@ -36,7 +36,7 @@ struct Sim {
   double max_iterations_mean = 0.0;
 };
 
-Sim simulate(const Model& model, const Options& opt, State s, double t) {
+Sim simulate(const Model& model, const StepOptions& opt, State s, double t) {
   Workspace ws(model);
   StepReport rep;
   Sim r;
@@ -60,7 +60,7 @@ TEST_P(AnisotropicSlide, FollowsTheMaximumDissipationOde) {
   const double deg = GetParam(), th = deg * M_PI / 180.0;
   const double mu_a = 0.1, mu_c = 0.3, v0 = 1.0;
   const Model model = aniso_snake(mu_a, mu_c);  // heading 0: the axis is e_x
-  Options opt;
+  StepOptions opt;
   StartParams st;
   st.velocity = Vec3(v0 * std::cos(th), v0 * std::sin(th), 0.0);
   const State s0 = initial_state(model, st);
@@ -90,7 +90,7 @@ Vec3 slope_gravity(double deg, bool across) {  // the plane falls towards -x (al
 
 TEST(AnisotropicFriction, SticksBelowEachDirectionsLimitAndSlidesAbove) {
   const double mu_a = 0.05, mu_c = 0.5;  // atan: 2.86 and 26.6 deg
-  Options opt;
+  StepOptions opt;
   const double T = 1.0;
   auto moved = [&](double deg, bool across, Vec3* v_end = nullptr) {
     Model model = aniso_snake(mu_a, mu_c);
@@ -123,7 +123,7 @@ TEST(AnisotropicFriction, EqualCoefficientsAreTheIsotropicLaw) {
   iso.gait.type = GaitParams::Type::None;
   iso.ground_friction.mu_T = 0.2;
   const Model an = aniso_snake(0.2, 0.2);
-  Options opt;
+  StepOptions opt;
   StartParams st;
   st.velocity = Vec3(0.6, 0.8, 0.0);
   const Sim a = simulate(iso, opt, initial_state(iso, st), 0.6);
@@ -138,7 +138,7 @@ TEST(AnisotropicFriction, PaperGaitMovesForwardOnOpenGround) {
   ASSERT_TRUE(l.scene.model.ground_friction.anisotropic());
   const Model& model = l.scene.model;
   const State s0 = initial_state(model, l.scene.start);
-  const Sim r = simulate(model, l.scene.options, s0, 5.0);
+  const Sim r = simulate(model, l.scene.options.step, s0, 5.0);
   const Vec3 d = center_of_gravity(model, r.s.q) - center_of_gravity(model, s0.q);
   std::printf(
       "paper gait, along 0.05, across 0.5: CG moved (%.4f, %.4f) m in %g s, %.2f iterations\n",

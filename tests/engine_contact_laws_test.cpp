@@ -17,7 +17,7 @@ namespace {
 using scenes::straight_snake;
 
 // Steps the model for `t` seconds and returns the final state.
-State simulate(const Model& model, Options opt, State s, double t, double* max_pen = nullptr,
+State simulate(const Model& model, StepOptions opt, State s, double t, double* max_pen = nullptr,
                double* max_z_after = nullptr, double t_after = 1e9) {
   Workspace ws(model);
   StepReport rep;
@@ -35,7 +35,7 @@ State simulate(const Model& model, Options opt, State s, double t, double* max_p
 TEST(ContactLaws, SlidingSnakeStopsAfterAnalyticDistanceAndDoesNotCreep) {
   const double mu = 0.3, v0 = 1.0, g = 9.81;
   const Model model = straight_snake(mu);
-  Options opt;
+  StepOptions opt;
   StartParams st;
   st.velocity = Vec3(v0, 0.0, 0.0);  // along the snake's axis
   const State s0 = initial_state(model, st);
@@ -71,7 +71,7 @@ Vec3 tilted_gravity(double deg) {
 TEST(ContactLaws, StictionOnSlopeBelowFrictionAngle) {
   Model model = straight_snake(0.05);  // atan(0.05) = 2.86 deg
   model.gravity = tilted_gravity(2.0);
-  Options opt;
+  StepOptions opt;
   const State s0 = initial_state(model, StartParams{});
   const State s1 = simulate(model, opt, s0, 4.0);
   const double creep = (center_of_gravity(model, s1.q) - center_of_gravity(model, s0.q)).norm();
@@ -89,7 +89,7 @@ TEST(ContactLaws, SlidingOnSlopeAboveFrictionAngle) {
   const double mu = 0.05, deg = 5.0, g = 9.81;
   Model model = straight_snake(mu);
   model.gravity = tilted_gravity(deg);
-  Options opt;
+  StepOptions opt;
   const State s0 = initial_state(model, StartParams{});
   const double T = 2.0;
   const State s1 = simulate(model, opt, s0, T);
@@ -106,7 +106,7 @@ struct Drop {
   double penetration = 0.0;                     // deepest over the run [m]
   double z_max_after = -1.0;                    // highest CG two steps after the landing [m]
 };
-Drop drop(const Model& model, const Options& opt) {
+Drop drop(const Model& model, const StepOptions& opt) {
   StartParams st;
   st.height = 0.1;
   Drop d;
@@ -117,7 +117,7 @@ Drop drop(const Model& model, const Options& opt) {
 
 TEST(ContactLaws, DropLandsWithoutBounce) {
   const Model model = straight_snake(0.05);
-  Options opt;
+  StepOptions opt;
   opt.predictive_contacts = false;  // the paper's midpoint activation
   const Drop d = drop(model, opt);
   // Completely inelastic (57): after the impact the snake stays on the ground.
@@ -130,7 +130,7 @@ TEST(ContactLaws, DropWithPredictiveContactsLandsTouching) {
   // Beyond the paper: the approach is stopped exactly at g = 0 instead of up to v dt deep
   // (measured with the paper's activation: 1.0e-3 m, where v dt / 2 is 7.0e-4 m).
   const Model model = straight_snake(0.05);
-  Options opt;
+  StepOptions opt;
   opt.predictive_contacts = true;
   const Drop d = drop(model, opt);
   EXPECT_LT(d.z_max_after, model.link.L_SC + 1e-9) << "bounced to " << d.z_max_after;
@@ -148,7 +148,7 @@ TEST(Control, OneJointStepResponseSettlesOnReference) {
   model.gravity.setZero();
   model.gait.A_h = 0.0;
   model.gait.psi_h = 0.3;  // alpha_h,r = psi_h = 0.3 rad (eq. 63 with A_h = 0)
-  Options opt;
+  StepOptions opt;
   const State s0 = initial_state(model, StartParams{});
   const State s1 = simulate(model, opt, s0, 5.0);
   const JointAngles a = joint_angles(link_pose(s1.q, 0).R, link_pose(s1.q, 1).R);

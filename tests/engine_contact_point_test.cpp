@@ -18,7 +18,7 @@ TEST(ContactPointFriction, BroadsideSlideTurnsIntoRolling) {
   Model model;
   model.gait.type = GaitParams::Type::None;
   model.ground_friction.mu_T = 0.3;
-  Options opt;
+  StepOptions opt;
   opt.friction_point = FrictionPoint::ContactPoint;
   const double v0 = 0.5;
   StartParams st;

@@ -21,7 +21,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 // check: every step converged (the sidewinding comparisons below compare two runs step by
 // step, converged or not: with mu = 0.3 and lifting links some steps end above tolerance).
-State simulate(const Model& model, const Options& opt, State s, double t, Controller* c,
+State simulate(const Model& model, const StepOptions& opt, State s, double t, Controller* c,
                bool check = true) {
   Workspace ws(model);
   ws.controller = c;
@@ -50,7 +50,7 @@ TEST(Controller, PluggedReferencesAreTrackedInBothPlanesAtTheMidpoint) {
   model.n = 3;
   model.has_ground = false;
   model.gravity.setZero();
-  Options opt;
+  StepOptions opt;
   Hold hold;
   hold.times.reserve(10);
   const State s1 = simulate(model, opt, initial_state(model, StartParams{}), 5.0, &hold);
@@ -85,7 +85,7 @@ TEST(Controller, TorqueControllerReproducesTheBuiltInGait) {
   model.gait.phi_v = 90.0 * kDeg;
   model.has_ground = false;
   model.gravity.setZero();
-  Options opt;
+  StepOptions opt;
   const State s0 = initial_state(model, StartParams{});
   PdAsTorques pd;
   const State a = simulate(model, opt, s0, 1.0, nullptr, false);
@@ -104,7 +104,7 @@ TEST(Controller, StepReportsTheCommandsAndTorques) {
   model.n = 3;
   model.has_ground = false;
   model.gravity.setZero();
-  Options opt;
+  StepOptions opt;
   Hold hold;
   Workspace ws(model);
   ws.controller = &hold;
@@ -178,7 +178,7 @@ TEST(Gait, ReferenceTableSampledFromSidewindingReplaysIt) {
     for (int j = 0; j < nj; ++j) replay.gait.table_values.push_back(alpha_h_ref(model.gait, j, t));
     for (int j = 0; j < nj; ++j) replay.gait.table_values.push_back(alpha_v_ref(model.gait, j, t));
   }
-  Options opt;
+  StepOptions opt;
   const State s0 = initial_state(model, StartParams{});
   const State a = simulate(model, opt, s0, 1.0, nullptr, false);
   const State b = simulate(replay, opt, s0, 1.0, nullptr, false);

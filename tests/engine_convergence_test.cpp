@@ -1,7 +1,7 @@
 // Every friction law converges (issue 12): the prox equations (60) solved to solver.tolerance
 // on every step of the paper scene and of open ground over the gait's 20 s, with friction at
 // the sphere centre (the paper), at the contact point, and anisotropic (along 0.05, across 0.5),
-// and on the sidewinding scene. Before the resting band (Options::contact_slop) the tiny gaps
+// and on the sidewinding scene. Before the resting band (StepOptions::contact_slop) the tiny gaps
 // of resting contacts asked redundant contacts for normal velocities no rigid motion has:
 // contact_point then left 797 of 20,000 steps on open ground unconverged and 17,676 on the
 // fallback (555 iterations a step). Bounds: a small multiple of what the code achieves
@@ -31,7 +31,7 @@ Convergence run_scene(const std::string& name, FrictionPoint fp, Friction fr, do
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/" + name);
   EXPECT_TRUE(l.ok) << name;
   Model model = l.scene.model;
-  Options opt = l.scene.options;
+  StepOptions opt = l.scene.options.step;
   opt.friction_point = fp;
   if (fr == Friction::Anisotropic) {
     model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;

@@ -58,7 +58,7 @@ TEST(EngineEvents, CloseSlipStickOpen) {
   Workspace ws(model);
   ws.u_A = Eigen::VectorXd::Zero(6 * model.n);
   EventTracker tracker(model);
-  const Options opt;
+  const RunOptions opt;
   std::vector<Event> ev;
 
   // Step 1: the ground under link 0's front sphere closes, sliding; obstacle 2 touches link 1
@@ -101,7 +101,7 @@ TEST(EngineEvents, FeaturesFoldIntoOnePairAndImpacts) {
   ws.u_A = Eigen::VectorXd::Zero(6 * model.n);
   ws.u_A(6 * 1 + 2) = -1.0;  // link 1 moves down at 1 m/s: w_N^T u_A = -1
   EventTracker tracker(model);
-  const Options opt;
+  const RunOptions opt;
   std::vector<Event> ev;
   fill(ws, {{contact(1, 0, 1), contact(1, 0, 2), contact(1, terrain_target(0))},
             {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},

@@ -44,7 +44,7 @@ Drift free_chain_drift(int n, double dt, double T) {
   model.gravity.setZero();
   model.control = ControlParams{0.0, 0.0, 0.0, 0.0};
   model.gait.type = GaitParams::Type::None;
-  Options opt;
+  StepOptions opt;
   opt.dt = dt;
   State s = initial_state(model, StartParams{});
   std::mt19937 rng(21);

@@ -39,7 +39,7 @@ TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
     model.control.K_vd = 150.0;
     model.control.damping = d;
     model.control.implicit_damping = true;
-    Options opt;
+    StepOptions opt;
     State s = initial_state(model, StartParams{});
     // Alternating yaw and pitch rates, made joint-consistent below by the step itself.
     for (int i = 0; i < model.n; ++i) {
@@ -96,7 +96,7 @@ BumpsRun passive_on_bumps(Damping d, bool implicit, double T) {
   model.terrain.push_back(scenes::bump_field());  // 1 cm bumps, friction 0.5
   StartParams start;
   start.height = 0.02;
-  Options opt;
+  StepOptions opt;
   State s = initial_state(model, start);
   geometry::FclDetector det(contact_world(model));
   Workspace ws(model);
@@ -141,8 +141,8 @@ double anisotropic_progress(Damping d, bool implicit, double dt, bool* completed
   model.control.damping = d;
   model.control.implicit_damping = implicit;
   Options opt;
-  opt.dt = dt;
-  opt.duration = 20.0;
+  opt.step.dt = dt;
+  opt.run.duration = 20.0;
   State s = initial_state(model, StartParams{});
   const Vec3 c0 = center_of_gravity(model, s.q);
   const RunResult r = run(model, opt, s, nullptr, {});
@@ -179,7 +179,7 @@ TEST(JointDamping, LedgerClosesWithImplicitDamping) {
     model.control.damping = c == 2 ? Damping::Joint : Damping::Body;
     model.control.implicit_damping = c > 0;
     Options opt;
-    opt.duration = 5.0;
+    opt.run.duration = 5.0;
     State s = initial_state(model, StartParams{});
     LedgerTotals totals;
     const RunResult r = run(model, opt, s, nullptr, {&totals});

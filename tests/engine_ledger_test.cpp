@@ -57,8 +57,8 @@ Csv read_csv(const std::string& path) {
 // Runs `s` with a ContactWriter and an EnergyWriter into `dir`; returns the final state.
 State run_with_ledger(const io::Scene& s, const std::string& dir, LedgerTotals& totals,
                       RunResult* result = nullptr) {
-  io::ContactWriter contacts(dir + "/contacts.csv", s.options.sample_rate);
-  io::EnergyWriter energy(dir + "/energy.csv", s.options.sample_rate);
+  io::ContactWriter contacts(dir + "/contacts.csv", s.options.run.sample_rate);
+  io::EnergyWriter energy(dir + "/energy.csv", s.options.run.sample_rate);
   std::unique_ptr<geometry::FclDetector> det;
   if (!s.model.obstacles.empty())
     det = std::make_unique<geometry::FclDetector>(contact_world(s.model));
@@ -78,8 +78,8 @@ TEST(Ledger, WeightCheckContactForcesIntegrateToWeightTimesTimePlusMomentum) {
   for (double rate : {100.0, 30.0}) {
     io::Scene s = scene("open_ground.json");
     s.start.height = 0.02;
-    s.options.duration = 1.5;
-    s.options.sample_rate = rate;
+    s.options.run.duration = 1.5;
+    s.options.run.sample_rate = rate;
     test::TempDir dir("ledger_weight_");
     LedgerTotals totals;
     const State end = run_with_ledger(s, dir.path.string(), totals);
@@ -88,7 +88,8 @@ TEST(Ledger, WeightCheckContactForcesIntegrateToWeightTimesTimePlusMomentum) {
     const int it = c.col("t"), inz = c.col("nz"), ifn = c.col("fn"), iftz = c.col("ft_z");
     // Interval of each row: from the previous sample time (rows of one t share it).
     std::vector<double> times{0.0};
-    for (double t = 1.0 / rate; t < s.options.duration - 1e-12; t += 1.0 / rate) times.push_back(t);
+    for (double t = 1.0 / rate; t < s.options.run.duration - 1e-12; t += 1.0 / rate)
+      times.push_back(t);
     double impulse_z = 0.0;
     for (const auto& r : c.rows) {
       const double t = std::stod(r[it]);
@@ -100,7 +101,7 @@ TEST(Ledger, WeightCheckContactForcesIntegrateToWeightTimesTimePlusMomentum) {
     const double M = s.model.link.m * s.model.n, g = -s.model.gravity.z();
     double P_z = 0.0;
     for (int i = 0; i < s.model.n; ++i) P_z += s.model.link.m * end.u(6 * i + 2);
-    const double expected = M * g * s.options.duration + P_z;
+    const double expected = M * g * s.options.run.duration + P_z;
     std::printf("weight check, rate %g Hz: %.17g N s against %.17g (relative %.3g)\n", rate,
                 impulse_z, expected, impulse_z / expected - 1.0);
     EXPECT_NEAR(impulse_z / expected, 1.0, 1e-9)
@@ -119,8 +120,8 @@ TEST(Ledger, BalanceErrorShrinksWhenDtHalves) {
   int k = 0;
   for (double dt : {2e-3, 1e-3}) {
     io::Scene s = scene("paper.json");
-    s.options.duration = 3.0;
-    s.options.dt = dt;
+    s.options.run.duration = 3.0;
+    s.options.step.dt = dt;
     test::TempDir dir("ledger_dt_");
     LedgerTotals totals;
     run_with_ledger(s, dir.path.string(), totals);
@@ -145,7 +146,7 @@ TEST(Ledger, FreeChainHasNoLosses) {
   s.model.has_ground = false;
   s.model.gait.type = GaitParams::Type::None;
   s.model.control = ControlParams{0.0, 0.0, 0.0, 0.0};
-  s.options.duration = 1.0;
+  s.options.run.duration = 1.0;
   s.start.velocity = Vec3(0.3, -0.2, 1.0);
   test::TempDir dir("ledger_free_");
   LedgerTotals totals;
@@ -171,7 +172,7 @@ TEST(Ledger, FreeChainHasNoLosses) {
 TEST(Ledger, SlideFrictionLossEqualsLostKineticEnergy) {
   io::Scene s = scene("open_ground.json");
   s.model.gait.type = GaitParams::Type::None;
-  s.options.duration = 0.8;
+  s.options.run.duration = 0.8;
   s.start.velocity = Vec3(1.0, 0.3, 0.0);
   test::TempDir dir("ledger_slide_");
   LedgerTotals totals;

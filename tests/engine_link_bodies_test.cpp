@@ -108,7 +108,7 @@ struct RunStats {
   bool converged = true;
 };
 
-State run(const Model& model, const Options& opt, State s, double t, RunStats& stats) {
+State run(const Model& model, const StepOptions& opt, State s, double t, RunStats& stats) {
   Workspace ws(model);
   StepReport rep;
   const long n = std::lround(t / opt.dt);
@@ -127,7 +127,7 @@ State run(const Model& model, const Options& opt, State s, double t, RunStats& s
 // sidewinding's), so convergence is asserted for the tapered lengths and masses only.
 void expect_joints_kept(bool taper_radii) {
   Model model = heavy_head_tapered_tail(taper_radii);
-  const Options opt;
+  const StepOptions opt;
   RunStats stats;
   const State s0 = initial_state(model, StartParams{});
   const State s = run(model, opt, s0, 2.0, stats);
@@ -157,7 +157,7 @@ TEST(LinkBodies, StraightSlideStopsAfterTheAnalyticDistanceWhateverTheMasses) {
   Model model = heavy_head_tapered_tail(false);
   model.gait.type = GaitParams::Type::None;
   model.ground_friction.mu_T = 0.3;
-  Options opt;
+  StepOptions opt;
   StartParams st;
   st.heading = 0.4;
   const double v0 = 1.0, g = 9.81;

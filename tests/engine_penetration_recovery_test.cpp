@@ -1,6 +1,6 @@
 // Penetration recovery creates no energy (issue 12): predictive contacts remove an existing
 // penetration g by acting on gamma_N + g / dt, which alone would throw a link found 5 mm deep
-// out at 5 m/s; Options::max_correction_speed bounds that separating speed. The state is set
+// out at 5 m/s; StepOptions::max_correction_speed bounds that separating speed. The state is set
 // through the C++ API (a scene file cannot start inside the ground): a snake started 5 mm and
 // 2 cm inside the ground and inside a cylinder leaves with at most 1/2 M v_max^2 of kinetic
 // energy; a coarse-step impact (dt = 1e-2 at 3 m/s into a cylinder and into a box corner) ends
@@ -39,7 +39,7 @@ struct Recovery {
   long unconverged = 0;
 };
 
-Recovery run(const Model& model, const Options& opt, State s, double t) {
+Recovery run(const Model& model, const StepOptions& opt, State s, double t) {
   std::unique_ptr<geometry::FclDetector> det;
   if (!model.obstacles.empty()) det = std::make_unique<geometry::FclDetector>(contact_world(model));
   Workspace ws(model);
@@ -61,7 +61,7 @@ Model straight() { return scenes::straight_snake(); }
 TEST(PenetrationRecovery, SnakeInsideTheGroundLeavesSlowly) {
   for (const double depth : {0.005, 0.02}) {
     const Model model = straight();
-    Options opt;
+    StepOptions opt;
     StartParams st;
     st.height = -depth;  // every sphere `depth` inside the ground
     const Recovery r = run(model, opt, initial_state(model, st), 1.0);
@@ -86,7 +86,7 @@ TEST(PenetrationRecovery, LinkInsideACylinderLeavesSlowly) {
     o.radius = 0.2;
     o.center = Eigen::Vector2d(0.0, o.radius + model.link.L_SC - depth);  // beside link 6 (x = 0)
     model.obstacles.push_back(o);
-    Options opt;
+    StepOptions opt;
     const Recovery r = run(model, opt, initial_state(model, StartParams{}), 1.0);
     const double bound =
         0.5 * model.n * model.link.m * opt.max_correction_speed * opt.max_correction_speed;
@@ -125,7 +125,7 @@ TEST(PenetrationRecovery, CoarseStepImpactAddsNoEnergy) {
       o.center = Eigen::Vector2d(0.03, y0 + 0.1 * std::sqrt(2.0));
     }
     model.obstacles.push_back(o);
-    Options opt;
+    StepOptions opt;
     opt.dt = 1e-2;
     StartParams st;
     st.velocity = Vec3(0.0, 3.0, 0.0);

@@ -48,7 +48,7 @@ Model falling_snake() {
 TEST(EngineRunner, FreeFallSamplesAndObserverCalls) {
   const Model model = falling_snake();
   Options opt;
-  opt.duration = 0.1;
+  opt.run.duration = 0.1;
   State s = initial_state(model, StartParams{});
   const double z0 = center_of_gravity(model, s.q).z(), g = -model.gravity.z();
   Recorder rec;
@@ -68,7 +68,8 @@ TEST(EngineRunner, FreeFallSamplesAndObserverCalls) {
   for (std::size_t k = 0; k < rec.sample_t.size(); ++k) {
     const double t = rec.sample_t[k];
     // Linear interpolation between step ends is off by at most g dt^2 / 8.
-    EXPECT_NEAR(rec.sample_z[k], z0 - 0.5 * g * t * t, g * opt.dt * opt.dt / 8 + 1e-12) << t;
+    EXPECT_NEAR(rec.sample_z[k], z0 - 0.5 * g * t * t, g * opt.step.dt * opt.step.dt / 8 + 1e-12)
+        << t;
   }
   EXPECT_NEAR(r.cg_end.z(), z0 - 0.5 * g * 0.01, 1e-12);
   EXPECT_NEAR(r.cg_start.z(), z0, 0.0);
@@ -78,7 +79,7 @@ TEST(EngineRunner, FreeFallSamplesAndObserverCalls) {
 TEST(EngineRunner, InterruptStopsBeforeTheNextStep) {
   const Model model = falling_snake();
   Options opt;
-  opt.duration = 1.0;
+  opt.run.duration = 1.0;
   State s = initial_state(model, StartParams{});
   std::atomic<bool> stop{false};
   Recorder rec;
@@ -93,7 +94,7 @@ TEST(EngineRunner, InterruptStopsBeforeTheNextStep) {
 
 // keep_going: each stop check on its own.
 TEST(EngineRunner, StopChecks) {
-  const Options opt;
+  const RunOptions opt;
   StepReport rep;
   RunTally tally;
   RunResult res;

@@ -91,7 +91,7 @@ struct Slide {
 };
 
 Slide slide(const Model& model, const Vec3& v0, double T) {
-  Options opt;
+  StepOptions opt;
   StartParams st;
   st.velocity = v0;
   State s = initial_state(model, st);
@@ -148,7 +148,7 @@ TEST(ScalesFriction, TerrainSlideStopsAfterEachCoefficientsDistance) {
   geometry::FclDetector det(contact_world(model));
   for (const double sign : {1.0, -1.0}) {
     const double mu = sign > 0 ? kMuF : kMuB;
-    Options opt;
+    StepOptions opt;
     StartParams st;
     st.velocity = Vec3(sign, 0, 0);
     State s = initial_state(model, st);
@@ -204,7 +204,7 @@ TEST(ScalesFriction, LateralUndulationWithBackwardAboveForwardMovesForward) {
   Model sym = l.scene.model;  // swapped
   std::swap(sym.ground_friction.mu_along, sym.ground_friction.mu_backward);
   Options opt = l.scene.options;
-  opt.duration = 10.0;
+  opt.run.duration = 10.0;
   double dx[2];
   for (int k = 0; k < 2; ++k) {
     const Model& model = k == 0 ? l.scene.model : sym;
@@ -227,7 +227,7 @@ TEST(ScalesFriction, NewtonIterationsWithinOneAndAHalfOfIsotropic) {
   double it[3];
   for (int k = 0; k < 3; ++k) {
     io::Scene sc = scenes::paper_scene();
-    sc.options.duration = 3.0;
+    sc.options.run.duration = 3.0;
     if (k == 1) {  // the ellipse
       sc.model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
       sc.model.ground_friction.mu_along = 0.05;

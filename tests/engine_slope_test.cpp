@@ -17,7 +17,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 using scenes::straight_snake;
 
-State simulate(const Model& model, const Options& opt, State s, double t) {
+State simulate(const Model& model, const StepOptions& opt, State s, double t) {
   Workspace ws(model);
   StepReport rep;
   const long n = std::lround(t / opt.dt);
@@ -50,7 +50,7 @@ TEST(Slope, InclinedPlaneAgreesWithTiltedGravityInThePlaneFrame) {
   StartParams st;
   st.heading = 70.0 * kDeg;  // not along the fall line: the slide turns
   st.velocity = Vec3(0.3, -0.2, 0.0);
-  Options opt;
+  StepOptions opt;
   const State f0 = initial_state(flat, st);
   const State i0 = rotate_state(F, f0, flat.n);
   const State f1 = simulate(flat, opt, f0, 1.5);
@@ -92,7 +92,7 @@ Slide slide(double mu, double deg, double T, double tolerance = 1e-10) {
   Model model = straight_snake(mu);
   const double downhill = 140.0 * kDeg;
   set_ground_slope(model, deg * kDeg, downhill);
-  Options opt;
+  StepOptions opt;
   opt.tolerance = tolerance;
   StartParams st;
   st.heading = 25.0 * kDeg;

@@ -28,7 +28,7 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/paper.json");
   ASSERT_TRUE(l.ok);
   const Model& model = l.scene.model;
-  const Options& opt = l.scene.options;
+  const StepOptions& opt = l.scene.options.step;
   geometry::FclDetector det(contact_world(model));
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
@@ -41,7 +41,7 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
     // The operator of the step just taken; both solvers see the same problem.
     const int m = ws.delassus.rows();
     const int nb = static_cast<int>(ws.rows.size());
-    Options gs = opt;
+    StepOptions gs = opt;
     gs.max_iterations = 0;
     for (int friction = 1; friction >= 0; --friction) {
       std::vector<ContactRows> rows(ws.rows.begin(), ws.rows.end());

@@ -24,7 +24,8 @@ SolveResult solve(const Problem& p, Eigen::VectorXd& Lambda, Eigen::VectorXd& ga
   solver.reserve(static_cast<int>(p.c.size()));
   Lambda = Eigen::VectorXd::Zero(p.c.size());
   gamma = Eigen::VectorXd::Zero(p.c.size());
-  return solver.solve(op, p.rows.data(), static_cast<int>(p.rows.size()), Lambda, gamma, Options{});
+  return solver.solve(op, p.rows.data(), static_cast<int>(p.rows.size()), Lambda, gamma,
+                      StepOptions{});
 }
 
 ContactRows normal_row(int row) {
@@ -52,7 +53,7 @@ TEST(EngineSolver, OneNormalContact) {
   ASSERT_TRUE(r.converged);
   EXPECT_NEAR(Lambda(0), 4.0, 1e-12);
   EXPECT_NEAR(gamma(0), 0.0, 1e-12);
-  EXPECT_LE(r.residual, Options{}.tolerance);
+  EXPECT_LE(r.residual, StepOptions{}.tolerance);
 
   p.c(0) = 1.5;
   r = solve(p, Lambda, gamma);

@@ -60,8 +60,8 @@ TEST(SceneFriction, BadCombinationsNameTheField) {
 TEST(SceneFriction, MaxCorrectionSpeedIsRead) {
   const SceneLoad r = parse(R"({"simulation": {"max_correction_speed": 0.5}})");
   ASSERT_TRUE(r.ok) << joined(r.errors);
-  EXPECT_DOUBLE_EQ(r.scene.options.max_correction_speed, 0.5);
-  EXPECT_DOUBLE_EQ(parse("{}").scene.options.max_correction_speed, 0.1);
+  EXPECT_DOUBLE_EQ(r.scene.options.step.max_correction_speed, 0.5);
+  EXPECT_DOUBLE_EQ(parse("{}").scene.options.step.max_correction_speed, 0.1);
 }
 
 TEST(SceneFriction, ShippedAnisotropicScene) {

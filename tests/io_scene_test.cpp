@@ -87,21 +87,21 @@ TEST(SceneLoad, EmptyObjectGivesThePapersValues) {
   EXPECT_TRUE(m.obstacles.empty());
   EXPECT_EQ(m.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
   const snake::Options& o = r.scene.options;
-  EXPECT_DOUBLE_EQ(o.duration, 20.0);
-  EXPECT_DOUBLE_EQ(o.dt, 1e-3);
-  EXPECT_DOUBLE_EQ(o.sample_rate, 100.0);
-  EXPECT_DOUBLE_EQ(o.r_N, 2.0);
-  EXPECT_DOUBLE_EQ(o.r_H, 2.0);
-  EXPECT_DOUBLE_EQ(o.r_T, 0.5);
-  EXPECT_DOUBLE_EQ(o.tolerance, 1e-10);
-  EXPECT_EQ(o.max_iterations, 100);
+  EXPECT_DOUBLE_EQ(o.run.duration, 20.0);
+  EXPECT_DOUBLE_EQ(o.step.dt, 1e-3);
+  EXPECT_DOUBLE_EQ(o.run.sample_rate, 100.0);
+  EXPECT_DOUBLE_EQ(o.step.r_N, 2.0);
+  EXPECT_DOUBLE_EQ(o.step.r_H, 2.0);
+  EXPECT_DOUBLE_EQ(o.step.r_T, 0.5);
+  EXPECT_DOUBLE_EQ(o.step.tolerance, 1e-10);
+  EXPECT_EQ(o.step.max_iterations, 100);
   const snake::Options defaults;
-  EXPECT_EQ(o.max_fallback_iterations, defaults.max_fallback_iterations);
-  EXPECT_EQ(o.activation_tol, defaults.activation_tol);
-  EXPECT_EQ(o.obstacle_margin, defaults.obstacle_margin);
-  EXPECT_EQ(o.joint_projection, defaults.joint_projection);
-  EXPECT_TRUE(o.predictive_contacts);
-  EXPECT_EQ(o.friction_point, snake::FrictionPoint::SphereCentre);
+  EXPECT_EQ(o.step.max_fallback_iterations, defaults.step.max_fallback_iterations);
+  EXPECT_EQ(o.step.activation_tol, defaults.step.activation_tol);
+  EXPECT_EQ(o.step.obstacle_margin, defaults.step.obstacle_margin);
+  EXPECT_EQ(o.step.joint_projection, defaults.step.joint_projection);
+  EXPECT_TRUE(o.step.predictive_contacts);
+  EXPECT_EQ(o.step.friction_point, snake::FrictionPoint::SphereCentre);
   const snake::StartParams& s = r.scene.start;
   EXPECT_EQ(s.position, Eigen::Vector2d::Zero());
   EXPECT_EQ(s.heading, 0.0);
@@ -176,15 +176,15 @@ TEST(SceneLoad, ExtraOptions) {
   })");
   ASSERT_TRUE(r.ok) << joined(r.errors);
   const snake::Options& o = r.scene.options;
-  EXPECT_DOUBLE_EQ(o.activation_tol, 1e-8);
-  EXPECT_FALSE(o.joint_projection);
-  EXPECT_FALSE(o.predictive_contacts);
-  EXPECT_DOUBLE_EQ(o.obstacle_margin, 0.1);
-  EXPECT_EQ(o.joint_projection_iterations, 2);
-  EXPECT_DOUBLE_EQ(o.stick_velocity, 1e-5);
-  EXPECT_DOUBLE_EQ(o.impact_velocity, 0.05);
-  EXPECT_EQ(o.max_fallback_iterations, 50);
-  EXPECT_EQ(o.friction_point, snake::FrictionPoint::ContactPoint);
+  EXPECT_DOUBLE_EQ(o.step.activation_tol, 1e-8);
+  EXPECT_FALSE(o.step.joint_projection);
+  EXPECT_FALSE(o.step.predictive_contacts);
+  EXPECT_DOUBLE_EQ(o.step.obstacle_margin, 0.1);
+  EXPECT_EQ(o.step.joint_projection_iterations, 2);
+  EXPECT_DOUBLE_EQ(o.run.stick_velocity, 1e-5);
+  EXPECT_DOUBLE_EQ(o.run.impact_velocity, 0.05);
+  EXPECT_EQ(o.step.max_fallback_iterations, 50);
+  EXPECT_EQ(o.step.friction_point, snake::FrictionPoint::ContactPoint);
   EXPECT_EQ(r.scene.model.gravity, Eigen::Vector3d(0, 1, -9));
   ASSERT_EQ(r.scene.model.obstacles.size(), 1u);
   EXPECT_EQ(r.scene.model.obstacles[0].shape, snake::Obstacle::Shape::Cylinder);  // default
@@ -443,8 +443,8 @@ TEST(SceneLoad, PaperSceneHasThePapersObstacles) {
   }
   EXPECT_TRUE(m.has_ground);
   EXPECT_DOUBLE_EQ(m.ground_friction.mu_T, 0.05);
-  EXPECT_DOUBLE_EQ(r.scene.options.duration, 20.0);
-  EXPECT_DOUBLE_EQ(r.scene.options.dt, 1e-3);
+  EXPECT_DOUBLE_EQ(r.scene.options.run.duration, 20.0);
+  EXPECT_DOUBLE_EQ(r.scene.options.step.dt, 1e-3);
 }
 
 TEST(SceneLoad, DenseFieldHas120Cylinders) {

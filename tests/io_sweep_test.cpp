@@ -205,8 +205,8 @@ TEST(SweepSpec, GridRandomAndPerturbations) {
   EXPECT_EQ(p.cases[5][1], "1.0");
   const SceneLoad s = case_scene(p, 5, 0);
   ASSERT_TRUE(s.ok) << joined(s.errors);
-  EXPECT_DOUBLE_EQ(s.scene.options.dt, 0.002);  // the command line's --set
-  EXPECT_DOUBLE_EQ(s.scene.options.duration, 1.0);
+  EXPECT_DOUBLE_EQ(s.scene.options.step.dt, 0.002);  // the command line's --set
+  EXPECT_DOUBLE_EQ(s.scene.options.run.duration, 1.0);
   EXPECT_DOUBLE_EQ(s.scene.model.ground_friction.mu_T, 1.0);
   EXPECT_EQ(s.scene.start.position, Eigen::Vector2d::Zero());  // repeat 0: unperturbed
   double dx = 0, dy = 0, dh = 0;

@@ -41,7 +41,7 @@ struct Progress {
 
 Progress run_scene(const io::Scene& scene, double duration, double dy, double dheading_deg) {
   Options opt = scene.options;
-  opt.duration = duration;
+  opt.run.duration = duration;
   StartParams start = scene.start;
   start.position.y() += dy;
   start.heading += dheading_deg * kPi / 180.0;
@@ -99,7 +99,7 @@ TEST(ObstaclePaperClaim, ChordStepsChangeTheWorkNotTheAnswer) {
     Eigen::Vector3d cg;
   };
   auto simulate = [&](bool chords) {
-    Options opt = paper.options;
+    StepOptions opt = paper.options.step;
     opt.chord_steps = chords;
     State s = initial_state(paper.model, paper.start);
     geometry::FclDetector det(contact_world(paper.model));
@@ -120,8 +120,8 @@ TEST(ObstaclePaperClaim, ChordStepsChangeTheWorkNotTheAnswer) {
   EXPECT_EQ(without.chords, 0);
   EXPECT_GT(with.chords, 300) << "chord steps in 3000 steps";
   EXPECT_LT(with.full, without.full - with.chords / 2) << "full Newton steps saved";
-  EXPECT_LE(with.worst, paper.options.tolerance);
-  EXPECT_LE(without.worst, paper.options.tolerance);
+  EXPECT_LE(with.worst, paper.options.step.tolerance);
+  EXPECT_LE(without.worst, paper.options.step.tolerance);
   EXPECT_LT((with.cg - without.cg).norm(), 1e-6)
       << with.cg.transpose() << " / " << without.cg.transpose();
   std::printf(

@@ -77,7 +77,7 @@ Vec3 mean_velocity(const Model& m, const State& s) {
 }
 
 // Steps the straight snake from `start` for `t` seconds with the FCL detector.
-SlideResult slide(const Model& model, const StartParams& start, double t, Options opt = {}) {
+SlideResult slide(const Model& model, const StartParams& start, double t, StepOptions opt = {}) {
   geometry::FclDetector detector(contact_world(model));
   Workspace ws(model);
   StepReport rep;
@@ -109,7 +109,7 @@ constexpr double kV0 = 1.5;  // sliding speed [m/s]
 // Head on along the snake's axis into `obstacle`, whose nearest surface point on the axis is at
 // x_front: the snake stops there, and stays behind it.
 SlideResult expect_stops(const char* name, const Obstacle& obstacle, double x_front,
-                         const Options& opt = {}) {
+                         const StepOptions& opt = {}) {
   const Model model = straight_snake(obstacle);
   StartParams st;
   st.velocity = Vec3(kV0, 0.0, 0.0);
@@ -136,7 +136,7 @@ void expect_glances(const char* name, const Obstacle& obstacle, double r_in) {
   const Model model = straight_snake(obstacle);
   StartParams st;
   st.velocity = Vec3(kV0, 0.0, 0.0);
-  const Options opt;
+  const StepOptions opt;
   const SlideResult r = slide(model, st, 1.0, opt);
   const double clearance = r_in + model.link.L_SC - kV0 * opt.dt;
   std::printf(
@@ -166,7 +166,7 @@ TEST(ObstacleSlide, PredictiveContactsEndTheImpactTouching) {
   // surface, not up to v0 dt inside it as with the paper's midpoint activation.
   const Model probe;
   const double x_front = head_tip_x(probe) + 0.1;
-  Options opt;
+  StepOptions opt;
   opt.predictive_contacts = false;
   const double r = 0.2;
   const SlideResult paper =
@@ -226,7 +226,7 @@ TEST(ObstacleSlide, BroadsideIntoCylinderAndBoxCornerStops) {
     const Model model = straight_snake(o);
     StartParams st;
     st.velocity = Vec3(0.0, kV0, 0.0);
-    const Options opt;
+    const StepOptions opt;
     const SlideResult r = slide(model, st, 1.0, opt);
     const double clearance = (shape == 0 ? 0.1 : half) + model.link.L_SC - kV0 * opt.dt;
     std::printf(

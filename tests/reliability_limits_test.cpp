@@ -160,7 +160,7 @@ TEST(DenseFallback, FourThousandLinksNeedNoDenseMatrixUpFront) {
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   StepReport rep;
-  step(model, l.scene.options, l.scene.options.dt, nullptr, s, ws, rep);
+  step(model, l.scene.options.step, l.scene.options.step.dt, nullptr, s, ws, rep);
   EXPECT_TRUE(s.q.allFinite());
   EXPECT_GT(rep.active_ground, 4000);  // every link rests on the ground
   EXPECT_TRUE(rep.converged);
@@ -175,7 +175,7 @@ TEST(DenseFallback, BeyondTheDenseLimitTheFallbackIsSkippedAndTheStepSaysUnconve
                              "simulation": {"duration": 0.002, "dt": 0.001}})");
   ASSERT_TRUE(l.ok) << joined(l.errors);
   const Model& model = l.scene.model;
-  Options opt = l.scene.options;
+  StepOptions opt = l.scene.options.step;
   opt.max_iterations = 0;
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
@@ -245,13 +245,14 @@ TEST(SolverStop, AStopFlagEndsALongFallbackAtOnce) {
   ws.solver.set_stop_flag(&stop);
   StepReport rep;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < 5; ++k) step(model, l.scene.options, l.scene.options.dt, nullptr, s, ws, rep);
+  for (int k = 0; k < 5; ++k)
+    step(model, l.scene.options.step, l.scene.options.step.dt, nullptr, s, ws, rep);
   const double stopped =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(s.q.allFinite());
   stop = false;
   const auto t1 = std::chrono::steady_clock::now();
-  step(model, l.scene.options, l.scene.options.dt, nullptr, s, ws, rep);
+  step(model, l.scene.options.step, l.scene.options.step.dt, nullptr, s, ws, rep);
   const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   EXPECT_FALSE(rep.converged);
   EXPECT_TRUE(rep.used_fallback);

@@ -70,8 +70,8 @@ TEST(ContactLimit, ALinkBeyondTheLimitStopsTheRunAtOnceWithItsReason) {
   m.has_ground = false;                                      // only the detector's contacts count
   m.obstacles.push_back(scenes::cylinder(50.0, 50.0, 0.1));  // so the detector is asked
   Options opt;
-  opt.duration = 1.0;
-  opt.dt = 1e-3;
+  opt.run.duration = 1.0;
+  opt.step.dt = 1e-3;
   // At the limit the run goes on; one more and the first step stops (the local solve of
   // 15,500 contacts segfaulted on an int overflow, 5,000 took 5.3 GB a step).
   for (const int count : {kMaxContactsPerLink, kMaxContactsPerLink + 1, 20000}) {
@@ -79,7 +79,7 @@ TEST(ContactLimit, ALinkBeyondTheLimitStopsTheRunAtOnceWithItsReason) {
     State s = initial_state(m, StartParams{});
     const State s0 = s;
     Options o = opt;
-    o.duration = count == kMaxContactsPerLink ? 2e-3 : 1.0;
+    o.run.duration = count == kMaxContactsPerLink ? 2e-3 : 1.0;
     const auto t0 = Clock::now();
     const RunResult r = run(m, o, s, &det, {});
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -123,14 +123,14 @@ class ThrowsAtStep : public RunObserver {
 TEST(OutOfMemory, BadAllocInAStepStopsTheRunAndTheObserversFinish) {
   const Model m = scenes::straight_snake();
   Options opt;
-  opt.duration = 1.0;
+  opt.run.duration = 1.0;
   State s = initial_state(m, StartParams{});
   ThrowsAtStep obs(20);
   const RunResult r = run(m, opt, s, nullptr, {&obs});
   EXPECT_EQ(r.reason, StopReason::OutOfMemory);
   EXPECT_STREQ(stop_reason_name(r.reason), "out_of_memory");
   EXPECT_EQ(r.steps, 20);  // the 20th step was whole when its observer ran out of memory
-  EXPECT_NEAR(r.t_end, 20 * opt.dt, 1e-12);
+  EXPECT_NEAR(r.t_end, 20 * opt.step.dt, 1e-12);
   EXPECT_NE(r.message.find("out of memory"), std::string::npos);
   EXPECT_TRUE(obs.finished);  // writers commit their rows in on_finish / their destructor
   EXPECT_EQ(obs.reason, StopReason::OutOfMemory);

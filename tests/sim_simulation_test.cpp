@@ -27,7 +27,7 @@ struct LastState : RunObserver {
 
 TEST(Simulation, StepsExactlyAsRun) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.5;
+  scene.options.run.duration = 0.5;
   State ref = initial_state(scene.model, scene.start);
   geometry::FclDetector det(contact_world(scene.model));
   LastState last;
@@ -52,7 +52,7 @@ TEST(Simulation, StepsExactlyAsRun) {
 // Simulation::run; the next step ends on the grid t_0 + (k + 1) dt again.
 TEST(Simulation, RunCutsTheLastStepAsRunDoes) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.2505;
+  scene.options.run.duration = 0.2505;
   State ref = initial_state(scene.model, scene.start);
   geometry::FclDetector det(contact_world(scene.model));
   LastState last;
@@ -136,7 +136,7 @@ TEST(Simulation, SceneErrorsCarryTheValidatorsMessages) {
 
 TEST(Simulation, StopsLikeRunWhenItGoesWrong) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.stop_penetration = 1e-12;  // the first contact with an obstacle exceeds it
+  scene.options.run.stop_penetration = 1e-12;  // the first contact with an obstacle exceeds it
   Simulation sim(scene);
   EXPECT_FALSE(sim.run(20.0));
   EXPECT_TRUE(sim.stopped());

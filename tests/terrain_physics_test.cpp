@@ -214,14 +214,14 @@ TEST(TerrainPhysics, RubbleRunConvergesWithoutPenetration) {
   Simulation sim(load_scene_or_throw(std::string(SNAKESIM_ASSETS) + "/scenes/rubble.json"));
   const Vec3 c0 = center_of_gravity(sim.model(), sim.state().q);
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(sim.run(sim.options().duration));
+  ASSERT_TRUE(sim.run(sim.options().run.duration));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Vec3 c1 = center_of_gravity(sim.model(), sim.state().q);
   const RunResult r = sim.summary();
   std::printf(
       "rubble %.0f s: penetration %.2e m, unconverged %ld, CG moved %.3f m (x %.3f m), "
       "run time %.1f s\n",
-      sim.options().duration, r.max_penetration, r.unconverged_steps, (c1 - c0).norm(),
+      sim.options().run.duration, r.max_penetration, r.unconverged_steps, (c1 - c0).norm(),
       c1.x() - c0.x(), secs);
   EXPECT_EQ(r.unconverged_steps, 0);
   EXPECT_LT(r.max_penetration, 1e-4);          // the issue: 1 mm; measured 2.5e-5 m

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     const snake::Vec3 start = sim.cg();
     const double d0 = std::hypot(gx - start.x(), gy - start.y());
     std::printf("t,x_cg,y_cg,distance_to_goal\n");
-    const long per_print = static_cast<long>(1.0 / sim.options().dt + 0.5);
+    const long per_print = static_cast<long>(1.0 / sim.options().step.dt + 0.5);
     while (sim.time() < seconds - 1e-9) {
       if (!sim.step(per_print)) {
         std::fprintf(stderr, "stopped: %s\n", sim.summary().message.c_str());

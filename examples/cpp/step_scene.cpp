@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   const double seconds = argc > 2 ? std::atof(argv[2]) : 2.0;
   try {
     snake::Simulation sim(snake::load_scene_or_throw(argv[1]));
-    const long per_print = static_cast<long>(0.5 / sim.options().dt + 0.5);
+    const long per_print = static_cast<long>(0.5 / sim.options().step.dt + 0.5);
     std::printf("t,x_cg,y_cg,z_cg\n");
     while (true) {
       const snake::Vec3 cg = sim.cg();

@@ -1,4 +1,5 @@
-// The plain structs of a simulation: Model (parameters), Options (numerics), State (t, q, u).
+// The plain structs of a simulation: Model (parameters), Options (numerics: the StepOptions of
+// a step and the RunOptions of the run loop), State (t, q, u).
 #pragma once
 
 #include "engine/model.hpp"

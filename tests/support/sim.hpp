@@ -15,7 +15,7 @@ namespace snake::test {
 
 struct Sim {
   Model model;
-  Options opt;
+  StepOptions opt;
   State s;
   std::unique_ptr<geometry::FclDetector> det;
   std::unique_ptr<Workspace> ws;
