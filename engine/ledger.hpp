@@ -55,7 +55,7 @@ struct StepLedger {
 
 /// Fills `out` from the workspace of the step just taken (from t_A, length dt). Allocates
 /// nothing unless the step had more active contacts than any before (like the Workspace).
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
+void step_ledger(const Model& model, const RunOptions& opt, const Workspace& ws, double t_A, double dt,
                  StepLedger& out);
 
 /// The part of a step [t_A, t_E] that falls into sample intervals: a sample at t_s takes the

@@ -14,7 +14,7 @@
 namespace snake {
 
 /// How an active contact ended its step: no normal impulse (open), or carrying force while its
-/// tangential velocity gamma_T,E is at most Options::stick_velocity (stick) or above (slip).
+/// tangential velocity gamma_T,E is at most RunOptions::stick_velocity (stick) or above (slip).
 /// Frictionless contacts that carry force slip.
 enum class ContactMode { Open, Stick, Slip };
 const char* contact_mode_name(ContactMode m);  // "open", "stick", "slip"

@@ -52,7 +52,7 @@ void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& r
 
 }  // namespace
 
-bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
+bool advance_step(const Model& model, const StepOptions& opt, double t_E, ObstacleDetector* detector,
                   State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
                   RunResult& res) {
   using clock = std::chrono::steady_clock;
@@ -85,7 +85,7 @@ bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDe
   return true;
 }
 
-bool keep_going(const Options& opt, const StepReport& rep, double t_E, const RunTally& tally,
+bool keep_going(const RunOptions& opt, const StepReport& rep, double t_E, const RunTally& tally,
                 RunResult& res) {
   if (tally.unconverged_run >= opt.stop_unconverged_steps) {
     res.reason = StopReason::Unconverged;

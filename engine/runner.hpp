@@ -23,12 +23,12 @@ struct Workspace;  // engine/stepper.hpp
 /// `prev` (the last good state) and res.reason / res.message say so: false. A finite one is
 /// counted in res (steps, iterations, residual, gaps, penetration, fallback and unconverged
 /// steps): true.
-bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
+bool advance_step(const Model& model, const StepOptions& opt, double t_E, ObstacleDetector* detector,
                   State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
                   RunResult& res);
 /// The stop checks after a counted step: false, with res.reason and res.message set, when the
-/// run must stop (Options::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
-bool keep_going(const Options& opt, const StepReport& rep, double t_E, const RunTally& tally,
+/// run must stop (RunOptions::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
+bool keep_going(const RunOptions& opt, const StepReport& rep, double t_E, const RunTally& tally,
                 RunResult& res);
 
 /// The state between two step ends at fraction alpha in [0, 1] (positions and velocities

@@ -54,9 +54,9 @@ py::object run_folder(const py::object& scene_obj, const py::object& out,
     const double d = py::cast<double>(duration);
     if (!std::isfinite(d) || d <= 0.0)
       throw py::value_error("run: duration: must be a finite number > 0 [s]");
-    scene.options.duration = d;
+    scene.options.run.duration = d;
   }
-  if (scene.options.duration / scene.options.dt > 1e12)
+  if (scene.options.run.duration / scene.options.step.dt > 1e12)
     throw py::value_error("run: simulation.duration / simulation.dt: more than 1e12 steps");
   for (const auto& [field, message] : snake::io::check_scene_limits(scene))
     throw py::value_error("run: " + field + ": " + message);

@@ -53,11 +53,11 @@ PYBIND11_MODULE(snakesim, m) {
       .def_property_readonly("links", [](const snake::io::Scene& s) { return s.model.n; })
       .def_property_readonly("obstacles",
                              [](const snake::io::Scene& s) { return s.model.obstacles.size(); })
-      .def_property_readonly("dt", [](const snake::io::Scene& s) { return s.options.dt; })
+      .def_property_readonly("dt", [](const snake::io::Scene& s) { return s.options.step.dt; })
       .def_property_readonly("duration",
-                             [](const snake::io::Scene& s) { return s.options.duration; })
+                             [](const snake::io::Scene& s) { return s.options.run.duration; })
       .def_property_readonly("sample_rate",
-                             [](const snake::io::Scene& s) { return s.options.sample_rate; })
+                             [](const snake::io::Scene& s) { return s.options.run.sample_rate; })
       .def("__repr__", [](const snake::io::Scene& s) {
         return "<snakesim.Scene " + s.path + ": " + std::to_string(s.model.n) + " links, " +
                std::to_string(s.model.obstacles.size()) + " obstacles>";

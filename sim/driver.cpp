@@ -86,7 +86,7 @@ void Driver::add_observer(RunObserver* o) {
 }
 
 RunResult Driver::finish() {
-  const double eps_t = 1e-9 * opt.dt;
+  const double eps_t = 1e-9 * opt.step.dt;
   // A sample at the final time for every observer that has not had one there.
   for (Schedule& s : schedule_)
     if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws->forces);
@@ -122,10 +122,10 @@ void Driver::observe(double t_A, double t_E) {
   for (RunObserver* o : observers_) o->on_step(model, state, report);
   for (RunObserver* o : ledger_observers_) o->on_ledger(model, state, ledger);
   events_.clear();
-  tracker_.update(model, opt, *ws, t_E, events_);
+  tracker_.update(model, opt.run, *ws, t_E, events_);
   for (const Event& e : events_)
     for (RunObserver* o : observers_) o->on_event(e);
-  const double eps_t = 1e-9 * opt.dt;
+  const double eps_t = 1e-9 * opt.step.dt;
   for (Schedule& s : schedule_) {
     for (;;) {
       const double ts = static_cast<double>(s.next) / s.rate;
@@ -151,13 +151,13 @@ bool Driver::advance(double t_E) {
   const double grid_end = next_step_end();
   bool stepped = false;  // the state is q_E (else still q_A when a step throws)
   try {
-    if (!advance_step(model, opt, t_E, detector, state, prev, *ws, report, tally, result)) {
+    if (!advance_step(model, opt.step, t_E, detector, state, prev, *ws, report, tally, result)) {
       stopped = true;
       return false;
     }
     stepped = true;
-    if (std::abs(t_E - grid_end) <= 1e-9 * opt.dt) ++grid;
-    step_ledger(model, opt, *ws, t_A, t_E - t_A, ledger);
+    if (std::abs(t_E - grid_end) <= 1e-9 * opt.step.dt) ++grid;
+    step_ledger(model, opt.run, *ws, t_A, t_E - t_A, ledger);
     totals.on_ledger(model, state, ledger);
     if (!observers_.empty()) observe(t_A, t_E);
   } catch (const std::bad_alloc&) {
@@ -172,7 +172,7 @@ bool Driver::advance(double t_E) {
     if (!stepped) state = prev;
     throw;
   }
-  if (!keep_going(opt, report, t_E, tally, result)) {
+  if (!keep_going(opt.run, report, t_E, tally, result)) {
     stopped = true;
     return false;
   }
@@ -220,7 +220,7 @@ bool Driver::run_until(double t_end) {
   const WallClock wall{result.wall_seconds};
   poll_last_ = wall.t0;
   // Steps ending at t_0 + (k + 1) dt, the last one cut to t_end.
-  const double eps_t = 1e-9 * opt.dt;
+  const double eps_t = 1e-9 * opt.step.dt;
   while (state.t < t_end - eps_t && may_step() && advance(std::min(next_step_end(), t_end))) {
     if (poll_says_stop()) {
       interrupted = state.t < t_end - eps_t;
@@ -237,7 +237,7 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
   d.set_controller(controller);
   d.set_stop_flag(interrupt);
   for (RunObserver* o : observers) d.add_observer(o);
-  d.run_until(opt.duration);
+  d.run_until(opt.run.duration);
   state = d.state;
   return d.finish();
 }

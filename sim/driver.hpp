@@ -68,7 +68,7 @@ class Driver {
   bool run_until(double t_end);
 
   /// The end of the next full step, t_0 + (k + 1) dt [s].
-  double next_step_end() const { return t0 + static_cast<double>(grid + 1) * opt.dt; }
+  double next_step_end() const { return t0 + static_cast<double>(grid + 1) * opt.step.dt; }
   /// The run so far, as summary.json reports it (t_end, cg_end and mean_iterations filled in).
   RunResult summary() const;
   /// Back to `start` with a fresh run (no steps, statistics, warm starts or ledger); the

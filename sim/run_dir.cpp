@@ -31,7 +31,7 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
   std::atomic<bool> local_stop{false};
   if (stop == nullptr) stop = &local_stop;
   const std::string dir = req.out_dir;
-  const double rate = scene.options.sample_rate;
+  const double rate = scene.options.run.sample_rate;
   const io::OutputSelection& out = req.outputs;
   std::string e;
   // summary.json is opened first with its space reserved: on a disk the other outputs fill,
@@ -73,7 +73,7 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
     sim.add_observer(w);
   }
   for (RunObserver* o : req.extra_observers) sim.add_observer(o);
-  sim.run(std::max(0.0, scene.options.duration - sim.time()));  // to the scene's end time
+  sim.run(std::max(0.0, scene.options.run.duration - sim.time()));  // to the scene's end time
   RunResult res = sim.finish();
   const LedgerTotals& totals = sim.totals();
   // The first output that failed (the writers have committed what they could by now).

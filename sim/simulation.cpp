@@ -106,7 +106,7 @@ const io::Scene& Simulation::scene() const { return impl_->scene; }
 const State& Simulation::state() const { return impl_->drv.state; }
 double Simulation::time() const { return impl_->drv.state.t; }
 int Simulation::links() const { return impl_->scene.model.n; }
-double Simulation::dt() const { return impl_->scene.options.dt; }
+double Simulation::dt() const { return impl_->scene.options.step.dt; }
 double Simulation::next_step_end() const { return impl_->drv.next_step_end(); }
 double Simulation::next_midpoint() const {
   const double t = impl_->drv.state.t;
@@ -147,7 +147,7 @@ Simulation::Snapshot Simulation::save() const {
   snap.d_ = std::make_shared<const Snapshot::Data>(Snapshot::Data{
       d.state, static_cast<const WarmStartStore&>(*d.ws), static_cast<const StepOutput&>(*d.ws),
       d.report, d.result, d.tally, d.ledger, d.totals, impl_->held.ref, d.t0, d.grid, d.stopped,
-      impl_->scene.model.n, impl_->scene.options.dt});
+      impl_->scene.model.n, impl_->scene.options.step.dt});
   return snap;
 }
 
@@ -156,7 +156,7 @@ void Simulation::restore(const Snapshot& snap) {
   if (!snap.d_) throw std::invalid_argument("restore: an empty snapshot");
   const Snapshot::Data& s = *snap.d_;
   const int n = impl_->scene.model.n;
-  const double dt = impl_->scene.options.dt;
+  const double dt = impl_->scene.options.step.dt;
   if (s.links != n || s.dt != dt)
     throw std::invalid_argument("restore: the snapshot is of a snake of " +
                                 std::to_string(s.links) + " links at dt = " + std::to_string(s.dt) +

@@ -103,7 +103,7 @@ io::JobOutput run_sweep_case(const io::SweepPlan& plan, const SweepCaseSettings&
       } else {
         Simulation sim(scene, a.detector);
         sim.set_stop_flag(&interrupt);
-        sim.run(std::max(0.0, scene.options.duration - sim.time()));
+        sim.run(std::max(0.0, scene.options.run.duration - sim.time()));
         res = sim.finish();
         totals = sim.totals();
         ran = true;

@@ -44,7 +44,7 @@ struct Samples : RunObserver {
 // for bit, including the interpolated ones between step ends and the last one at the end.
 TEST(Simulation, ObserversSampleExactlyAsRun) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.2505;  // the last step cut short, the last sample there
+  scene.options.run.duration = 0.2505;  // the last step cut short, the last sample there
   State ref = initial_state(scene.model, scene.start);
   geometry::FclDetector det(contact_world(scene.model));
   Samples a, b;
@@ -84,7 +84,7 @@ TEST(Simulation, StopFlagInterruptsTheRun) {
 // facade's are the same JSON but for the timing fields (and the command line, empty here too).
 TEST(Simulation, SummaryJsonIsTheRunFoldersSummary) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.3;
+  scene.options.run.duration = 0.3;
   test::TempDir d;
   RunRequest req;
   req.out_dir = d.str();
@@ -106,7 +106,7 @@ TEST(Simulation, SummaryJsonIsTheRunFoldersSummary) {
 
 TEST(Simulation, StepsExactlyAsRun) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.5;
+  scene.options.run.duration = 0.5;
   State ref = initial_state(scene.model, scene.start);
   geometry::FclDetector det(contact_world(scene.model));
   LastState last;
@@ -131,7 +131,7 @@ TEST(Simulation, StepsExactlyAsRun) {
 // Simulation::run; the next step ends on the grid t_0 + (k + 1) dt again.
 TEST(Simulation, RunCutsTheLastStepAsRunDoes) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.duration = 0.2505;
+  scene.options.run.duration = 0.2505;
   State ref = initial_state(scene.model, scene.start);
   geometry::FclDetector det(contact_world(scene.model));
   LastState last;
@@ -215,7 +215,7 @@ TEST(Simulation, SceneErrorsCarryTheValidatorsMessages) {
 
 TEST(Simulation, StopsLikeRunWhenItGoesWrong) {
   io::Scene scene = load_scene_or_throw(kPaper);
-  scene.options.stop_penetration = 1e-12;  // the first contact with an obstacle exceeds it
+  scene.options.run.stop_penetration = 1e-12;  // the first contact with an obstacle exceeds it
   Simulation sim(scene);
   EXPECT_FALSE(sim.run(20.0));
   EXPECT_TRUE(sim.stopped());
