@@ -4,10 +4,21 @@
 #include <cmath>
 
 #include "engine/prox.hpp"
+#include "engine/solver_trace.hpp"
 
 namespace snake {
 
 using Eigen::Index;
+
+namespace {
+thread_local SolverTrace* trace_ = nullptr;  // engine/solver_trace.hpp (measurements only)
+}  // namespace
+
+SolverTrace* set_solver_trace(SolverTrace* t) {
+  SolverTrace* old = trace_;
+  trace_ = t;
+  return old;
+}
 
 void ProxSolver::reserve(int m) {
   if (m <= capacity_) return;
@@ -31,6 +42,34 @@ namespace {
 // or no friction rows). The Newton matrix is constant on a branch for the normal law and for
 // stick; the Jacobian and the chord steps' test both read it from here.
 constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4, kBackwardHalf = 8;
+// Not a branch: in mode_ only, a contact whose normal row the Newton matrix holds at the
+// inactive law for the rest of the solve (see the hold in ProxSolver::newton).
+constexpr unsigned char kHeld = 16;
+
+int worst_block(const Eigen::Ref<const Eigen::VectorXd>& Phi, const ContactRows* blocks,
+                int n_blocks) {
+  int w = -1;
+  double worst = -1.0;
+  for (int b = 0; b < n_blocks; ++b) {
+    const double p = Phi.segment(blocks[b].row, blocks[b].nrows).cwiseAbs().maxCoeff();
+    if (p > worst) worst = p, w = b;
+  }
+  return w;
+}
+
+void trace(SolverTraceIteration::Kind kind, const SolveResult& res, double r, double alpha,
+           double eps, const Eigen::Ref<const Eigen::VectorXd>& Phi, const ContactRows* blocks,
+           int n_blocks, int mode_changes) {
+  SolverTraceIteration t;
+  t.kind = kind;
+  t.iteration = res.iterations;
+  t.residual = r;
+  t.alpha = alpha;
+  t.eps = eps;
+  t.worst_block = worst_block(Phi, blocks, n_blocks);
+  t.mode_changes = mode_changes;
+  trace_->iteration(t);
+}
 
 // The friction law (60) on the ellipse E = {Lambda_T : |S^-1 Lambda_T| <= mu Lambda_N},
 // S = diag(s1, s2), in the metric that maps it onto a disk: with Lambda' = S^-1 Lambda_T and
@@ -171,6 +210,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   double eps = eps_min;
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
+  for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
   op.gamma(Lambda, gamma);
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
@@ -200,7 +240,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       chord_ok = false;
       bool same = true;
       for (int b = 0; b < n_blocks && same; ++b)
-        same = contact_mode(blocks[b], Lambda, gamma) == mode_[b];
+        same = contact_mode(blocks[b], Lambda, gamma) == (mode_[b] & ~kHeld);
       Pt = -Phi;
       if (same && op.resolve_newton(Pt, d, dg)) {
         Lt = Lambda + d;
@@ -216,21 +256,26 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
           chord_ok = true;
           ++res.iterations;
           ++res.chord_steps;
+          if (trace_)
+            trace(SolverTraceIteration::Kind::Chord, res, r, 1.0, eps, Phi, blocks, n_blocks, 0);
           continue;
         }
       }
     }
     // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact, on its branch of (60).
+    int mode_changes = 0;
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
       const unsigned char mode = contact_mode(k, Lambda, gamma);
-      mode_[b] = mode;
+      const unsigned char held = mode_[b] & kHeld;
+      mode_changes += it > 0 && mode != (mode_[b] & ~kHeld);
+      mode_[b] = mode | held;
       const int a = k.row;
       Eigen::Matrix3d& Da = D_a_[b];
       Eigen::Matrix3d& Db = D_b_[b];
       Da.setZero();
       Db.setZero();
-      if (mode & kNormalActive) {  // Phi_N = r_N gamma_N
+      if ((mode & kNormalActive) && !held) {  // Phi_N = r_N gamma_N
         Db(0, 0) = k.r_N;
         Da(0, 0) = k.r_N * eps;
       } else {  // Phi_N = Lambda_N
@@ -282,6 +327,34 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       alpha *= 0.5;
     }
     ++res.iterations;
+    if (trace_)
+      trace(SolverTraceIteration::Kind::Newton, res, r, accepted ? alpha : 0.0, eps, Phi, blocks,
+            n_blocks, mode_changes);
+    // The hold (issue 29, docs/measurements.md): redundant resting contacts share their load
+    // anywhere in G's null space, and the Newton step may have a contact that carries no force
+    // (Lambda_N <= 0, on the active branch because it approaches) pull on the ground: the
+    // full step then leaves the branch (Phi_N = Lambda_N < 0) and the line search fails
+    // (rolling.json: alpha ~1e-4, then ~10 iterations and a Gauss-Seidel round). After a step
+    // shorter than 1/100, such a contact's normal row is held at the inactive law,
+    // Phi_N = Lambda_N, for the rest of the solve: the others carry the load, and if it
+    // belongs on it after all, the residual (which still has its law) says so and the
+    // fallback takes over as before. The answer meets the same tolerance.
+    bool held_now = false;
+    if (!accepted || alpha < 0.01) {
+      const double rest = accepted ? 1.0 - alpha : 1.0;  // of the step, what was not taken
+      for (int b = 0; b < n_blocks; ++b) {
+        const int a = blocks[b].row;
+        if ((mode_[b] & kNormalActive) && !(mode_[b] & kHeld) && Lambda(a) <= 0.0 &&
+            Lambda(a) + rest * d(a) < 0.0) {
+          mode_[b] |= kHeld;
+          held_now = true;
+        }
+      }
+    }
+    if (held_now) {  // the same regularisation again, with the held rows
+      chord_ok = false;
+      continue;
+    }
     if (accepted && alpha == 1.0) {
       eps = std::max(eps_min, 0.1 * eps);
     } else if (eps < eps_max) {
@@ -345,6 +418,7 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
     return res;
   }
   reserve(static_cast<int>(std::max<Index>(m, n_blocks)));
+  if (trace_) trace_->begin(op, blocks, n_blocks, Lambda);
   const bool ok = newton(op, blocks, n_blocks, Lambda, opt, opt.max_iterations, res);
   if (ok) {
     res.converged = true;
@@ -361,6 +435,12 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
       gauss_seidel(G, op.offset(), blocks, n_blocks, Lambda, sweeps);
       budget -= sweeps;
       res.iterations += sweeps;
+      if (trace_) {
+        op.gamma(Lambda, gamma_.head(m));
+        const double r = residual(Lambda, gamma_.head(m), blocks, n_blocks, Phi_.head(m));
+        trace(SolverTraceIteration::Kind::GaussSeidel, res, r, 1.0, 0.0, Phi_.head(m), blocks,
+              n_blocks, 0);
+      }
       if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) {
         res.converged = true;
         break;
@@ -371,6 +451,7 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
   gamma = gamma_.head(m);
   res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi_.head(m));
   res.converged = res.residual <= opt.tolerance;
+  if (trace_) trace_->end(Lambda, gamma, res.converged);
   return res;
 }
 

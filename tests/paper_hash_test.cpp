@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "bd5970f57cbad69b8245d569e665478e398376a120c17523cdb337a089d2e1a3";
+constexpr const char* kPinned = "d7d66cef287cc4c2850b263add927e4b5fc08f34f376cda5bb322e390d2ffd75";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
