@@ -123,12 +123,21 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Wo
   };
   link_poses(model, q, ws.P_E.data());
   double worst = gaps();
-  // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
-  // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
-  // order without refactoring.
+  // Gauss-Newton on the factor of A that stage 3 left in ws.joints (at q_M, half a step
+  // away): the gap after a step is ~1e-7 m and W_J turns by ~omega dt/2 between q_M and q_E,
+  // so each iteration cuts the gap by ~1e-4 (paper scene: 6e-8, 2e-11, 3e-15 m), one
+  // iteration more than a new factor at q_E would take, for one factorisation less (issue 29:
+  // 2.2 % of a paper step's instructions). When an iteration cuts it by less than 1e-3 (a fast
+  // turn), A is factored at the iterate, as before.
+  double last = worst;
+  bool at_iterate = false;
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
-    if (it == 0) ws.joints.factor(model, ws.P_E.data());
+    if (it > 0 && !at_iterate && worst > 1e-3 * last) {
+      ws.joints.factor(model, ws.P_E.data());
+      at_iterate = true;
+    }
+    last = worst;
     ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)
     ws.delta.setZero();
     ws.joints.add_impulse(ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
