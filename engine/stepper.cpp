@@ -123,21 +123,12 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Wo
   };
   link_poses(model, q, ws.P_E.data());
   double worst = gaps();
-  // Gauss-Newton on the factor of A that stage 3 left in ws.joints (at q_M, half a step
-  // away): the gap after a step is ~1e-7 m and W_J turns by ~omega dt/2 between q_M and q_E,
-  // so each iteration cuts the gap by ~1e-4 (paper scene: 6e-8, 2e-11, 3e-15 m), one
-  // iteration more than a new factor at q_E would take, for one factorisation less (issue 29:
-  // 2.2 % of a paper step's instructions). When an iteration cuts it by less than 1e-3 (a fast
-  // turn), A is factored at the iterate, as before.
-  double last = worst;
-  bool at_iterate = false;
+  // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
+  // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
+  // order without refactoring.
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
-    if (it > 0 && !at_iterate && worst > 1e-3 * last) {
-      ws.joints.factor(model, ws.P_E.data());
-      at_iterate = true;
-    }
-    last = worst;
+    if (it == 0) ws.joints.factor(model, ws.P_E.data());
     ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)
     ws.delta.setZero();
     ws.joints.add_impulse(ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
@@ -417,10 +408,31 @@ double min_gap_at_end(const StepInput& in, StepOutput& out, const StepScratch& s
       g_min = std::min(
           {g_min, ground_gap(model, out.P_E[i], i, true), ground_gap(model, out.P_E[i], i, false)});
   if (in.detects()) {
-    // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step.
+    // Only the candidates at q_M can touch at q_E: the margin covers the motion of a step. A
+    // pair is asked again only if it may touch: its smallest gap at q_M less twice the farthest
+    // a point of its link moves from q_M to q_E (dt/2 u_E; the joint projection's ~1e-7 m in
+    // the 1e-5 m slack) is at most 0 (the narrow phase at margin 0 reports nothing farther).
+    // Issue 29: that narrow phase again was 26 % of a rubble step.
     out.candidates_E.clear();
-    in.detector->detect_pairs(out.P_E.data(), s.candidates.data(),
-                              static_cast<int>(s.candidates.size()), 0.0, out.candidates_E);
+    const int n_pairs = static_cast<int>(s.candidates.size());
+    const ContactPoint* pairs = s.candidates.data();
+    for (int k = 0; k < n_pairs; ++k) {
+      const ContactPoint& c = pairs[k];
+      if (is_ground_target(c.target)) continue;
+      bool seen = false;  // each pair once, as ObstacleDetector::detect_pairs
+      for (int b = k - 1; b >= 0 && pairs[b].link == c.link && !seen; --b)
+        seen = pairs[b].target == c.target;
+      if (seen) continue;
+      double g_M = c.g;
+      for (int b = k + 1; b < n_pairs && pairs[b].link == c.link; ++b)
+        if (pairs[b].target == c.target) g_M = std::min(g_M, pairs[b].g);
+      const LinkBody& body = model.body(c.link);
+      const double travel = 0.5 * in.dt *
+                            (out.u_E.segment<3>(6 * c.link).norm() +
+                             out.u_E.segment<3>(6 * c.link + 3).norm() * (body.L_GS + body.L_SC));
+      if (g_M - 2.0 * travel - 1e-5 > 0.0) continue;
+      in.detector->detect_pair(out.P_E[c.link], c.link, c.target, 0.0, out.candidates_E);
+    }
     for (const ContactPoint& cp : out.candidates_E) g_min = std::min(g_min, cp.g);
   }
   return g_min;

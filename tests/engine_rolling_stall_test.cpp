@@ -121,10 +121,10 @@ Totals run_rolling(double duration, bool print) {
 }
 
 // 20 s of rolling.json. Before the hold of zero-force contacts (engine/solver.cpp, issue 29):
-// 11 unconverged steps, 1,923 on the fallback, 12.5 iterations a step; with it 9, 62 and 6.4
-// (5, 56 and 4.85 with the joint projection's own factor: the hard steps are chaotic, rounding
-// moves them). The unconverged steps are all in the first 0.4 s, redundant contacts sliding
-// at the stick boundary (docs/measurements.md). Bounds: a margin over what the code achieves.
+// 11 unconverged steps, 1,923 on the fallback, 12.5 iterations a step; with it 5, 56 and 4.85
+// (the hard steps are chaotic: a change of rounding elsewhere gave 9, 62 and 6.4). The
+// unconverged steps are all in the first 0.25 s, redundant contacts sliding at the stick
+// boundary (docs/measurements.md). Bounds: a margin over what the code achieves.
 TEST(RollingStall, TwentySecondsOnFewIterations) {
   const char* env = std::getenv("SNAKESIM_SOLVER_TRACE");
   const Totals t = run_rolling(20.0, env != nullptr && env[0] == '1');

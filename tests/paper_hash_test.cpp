@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "8f1a0ac08f6cc7bdd43116b1b9494e95e0bc01a5eae67f6c0938bcccf304162a";
+constexpr const char* kPinned = "d7d66cef287cc4c2850b263add927e4b5fc08f34f376cda5bb322e390d2ffd75";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
