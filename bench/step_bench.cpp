@@ -60,9 +60,10 @@ void run_steps(benchmark::State& st, Model model, Options opt, double warmup,
   double worst = 0.0, iters = 0.0, chords = 0.0, contacts = 0.0;
   long n = 0, fallbacks = 0, unconverged = 0;
   StageTimes times;
-  if (stage_shares) ws.stage_times = &times;
+  StepHooks hooks;
+  if (stage_shares) hooks.stage_times = &times;
   for (auto _ : st) {
-    step(model, opt, opt.dt, det.get(), s, ws, rep);
+    step(model, opt, opt.dt, det.get(), s, ws, rep, hooks);
     worst = std::max(worst, rep.residual);
     iters += rep.iterations;
     chords += rep.chord_steps;

@@ -40,7 +40,7 @@ JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkP
 
 /// The same with the references of the model's gait for joint i at time t (any gait type).
 /// Not what a plugged-in Controller commands: for the torques a step applied, read
-/// Workspace::joint_torque / StepReport::joint_torque.
+/// StepOutput::joint_torque / StepReport::joint_torque.
 JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,
                         const Vec3& omega_i, const Vec3& omega_next, int i, double t);
 

@@ -13,7 +13,7 @@
 //     }
 //   };
 //   Hold hold;
-//   snake::Workspace ws(model);  ws.controller = &hold;      // step() by step()
+//   snake::step(model, opt, dt, detector, state, ws, report, {&hold});  // step() by step()
 //   snake::run(model, opt, state, detector, observers, nullptr, &hold);  // or a whole run
 // Rules: command() is called from inside the step and must not allocate or throw; it gets the
 // midpoint poses and the step's start velocities (read-only) and writes n - 1 commands, joint j

@@ -14,7 +14,7 @@ EventTracker::EventTracker(const Model& model) {
   ground_next_.assign(n_ground, -1);
 }
 
-void EventTracker::update(const Model&, const Options& opt, const Workspace& ws, double t,
+void EventTracker::update(const Model&, const Options& opt, const StepOutput& step, double t,
                           std::vector<Event>& out) {
   // The index of pair key `key` in `v` (ground keys through `slots`), or -1.
   auto find = [&](const std::vector<Entry>& v, const std::vector<int>& slots, ContactKey key) {
@@ -25,11 +25,11 @@ void EventTracker::update(const Model&, const Options& opt, const Workspace& ws,
   };
   // Pass 1: the closed contacts of this step, each feature folded into its (link, target) pair.
   next_.clear();
-  for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const ContactPoint& cp = ws.active[k];
-    const ContactRows& r = ws.rows[k];
-    const ContactKey key = pair_key(ws.active_key[k]);
-    const double gamma_N = ws.gamma(r.row);
+  for (std::size_t k = 0; k < step.active.size(); ++k) {
+    const ContactPoint& cp = step.active[k];
+    const ContactRows& r = step.rows[k];
+    const ContactKey key = pair_key(step.active_key[k]);
+    const double gamma_N = step.gamma(r.row);
     if (gamma_N > opt.stick_velocity) continue;  // active but separating: open
     int slot = find(next_, ground_next_, key);
     if (slot < 0) {
@@ -44,10 +44,10 @@ void EventTracker::update(const Model&, const Options& opt, const Workspace& ws,
     Entry& e = next_[slot];
     if (r.nrows == 3) {
       e.friction = 1;
-      if (ws.gamma.segment<2>(r.row + 1).norm() > opt.stick_velocity) e.slip_now = 1;
+      if (step.gamma.segment<2>(r.row + 1).norm() > opt.stick_velocity) e.slip_now = 1;
     }
     const bool was_closed = find(closed_, ground_slot_, key) >= 0;
-    if (!was_closed && cp.w_N.dot(ws.u_A.segment<6>(6 * cp.link)) < -opt.impact_velocity)
+    if (!was_closed && cp.w_N.dot(step.u_A.segment<6>(6 * cp.link)) < -opt.impact_velocity)
       e.impact = 1;
   }
   // Pass 2: events, in the order the contacts first appear in the active set.

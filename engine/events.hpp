@@ -21,8 +21,9 @@ namespace snake {
 class EventTracker {
  public:
   explicit EventTracker(const Model& model);
-  /// Compares the step just taken (in ws) with the previous one; appends events to `out`.
-  void update(const Model& model, const Options& opt, const Workspace& ws, double t,
+  /// Compares the step just taken (its output `step`) with the previous one; appends events to
+  /// `out`.
+  void update(const Model& model, const Options& opt, const StepOutput& step, double t,
               std::vector<Event>& out);
   /// How many contacts are closed after the last update() (it changes nothing; for summaries).
   int closed_count() const;

@@ -22,21 +22,21 @@ const char* contact_mode_name(ContactMode m) {
 
 StepLedger::StepLedger(const Model& model) { contacts.reserve(8 * model.n + 16); }
 
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
-                 StepLedger& out) {
+void step_ledger(const Model& model, const Options& opt, const StepOutput& step, double t_A,
+                 double dt, StepLedger& out) {
   out.t_A = t_A;
   out.t_E = t_A + dt;
-  // Actuator work and energy: the joint torques the step applied (Workspace::joint_torque:
+  // Actuator work and energy: the joint torques the step applied (StepOutput::joint_torque:
   // the PD law at q_M, u_A, t_M for references, or a controller's own torques) times the joint
   // rates at u_mid.
   double work = 0.0, energy = 0.0;
   for (int i = 0; i + 1 < model.n; ++i) {
-    const LinkPose& P_i = ws.P_M[static_cast<std::size_t>(i)];
-    const LinkPose& P_n = ws.P_M[static_cast<std::size_t>(i + 1)];
-    const JointCommand& tq = ws.joint_torque[static_cast<std::size_t>(i)];
-    const Vec3 w_i = 0.5 * (ws.u_A.segment<3>(6 * i + 3) + ws.u_E.segment<3>(6 * i + 3));
+    const LinkPose& P_i = step.P_M[static_cast<std::size_t>(i)];
+    const LinkPose& P_n = step.P_M[static_cast<std::size_t>(i + 1)];
+    const JointCommand& tq = step.joint_torque[static_cast<std::size_t>(i)];
+    const Vec3 w_i = 0.5 * (step.u_A.segment<3>(6 * i + 3) + step.u_E.segment<3>(6 * i + 3));
     const Vec3 w_n =
-        0.5 * (ws.u_A.segment<3>(6 * (i + 1) + 3) + ws.u_E.segment<3>(6 * (i + 1) + 3));
+        0.5 * (step.u_A.segment<3>(6 * (i + 1) + 3) + step.u_E.segment<3>(6 * (i + 1) + 3));
     const Mat3 R_rel = P_i.R.transpose() * P_n.R;
     const double rate_h = w_i(1) - R_rel.row(1).dot(w_n);
     const double rate_v = R_rel.col(0).dot(w_i) - w_n(0);
@@ -50,23 +50,23 @@ void step_ledger(const Model& model, const Options& opt, const Workspace& ws, do
   // Contacts: their impulses and the work of those on u_mid.
   double friction = 0.0, impact = 0.0;
   out.contacts.clear();
-  for (std::size_t k = 0; k < ws.active.size(); ++k) {
-    const ContactPoint& cp = ws.active[k];
-    const ContactRows& r = ws.rows[k];
-    const Vec6 uA = ws.u_A.segment<6>(6 * cp.link), uE = ws.u_E.segment<6>(6 * cp.link);
+  for (std::size_t k = 0; k < step.active.size(); ++k) {
+    const ContactPoint& cp = step.active[k];
+    const ContactRows& r = step.rows[k];
+    const Vec6 uA = step.u_A.segment<6>(6 * cp.link), uE = step.u_E.segment<6>(6 * cp.link);
     const Vec6 u_mid = 0.5 * (uA + uE);
     ContactImpulse c;
-    c.id = ws.active_key[k];
+    c.id = step.active_key[k];
     c.link = cp.link;
     c.target = cp.target;
     c.point = cp.point;
     c.normal = cp.normal;
     c.gap = cp.g;
-    c.Lambda_N = ws.Lambda(r.row);
+    c.Lambda_N = step.Lambda(r.row);
     impact -= c.Lambda_N * cp.w_N.dot(u_mid);
     double slip_speed = 0.0;
     if (r.nrows == 3) {
-      const double L1 = ws.Lambda(r.row + 1), L2 = ws.Lambda(r.row + 2);
+      const double L1 = step.Lambda(r.row + 1), L2 = step.Lambda(r.row + 2);
       c.Lambda_T = cp.t1 * L1 + cp.t2 * L2;
       friction -= L1 * cp.w_T1.dot(u_mid) + L2 * cp.w_T2.dot(u_mid);
       slip_speed = std::hypot(cp.w_T1.dot(uE), cp.w_T2.dot(uE));

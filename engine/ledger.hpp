@@ -58,10 +58,10 @@ struct StepLedger {
   std::vector<ContactImpulse> contacts;  // the active contacts of the step
 };
 
-/// Fills `out` from the workspace of the step just taken (from t_A, length dt). Allocates
+/// Fills `out` from the output of the step just taken (from t_A, length dt). Allocates
 /// nothing unless the step had more active contacts than any before (like the Workspace).
-void step_ledger(const Model& model, const Options& opt, const Workspace& ws, double t_A, double dt,
-                 StepLedger& out);
+void step_ledger(const Model& model, const Options& opt, const StepOutput& step, double t_A,
+                 double dt, StepLedger& out);
 
 /// The part of a step [t_A, t_E] that falls into sample intervals: a sample at t_s takes the
 /// fraction of the step between the last sample (or t_A) and t_s, and the rest goes to the next

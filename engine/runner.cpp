@@ -64,14 +64,14 @@ void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& r
 
 bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
                   State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res) {
+                  RunResult& res, const StepHooks& hooks) {
   using clock = std::chrono::steady_clock;
   const double t_A = state.t;
   prev.t = state.t;
   prev.q = state.q;
   prev.u = state.u;
   const auto step0 = clock::now();
-  step(model, opt, t_E - t_A, detector, state, ws, rep);
+  step(model, opt, t_E - t_A, detector, state, ws, rep, hooks);
   res.step_seconds += std::chrono::duration<double>(clock::now() - step0).count();
   if (rep.contact_limit_link >= 0) {
     state = prev;  // the step stopped before it changed anything
@@ -127,8 +127,9 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
   RunResult res;
   res.cg_start = center_of_gravity(model, state.q);
   Workspace ws(model);
-  ws.controller = controller;
-  ws.solver.set_stop_flag(interrupt);  // a long solve ends at once too (SIGINT in a fallback)
+  const StepHooks hooks{controller};
+  ws.scratch.solver.set_stop_flag(
+      interrupt);  // a long solve ends at once too (SIGINT in a fallback)
   EventTracker tracker(model);
   std::vector<Event> events;
   events.reserve(256);
@@ -166,16 +167,16 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
     const double t_E = std::min(t0 + (k + 1) * opt.dt, t_end);
     bool stepped = false;  // the state is q_E (else still q_A when a step throws)
     try {
-      if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res)) break;
+      if (!advance_step(model, opt, t_E, detector, state, prev, ws, rep, tally, res, hooks)) break;
       stepped = true;
       for (RunObserver* o : observers) o->on_step(model, state, rep);
       if (!ledger_obs.empty()) {
-        step_ledger(model, opt, ws, t_A, t_E - t_A, ledger);
+        step_ledger(model, opt, ws.out, t_A, t_E - t_A, ledger);
         for (RunObserver* o : ledger_obs) o->on_ledger(model, state, ledger);
       }
 
       events.clear();
-      tracker.update(model, opt, ws, t_E, events);
+      tracker.update(model, opt, ws.out, t_E, events);
       for (const Event& e : events)
         for (RunObserver* o : observers) o->on_event(e);
 
@@ -184,12 +185,12 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
           double ts = s.next / s.rate;
           if (ts > t_E + eps_t) break;
           if (std::abs(ts - t_E) <= eps_t) {
-            s.obs->on_sample(model, state, ws.forces);
+            s.obs->on_sample(model, state, ws.out.forces);
             s.last_t = t_E;
           } else {
             interpolate(model, prev, state, (ts - t_A) / (t_E - t_A), interp);
             interp.t = ts;
-            s.obs->on_sample(model, interp, ws.forces);
+            s.obs->on_sample(model, interp, ws.out.forces);
             s.last_t = ts;
           }
           ++s.next;
@@ -209,7 +210,7 @@ RunResult run(const Model& model, const Options& opt, State& state, ObstacleDete
   }
   // A sample at the final time for every observer that has not had one there.
   for (Schedule& s : sched)
-    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws.forces);
+    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws.out.forces);
 
   res.t_end = state.t;
   res.mean_iterations = res.steps > 0 ? tally.iter_sum / res.steps : 0.0;

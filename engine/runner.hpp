@@ -29,14 +29,15 @@ struct RunTally {
   double iter_sum = 0.0;     // Newton iterations summed over the steps
 };
 struct Workspace;  // engine/stepper.hpp
+struct StepHooks;
 /// One step of run() from state.t to t_E: `prev` keeps the start, the Moreau step (its time
 /// added to res.step_seconds), then state.t = rep.t = t_E. A non-finite result is replaced by
 /// `prev` (the last good state) and res.reason / res.message say so: false. A finite one is
 /// counted in res (steps, iterations, residual, gaps, penetration, fallback and unconverged
-/// steps): true.
+/// steps): true. `hooks`: step()'s (engine/stepper.hpp).
 bool advance_step(const Model& model, const Options& opt, double t_E, ObstacleDetector* detector,
                   State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res);
+                  RunResult& res, const StepHooks& hooks);
 /// The stop checks after a counted step: false, with res.reason and res.message set, when the
 /// run must stop (Options::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
 bool keep_going(const Options& opt, const StepReport& rep, double t_E, const RunTally& tally,

@@ -43,51 +43,58 @@ double max_point_speed(const Model& model, const Eigen::VectorXd& u) {
 
 }  // namespace
 
+namespace {
+
+// Room in Lambda, gamma and the solver for n_contacts contacts of m_rows rows.
+void reserve_rows(StepOutput& out, StepScratch& s, int n_contacts, int m_rows) {
+  if (m_rows <= s.row_capacity && n_contacts <= s.solver.capacity()) return;
+  s.row_capacity = std::max(m_rows, 2 * s.row_capacity);
+  out.Lambda.resize(s.row_capacity);
+  out.gamma.resize(s.row_capacity);
+  s.solver.reserve(std::max(s.row_capacity, n_contacts));
+}
+
+}  // namespace
+
 Workspace::Workspace(const Model& model) {
   const int n = model.n;
   const int nj = n_joints(model);
-  q_M.resize(7 * n);
-  q_A.resize(7 * n);
-  P_M.resize(n);
-  link_contacts.assign(n, 0);
-  P_E.resize(n);
-  h_M.resize(6 * n);
-  tau_C.resize(6 * n);
-  u_free.resize(6 * n);
-  u_A.resize(6 * n);
-  u_E.resize(6 * n);
-  delta.resize(6 * n);
-  joints.resize(model);
-  damping.resize(model);
-  joint_rhs.resize(4 * nj);
-  joint_command.assign(nj, JointCommand{});
-  joint_torque.assign(nj, JointCommand{});
-  Lambda_J.resize(4 * nj);
+  StepOutput& o = out;
+  StepScratch& s = scratch;
+  o.q_M.resize(7 * n);
+  s.q_A.resize(7 * n);
+  o.P_M.resize(n);
+  s.link_contacts.assign(n, 0);
+  o.P_E.resize(n);
+  s.h_M.resize(6 * n);
+  s.tau_C.resize(6 * n);
+  s.u_free.resize(6 * n);
+  o.u_A.resize(6 * n);
+  o.u_E.resize(6 * n);
+  s.delta.resize(6 * n);
+  s.joints.resize(model);
+  s.damping.resize(model);
+  s.joint_rhs.resize(4 * nj);
+  o.joint_command.assign(nj, JointCommand{});
+  o.joint_torque.assign(nj, JointCommand{});
+  s.Lambda_J.resize(4 * nj);
   // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
-  candidates.reserve(6 * n + 16);
-  candidates_E.reserve(6 * n + 16);
-  ground_candidates.reserve(2 * n);
-  active.reserve(8 * n + 16);
-  active_key.reserve(8 * n + 16);
-  rows.reserve(8 * n + 16);
-  forces.reserve(8 * n + 16);
-  gap_offset.reserve(8 * n + 16);
-  n_ground_keys = 2 * n;
-  Lambda_prev.setZero(3 * n_ground_keys);
-  Lambda_prev_step.assign(n_ground_keys, -1);
-  is_active.assign(n_ground_keys, 0);
-  warm.reserve(8 * n + 16);
-  warm_next.reserve(8 * n + 16);
-  delassus.reserve(model, 4 * n, 3 * 4 * n);
-  reserve_rows(4 * n, 3 * 4 * n);
-}
-
-void Workspace::reserve_rows(int n_contacts, int m_rows) {
-  if (m_rows <= row_capacity && n_contacts <= solver.capacity()) return;
-  row_capacity = std::max(m_rows, 2 * row_capacity);
-  Lambda.resize(row_capacity);
-  gamma.resize(row_capacity);
-  solver.reserve(std::max(row_capacity, n_contacts));
+  s.candidates.reserve(6 * n + 16);
+  o.candidates_E.reserve(6 * n + 16);
+  s.ground_candidates.reserve(2 * n);
+  o.active.reserve(8 * n + 16);
+  o.active_key.reserve(8 * n + 16);
+  o.rows.reserve(8 * n + 16);
+  o.forces.reserve(8 * n + 16);
+  s.gap_offset.reserve(8 * n + 16);
+  warm.n_ground_keys = 2 * n;
+  warm.Lambda_prev.setZero(3 * warm.n_ground_keys);
+  warm.Lambda_prev_step.assign(warm.n_ground_keys, -1);
+  s.is_active.assign(warm.n_ground_keys, 0);
+  warm.warm.reserve(8 * n + 16);
+  warm.warm_next.reserve(8 * n + 16);
+  s.delassus.reserve(model, 4 * n, 3 * 4 * n);
+  reserve_rows(o, s, 4 * n, 3 * 4 * n);
 }
 
 namespace {
@@ -100,40 +107,41 @@ bool in_active(const StepOutput& out, ContactKey key) {
 }
 
 // The previous step's impulses of a non-ground contact, or null.
-const WarmStartStore::Entry* find_warm(const WarmStartStore& ws, ContactKey key) {
+const WarmStartStore::Entry* find_warm(const WarmStartStore& store, ContactKey key) {
   auto it =
-      std::lower_bound(ws.warm.begin(), ws.warm.end(), key,
+      std::lower_bound(store.warm.begin(), store.warm.end(), key,
                        [](const WarmStartStore::Entry& w, ContactKey k) { return w.key < k; });
-  return it != ws.warm.end() && it->key == key ? &*it : nullptr;
+  return it != store.warm.end() && it->key == key ? &*it : nullptr;
 }
 
 }  // namespace
 
-double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws) {
+double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
+                      std::vector<LinkPose>& P_E, StepScratch& s) {
   const int nj = n_joints(model);
   // g_J at P_E, negated into joint_rhs; returns the largest translational gap (max_joint_gap).
   auto gaps = [&]() {
     double worst = 0.0;
     for (int i = 0; i < nj; ++i) {
-      const Vec4 g = joint_gaps(model, i, ws.P_E[i], ws.P_E[i + 1]);
-      ws.joint_rhs.segment<4>(4 * i) = -g;
+      const Vec4 g = joint_gaps(model, i, P_E[i], P_E[i + 1]);
+      s.joint_rhs.segment<4>(4 * i) = -g;
       worst = std::max(worst, g.head<3>().norm());
     }
     return worst;
   };
-  link_poses(model, q, ws.P_E.data());
+  link_poses(model, q, P_E.data());
   double worst = gaps();
   // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
   // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
   // order without refactoring.
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < 1e-14) break;
-    if (it == 0) ws.joints.factor(model, ws.P_E.data());
-    ws.joints.solve(ws.joint_rhs);  // lambda = A^-1 (-g_J)
-    ws.delta.setZero();
-    ws.joints.add_impulse(ws.joint_rhs, ws.delta);  // M^-1 W_J lambda
-    displace(model, q, ws.delta);
-    link_poses(model, q, ws.P_E.data());
+    if (it == 0) s.joints.factor(model, P_E.data());
+    s.joints.solve(s.joint_rhs);  // lambda = A^-1 (-g_J)
+    s.delta.setZero();
+    s.joints.add_impulse(s.joint_rhs, s.delta);  // M^-1 W_J lambda
+    displace(model, q, s.delta);
+    link_poses(model, q, P_E.data());
     worst = gaps();
   }
   return worst;
@@ -206,11 +214,11 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
 }
 
 // Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
-void number_rows(const Options& opt, Workspace& ws) {
-  for (std::size_t k = ws.rows.size(); k < ws.active.size(); ++k) {
-    const ContactPoint& cp = ws.active[k];
+void number_rows(const Options& opt, StepOutput& out, StepScratch& s) {
+  for (std::size_t k = out.rows.size(); k < out.active.size(); ++k) {
+    const ContactPoint& cp = out.active[k];
     ContactRows r;
-    r.row = ws.m;
+    r.row = out.m;
     r.mu = cp.mu;
     r.s1 = cp.friction_scale(0);
     r.s2 = cp.friction_scale(1);
@@ -225,28 +233,28 @@ void number_rows(const Options& opt, Workspace& ws) {
     // ~2.0 iterations a step). The solution does not depend on r.
     // Scales: the geometric mean of the two halves' s1 (engine/solver.cpp, half_rows).
     r.r_T = opt.r_T / ((r.s1b == r.s1 ? r.s1 : std::sqrt(r.s1 * r.s1b)) * r.s2);
-    ws.rows.push_back(r);
+    out.rows.push_back(r);
     const ContactKey key = contact_key(cp);
-    ws.active_key.push_back(key);
-    if (is_ground_key(key)) ws.is_active[key] = 1;
-    ws.m += r.nrows;
+    out.active_key.push_back(key);
+    if (is_ground_key(key)) s.is_active[key] = 1;
+    out.m += r.nrows;
   }
-  ws.reserve_rows(static_cast<int>(ws.active.size()), ws.m);
+  reserve_rows(out, s, static_cast<int>(out.active.size()), out.m);
 }
 
 // 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49) at q_M and their
 // rows.
-void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
+void stage_contacts(const StepInput& in, const State& state, StepOutput& out, StepScratch& s) {
   const Model& model = in.model;
   const Options& opt = in.opt;
   const int n = model.n;
   const double dt = in.dt;
-  ws.active.clear();
-  ws.active_key.clear();
+  out.active.clear();
+  out.active_key.clear();
   // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
   // velocity, whichever closes faster (predictive_contacts only).
   auto predicted = [&](const ContactPoint& cp) {
-    return cp.g + dt * std::min({0.0, cp.w_N.dot(ws.u_free.segment<6>(6 * cp.link)),
+    return cp.g + dt * std::min({0.0, cp.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
                                  cp.w_N.dot(state.u.segment<6>(6 * cp.link))});
   };
   auto activates = [&](const ContactPoint& cp) {
@@ -255,33 +263,34 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
   };
   // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
   // activate (and, after the solve, re-check) the others.
-  ws.ground_candidates.clear();
+  s.ground_candidates.clear();
   if (model.has_ground)
     for (int i = 0; i < n; ++i)
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
-        if (opt.predictive_contacts || ground_gap(model, ws.P_M[i], i, front) <= opt.activation_tol)
-          ws.ground_candidates.push_back(
-              ground_contact(model, opt.friction_point, ws.P_M[i], i, front));
+        if (opt.predictive_contacts ||
+            ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol)
+          s.ground_candidates.push_back(
+              ground_contact(model, opt.friction_point, out.P_M[i], i, front));
       }
-  for (const ContactPoint& cp : ws.ground_candidates)
-    if (activates(cp)) ws.active.push_back(cp);
+  for (const ContactPoint& cp : s.ground_candidates)
+    if (activates(cp)) out.active.push_back(cp);
   if (in.detects()) {
-    ws.candidates.clear();
+    s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
     const double margin = std::max(opt.obstacle_margin, travel);
     const double terrain_margin =
         std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
-    in.detector->detect(ws.P_M.data(), margin, terrain_margin, ws.candidates);
-    for (ContactPoint& cp : ws.candidates)
+    in.detector->detect(out.P_M.data(), margin, terrain_margin, s.candidates);
+    for (ContactPoint& cp : s.candidates)
       if (is_terrain_target(cp.target))
-        terrain_friction(model, opt.friction_point, ws.P_M[cp.link], cp);
-    for (const ContactPoint& cp : ws.candidates)
-      if (activates(cp)) ws.active.push_back(cp);
+        terrain_friction(model, opt.friction_point, out.P_M[cp.link], cp);
+    for (const ContactPoint& cp : s.candidates)
+      if (activates(cp)) out.active.push_back(cp);
   }
-  ws.rows.clear();
-  ws.m = 0;
-  number_rows(opt, ws);
+  out.rows.clear();
+  out.m = 0;
+  number_rows(opt, out, s);
 }
 
 // 5. contact problem, on the joint-consistent free velocity u_free,J, warm-started by contact
@@ -289,38 +298,39 @@ void stage_contacts(const StepInput& in, const State& state, Workspace& ws) {
 // contact that u_E (not only the free motion) drives through its surface by the next midpoint
 // joins the active set and the problem is solved again (rarely: a link pushed down by its
 // neighbours; at most twice more).
-SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Workspace& ws) {
+SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOutput& out,
+                                  const WarmStartStore& warm, StepScratch& s) {
   const Options& opt = in.opt;
   const double dt = in.dt;
   SolveResult sr;
   std::size_t solved = 0;  // contacts whose Lambda comes from the previous round
   for (int round = 0;; ++round) {
-    const int m = ws.m;
-    auto Lambda = ws.Lambda.head(m);
-    auto gamma = ws.gamma.head(m);
-    for (std::size_t k = solved; k < ws.active.size(); ++k) {
-      const ContactKey key = ws.active_key[k];
+    const int m = out.m;
+    auto Lambda = out.Lambda.head(m);
+    auto gamma = out.gamma.head(m);
+    for (std::size_t k = solved; k < out.active.size(); ++k) {
+      const ContactKey key = out.active_key[k];
       if (is_ground_key(key)) {
-        const bool warm = ws.Lambda_prev_step[key] == ws.step_count - 1;
-        for (int j = 0; j < ws.rows[k].nrows; ++j)
-          Lambda(ws.rows[k].row + j) = warm ? ws.Lambda_prev(3 * key + j) : 0.0;
+        const bool last_step = warm.Lambda_prev_step[key] == warm.step_count - 1;
+        for (int j = 0; j < out.rows[k].nrows; ++j)
+          Lambda(out.rows[k].row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
       } else {
-        const WarmStartStore::Entry* w = find_warm(ws, key);
-        for (int j = 0; j < ws.rows[k].nrows; ++j)
-          Lambda(ws.rows[k].row + j) = w ? w->Lambda[j] : 0.0;
+        const WarmStartStore::Entry* w = find_warm(warm, key);
+        for (int j = 0; j < out.rows[k].nrows; ++j)
+          Lambda(out.rows[k].row + j) = w ? w->Lambda[j] : 0.0;
       }
     }
-    ws.gap_offset.clear();
+    s.gap_offset.clear();
     if (opt.predictive_contacts)
-      for (const ContactPoint& cp : ws.active)  // resting contacts (|g| <= tol) get none
-        ws.gap_offset.push_back(
-            resting(opt, cp.g) ? 0.0 : std::max(cp.g / dt, -opt.max_correction_speed));
-    ws.delassus.setup(ws.joints, ws.active.data(), ws.rows.data(),
-                      static_cast<int>(ws.active.size()), ws.u_free,
-                      opt.predictive_contacts ? ws.gap_offset.data() : nullptr);
+      for (const ContactPoint& cp : out.active)  // resting contacts (|g| <= tol) get none
+        s.gap_offset.push_back(resting(opt, cp.g) ? 0.0
+                                                  : std::max(cp.g / dt, -opt.max_correction_speed));
+    s.delassus.setup(s.joints, out.active.data(), out.rows.data(),
+                     static_cast<int>(out.active.size()), s.u_free,
+                     opt.predictive_contacts ? s.gap_offset.data() : nullptr);
     clock.lap(Stage::Assembly);
-    const SolveResult r = ws.solver.solve(ws.delassus, ws.rows.data(),
-                                          static_cast<int>(ws.rows.size()), Lambda, gamma, opt);
+    const SolveResult r = s.solver.solve(s.delassus, out.rows.data(),
+                                         static_cast<int>(out.rows.size()), Lambda, gamma, opt);
     sr.converged = r.converged;
     sr.used_fallback = sr.used_fallback || r.used_fallback;
     sr.iterations += r.iterations;
@@ -328,24 +338,24 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, Worksp
     sr.residual = r.residual;
 
     // 6. velocities
-    ws.delassus.velocity(Lambda, ws.u_E);
+    s.delassus.velocity(Lambda, out.u_E);
     clock.lap(Stage::Solve);
 
     if (!opt.predictive_contacts || round == 2) break;
-    const std::size_t before = ws.active.size();
+    const std::size_t before = out.active.size();
     solved = before;
     auto violated = [&](const ContactPoint& cp) {
       const ContactKey key = contact_key(cp);
-      const bool active = is_ground_key(key) ? ws.is_active[key] != 0 : in_active(ws, key);
+      const bool active = is_ground_key(key) ? s.is_active[key] != 0 : in_active(out, key);
       return !active &&
-             cp.g + dt * cp.w_N.dot(ws.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
+             cp.g + dt * cp.w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
     };
-    for (const ContactPoint& cp : ws.ground_candidates)
-      if (violated(cp)) ws.active.push_back(cp);
-    for (const ContactPoint& cp : ws.candidates)
-      if (violated(cp)) ws.active.push_back(cp);
-    if (ws.active.size() == before) break;
-    number_rows(opt, ws);
+    for (const ContactPoint& cp : s.ground_candidates)
+      if (violated(cp)) out.active.push_back(cp);
+    for (const ContactPoint& cp : s.candidates)
+      if (violated(cp)) out.active.push_back(cp);
+    if (out.active.size() == before) break;
+    number_rows(opt, out, s);
   }
   return sr;
 }
@@ -388,15 +398,15 @@ void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, 
 
 // 7. end point: q_E = q_M + dt/2 F(q_M) u_E, quaternions normalised, joints projected.
 // Returns the largest joint gap at q_E.
-double stage_end_point(const StepInput& in, State& state, Workspace& ws) {
-  advance(in.model, ws.q_M, ws.u_E, 0.5 * in.dt, state.q);
+double stage_end_point(const StepInput& in, State& state, StepOutput& out, StepScratch& s) {
+  advance(in.model, out.q_M, out.u_E, 0.5 * in.dt, state.q);
   normalize_quaternions(in.model, state.q);
-  state.u = ws.u_E;
+  state.u = out.u_E;
   state.t += in.dt;
   if (in.opt.joint_projection)
-    return project_joints(in.model, in.opt.joint_projection_iterations, state.q, ws);
-  link_poses(in.model, state.q, ws.P_E.data());
-  return max_joint_gap(in.model, ws.P_E.data());
+    return project_joints(in.model, in.opt.joint_projection_iterations, state.q, out.P_E, s);
+  link_poses(in.model, state.q, out.P_E.data());
+  return max_joint_gap(in.model, out.P_E.data());
 }
 
 // Diagnostics at q_E: the smallest gap of any contact.
@@ -420,49 +430,53 @@ double min_gap_at_end(const StepInput& in, StepOutput& out, const StepScratch& s
 }  // namespace
 
 void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
-          State& state, Workspace& ws, StepReport& report) {
+          State& state, Workspace& ws, StepReport& report, const StepHooks& hooks) {
   const StepInput in{model, opt, dt, detector};
-  StageClock clock(ws.stage_times);
-  Controller& controller = ws.controller ? *ws.controller : ws.gait_controller;
+  StepOutput& out = ws.out;
+  WarmStartStore& warm = ws.warm;
+  StepScratch& s = ws.scratch;
+  StageClock clock(hooks.stage_times);
+  GaitController gait;
+  Controller& controller = hooks.controller ? *hooks.controller : gait;
 
-  stage_midpoint(in, state, ws, ws);                   // 1.
-  stage_smooth_forces(in, state, controller, ws, ws);  // 2.
+  stage_midpoint(in, state, out, s);                   // 1.
+  stage_smooth_forces(in, state, controller, out, s);  // 2.
   clock.lap(Stage::Smooth);
-  stage_joints(in, ws, ws);  // 3.
+  stage_joints(in, out, s);  // 3.
   clock.lap(Stage::Joints);
-  stage_contacts(in, state, ws);  // 4.
+  stage_contacts(in, state, out, s);  // 4.
   clock.lap(Stage::Detection);
   report.contact_limit_link = -1;
-  std::fill(ws.link_contacts.begin(), ws.link_contacts.end(), 0);
-  for (const ContactPoint& cp : ws.active)
-    if (++ws.link_contacts[cp.link] > kMaxContactsPerLink) report.contact_limit_link = cp.link;
+  std::fill(s.link_contacts.begin(), s.link_contacts.end(), 0);
+  for (const ContactPoint& cp : out.active)
+    if (++s.link_contacts[cp.link] > kMaxContactsPerLink) report.contact_limit_link = cp.link;
   if (report.contact_limit_link >= 0) {  // stop here: the state is still q_A, u_A
-    report.contact_limit_count = ws.link_contacts[report.contact_limit_link];
+    report.contact_limit_count = s.link_contacts[report.contact_limit_link];
     report.t = state.t;
     return;
   }
-  const SolveResult sr = stage_contact_problem(in, clock, ws);  // 5., 6.
+  const SolveResult sr = stage_contact_problem(in, clock, out, warm, s);  // 5., 6.
 
   report.converged = sr.converged;
-  report.command_kind = ws.joint_command_kind;
-  report.joint_command = ws.joint_command.data();
-  report.joint_torque = ws.joint_torque.data();
+  report.command_kind = out.joint_command_kind;
+  report.joint_command = out.joint_command.data();
+  report.joint_torque = out.joint_torque.data();
   report.used_fallback = sr.used_fallback;
   report.iterations = sr.iterations;
   report.chord_steps = sr.chord_steps;
   report.residual = sr.residual;
   int n_ground = 0;
-  for (const ContactPoint& cp : ws.active) n_ground += cp.target < 0 ? 1 : 0;
+  for (const ContactPoint& cp : out.active) n_ground += cp.target < 0 ? 1 : 0;
   report.active_ground = n_ground;
-  report.active_obstacle = static_cast<int>(ws.active.size()) - n_ground;
+  report.active_obstacle = static_cast<int>(out.active.size()) - n_ground;
 
-  store_impulses(in, ws, ws, ws);
-  report.joint_gap = stage_end_point(in, state, ws);  // 7.
+  store_impulses(in, out, warm, s);
+  report.joint_gap = stage_end_point(in, state, out, s);  // 7.
   clock.lap(Stage::EndPoint);
-  report.min_gap = min_gap_at_end(in, ws, ws);
+  report.min_gap = min_gap_at_end(in, out, s);
   clock.lap(Stage::Diagnostics);
   report.t = state.t;
-  ++ws.step_count;
+  ++warm.step_count;
 }
 
 }  // namespace snake

@@ -101,18 +101,21 @@ struct StepScratch {
   Eigen::VectorXd delta;  // 6n, joint projection displacement
 };
 
-/// Everything step() works on: the output, the warm start and the scratch, sized once for a
-/// model (a step allocates nothing unless the number of active contacts exceeds every earlier
-/// step's), and the step's two hooks.
-struct Workspace : StepOutput, WarmStartStore, StepScratch {
+/// Everything step() works on, as three parts (composition: each stage takes only the parts it
+/// reads or writes), sized once for a model: a step allocates nothing unless the number of
+/// active contacts exceeds every earlier step's.
+struct Workspace {
   explicit Workspace(const Model& model);
 
-  // The controller asked at t_M: `controller` if set (not owned), else the model's gait.
-  Controller* controller = nullptr;
-  GaitController gait_controller;
-  StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks); not owned
+  StepOutput out;       // what the step leaves for events, outputs, the ledger, the renderer
+  WarmStartStore warm;  // what it keeps for the next step
+  StepScratch scratch;  // read by nothing after the step
+};
 
-  void reserve_rows(int n_contacts, int m_rows);
+/// What a step calls out to, apart from its data (none owned; null: the default).
+struct StepHooks {
+  Controller* controller = nullptr;   // asked at t_M; null: the model's gait (GaitController)
+  StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks)
 };
 
 // Contact keys (contact_key, is_ground_key, pair_key): geometry/contact_point.hpp.
@@ -127,10 +130,12 @@ constexpr int kMaxContactsPerLink = 256;
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the
 /// model has no obstacles.
 void step(const Model& model, const Options& opt, double dt, ObstacleDetector* detector,
-          State& state, Workspace& ws, StepReport& report);
+          State& state, Workspace& ws, StepReport& report, const StepHooks& hooks = {});
 
 /// Projects q onto the joint manifold g_J(q) = 0 with mass-weighted Gauss-Newton iterations
-/// (displacement M^-1 W_J lambda); velocities are untouched. Returns the final max |g_J|.
-double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws);
+/// (displacement M^-1 W_J lambda); velocities are untouched. Leaves the poses at the result in
+/// P_E (n). Returns the final max |g_J|.
+double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
+                      std::vector<LinkPose>& P_E, StepScratch& s);
 
 }  // namespace snake

@@ -97,9 +97,8 @@ long Simulation::Snapshot::steps() const { return d_ ? d_->result.steps : 0; }
 Simulation::Snapshot Simulation::save() const {
   Snapshot snap;
   snap.d_ = std::make_shared<const Snapshot::Data>(
-      Snapshot::Data{state_, static_cast<const WarmStartStore&>(*ws_),
-                     static_cast<const StepOutput&>(*ws_), report_, result_, tally_, ledger_,
-                     totals_, held_.ref, t0_, grid_, stopped_, scene_.model.n, scene_.options.dt});
+      Snapshot::Data{state_, ws_->warm, ws_->out, report_, result_, tally_, ledger_, totals_,
+                     held_.ref, t0_, grid_, stopped_, scene_.model.n, scene_.options.dt});
   return snap;
 }
 
@@ -114,11 +113,11 @@ void Simulation::restore(const Snapshot& snap) {
                                 " links at dt = " + std::to_string(scene_.options.dt) + " s");
   state_ = d.state;
   prev_ = d.state;
-  static_cast<WarmStartStore&>(*ws_) = d.warm;
-  static_cast<StepOutput&>(*ws_) = d.out;
+  ws_->warm = d.warm;
+  ws_->out = d.out;
   report_ = d.report;
-  if (report_.joint_command) report_.joint_command = ws_->joint_command.data();
-  if (report_.joint_torque) report_.joint_torque = ws_->joint_torque.data();
+  if (report_.joint_command) report_.joint_command = ws_->out.joint_command.data();
+  if (report_.joint_torque) report_.joint_torque = ws_->out.joint_torque.data();
   result_ = d.result;
   tally_ = d.tally;
   ledger_ = d.ledger;
@@ -169,7 +168,7 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, c
     grid_ = 0;
   }
   prev_ = state_;
-  clear_warm_starts(*ws_);
+  clear_warm_starts(ws_->warm);
   ledger_.contacts.clear();
   stopped_ = false;
   interrupted_ = false;
@@ -185,8 +184,8 @@ void Simulation::reset() {
   prev_ = state_;
   t0_ = state_.t;
   grid_ = 0;
-  clear_warm_starts(*ws_);
-  ws_->step_count = 0;
+  clear_warm_starts(ws_->warm);
+  ws_->warm.step_count = 0;
   report_ = StepReport();
   result_ = RunResult();
   result_.cg_start = result_.cg_end = cg();
@@ -213,7 +212,7 @@ bool Simulation::poll_due() {
 
 void Simulation::set_controller(Controller* controller) {
   const Busy busy(*this);
-  ws_->controller = controller;
+  controller_ = controller;
 }
 
 void Simulation::set_joint_reference(const double* alpha_h, long n_h, const double* alpha_v,
@@ -226,7 +225,7 @@ void Simulation::set_joint_reference(const double* alpha_h, long n_h, const doub
   const Busy busy(*this);
   held_.ref.resize(static_cast<std::size_t>(nj));
   for (long j = 0; j < nj; ++j) held_.ref[j] = {alpha_h[j], alpha_v[j]};
-  ws_->controller = &held_;
+  controller_ = &held_;
 }
 
 // One step to t_E, with run()'s bookkeeping (engine/runner.hpp) and its always-on ledger
@@ -239,7 +238,7 @@ bool Simulation::advance(double t_E) {
   bool ok = false;
   try {
     ok = advance_step(model, opt, t_E, detector_.get(), state_, prev_, *ws_, report_, tally_,
-                      result_);
+                      result_, StepHooks{controller_});
   } catch (...) {  // the controller threw (a Python exception): back to the step's start
     state_ = prev_;
     throw;
@@ -249,7 +248,7 @@ bool Simulation::advance(double t_E) {
     return false;
   }
   if (std::abs(t_E - grid_end) <= 1e-9 * opt.dt) ++grid_;
-  step_ledger(model, opt, *ws_, t_A, t_E - t_A, ledger_);
+  step_ledger(model, opt, ws_->out, t_A, t_E - t_A, ledger_);
   totals_.on_ledger(model, state_, ledger_);
   if (!keep_going(opt, report_, t_E, tally_, result_)) {
     stopped_ = true;
@@ -344,7 +343,7 @@ std::vector<io::ContactRow> Simulation::contacts() const {
 
 const std::vector<ContactForce>& Simulation::forces() const {
   static const std::vector<ContactForce> none;
-  return result_.steps > 0 ? ws_->forces : none;
+  return result_.steps > 0 ? ws_->out.forces : none;
 }
 
 RunResult Simulation::summary() const {

@@ -183,6 +183,7 @@ class Simulation {
   State state_, prev_;
   std::unique_ptr<ObstacleDetector> detector_;
   std::unique_ptr<Workspace> ws_;
+  Controller* controller_ = nullptr;  // set_controller / set_joint_reference; null: the gait
   StepReport report_;
   RunResult result_;
   RunTally tally_;

@@ -24,11 +24,10 @@ constexpr double kDeg = M_PI / 180.0;
 State simulate(const Model& model, const Options& opt, State s, double t, Controller* c,
                bool check = true) {
   Workspace ws(model);
-  ws.controller = c;
   StepReport rep;
   const long n = std::lround(t / opt.dt);
   for (long k = 0; k < n; ++k) {
-    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    step(model, opt, opt.dt, nullptr, s, ws, rep, {c});
     if (check) {
       EXPECT_TRUE(rep.converged);
     }
@@ -107,10 +106,9 @@ TEST(Controller, StepReportsTheCommandsAndTorques) {
   Options opt;
   Hold hold;
   Workspace ws(model);
-  ws.controller = &hold;
   State s = initial_state(model, StartParams{});
   StepReport rep;
-  step(model, opt, opt.dt, nullptr, s, ws, rep);
+  step(model, opt, opt.dt, nullptr, s, ws, rep, {&hold});
   ASSERT_NE(rep.joint_command, nullptr);
   ASSERT_NE(rep.joint_torque, nullptr);
   EXPECT_EQ(rep.command_kind, Controller::Kind::References);

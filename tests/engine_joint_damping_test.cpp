@@ -51,15 +51,15 @@ TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
     step(model, opt, opt.dt, nullptr, s, ws, rep);
     double worst = 0.0, worst_gap = 0.0;
     Eigen::VectorXd b(4 * (model.n - 1));
-    JointSystem at_M;  // the step's W_J (ws.joints ends factored at q_E by the projection)
+    JointSystem at_M;  // the step's W_J (ws.scratch.joints ends factored at q_E by the projection)
     at_M.resize(model);
-    at_M.factor(model, ws.P_M.data());
-    at_M.velocities(ws.u_E, b);
+    at_M.factor(model, ws.out.P_M.data());
+    at_M.velocities(ws.out.u_E, b);
     worst_gap = b.cwiseAbs().maxCoeff();
     for (int j = 0; j + 1 < model.n; ++j) {
-      const LinkPose& P = ws.P_M[j];
-      const LinkPose& Pn = ws.P_M[j + 1];
-      const Vec3 w = ws.u_E.segment<3>(6 * j + 3), wn = ws.u_E.segment<3>(6 * (j + 1) + 3);
+      const LinkPose& P = ws.out.P_M[j];
+      const LinkPose& Pn = ws.out.P_M[j + 1];
+      const Vec3 w = ws.out.u_E.segment<3>(6 * j + 3), wn = ws.out.u_E.segment<3>(6 * (j + 1) + 3);
       const JointRates r = joint_rates(P, Pn, w, wn);
       double th, tv;
       if (d == Damping::Joint) {

@@ -39,21 +39,21 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
     step(model, opt, opt.dt, &det, s, ws, rep);
     if (k % 500 != 0) continue;
     // The operator of the step just taken; both solvers see the same problem.
-    const int m = ws.delassus.rows();
-    const int nb = static_cast<int>(ws.rows.size());
+    const int m = ws.scratch.delassus.rows();
+    const int nb = static_cast<int>(ws.out.rows.size());
     Options gs = opt;
     gs.max_iterations = 0;
     for (int friction = 1; friction >= 0; --friction) {
-      std::vector<ContactRows> rows(ws.rows.begin(), ws.rows.end());
+      std::vector<ContactRows> rows(ws.out.rows.begin(), ws.out.rows.end());
       if (!friction)
         for (ContactRows& r : rows) r.mu = 0.0;
       ProxSolver newton, fallback;
       Eigen::VectorXd L_n = Eigen::VectorXd::Zero(m), L_f = Eigen::VectorXd::Zero(m);
       Eigen::VectorXd g_n(m), g_f(m), u_n, u_f, check(m), Phi(m);
-      const SolveResult rn = newton.solve(ws.delassus, rows.data(), nb, L_n, g_n, opt);
-      ws.delassus.velocity(L_n, u_n);
-      const SolveResult rf = fallback.solve(ws.delassus, rows.data(), nb, L_f, g_f, gs);
-      ws.delassus.velocity(L_f, u_f);
+      const SolveResult rn = newton.solve(ws.scratch.delassus, rows.data(), nb, L_n, g_n, opt);
+      ws.scratch.delassus.velocity(L_n, u_n);
+      const SolveResult rf = fallback.solve(ws.scratch.delassus, rows.data(), nb, L_f, g_f, gs);
+      ws.scratch.delassus.velocity(L_f, u_f);
       const double du = (u_n - u_f).cwiseAbs().maxCoeff();
       std::printf(
           "t = %.1f s, %d contacts, %s: Newton %d iterations (residual %.1e), fallback %d "
@@ -66,9 +66,9 @@ TEST(SolverFallback, GaussSeidelReachesNewtonsAnswer) {
       EXPECT_TRUE(rf.converged) << "residual " << rf.residual;
       EXPECT_GE(rf.iterations, 50);  // at least one round of sweeps
       // Both answers against the laws (60), with gamma evaluated afresh.
-      ws.delassus.gamma(L_n, check);
+      ws.scratch.delassus.gamma(L_n, check);
       EXPECT_LE(ProxSolver::residual(L_n, check, rows.data(), nb, Phi), opt.tolerance);
-      ws.delassus.gamma(L_f, check);
+      ws.scratch.delassus.gamma(L_f, check);
       EXPECT_LE(ProxSolver::residual(L_f, check, rows.data(), nb, Phi), opt.tolerance);
       if (!friction) {
         worst_frictionless = std::max(worst_frictionless, du);

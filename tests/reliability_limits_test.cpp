@@ -164,7 +164,7 @@ TEST(DenseFallback, FourThousandLinksNeedNoDenseMatrixUpFront) {
   EXPECT_TRUE(s.q.allFinite());
   EXPECT_GT(rep.active_ground, 4000);  // every link rests on the ground
   EXPECT_TRUE(rep.converged);
-  EXPECT_LE(ws.delassus.dense_G().rows(), ChainDelassus::kMaxDenseRows);
+  EXPECT_LE(ws.scratch.delassus.dense_G().rows(), ChainDelassus::kMaxDenseRows);
 }
 
 TEST(DenseFallback, BeyondTheDenseLimitTheFallbackIsSkippedAndTheStepSaysUnconverged) {
@@ -187,7 +187,7 @@ TEST(DenseFallback, BeyondTheDenseLimitTheFallbackIsSkippedAndTheStepSaysUnconve
   EXPECT_GT(rep.residual, opt.tolerance);
   EXPECT_LE(rep.iterations, 1);  // no Gauss-Seidel sweep ran
   EXPECT_TRUE(s.q.allFinite());
-  EXPECT_EQ(ws.delassus.dense_G().rows(), 0);  // nothing was allocated for it
+  EXPECT_EQ(ws.scratch.delassus.dense_G().rows(), 0);  // nothing was allocated for it
 }
 
 // ---- 9. file sizes ---------------------------------------------------------------------------
@@ -242,7 +242,7 @@ TEST(SolverStop, AStopFlagEndsALongFallbackAtOnce) {
   State s = initial_state(model, l.scene.start);
   Workspace ws(model);
   std::atomic<bool> stop{true};  // already set: the step must return without the sweeps
-  ws.solver.set_stop_flag(&stop);
+  ws.scratch.solver.set_stop_flag(&stop);
   StepReport rep;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 5; ++k) step(model, l.scene.options, l.scene.options.dt, nullptr, s, ws, rep);
