@@ -81,9 +81,10 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
 }
 
 void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contacts,
-                          const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
-                          const double* normal_offset) {
-  assert(n_contacts >= 0 && (n_contacts == 0 || (contacts != nullptr && rows != nullptr)));
+                          const ForceDirections* W_c, const ContactRows* rows, int n_contacts,
+                          const Eigen::VectorXd& u_free, const double* normal_offset) {
+  assert(n_contacts >= 0 &&
+         (n_contacts == 0 || (contacts != nullptr && W_c != nullptr && rows != nullptr)));
   assert(u_free.size() == 6 * n_ && joints.nj == std::max(n_ - 1, 0));
   joints_ = &joints;
   rows_ = rows;
@@ -133,10 +134,10 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   for (int k = 0; k < nc_; ++k) {
     const ContactPoint& cp = contacts[k];
     Mat63& W = W3_[k];
-    W.col(0) = cp.w_N;
+    W.col(0) = W_c[k].w_N;
     if (rows[k].nrows == 3) {
-      W.col(1) = cp.w_T1;
-      W.col(2) = cp.w_T2;
+      W.col(1) = W_c[k].w_T1;
+      W.col(2) = W_c[k].w_T2;
     } else {
       W.rightCols<2>().setZero();
     }

@@ -18,6 +18,7 @@
 #include "engine/block_thomas.hpp"
 #include "engine/contact.hpp"
 #include "engine/delassus.hpp"
+#include "engine/force_directions.hpp"
 #include "engine/joint_system.hpp"
 
 namespace snake {
@@ -31,11 +32,13 @@ class ChainDelassus final : public DelassusOperator {
   void reserve(const Model& model, int max_contacts, int max_rows);
 
   /// The problem of one step: `joints` factored at the step's configuration, the active
-  /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
+  /// contacts, their force directions W and their rows, and the joint-consistent free velocity
+  /// u_free (6n). Keeps
   /// pointers to all of them until the next setup. `normal_offset` (may be null) adds a
   /// constant to each contact's gamma_N (the predictive contacts' g / dt).
-  void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
-             int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr);
+  void setup(const JointSystem& joints, const ContactPoint* contacts, const ForceDirections* W,
+             const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
+             const double* normal_offset = nullptr);
 
   int rows() const override { return m_; }
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,

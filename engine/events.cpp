@@ -47,7 +47,7 @@ void EventTracker::update(const Model&, const Options& opt, const StepOutput& st
       if (step.gamma.segment<2>(r.row + 1).norm() > opt.stick_velocity) e.slip_now = 1;
     }
     const bool was_closed = find(closed_, ground_slot_, key) >= 0;
-    if (!was_closed && cp.w_N.dot(step.u_A.segment<6>(6 * cp.link)) < -opt.impact_velocity)
+    if (!was_closed && step.W[k].w_N.dot(step.u_A.segment<6>(6 * cp.link)) < -opt.impact_velocity)
       e.impact = 1;
   }
   // Pass 2: events, in the order the contacts first appear in the active set.

@@ -19,7 +19,7 @@ double FrictionLaw::max_mu() const {
 }
 
 void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
-                        const SurfaceFrame& f, ContactPoint& c) {
+                        const SurfaceFrame& f, ContactPoint& c, ForceDirections& W) {
   const Mat3& R = P.R;
   const double s = f.s;
   // The velocity of the axis point A = r_G + s e_z is v_G - R r_GA~ omega_B, so a force
@@ -35,8 +35,8 @@ void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, con
     rot_1 -= f.L_SC * (R.transpose() * f.n.cross(f.t1));
     rot_2 -= f.L_SC * (R.transpose() * f.n.cross(f.t2));
   }
-  c.w_T1 << f.t1, rot_1;  // (35)/(36), zeta = t1
-  c.w_T2 << f.t2, rot_2;  // zeta = t2
+  W.w_T1 << f.t1, rot_1;  // (35)/(36), zeta = t1
+  W.w_T2 << f.t2, rot_2;  // zeta = t2
   c.t1 = f.t1;
   c.t2 = f.t2;
   c.mu = mu;
@@ -51,9 +51,9 @@ void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, con
       const double ax = f.t1.dot(P.e_z), ay = f.t2.dot(P.e_z), len = std::hypot(ax, ay);
       if (len > 1e-12) {
         const double cx = ax / len, cy = ay / len;  // along; across = n x along
-        const Vec6 w_1 = c.w_T1, w_2 = c.w_T2;
-        c.w_T1 = cx * w_1 + cy * w_2;
-        c.w_T2 = -cy * w_1 + cx * w_2;
+        const Vec6 w_1 = W.w_T1, w_2 = W.w_T2;
+        W.w_T1 = cx * w_1 + cy * w_2;
+        W.w_T2 = -cy * w_1 + cx * w_2;
         c.t1 = cx * f.t1 + cy * f.t2;
         c.t2 = -cy * f.t1 + cx * f.t2;
       }  // the axis along n: no axis in the plane, t1 and t2 (a measure-zero case)

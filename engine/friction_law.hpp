@@ -1,7 +1,7 @@
 // The snake's friction law on every surface it lies on (beyond the paper's isotropic mu_T): the
 // one seam that turns a surface's normal and tangent plane, the link's axis and the friction
-// point into a ContactPoint's tangents t1, t2, force directions w_T1, w_T2 (35)-(36), mu and
-// friction_scale. Used by the ground plane (flat: n = e_z; inclined: Model::ground_frame, one
+// point into a ContactPoint's tangents t1, t2, mu and friction_scale and its force directions
+// w_T1, w_T2 (35)-(36). Used by the ground plane (flat: n = e_z; inclined: Model::ground_frame, one
 // code path, engine/ground.cpp) and by every terrain piece (heightfields, meshes, boxes; the
 // stepper applies it to the detector's terrain contacts). Obstacles keep their own isotropic
 // friction (ObstacleShape::friction) and never see it.
@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/force_directions.hpp"
 #include "engine/options.hpp"
 #include "geometry/contact_point.hpp"
 #include "geometry/pose.hpp"
@@ -57,7 +58,7 @@ struct SurfaceFrame {
   double L_SC = 0.0;  // capsule radius: the touching point is the axis point - L_SC n [m]
 };
 
-/// Sets c.t1, c.t2, c.w_T1, c.w_T2, c.mu and c.friction_scale of the contact of link pose P with
+/// Sets c.t1, c.t2, c.mu, c.friction_scale and W.w_T1, W.w_T2 of the contact of link pose P with
 /// a surface of coefficient `mu` (the law's max_mu() for the ground plane, a piece's friction):
 /// - W_T: (35)-(36) with e_x^I, e_y^I replaced by the tangents, of the velocity of the axis
 ///   point (FrictionPoint::SphereCentre, the paper) or of the touching point axis point -
@@ -69,6 +70,6 @@ struct SurfaceFrame {
 ///   max_mu().
 /// c.mu = mu. With n = e_z, t1 = e_x, t2 = e_y the arithmetic is the paper's closed form.
 void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
-                        const SurfaceFrame& f, ContactPoint& c);
+                        const SurfaceFrame& f, ContactPoint& c, ForceDirections& W);
 
 }  // namespace snake

@@ -52,6 +52,7 @@ void step_ledger(const Model& model, const Options& opt, const StepOutput& step,
   out.contacts.clear();
   for (std::size_t k = 0; k < step.active.size(); ++k) {
     const ContactPoint& cp = step.active[k];
+    const ForceDirections& W = step.W[k];
     const ContactRows& r = step.rows[k];
     const Vec6 uA = step.u_A.segment<6>(6 * cp.link), uE = step.u_E.segment<6>(6 * cp.link);
     const Vec6 u_mid = 0.5 * (uA + uE);
@@ -63,13 +64,13 @@ void step_ledger(const Model& model, const Options& opt, const StepOutput& step,
     c.normal = cp.normal;
     c.gap = cp.g;
     c.Lambda_N = step.Lambda(r.row);
-    impact -= c.Lambda_N * cp.w_N.dot(u_mid);
+    impact -= c.Lambda_N * W.w_N.dot(u_mid);
     double slip_speed = 0.0;
     if (r.nrows == 3) {
       const double L1 = step.Lambda(r.row + 1), L2 = step.Lambda(r.row + 2);
       c.Lambda_T = cp.t1 * L1 + cp.t2 * L2;
-      friction -= L1 * cp.w_T1.dot(u_mid) + L2 * cp.w_T2.dot(u_mid);
-      slip_speed = std::hypot(cp.w_T1.dot(uE), cp.w_T2.dot(uE));
+      friction -= L1 * W.w_T1.dot(u_mid) + L2 * W.w_T2.dot(u_mid);
+      slip_speed = std::hypot(W.w_T1.dot(uE), W.w_T2.dot(uE));
     }
     if (!(c.Lambda_N > 0.0))
       c.mode = ContactMode::Open;

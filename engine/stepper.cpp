@@ -10,6 +10,7 @@
 #include "engine/checked_size.hpp"
 #include "engine/control.hpp"
 #include "engine/dynamics.hpp"
+#include "engine/force_directions.hpp"
 #include "engine/ground.hpp"
 #include "engine/kinematics.hpp"
 
@@ -80,9 +81,12 @@ Workspace::Workspace(const Model& model) {
   s.Lambda_J.resize(4 * nj);
   // Box and mesh obstacles give up to 3 contacts per link: room for a snake along one wall.
   s.candidates.reserve(6 * n + 16);
+  s.candidate_W.reserve(6 * n + 16);
   o.candidates_E.reserve(6 * n + 16);
   s.ground_candidates.reserve(2 * n);
+  s.ground_W.reserve(2 * n);
   o.active.reserve(8 * n + 16);
+  o.W.reserve(8 * n + 16);
   o.active_key.reserve(8 * n + 16);
   o.rows.reserve(8 * n + 16);
   o.forces.reserve(8 * n + 16);
@@ -250,31 +254,39 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   const int n = model.n;
   const double dt = in.dt;
   out.active.clear();
+  out.W.clear();
   out.active_key.clear();
   // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
   // velocity, whichever closes faster (predictive_contacts only).
-  auto predicted = [&](const ContactPoint& cp) {
-    return cp.g + dt * std::min({0.0, cp.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
-                                 cp.w_N.dot(state.u.segment<6>(6 * cp.link))});
+  auto predicted = [&](const ContactPoint& cp, const ForceDirections& W) {
+    return cp.g + dt * std::min({0.0, W.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
+                                 W.w_N.dot(state.u.segment<6>(6 * cp.link))});
   };
-  auto activates = [&](const ContactPoint& cp) {
-    return cp.g <= opt.activation_tol ||
-           (opt.predictive_contacts && predicted(cp) <= opt.activation_tol);
+  auto activate = [&](const std::vector<ContactPoint>& cand,
+                      const std::vector<ForceDirections>& W) {
+    for (std::size_t k = 0; k < cand.size(); ++k)
+      if (cand[k].g <= opt.activation_tol ||
+          (opt.predictive_contacts && predicted(cand[k], W[k]) <= opt.activation_tol)) {
+        out.active.push_back(cand[k]);
+        out.W.push_back(W[k]);
+      }
   };
   // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
   // activate (and, after the solve, re-check) the others.
   s.ground_candidates.clear();
+  s.ground_W.clear();
   if (model.has_ground)
     for (int i = 0; i < n; ++i)
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
         if (opt.predictive_contacts ||
-            ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol)
-          s.ground_candidates.push_back(
-              ground_contact(model, opt.friction_point, out.P_M[i], i, front));
+            ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol) {
+          s.ground_candidates.push_back(ground_contact(model, out.P_M[i], i, front));
+          s.ground_W.push_back(
+              force_directions(model, opt.friction_point, out.P_M[i], s.ground_candidates.back()));
+        }
       }
-  for (const ContactPoint& cp : s.ground_candidates)
-    if (activates(cp)) out.active.push_back(cp);
+  activate(s.ground_candidates, s.ground_W);
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
@@ -282,11 +294,10 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
     const double terrain_margin =
         std::max(std::min(opt.terrain_margin, opt.obstacle_margin), travel);
     in.detector->detect(out.P_M.data(), margin, terrain_margin, s.candidates);
+    s.candidate_W.clear();
     for (ContactPoint& cp : s.candidates)
-      if (is_terrain_target(cp.target))
-        terrain_friction(model, opt.friction_point, out.P_M[cp.link], cp);
-    for (const ContactPoint& cp : s.candidates)
-      if (activates(cp)) out.active.push_back(cp);
+      s.candidate_W.push_back(force_directions(model, opt.friction_point, out.P_M[cp.link], cp));
+    activate(s.candidates, s.candidate_W);
   }
   out.rows.clear();
   out.m = 0;
@@ -325,7 +336,7 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
       for (const ContactPoint& cp : out.active)  // resting contacts (|g| <= tol) get none
         s.gap_offset.push_back(resting(opt, cp.g) ? 0.0
                                                   : std::max(cp.g / dt, -opt.max_correction_speed));
-    s.delassus.setup(s.joints, out.active.data(), out.rows.data(),
+    s.delassus.setup(s.joints, out.active.data(), out.W.data(), out.rows.data(),
                      static_cast<int>(out.active.size()), s.u_free,
                      opt.predictive_contacts ? s.gap_offset.data() : nullptr);
     clock.lap(Stage::Assembly);
@@ -344,16 +355,21 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
     if (!opt.predictive_contacts || round == 2) break;
     const std::size_t before = out.active.size();
     solved = before;
-    auto violated = [&](const ContactPoint& cp) {
-      const ContactKey key = contact_key(cp);
-      const bool active = is_ground_key(key) ? s.is_active[key] != 0 : in_active(out, key);
-      return !active &&
-             cp.g + dt * cp.w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol;
+    auto add_violated = [&](const std::vector<ContactPoint>& cand,
+                            const std::vector<ForceDirections>& W) {
+      for (std::size_t k = 0; k < cand.size(); ++k) {
+        const ContactPoint& cp = cand[k];
+        const ContactKey key = contact_key(cp);
+        const bool active = is_ground_key(key) ? s.is_active[key] != 0 : in_active(out, key);
+        if (!active &&
+            cp.g + dt * W[k].w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol) {
+          out.active.push_back(cp);
+          out.W.push_back(W[k]);
+        }
+      }
     };
-    for (const ContactPoint& cp : s.ground_candidates)
-      if (violated(cp)) out.active.push_back(cp);
-    for (const ContactPoint& cp : s.candidates)
-      if (violated(cp)) out.active.push_back(cp);
+    add_violated(s.ground_candidates, s.ground_W);
+    add_violated(s.candidates, s.candidate_W);
     if (out.active.size() == before) break;
     number_rows(opt, out, s);
   }

@@ -8,6 +8,7 @@
 //                       the PD damping at that velocity (engine/joint_damping.hpp)
 //   4. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol
 //                       or about to close (predictive), their force directions W_N, W_T, W_H
+//                       (engine/force_directions.hpp, from the contacts' geometry)
 //   5. contact problem  gamma = G Lambda + c with G = W^T M_J^-1 W, c = W^T u_free,J, M_J^-1 the
 //                       inverse mass on the joint-consistent velocities; solve the prox
 //                       equations (60) for Lambda, in O(n) on the chain (ChainDelassus)
@@ -26,6 +27,7 @@
 #include "engine/chain_delassus.hpp"
 #include "engine/contact.hpp"
 #include "engine/controller.hpp"
+#include "engine/force_directions.hpp"
 #include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 #include "engine/model.hpp"
@@ -44,6 +46,7 @@ struct StepOutput {
   Eigen::VectorXd q_M;                 // 7n, the midpoint
   std::vector<LinkPose> P_M;           // n poses at q_M, where the contacts below are
   std::vector<ContactPoint> active;    // the active set I and H at q_M, ground first
+  std::vector<ForceDirections> W;      // the force directions of each active contact at q_M
   std::vector<ContactKey> active_key;  // key of each active contact (see contact_key)
   std::vector<ContactRows> rows;       // their rows in Lambda
   int m = 0;                           // rows of the contact problem
@@ -90,8 +93,9 @@ struct StepScratch {
   // 4. contacts
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin
-  std::vector<char> is_active;                  // by ground key: in this step's active set
-  std::vector<int> link_contacts;               // n: active contacts per link (the limit)
+  std::vector<ForceDirections> ground_W, candidate_W;  // their force directions
+  std::vector<char> is_active;                         // by ground key: in this step's active set
+  std::vector<int> link_contacts;                      // n: active contacts per link (the limit)
   // 5. contact problem
   std::vector<double> gap_offset;  // g / dt per active contact, 0 when resting (predictive only)
   ChainDelassus delassus;          // gamma = G Lambda + c on the chain

@@ -70,8 +70,8 @@ ContactPoint sphere_contact(const LinkPose& P, const LinkShape& L, const Vec3& x
   c.feature = feature;
   c.mu = mu;
   c.g = phi - L.L_SC;
-  c.w_N = point_force_direction(P, x, n);
-  set_contact_frame(P, x - L.L_SC * n, n, c);
+  set_axis_point(P, x, c);
+  set_contact_frame(x - L.L_SC * n, n, c);
   return c;
 }
 

@@ -11,8 +11,9 @@
 // apart this is their exact distance; in penetration it is minus the depth of the axis' deepest
 // point (a lower bound of the penetration depth, continuous through g = 0).
 // Normal: the gradient of phi at the minimiser x* (outside: from the nearest box point to x*;
-// inside: the normal of the nearest face), obstacle -> link. w_N = [n; R^T ((x* - r_G) x n)]
-// is the gradient of g (envelope theorem), exact wherever phi is differentiable at x*.
+// inside: the normal of the nearest face), obstacle -> link. The engine's w_N = [n; R^T ((x* -
+// r_G) x n)] at the axis point x* is the gradient of g (envelope theorem), exact wherever phi is
+// differentiable at x*.
 // When the axis is parallel to a face the minimiser is not unique; golden section returns one
 // point of the flat part (deterministic), in practice an end of the link, not always the same
 // one. One contact there lets the link yaw about it and the other end sink into the face, so
@@ -59,7 +60,7 @@ void box_contacts(const LinkPose& P, const LinkShape& link, const BoxShape& B, i
 
 /// The contact of the sphere of radius L_SC centred at the link's axis point x with a convex body
 /// whose signed distance at x is phi with unit gradient n (obstacle -> link): g = phi - L_SC,
-/// point x - L_SC n, w_N = [n; R^T ((x - r_G) x n)]. `feature` as in ContactPoint.
+/// point x - L_SC n, axis point x (w_N = [n; R^T ((x - r_G) x n)]). `feature` as in ContactPoint.
 ContactPoint sphere_contact(const LinkPose& P, const LinkShape& link, const Vec3& x, double phi,
                             const Vec3& n, int link_index, int target, double mu, int feature);
 

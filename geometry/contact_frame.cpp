@@ -4,14 +4,7 @@
 
 namespace snake::geometry {
 
-Vec6 point_force_direction(const LinkPose& P, const Vec3& point, const Vec3& dir) {
-  Vec6 w;
-  w.head<3>() = dir;
-  w.tail<3>() = P.R.transpose() * (point - P.r_G).cross(dir);
-  return w;
-}
-
-void set_contact_frame(const LinkPose& P, const Vec3& point, const Vec3& normal, ContactPoint& c) {
+void set_contact_frame(const Vec3& point, const Vec3& normal, ContactPoint& c) {
   c.point = point;
   c.normal = normal;
   Vec3 t1 = Vec3::UnitZ().cross(normal);
@@ -21,8 +14,12 @@ void set_contact_frame(const LinkPose& P, const Vec3& point, const Vec3& normal,
   const Vec3 t2 = normal.cross(t1).normalized();
   c.t1 = t1;
   c.t2 = t2;
-  c.w_T1 = point_force_direction(P, point, t1);
-  c.w_T2 = point_force_direction(P, point, t2);
+}
+
+void set_axis_point(const LinkPose& P, const Vec3& x, ContactPoint& c) {
+  c.axis_point = x;
+  c.axis_s = P.e_z.dot(x - P.r_G);
+  c.normal_form = NormalForm::AxisPoint;
 }
 
 }  // namespace snake::geometry

@@ -1,7 +1,8 @@
-// Contacts of one link with a fixed body (the ground, obstacle j or terrain piece k): the gap,
-// its force directions w and where the contact sits. Every detector, analytic or FCL-based,
-// produces these (and the engine's ground contact, engine/ground.hpp); the stepper turns them
-// into rows of the prox problem (60).
+// Contacts of one link with a fixed body (the ground, obstacle j or terrain piece k): the gap and
+// where the contact sits (the touching point and the axis point, the normal and the tangents).
+// Every detector, analytic or FCL-based, produces these (and the engine's ground contact,
+// engine/ground.hpp); the engine builds their force directions W in the snake's velocity
+// coordinates (engine/force_directions.hpp) and the stepper their rows of the prox problem (60).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,6 +42,15 @@ constexpr ContactKey pair_key(ContactKey key) {
   return is_ground_key(key) ? key : key & ~((ContactKey{1} << 24) - 1);
 }
 
+/// Which of the paper's expressions turns a contact's geometry into its normal force direction
+/// w_N (engine/force_directions.hpp). They give the same vector up to rounding; each shape keeps
+/// the one its gap was derived with, and every output's bytes depend on that.
+enum class NormalForm : std::uint8_t {
+  AxisPoint,     // the gap's gradient at the axis point (boxes, meshes, terrain)
+  EndSphere,     // (25), (32): an end sphere's centre, axis_s = +-L_GS (a cylinder's, the ground's)
+  CylinderSide,  // (20)-(21): the axis point nearest a cylinder's axis, axis_s = lambda
+};
+
 struct ContactPoint {
   int link = 0;  // link index i, 0-based
   int target = kGroundFront;
@@ -51,10 +61,7 @@ struct ContactPoint {
   int feature = 0;
   // Terrain only: the triangle of the piece that gives this contact (0-based); else 0.
   int element = 0;
-  double g = 0.0;            // gap g_N (13) or g_H (7)/(8) [m]
-  Vec6 w_N = Vec6::Zero();   // normal force direction: gamma_N = w_N^T u_i (32), (20), (25)
-  Vec6 w_T1 = Vec6::Zero();  // tangential force directions (35)-(36); only used when mu > 0
-  Vec6 w_T2 = Vec6::Zero();
+  double g = 0.0;   // gap g_N (13) or g_H (7)/(8) [m]
   double mu = 0.0;  // friction coefficient of the pair [-]
   // Anisotropic friction: the friction set is the ellipse with semi-axes mu * friction_scale(0)
   // along t1 and mu * friction_scale(1) along t2 (maximum dissipation); (1, 1) is Coulomb's
@@ -68,8 +75,13 @@ struct ContactPoint {
   double friction_scale_backward = 0.0;
   Vec3 point = Vec3::Zero();    // contact point on the link surface, in I [m]
   Vec3 normal = Vec3::UnitZ();  // unit normal in I, from the fixed body towards the link
-  Vec3 t1 = Vec3::UnitX();      // unit tangents in I matching w_T1, w_T2 (for force display)
+  Vec3 t1 = Vec3::UnitX();      // unit tangents in I: the friction directions (w_T1, w_T2)
   Vec3 t2 = Vec3::UnitY();
+  // The centre of the touching sphere of radius L_SC on the link's axis, in I [m], and its axial
+  // coordinate s: axis_point = r_G + s e_z^B (to rounding) [m], |s| <= L_GS.
+  Vec3 axis_point = Vec3::Zero();
+  double axis_s = 0.0;
+  NormalForm normal_form = NormalForm::AxisPoint;  // how w_N is built from them
 };
 
 inline ContactKey contact_key(const ContactPoint& c) {

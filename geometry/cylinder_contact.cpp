@@ -73,12 +73,12 @@ ContactPoint cylinder_contact(const LinkPose& P, const LinkShape& L, const Verti
     // r_G - r_H = d n + a m + z e_z^I (m = n x e_z^I) and using n = e_z^I x m, this is exactly
     // c_ij = (a / s) n_ij. The literal form cancels two terms of size |r_GH| / s, so we use the
     // simplified one (tests compare both). |a / s| < L_GS on this branch, so c_ij stays bounded.
-    const Vec3 c_ij = (b.a / b.s) * b.n_ij;
-    // (20): w_H = sign(d) [n_ij; (c_ij^T R e_z^B~)^T], (c^T R e~)^T = (R^T c) x e_z^B (body).
-    c.w_N.head<3>() = sign_d * b.n_ij;
-    c.w_N.tail<3>() = sign_d * (P.R.transpose() * c_ij).cross(Vec3::UnitZ());
+    // c_ij = -lambda n_ij: w_N of (20) is built from the axis coordinate lambda and the normal
+    // (engine/force_directions.cpp).
     normal = sign_d * b.n_ij;
     p_axis = P.r_G + b.lambda * P.e_z;  // nearest point of the link axis to the obstacle axis
+    c.axis_s = b.lambda;
+    c.normal_form = NormalForm::CylinderSide;
   } else {
     // 2) Cylinder-sphere contact.
     const double sgn = b.feature == CylinderFeature::SphereFront ? 1.0 : -1.0;
@@ -91,13 +91,14 @@ ContactPoint cylinder_contact(const LinkPose& P, const LinkShape& L, const Verti
       normal = r_HS / rho;
     else
       normal = b.vertical ? Vec3(Vec3::UnitX()) : b.n_ij;  // r_HS = 0: a fixed choice
-    // (25): w_H^T = r_HS^T / |r_HS| [A_xy, -A_xy R r_GS~]; transposed, the rotational part is
-    // -(A_xy R r_GS~)^T N = r_GS~ R^T A_xy N = r_GS x (R^T N) (N horizontal, A_xy N = N).
-    c.w_N.head<3>() = normal;
-    c.w_N.tail<3>() = r_GS_B.cross(P.R.transpose() * normal);
+    // (25): w_H^T = r_HS^T / |r_HS| [A_xy, -A_xy R r_GS~], at the sphere centre r_GS = s e_z^B
+    // (engine/force_directions.cpp).
     p_axis = S;
+    c.axis_s = r_GS_B.z();
+    c.normal_form = NormalForm::EndSphere;
   }
-  set_contact_frame(P, p_axis - L.L_SC * normal, normal, c);
+  c.axis_point = p_axis;
+  set_contact_frame(p_axis - L.L_SC * normal, normal, c);
   return c;
 }
 

@@ -6,7 +6,8 @@
 // line + horizontal disc), so their distance is the 2D distance from H_j to the projection of the
 // segment onto the ground plane, minus L_H + L_SC. The nearest point of the projected segment is:
 //   interior -> cylinder-cylinder gap (7), force direction (20)-(21);
-//   an end   -> cylinder-sphere gap (8) with r_HS of (10)/(11), force direction (25).
+//   an end   -> cylinder-sphere gap (8) with r_HS of (10)/(11), force direction (25)
+// (the directions are built by the engine, engine/force_directions.hpp).
 // The gap is C^1 across the switch (both formulas give the same g and w there).
 //
 // Conventions: u_i = (v_G in I, omega in B_i); gamma = w^T u_i = dg/dt along qdot = F(q) u.
@@ -44,9 +45,10 @@ struct VerticalCylinder {
 };
 
 /// Contact of link `P` with cylinder `H`. Fills every field of the returned ContactPoint:
-/// link/target as given, g of (7) or (8), w_N of (20) or (25), point on the link surface (I),
-/// normal (unit, horizontal, obstacle -> link), t1 = e_z^I x normal, t2 = e_z^I, w_T1, w_T2 of the
-/// material contact point's velocity, mu. `feature`, if not null, receives the branch taken.
+/// link/target as given, g of (7) or (8), point on the link surface (I), normal (unit,
+/// horizontal, obstacle -> link), t1 = e_z^I x normal, t2 = e_z^I, the axis point and its
+/// coordinate with the form of w_N (NormalForm::CylinderSide for (20), EndSphere for (25)), mu.
+/// `feature`, if not null, receives the branch taken.
 ContactPoint cylinder_contact(const LinkPose& P, const LinkShape& link, const VerticalCylinder& H,
                               int link_index, int target, double mu,
                               CylinderFeature* feature = nullptr);

@@ -424,8 +424,8 @@ void FclDetector::Impl::mesh_contact(const LinkPose& P, int i, int j, double mar
   c.target = j;
   c.mu = e.mu;
   c.g = g;
-  c.w_N = point_force_direction(P, x, n);
-  set_contact_frame(P, x - link.L_SC * n, n, c);
+  set_axis_point(P, x, c);
+  set_contact_frame(x - link.L_SC * n, n, c);
   // The end spheres (features 1, 2), exact: sphere-to-convex distance = sd(centre) - L_SC.
   // Feature 0 is told from them with exact gaps: GJK's g is accurate to 1e-6 m only
   // (fcl_detector.hpp), so when it was trusted the comparison uses sd(x) - L_SC at its axis point x

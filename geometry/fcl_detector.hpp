@@ -31,7 +31,7 @@ namespace snake::geometry {
 ///    GJK at tolerance Options::gjk_tolerance (1e-10) gives g to within 1e-6 m (what
 ///    tests/geometry_fcl_detector_test.cpp asserts) and the nearest point p_obs on the mesh. The
 ///    link point is then recomputed exactly as the point x of the link axis nearest to p_obs, the
-///    normal as n = (x - p_obs) / |x - p_obs| (obstacle -> link) and w_N = [n; R^T((x - r_G) x n)].
+///    normal as n = (x - p_obs) / |x - p_obs| (obstacle -> link), x the axis point of w_N.
 ///    Guards against FCL's faults: when the unsigned distance is <= Options::touch_tolerance
 ///    (FCL returns -1 for a touch or penetration), or its nearest points disagree with the
 ///    distance, we do not trust FCL: libccd's signed distance (EPA) aborts on an assert for some

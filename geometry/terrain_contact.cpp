@@ -278,12 +278,13 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       c.element = k.element;
       c.mu = mu;
       c.g = k.g;
-      c.w_N = point_force_direction(P, k.x, k.normal);
-      set_contact_frame(P, k.point, k.normal, c);
-      if (j != 0) {  // end spheres: friction on the sphere centre's velocity, as the ground's (35)
-        c.w_T1 = point_force_direction(P, k.x, c.t1);
-        c.w_T2 = point_force_direction(P, k.x, c.t2);
-      }
+      set_contact_frame(k.point, k.normal, c);
+      c.axis_point = k.x;
+      // The end spheres' centres; a side contact's axis point from the touching point (the axial
+      // coordinate the skin's friction law acts at, engine/force_directions.cpp).
+      c.axis_s = j == 1   ? -link.L_GS
+                 : j == 2 ? link.L_GS
+                          : P.e_z.dot(k.point + link.L_SC * k.normal - P.r_G);
       out.push_back(c);
     }
 }

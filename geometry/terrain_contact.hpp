@@ -17,11 +17,11 @@
 //                  not the flat ones between two coplanar triangles, TriangleSurface::
 //                  flat_edges), kept only when its distance is below both end spheres' by
 //                  kFeatureGapTol.
-// The force directions are the gap gradients (envelope theorem, as for boxes and meshes):
-// w_N = [n; R^T ((x - r_G) x n)] at the axis point x; W_T along the tangents of
-// set_contact_frame, of the velocity of the sphere centre for the end spheres (as the ground
-// plane's (35)-(36) with the default friction_point sphere_centre) and of the touching
-// material point for the side.
+// The engine's force directions (engine/force_directions.hpp) are the gap gradients (envelope
+// theorem, as for boxes and meshes): w_N = [n; R^T ((x - r_G) x n)] at the axis point x; W_T
+// along the tangents of set_contact_frame by the skin's friction law, as the ground plane's
+// (35)-(36), of the velocity of the axis point (friction_point sphere_centre) or of the touching
+// material point.
 // Distances are unsigned: valid while the sphere centres and the axis stay off the surface,
 // i.e. for any penetration shallower than L_SC (the stepper's stop threshold is far below it).
 //

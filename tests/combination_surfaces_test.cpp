@@ -90,12 +90,13 @@ TEST(OneFrictionLaw, ForceDirectionsAreTheFrictionPointsVelocity) {
           law.mu_across = 0.4;
         }
         ContactPoint c;
-        apply_friction_law(law, 0.3, fp, P, f, c);
+        ForceDirections W;
+        apply_friction_law(law, 0.3, fp, P, f, c, W);
         const Vec3 omega_I = P.R * u.tail<3>();
         const Vec3 x = P.r_G + f.s * P.e_z - (fp == FrictionPoint::ContactPoint ? f.L_SC : 0.0) * n;
         const Vec3 v = u.head<3>() + omega_I.cross(x - P.r_G);
-        EXPECT_NEAR(c.w_T1.dot(u), c.t1.dot(v), 1e-14);
-        EXPECT_NEAR(c.w_T2.dot(u), c.t2.dot(v), 1e-14);
+        EXPECT_NEAR(W.w_T1.dot(u), c.t1.dot(v), 1e-14);
+        EXPECT_NEAR(W.w_T2.dot(u), c.t2.dot(v), 1e-14);
         EXPECT_NEAR(c.t1.dot(n), 0.0, 1e-15);
         EXPECT_NEAR(c.t2.dot(n), 0.0, 1e-15);
         EXPECT_NEAR(c.t1.cross(c.t2).dot(n), 1.0, 1e-14);

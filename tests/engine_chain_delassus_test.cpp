@@ -20,6 +20,7 @@ struct Problem {
   std::vector<LinkPose> P;
   JointSystem joints;
   std::vector<ContactPoint> contacts;
+  std::vector<ForceDirections> W_c;  // their force directions (random)
   std::vector<ContactRows> rows;
   Eigen::VectorXd u_free;
   int m = 0;
@@ -67,9 +68,10 @@ Problem make_problem(int n, unsigned seed, int per_pass = 1, int link0_contacts 
       for (int k = count(rng) + (pass == 0 && i == 0 ? link0_contacts : 0); k > 0; --k) {
         ContactPoint cp;
         cp.link = i;
-        cp.w_N = random_vec6(rng);
-        cp.w_T1 = random_vec6(rng);
-        cp.w_T2 = random_vec6(rng);
+        ForceDirections W;
+        W.w_N = random_vec6(rng);
+        W.w_T1 = random_vec6(rng);
+        W.w_T2 = random_vec6(rng);
         cp.mu = frictionless(rng) ? 0.0 : 0.4;
         ContactRows r;
         r.row = p.m;
@@ -77,6 +79,7 @@ Problem make_problem(int n, unsigned seed, int per_pass = 1, int link0_contacts 
         r.nrows = cp.mu > 0.0 ? 3 : 1;
         p.m += r.nrows;
         p.contacts.push_back(cp);
+        p.W_c.push_back(W);
         p.rows.push_back(r);
       }
   p.u_free = Eigen::VectorXd::Zero(6 * n);
@@ -95,7 +98,7 @@ Problem make_problem(int n, unsigned seed, int per_pass = 1, int link0_contacts 
   p.W = Eigen::MatrixXd::Zero(6 * n, p.m);
   for (std::size_t k = 0; k < p.contacts.size(); ++k) {
     const ContactPoint& cp = p.contacts[k];
-    const Vec6* w[3] = {&cp.w_N, &cp.w_T1, &cp.w_T2};
+    const Vec6* w[3] = {&p.W_c[k].w_N, &p.W_c[k].w_T1, &p.W_c[k].w_T2};
     for (int j = 0; j < p.rows[k].nrows; ++j)
       p.W.block<6, 1>(6 * cp.link, p.rows[k].row + j) = *w[j];
   }
@@ -112,8 +115,8 @@ TEST_P(ChainDelassusTest, GammaVelocityAndDenseGMatchBruteForce) {
     Problem p = make_problem(n, seed);
     ChainDelassus chain;
     chain.reserve(p.model, 4, 4);  // deliberately small: setup must grow the buffers
-    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
-                p.u_free);
+    chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+                static_cast<int>(p.contacts.size()), p.u_free);
     ASSERT_EQ(chain.rows(), p.m);
     std::mt19937 rng(100 + seed);
     std::normal_distribution<double> N(0.0, 1.0);
@@ -197,8 +200,8 @@ TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
     Problem p = make_problem(n, seed);
     ChainDelassus chain;
     chain.reserve(p.model, 64, 256);
-    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
-                p.u_free);
+    chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+                static_cast<int>(p.contacts.size()), p.u_free);
     DenseDelassus dense(p.G, p.c);
     std::mt19937 rng(200 + seed);
     const Blocks B = random_blocks(p, rng);
@@ -239,8 +242,8 @@ TEST_P(ChainDelassusTest, OverConstrainedLinksSolveToRounding) {
     if (p.m == 0) continue;
     ChainDelassus chain;
     chain.reserve(p.model, 64, 256);
-    chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
-                p.u_free);
+    chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+                static_cast<int>(p.contacts.size()), p.u_free);
     std::mt19937 rng(300 + seed);
     const Blocks B = random_blocks(p, rng);
     const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
@@ -271,8 +274,8 @@ TEST_P(ChainDelassusTest, FiveAndSixContactsOnALinkMatchTheDenseOracle) {
       ASSERT_GE(on_link0, extra);
       ChainDelassus chain;
       chain.reserve(p.model, 4, 4);  // small: setup grows the buffers
-      chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
-                  p.u_free);
+      chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+                  static_cast<int>(p.contacts.size()), p.u_free);
       std::mt19937 rng(500 + seed);
       Eigen::VectorXd Lambda = random_rhs(p.m, rng), gamma(p.m), u(6 * n);
       chain.gamma(Lambda, gamma);
@@ -302,8 +305,8 @@ TEST(ChainDelassus, ResolveBeforeAnyFactorSolvesNothing) {
   Problem p = make_problem(5, 3);
   ChainDelassus chain;
   chain.reserve(p.model, 64, 256);
-  chain.setup(p.joints, p.contacts.data(), p.rows.data(), static_cast<int>(p.contacts.size()),
-              p.u_free);
+  chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+              static_cast<int>(p.contacts.size()), p.u_free);
   Eigen::VectorXd rhs = Eigen::VectorXd::Ones(p.m), d(p.m), dg(p.m);
   EXPECT_FALSE(chain.resolve_newton(rhs, d, dg));
   DenseDelassus dense(p.G, p.c);

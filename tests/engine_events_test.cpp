@@ -19,6 +19,10 @@ struct ActiveSet {
 
 void fill(StepOutput& out, const ActiveSet& s) {
   out.active = s.contacts;
+  // Every contact's w_N along +z of its link's velocity.
+  ForceDirections W;
+  W.w_N(2) = 1.0;
+  out.W.assign(s.contacts.size(), W);
   out.active_key.clear();
   out.rows.clear();
   out.m = 0;
@@ -41,8 +45,6 @@ ContactPoint contact(int link, int target, int feature = 0) {
   c.link = link;
   c.target = target;
   c.feature = feature;
-  c.w_N = Vec6::Zero();
-  c.w_N(2) = 1.0;  // along +z of the link's velocity
   return c;
 }
 

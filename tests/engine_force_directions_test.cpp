@@ -4,8 +4,10 @@
 
 #include <cmath>
 
+#include "engine/force_directions.hpp"
 #include "engine/ground.hpp"
 #include "engine/joints.hpp"
+#include "geometry/cylinder_contact.hpp"
 #include "tests/engine_test_util.hpp"
 
 namespace snake {
@@ -31,11 +33,12 @@ TEST(ForceDirections, GroundNormalMatchesGapDerivative) {
     const State s = test::random_state(model, rng);
     const LinkPose P = link_pose(s.q, 0);
     for (bool front : {true, false}) {
-      const ContactPoint c = ground_contact(model, FrictionPoint::SphereCentre, P, 0, front);
+      ContactPoint c = ground_contact(model, P, 0, front);
+      const ForceDirections W = force_directions(model, FrictionPoint::SphereCentre, P, c);
       const double fd = test::flow_derivative(model, s, [&](const Eigen::VectorXd& q) {
         return ground_gap(model, link_pose(q, 0), 0, front);
       });
-      w.add(std::abs(c.w_N.dot(s.u.head<6>()) - fd), k);
+      w.add(std::abs(W.w_N.dot(s.u.head<6>()) - fd), k);
     }
   }
   EXPECT_LT(w.err, 1e-8) << "worst sample " << w.sample;
@@ -50,13 +53,14 @@ TEST(ForceDirections, GroundTangentsMatchSphereCentreVelocity) {
     const State s = test::random_state(model, rng);
     const LinkPose P = link_pose(s.q, 0);
     for (bool front : {true, false}) {
-      const ContactPoint c = ground_contact(model, FrictionPoint::SphereCentre, P, 0, front);
+      ContactPoint c = ground_contact(model, P, 0, front);
+      const ForceDirections W = force_directions(model, FrictionPoint::SphereCentre, P, c);
       for (int zeta = 0; zeta < 2; ++zeta) {
         const double fd = test::flow_derivative(model, s, [&](const Eigen::VectorXd& q) {
           const LinkPose Q = link_pose(q, 0);
           return (front ? S_F(Q, model.link.L_GS) : S_R(Q, model.link.L_GS))(zeta);
         });
-        const Vec6& wt = zeta == 0 ? c.w_T1 : c.w_T2;
+        const Vec6& wt = zeta == 0 ? W.w_T1 : W.w_T2;
         w.add(std::abs(wt.dot(s.u.head<6>()) - fd), k);
       }
     }
@@ -74,14 +78,15 @@ TEST(ForceDirections, GroundTangentsMatchContactPointVelocity) {
     const State s = test::random_state(model, rng);
     const LinkPose P = link_pose(s.q, 0);
     for (bool front : {true, false}) {
-      const ContactPoint c = ground_contact(model, FrictionPoint::ContactPoint, P, 0, front);
+      ContactPoint c = ground_contact(model, P, 0, front);
+      const ForceDirections W = force_directions(model, FrictionPoint::ContactPoint, P, c);
       const Vec3 C_B = P.R.transpose() * (c.point - P.r_G);  // frozen in the body
       for (int zeta = 0; zeta < 2; ++zeta) {
         const double fd = test::flow_derivative(model, s, [&](const Eigen::VectorXd& q) {
           const LinkPose Q = link_pose(q, 0);
           return (Q.r_G + Q.R * C_B)(zeta);
         });
-        const Vec6& wt = zeta == 0 ? c.w_T1 : c.w_T2;
+        const Vec6& wt = zeta == 0 ? W.w_T1 : W.w_T2;
         w.add(std::abs(wt.dot(s.u.head<6>()) - fd), k);
       }
     }
@@ -107,6 +112,37 @@ TEST(ForceDirections, JointDirectionsMatchJointGapDerivatives) {
   }
   for (int chi = 0; chi < 4; ++chi)
     EXPECT_LT(w[chi].err, 1e-8) << "chi " << chi << " sample " << w[chi].sample;
+}
+
+// The paper's expressions of w_N (NormalForm: the cylinder's (20)-(21) and (25), the ground's
+// (32)) are the gap's gradient at the axis point, [n; R^T ((x - r_G) x n)], to rounding.
+TEST(ForceDirections, NormalFormsAgreeWithTheAxisPointForm) {
+  Model model;
+  model.n = 1;
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const geometry::LinkShape link{model.link.L_GS, model.link.L_SC};
+  double worst = 0.0;
+  int n[3] = {0, 0, 0};
+  for (int k = 0; k < 2000; ++k) {
+    const State s = test::random_state(model, rng);
+    const LinkPose P = link_pose(s.q, 0);
+    const geometry::VerticalCylinder H{
+        Eigen::Vector2d(P.r_G.x() + 0.4 * U(rng), P.r_G.y() + 0.4 * U(rng)), 0.1};
+    ContactPoint cs[2] = {geometry::cylinder_contact(P, link, H, 0, 0, 0.0),
+                          ground_contact(model, P, 0, U(rng) > 0.0)};
+    for (ContactPoint& c : cs) {
+      const Vec6 w = force_directions(model, FrictionPoint::SphereCentre, P, c).w_N;
+      const Vec6 w_x = point_force_direction(P, c.axis_point, c.normal);
+      worst = std::max(worst, (w - w_x).norm());
+      EXPECT_NEAR(c.axis_s, P.e_z.dot(c.axis_point - P.r_G), 1e-14);
+      ++n[static_cast<int>(c.normal_form)];
+    }
+  }
+  EXPECT_EQ(n[static_cast<int>(NormalForm::AxisPoint)], 0);
+  EXPECT_GT(n[static_cast<int>(NormalForm::EndSphere)], 2000);
+  EXPECT_GT(n[static_cast<int>(NormalForm::CylinderSide)], 200);
+  EXPECT_LT(worst, 1e-14);
 }
 
 }  // namespace

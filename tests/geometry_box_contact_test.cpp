@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <random>
 
+#include "engine/force_directions.hpp"
 #include "geometry/box_contact.hpp"
 #include "tests/geometry_test_util.hpp"
 #include "tests/support/scenes.hpp"
@@ -162,9 +163,10 @@ TEST(GeometryBoxContact, MatchesFclAndFiniteDifferences) {
         directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return box_gap(Q, kLink, B); });
     const double fd1 = point_velocity_fd(P, c.point, c.t1, u, 1e-7);
     const double fd2 = point_velocity_fd(P, c.point, c.t2, u, 1e-7);
-    const double s = c.w_N.norm() * u.norm();
-    const double e = std::max({std::abs(c.w_N.dot(u) - fd), std::abs(c.w_T1.dot(u) - fd1),
-                               std::abs(c.w_T2.dot(u) - fd2)}) /
+    const ForceDirections W = contact_directions(P, c);
+    const double s = W.w_N.norm() * u.norm();
+    const double e = std::max({std::abs(W.w_N.dot(u) - fd), std::abs(W.w_T1.dot(u) - fd1),
+                               std::abs(W.w_T2.dot(u) - fd2)}) /
                      s;
     worst_w = std::max(worst_w, e);
     // 1e-5: the FD stencil may cross an edge of the box (phi is C^1 only across faces).

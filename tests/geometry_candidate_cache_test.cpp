@@ -19,8 +19,9 @@ using namespace snake::geometry;
 
 bool same_bytes(const ContactPoint& a, const ContactPoint& b) {
   return a.link == b.link && a.target == b.target && a.feature == b.feature &&
-         a.element == b.element && std::memcmp(&a.g, &b.g, sizeof a.g) == 0 && a.w_N == b.w_N &&
-         a.w_T1 == b.w_T1 && a.w_T2 == b.w_T2 && a.point == b.point && a.normal == b.normal;
+         a.element == b.element && std::memcmp(&a.g, &b.g, sizeof a.g) == 0 && a.point == b.point &&
+         a.normal == b.normal && a.t1 == b.t1 && a.t2 == b.t2 && a.axis_point == b.axis_point &&
+         std::memcmp(&a.axis_s, &b.axis_s, sizeof a.axis_s) == 0 && a.normal_form == b.normal_form;
 }
 
 LinkPose pose(const Vec3& r, double yaw, double pitch) {

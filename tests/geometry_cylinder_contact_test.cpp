@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <random>
 
+#include "engine/force_directions.hpp"
 #include "geometry/cylinder_contact.hpp"
 #include "tests/geometry_test_util.hpp"
 
@@ -129,25 +130,27 @@ struct FdStats {
   }
 };
 
-// Checks w_N (vs d g / dt), w_T1 and w_T2 (vs d/dt of t . x for the material contact point) at P
-// along a random u. Errors are relative to |w| |u|.
+// Checks the engine's w_N (vs d g / dt), w_T1 and w_T2 (vs d/dt of t . x for the material contact
+// point) of the contact at P (engine/force_directions.hpp) along a random u. Errors are relative
+// to |w| |u|.
 void check_fd(const LinkPose& P, const VerticalCylinder& H, std::mt19937_64& rng, FdStats& st,
               const char* label, double tol) {
   const Vec6 u = random_u(rng);
   const double h = 1e-7;
   CylinderFeature f;
   const ContactPoint c = cylinder_contact(P, kLink, H, 0, 0, 0.0, &f);
+  const ForceDirections W = contact_directions(P, c);
   const double fd =
       directional_fd(P, u, h, [&](const LinkPose& Q) { return cylinder_gap(Q, kLink, H); });
-  const double sN = c.w_N.norm() * u.norm();
-  const double sT1 = c.w_T1.norm() * u.norm(), sT2 = c.w_T2.norm() * u.norm();
-  const double eN = std::abs(c.w_N.dot(u) - fd) / sN;
+  const double sN = W.w_N.norm() * u.norm();
+  const double sT1 = W.w_T1.norm() * u.norm(), sT2 = W.w_T2.norm() * u.norm();
+  const double eN = std::abs(W.w_N.dot(u) - fd) / sN;
   const double fd1 = point_velocity_fd(P, c.point, c.t1, u, h);
   const double fd2 = point_velocity_fd(P, c.point, c.t2, u, h);
-  const double e1 = std::abs(c.w_T1.dot(u) - fd1) / sT1, e2 = std::abs(c.w_T2.dot(u) - fd2) / sT2;
-  st.add(c.w_N.dot(u), fd, sN, label);
-  st.add(c.w_T1.dot(u), fd1, sT1, label);
-  st.add(c.w_T2.dot(u), fd2, sT2, label);
+  const double e1 = std::abs(W.w_T1.dot(u) - fd1) / sT1, e2 = std::abs(W.w_T2.dot(u) - fd2) / sT2;
+  st.add(W.w_N.dot(u), fd, sN, label);
+  st.add(W.w_T1.dot(u), fd1, sT1, label);
+  st.add(W.w_T2.dot(u), fd2, sT2, label);
   EXPECT_LT(eN, tol) << label << " w_N feature " << static_cast<int>(f) << " g " << c.g;
   EXPECT_LT(e1, tol) << label << " w_T1";
   EXPECT_LT(e2, tol) << label << " w_T2";
@@ -200,11 +203,12 @@ TEST(GeometryCylinderContact, ForceDirectionsMatchFiniteDifferences) {
     u.tail<3>() *= 1e-2;
     const double h = 1e-7;
     const ContactPoint c = cylinder_contact(P, kLink, H, 0, 0, 0.0);
+    const ForceDirections W = contact_directions(P, c);
     const double fd =
         directional_fd(P, u, h, [&](const LinkPose& Q) { return cylinder_gap(Q, kLink, H); });
-    const double s = c.w_N.norm() * u.norm();
-    st.add(c.w_N.dot(u), fd, s, "near-vertical");
-    EXPECT_LT(std::abs(c.w_N.dot(u) - fd) / s, tol) << "near-vertical";
+    const double s = W.w_N.norm() * u.norm();
+    st.add(W.w_N.dot(u), fd, s, "near-vertical");
+    EXPECT_LT(std::abs(W.w_N.dot(u) - fd) / s, tol) << "near-vertical";
   }
   // Axis crossing: d_ij = +/- 1e-4 m (deep penetration, interior branch).
   for (int it = 0; it < 1000; ++it) {
@@ -242,7 +246,7 @@ TEST(GeometryCylinderContact, LiteralEquation21Agrees) {
     w.head<3>() = nij;
     w.tail<3>() = (cT * P.R * skew(Vec3::UnitZ())).transpose();  // (20)
     w *= d >= 0 ? 1.0 : -1.0;
-    worst = std::max(worst, (w - c.w_N).norm());
+    worst = std::max(worst, (w - contact_directions(P, c).w_N).norm());
     ++n;
   }
   std::printf("max |w_literal(20),(21) - w_N| over %d states: %.2e\n", n, worst);
@@ -269,7 +273,7 @@ TEST(GeometryCylinderContact, DegenerateCases) {
       u(3) = u(4) = 0.0;
       const double fd =
           directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return cylinder_gap(Q, kLink, H); });
-      EXPECT_NEAR(c.w_N.dot(u), fd, 1e-7);
+      EXPECT_NEAR(contact_directions(P, c).w_N.dot(u), fd, 1e-7);
     }
   }
   // Vertical, pointing down: the front sphere is the lower one.
@@ -285,14 +289,15 @@ TEST(GeometryCylinderContact, DegenerateCases) {
     const ContactPoint c = cylinder_contact(P, kLink, H, 0, 0, 0.0);
     EXPECT_NEAR(c.g, -(0.1 + kLink.L_SC), 1e-15);
     EXPECT_NEAR((c.normal - Vec3::UnitZ().cross(Vec3::UnitX())).norm(), 0.0, 1e-15);
-    EXPECT_TRUE(c.w_N.allFinite());
+    EXPECT_TRUE(contact_directions(P, c).w_N.allFinite());
   }
   // Sphere centre right above H (r_HS = 0), vertical link: normal e_x^I.
   {
     const LinkPose P = pose_with_axis(Vec3(0.5, 0.0, 0.5), Vec3::UnitZ(), 0.0);
     const ContactPoint c = cylinder_contact(P, kLink, H, 0, 0, 0.0);
     EXPECT_NEAR((c.normal - Vec3::UnitX()).norm(), 0.0, 1e-15);
-    EXPECT_TRUE(c.w_N.allFinite() && c.w_T1.allFinite() && c.w_T2.allFinite());
+    const ForceDirections W = contact_directions(P, c);
+    EXPECT_TRUE(W.w_N.allFinite() && W.w_T1.allFinite() && W.w_T2.allFinite());
   }
 }
 
@@ -315,9 +320,9 @@ TEST(GeometryCylinderContact, InvariantUnderWorldRotationAndTranslation) {
     const ContactPoint c2 = cylinder_contact(P2, kLink, H2, 0, 0, 0.0, &f2);
     EXPECT_EQ(f1, f2);
     worst_g = std::max(worst_g, std::abs(c1.g - c2.g));
-    Vec6 w1 = c1.w_N;
+    Vec6 w1 = contact_directions(P, c1).w_N;
     w1.head<3>() = Rz * w1.head<3>();
-    worst_w = std::max(worst_w, (w1 - c2.w_N).norm());
+    worst_w = std::max(worst_w, (w1 - contact_directions(P2, c2).w_N).norm());
     EXPECT_NEAR((Rz * c1.point + t - c2.point).norm(), 0.0, 1e-12);
   }
   std::printf("invariance: max |dg| %.2e, max |dw_N| %.2e\n", worst_g, worst_w);

@@ -124,7 +124,8 @@ TEST(GeometryFclDetector, MeshGapMatchesOracle) {
       const Vec6 u = random_u(rng);
       const double fd = directional_fd(
           P, u, 1e-7, [&](const LinkPose& Q) { return hex_gap(Q, model.obstacles[0]); });
-      const double e = std::abs(c.w_N.dot(u) - fd) / (c.w_N.norm() * u.norm());
+      const Vec6 w_N = contact_directions(P, c).w_N;  // the engine's (engine/force_directions.hpp)
+      const double e = std::abs(w_N.dot(u) - fd) / (w_N.norm() * u.norm());
       worst_w = std::max(worst_w, e);
       EXPECT_LT(e, 1e-4) << "g " << g_ref;
     } else if (g_ref > -0.02) {
@@ -212,7 +213,8 @@ TEST(GeometryFclDetector, AgreesWithBruteForce) {
       EXPECT_EQ(a[k].target, b[k].target);
       EXPECT_EQ(a[k].feature, b[k].feature);
       EXPECT_EQ(a[k].g, b[k].g);
-      EXPECT_EQ(a[k].w_N, b[k].w_N);
+      EXPECT_EQ(a[k].axis_point, b[k].axis_point);
+      EXPECT_EQ(a[k].normal, b[k].normal);
       EXPECT_EQ(a[k].mu, b[k].mu);
       EXPECT_LE(a[k].g, 0.05);
     }

@@ -7,6 +7,8 @@
 #include <random>
 
 #include "engine/contact.hpp"
+#include "engine/force_directions.hpp"
+#include "engine/model.hpp"
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_contact.hpp"
 #include "geometry/terrain_mesh.hpp"
@@ -63,6 +65,7 @@ TEST(GeometryTerrain, ContactDirectionsMatchGapDerivatives) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   double worst_N = 0.0, worst_T = 0.0, worst_g = 0.0;
   int n[3] = {0, 0, 0};
+  const Model model;  // the skin's friction law and the paper's link (L_SC = kLink.L_SC)
   TerrainScratch scratch;
   std::vector<ContactPoint> out;
   std::vector<int> all;
@@ -91,15 +94,21 @@ TEST(GeometryTerrain, ContactDirectionsMatchGapDerivatives) {
         const Vec6 u = random_u(rng);
         const double fd =
             directional_fd(P, u, 1e-7, [&](const LinkPose& Q) { return feature_gap(Q, p, c); });
-        // Tangents: the velocity of the sphere centre (features 1, 2) or of the touching point.
-        const Vec3 x = c.point + kLink.L_SC * c.normal;
-        const Vec3 at = c.feature == 0 ? c.point : x;
-        const double fd1 = point_velocity_fd(P, at, c.t1, u, 1e-7);
-        const double fd2 = point_velocity_fd(P, at, c.t2, u, 1e-7);
+        // The engine's directions (engine/force_directions.hpp): the skin's friction law on
+        // terrain, W_T of the velocity of the axis point L_SC above the touching point (the end
+        // sphere's centre; FrictionPoint::SphereCentre) or of the touching point (ContactPoint).
         const double scale = u.norm();
-        worst_N = std::max(worst_N, std::abs(c.w_N.dot(u) - fd) / scale);
-        worst_T = std::max({worst_T, std::abs(c.w_T1.dot(u) - fd1) / scale,
-                            std::abs(c.w_T2.dot(u) - fd2) / scale});
+        for (const FrictionPoint fp : {FrictionPoint::SphereCentre, FrictionPoint::ContactPoint}) {
+          ContactPoint cl = c;
+          const ForceDirections W = force_directions(model, fp, P, cl);
+          const Vec3 at =
+              fp == FrictionPoint::ContactPoint ? c.point : Vec3(c.point + kLink.L_SC * c.normal);
+          const double fd1 = point_velocity_fd(P, at, cl.t1, u, 1e-7);
+          const double fd2 = point_velocity_fd(P, at, cl.t2, u, 1e-7);
+          worst_N = std::max(worst_N, std::abs(W.w_N.dot(u) - fd) / scale);
+          worst_T = std::max({worst_T, std::abs(W.w_T1.dot(u) - fd1) / scale,
+                              std::abs(W.w_T2.dot(u) - fd2) / scale});
+        }
         EXPECT_NEAR(c.normal.norm(), 1.0, 1e-12);
         EXPECT_NEAR(c.t1.dot(c.normal), 0.0, 1e-12);
         ++n[c.feature];

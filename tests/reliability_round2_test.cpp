@@ -51,7 +51,7 @@ class CrowdedDetector : public ObstacleDetector {
   CrowdedDetector(const Model& m, int count) : model_(m), count_(count) {}
   void detect(const LinkPose* poses, double, double, std::vector<ContactPoint>& out) override {
     for (int k = 0; k < count_; ++k) {
-      ContactPoint cp = ground_contact(model_, FrictionPoint::SphereCentre, poses[0], 0, true);
+      ContactPoint cp = ground_contact(model_, poses[0], 0, true);
       cp.target = 0;
       cp.element = k;
       cp.g = 0.0;
