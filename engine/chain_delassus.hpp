@@ -22,6 +22,7 @@
 #include "engine/block_thomas.hpp"
 #include "engine/contact.hpp"
 #include "engine/delassus.hpp"
+#include "engine/force_directions.hpp"
 #include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 
@@ -36,14 +37,15 @@ class ChainDelassus final : public DelassusOperator {
   void reserve(const Model& model, int max_contacts, int max_rows);
 
   /// The problem of one step: `joints` factored at the step's configuration, the active
-  /// contacts and their rows, and the joint-consistent free velocity u_free (6n). Keeps
+  /// contacts, their force directions W and their rows, and the joint-consistent free velocity
+  /// u_free (6n). Keeps
   /// pointers to all of them until the next setup. `normal_offset` (may be null) adds a
   /// constant to each contact's gamma_N (the predictive contacts' g / dt). `damping` (null: the
   /// paper's explicit damping) factored at the same configuration, when u_free met its soft
   /// rows: the contact impulses' velocities then meet them too.
-  void setup(const JointSystem& joints, const ContactPoint* contacts, const ContactRows* rows,
-             int n_contacts, const Eigen::VectorXd& u_free, const double* normal_offset = nullptr,
-             const JointDamping* damping = nullptr);
+  void setup(const JointSystem& joints, const ContactPoint* contacts, const ForceDirections* W,
+             const ContactRows* rows, int n_contacts, const Eigen::VectorXd& u_free,
+             const double* normal_offset = nullptr, const JointDamping* damping = nullptr);
 
   int rows() const override { return m_; }
   void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,

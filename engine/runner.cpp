@@ -54,14 +54,14 @@ void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& r
 
 bool advance_step(const Model& model, const StepOptions& opt, double t_E, ObstacleDetector* detector,
                   State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res) {
+                  RunResult& res, const StepHooks& hooks) {
   using clock = std::chrono::steady_clock;
   const double t_A = state.t;
   prev.t = state.t;
   prev.q = state.q;
   prev.u = state.u;
   const auto step0 = clock::now();
-  step(model, opt, t_E - t_A, detector, state, ws, rep);
+  step(model, opt, t_E - t_A, detector, state, ws, rep, hooks);
   res.step_seconds += std::chrono::duration<double>(clock::now() - step0).count();
   if (rep.contact_limit_link >= 0) {
     state = prev;  // the step stopped before it changed anything

@@ -8,6 +8,7 @@
 //                       the PD damping at that velocity (engine/joint_damping.hpp)
 //   4. contacts         gaps at q_M, active sets I (ground) and H (obstacles): g <= activation_tol
 //                       or about to close (predictive), their force directions W_N, W_T, W_H
+//                       (engine/force_directions.hpp, from the contacts' geometry)
 //   5. contact problem  gamma = G Lambda + c with G = W^T M_J^-1 W, c = W^T u_free,J, M_J^-1 the
 //                       inverse mass on the joint-consistent velocities; solve the prox
 //                       equations (60) for Lambda, in O(n) on the chain (ChainDelassus)
@@ -26,6 +27,7 @@
 #include "engine/chain_delassus.hpp"
 #include "engine/contact.hpp"
 #include "engine/controller.hpp"
+#include "engine/force_directions.hpp"
 #include "engine/joint_damping.hpp"
 #include "engine/joint_system.hpp"
 #include "engine/model.hpp"
@@ -44,6 +46,7 @@ struct StepOutput {
   Eigen::VectorXd q_M;                 // 7n, the midpoint
   std::vector<LinkPose> P_M;           // n poses at q_M, where the contacts below are
   std::vector<ContactPoint> active;    // the active set I and H at q_M, ground first
+  std::vector<ForceDirections> W;      // the force directions of each active contact at q_M
   std::vector<ContactKey> active_key;  // key of each active contact (see contact_key)
   std::vector<ContactRows> rows;       // their rows in Lambda
   int m = 0;                           // rows of the contact problem
@@ -90,8 +93,9 @@ struct StepScratch {
   // 4. contacts
   std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin
-  std::vector<char> is_active;                  // by ground key: in this step's active set
-  std::vector<int> link_contacts;               // n: active contacts per link (the limit)
+  std::vector<ForceDirections> ground_W, candidate_W;  // their force directions
+  std::vector<char> is_active;                         // by ground key: in this step's active set
+  std::vector<int> link_contacts;                      // n: active contacts per link (the limit)
   // 5. contact problem
   std::vector<double> gap_offset;  // g / dt per active contact, 0 when resting (predictive only)
   ChainDelassus delassus;          // gamma = G Lambda + c on the chain
@@ -101,18 +105,21 @@ struct StepScratch {
   Eigen::VectorXd delta;  // 6n, joint projection displacement
 };
 
-/// Everything step() works on: the output, the warm start and the scratch, sized once for a
-/// model (a step allocates nothing unless the number of active contacts exceeds every earlier
-/// step's), and the step's two hooks.
-struct Workspace : StepOutput, WarmStartStore, StepScratch {
+/// Everything step() works on, as three parts (composition: each stage takes only the parts it
+/// reads or writes), sized once for a model: a step allocates nothing unless the number of
+/// active contacts exceeds every earlier step's.
+struct Workspace {
   explicit Workspace(const Model& model);
 
-  // The controller asked at t_M: `controller` if set (not owned), else the model's gait.
-  Controller* controller = nullptr;
-  GaitController gait_controller;
-  StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks); not owned
+  StepOutput out;       // what the step leaves for events, outputs, the ledger, the renderer
+  WarmStartStore warm;  // what it keeps for the next step
+  StepScratch scratch;  // read by nothing after the step
+};
 
-  void reserve_rows(int n_contacts, int m_rows);
+/// What a step calls out to, apart from its data (none owned; null: the default).
+struct StepHooks {
+  Controller* controller = nullptr;   // asked at t_M; null: the model's gait (GaitController)
+  StageTimes* stage_times = nullptr;  // set to time the stages (benchmarks)
 };
 
 // Contact keys (contact_key, is_ground_key, pair_key): geometry/contact_point.hpp.
@@ -127,10 +134,12 @@ constexpr int kMaxContactsPerLink = 256;
 /// Advances `state` by one step of length dt (section VI). `detector` may be null when the
 /// model has no obstacles.
 void step(const Model& model, const StepOptions& opt, double dt, ObstacleDetector* detector,
-          State& state, Workspace& ws, StepReport& report);
+          State& state, Workspace& ws, StepReport& report, const StepHooks& hooks = {});
 
 /// Projects q onto the joint manifold g_J(q) = 0 with mass-weighted Gauss-Newton iterations
-/// (displacement M^-1 W_J lambda); velocities are untouched. Returns the final max |g_J|.
-double project_joints(const Model& model, int iterations, Eigen::VectorXd& q, Workspace& ws);
+/// (displacement M^-1 W_J lambda); velocities are untouched. Leaves the poses at the result in
+/// P_E (n). Returns the final max |g_J|.
+double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
+                      std::vector<LinkPose>& P_E, StepScratch& s);
 
 }  // namespace snake

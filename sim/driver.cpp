@@ -27,12 +27,12 @@ Driver::Driver(const Model& model_, const Options& opt_, ObstacleDetector* detec
 
 Driver::~Driver() = default;
 
-void Driver::set_controller(Controller* controller) { ws->controller = controller; }
-Controller* Driver::controller() const { return ws->controller; }
+void Driver::set_controller(Controller* controller) { controller_ = controller; }
+Controller* Driver::controller() const { return controller_; }
 
 void Driver::set_stop_flag(const std::atomic<bool>* stop) {
   stop_ = stop;
-  ws->solver.set_stop_flag(stop);  // a long solve ends at once too (SIGINT in a fallback)
+  ws->scratch.solver.set_stop_flag(stop);  // a long solve ends at once too (SIGINT in a fallback)
 }
 
 void Driver::set_poll(std::function<bool()> poll, double interval) {
@@ -50,8 +50,8 @@ void clear_warm_starts(WarmStartStore& w) {
 void Driver::restart(const State& start) {
   state = start;
   prev = start;
-  clear_warm_starts(*ws);
-  ws->step_count = 0;
+  clear_warm_starts(ws->warm);
+  ws->warm.step_count = 0;
   begin_run();
 }
 
@@ -79,7 +79,7 @@ void Driver::add_observer(RunObserver* o) {
   if (rate > 0.0) {
     // The sample at the current state, then k / rate for the k after it.
     const std::vector<ContactForce> no_forces;
-    o->on_sample(model, state, result.steps > 0 ? ws->forces : no_forces);
+    o->on_sample(model, state, result.steps > 0 ? ws->out.forces : no_forces);
     schedule_.push_back(
         {o, rate, static_cast<long>(std::floor(state.t * rate + 1e-9)) + 1, state.t});
   }
@@ -89,7 +89,7 @@ RunResult Driver::finish() {
   const double eps_t = 1e-9 * opt.step.dt;
   // A sample at the final time for every observer that has not had one there.
   for (Schedule& s : schedule_)
-    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws->forces);
+    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws->out.forces);
   const RunResult res = summary();
   for (RunObserver* o : observers_) o->on_finish(model, state, res);
   observers_.clear();
@@ -122,7 +122,7 @@ void Driver::observe(double t_A, double t_E) {
   for (RunObserver* o : observers_) o->on_step(model, state, report);
   for (RunObserver* o : ledger_observers_) o->on_ledger(model, state, ledger);
   events_.clear();
-  tracker_.update(model, opt.run, *ws, t_E, events_);
+  tracker_.update(model, opt.run, ws->out, t_E, events_);
   for (const Event& e : events_)
     for (RunObserver* o : observers_) o->on_event(e);
   const double eps_t = 1e-9 * opt.step.dt;
@@ -131,12 +131,12 @@ void Driver::observe(double t_A, double t_E) {
       const double ts = static_cast<double>(s.next) / s.rate;
       if (ts > t_E + eps_t) break;
       if (std::abs(ts - t_E) <= eps_t) {
-        s.obs->on_sample(model, state, ws->forces);
+        s.obs->on_sample(model, state, ws->out.forces);
         s.last_t = t_E;
       } else {
         interpolate(model, prev, state, (ts - t_A) / (t_E - t_A), interp_);
         interp_.t = ts;
-        s.obs->on_sample(model, interp_, ws->forces);
+        s.obs->on_sample(model, interp_, ws->out.forces);
         s.last_t = ts;
       }
       ++s.next;
@@ -151,13 +151,14 @@ bool Driver::advance(double t_E) {
   const double grid_end = next_step_end();
   bool stepped = false;  // the state is q_E (else still q_A when a step throws)
   try {
-    if (!advance_step(model, opt.step, t_E, detector, state, prev, *ws, report, tally, result)) {
+    if (!advance_step(model, opt.step, t_E, detector, state, prev, *ws, report, tally, result,
+                      StepHooks{controller_})) {
       stopped = true;
       return false;
     }
     stepped = true;
     if (std::abs(t_E - grid_end) <= 1e-9 * opt.step.dt) ++grid;
-    step_ledger(model, opt.run, *ws, t_A, t_E - t_A, ledger);
+    step_ledger(model, opt.run, ws->out, t_A, t_E - t_A, ledger);
     totals.on_ledger(model, state, ledger);
     if (!observers_.empty()) observe(t_A, t_E);
   } catch (const std::bad_alloc&) {

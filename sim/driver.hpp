@@ -92,6 +92,7 @@ class Driver {
   bool interrupted = false;  // the last steps()/run_until() ended on the poll
 
  private:
+  Controller* controller_ = nullptr;  // asked at t_M (StepHooks); null: the model's gait
   struct Schedule {
     RunObserver* obs = nullptr;
     double rate = 0.0;

@@ -145,7 +145,7 @@ Simulation::Snapshot Simulation::save() const {
   const Driver& d = impl_->drv;
   Snapshot snap;
   snap.d_ = std::make_shared<const Snapshot::Data>(Snapshot::Data{
-      d.state, static_cast<const WarmStartStore&>(*d.ws), static_cast<const StepOutput&>(*d.ws),
+      d.state, d.ws->warm, d.ws->out,
       d.report, d.result, d.tally, d.ledger, d.totals, impl_->held.ref, d.t0, d.grid, d.stopped,
       impl_->scene.model.n, impl_->scene.options.step.dt});
   return snap;
@@ -165,11 +165,11 @@ void Simulation::restore(const Snapshot& snap) {
   Driver& d = impl_->drv;
   d.state = s.state;
   d.prev = s.state;
-  static_cast<WarmStartStore&>(*d.ws) = s.warm;
-  static_cast<StepOutput&>(*d.ws) = s.out;
+  d.ws->warm = s.warm;
+  d.ws->out = s.out;
   d.report = s.report;
-  if (d.report.joint_command) d.report.joint_command = d.ws->joint_command.data();
-  if (d.report.joint_torque) d.report.joint_torque = d.ws->joint_torque.data();
+  if (d.report.joint_command) d.report.joint_command = d.ws->out.joint_command.data();
+  if (d.report.joint_torque) d.report.joint_torque = d.ws->out.joint_torque.data();
   d.result = s.result;
   d.tally = s.tally;
   d.ledger = s.ledger;
@@ -211,7 +211,7 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, c
     d.grid = 0;
   }
   d.prev = d.state;
-  clear_warm_starts(*d.ws);
+  clear_warm_starts(d.ws->warm);
   d.ledger.contacts.clear();
   d.stopped = false;
   d.interrupted = false;
@@ -316,7 +316,7 @@ std::vector<io::ContactRow> Simulation::contacts() const {
 
 const std::vector<ContactForce>& Simulation::forces() const {
   static const std::vector<ContactForce> none;
-  return impl_->drv.result.steps > 0 ? impl_->drv.ws->forces : none;
+  return impl_->drv.result.steps > 0 ? impl_->drv.ws->out.forces : none;
 }
 
 RunResult Simulation::summary() const { return impl_->drv.summary(); }

@@ -80,12 +80,12 @@ TEST(JointDamping, ImplicitTorquesAreTheLawAtTheEndVelocity) {
     StepReport rep;
     step(model, opt, opt.dt, nullptr, s, ws, rep);
     Eigen::VectorXd b(4 * (model.n - 1));
-    JointSystem at_M;  // the step's W_J (ws.joints ends factored at q_E by the projection)
+    JointSystem at_M;  // the step's W_J (ws.scratch.joints ends factored at q_E by the projection)
     at_M.resize(model);
-    at_M.factor(model, ws.P_M.data());
-    at_M.velocities(ws.u_E, b);
+    at_M.factor(model, ws.out.P_M.data());
+    at_M.velocities(ws.out.u_E, b);
     const double worst_gap = b.cwiseAbs().maxCoeff();
-    const double worst = distance_from_law(model, ws.P_M, ws.u_E, rep.joint_torque);
+    const double worst = distance_from_law(model, ws.out.P_M, ws.out.u_E, rep.joint_torque);
     for (int j = 0; j + 1 < model.n; ++j)  // the test has torques
       EXPECT_GT(std::abs(rep.joint_torque[j].h), 1.0) << name(d) << " joint " << j;
     std::printf("%s: torque vs law at u_E %.2e N m, W_J^T u_E %.2e m/s\n", name(d), worst,
@@ -111,14 +111,14 @@ TEST(JointDamping, ImplicitTorquesMeetTheLawWithTheContactImpulses) {
     step(model, opt, opt.dt, nullptr, s, ws, rep);
     ASSERT_TRUE(rep.converged) << name(d);
     double Lambda_N = 0.0;
-    for (std::size_t k = 0; k < ws.rows.size(); ++k) Lambda_N += ws.Lambda(ws.rows[k].row);
-    const double at_end = distance_from_law(model, ws.P_M, ws.u_E, rep.joint_torque);
-    const double at_free = distance_from_law(model, ws.P_M, ws.u_free, rep.joint_torque);
+    for (std::size_t k = 0; k < ws.out.rows.size(); ++k) Lambda_N += ws.out.Lambda(ws.out.rows[k].row);
+    const double at_end = distance_from_law(model, ws.out.P_M, ws.out.u_E, rep.joint_torque);
+    const double at_free = distance_from_law(model, ws.out.P_M, ws.scratch.u_free, rep.joint_torque);
     std::printf(
         "%s, %d contacts, normal impulse %.3f N s: torque vs law at u_E %.2e N m, at u_free,J "
         "%.2e N m\n",
-        name(d), static_cast<int>(ws.active.size()), Lambda_N, at_end, at_free);
-    EXPECT_GE(ws.active.size(), 8u) << name(d);
+        name(d), static_cast<int>(ws.out.active.size()), Lambda_N, at_end, at_free);
+    EXPECT_GE(ws.out.active.size(), 8u) << name(d);
     EXPECT_GT(Lambda_N, 0.1) << name(d);
     EXPECT_LT(at_end, 1e-9) << name(d);
     EXPECT_GT(at_free, 1e-3) << name(d);  // the contacts changed the damped rates
