@@ -22,7 +22,8 @@ struct ForceDirections {
 };
 
 /// The velocity of the link's material point `point` (in I) along the unit vector `dir` (in I):
-///   gamma = dir . (v_G + omega_I x (point - r_G)) = w^T u_i,  w = [dir; R^T ((point - r_G) x dir)].
+///   gamma = dir . (v_G + omega_I x (point - r_G)) = w^T u_i,  w = [dir; R^T ((point - r_G) x
+///   dir)].
 /// For a fixed convex body and `dir` its unit normal at the nearest points this is also the
 /// gradient of the gap (envelope theorem).
 Vec6 point_force_direction(const LinkPose& P, const Vec3& point, const Vec3& dir);

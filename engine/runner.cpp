@@ -52,9 +52,9 @@ void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& r
 
 }  // namespace
 
-bool advance_step(const Model& model, const StepOptions& opt, double t_E, ObstacleDetector* detector,
-                  State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res, const StepHooks& hooks) {
+bool advance_step(const Model& model, const StepOptions& opt, double t_E,
+                  ObstacleDetector* detector, State& state, State& prev, Workspace& ws,
+                  StepReport& rep, RunTally& tally, RunResult& res, const StepHooks& hooks) {
   using clock = std::chrono::steady_clock;
   const double t_A = state.t;
   prev.t = state.t;

@@ -24,9 +24,9 @@ struct StepHooks;
 /// `prev` (the last good state) and res.reason / res.message say so: false. A finite one is
 /// counted in res (steps, iterations, residual, gaps, penetration, fallback and unconverged
 /// steps): true. `hooks`: step()'s (engine/stepper.hpp).
-bool advance_step(const Model& model, const StepOptions& opt, double t_E, ObstacleDetector* detector,
-                  State& state, State& prev, Workspace& ws, StepReport& rep, RunTally& tally,
-                  RunResult& res, const StepHooks& hooks);
+bool advance_step(const Model& model, const StepOptions& opt, double t_E,
+                  ObstacleDetector* detector, State& state, State& prev, Workspace& ws,
+                  StepReport& rep, RunTally& tally, RunResult& res, const StepHooks& hooks);
 /// The stop checks after a counted step: false, with res.reason and res.message set, when the
 /// run must stop (RunOptions::stop_unconverged_steps in a row, stop_joint_gap, stop_penetration).
 bool keep_going(const RunOptions& opt, const StepReport& rep, double t_E, const RunTally& tally,

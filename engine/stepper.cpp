@@ -26,10 +26,6 @@ bool resting(const StepOptions& opt, double g) {
   return std::abs(g) <= std::max(opt.activation_tol, opt.contact_slop);
 }
 
-}  // namespace
-
-namespace {
-
 using Mat4 = Eigen::Matrix4d;
 
 int n_joints(const Model& model) { return std::max(model.n - 1, 0); }
@@ -41,10 +37,6 @@ double max_point_speed(const Model& model, const Eigen::VectorXd& u) {
                         u.segment<3>(6 * i + 3).norm() * (model.body(i).L_GS + model.body(i).L_SC));
   return v;
 }
-
-}  // namespace
-
-namespace {
 
 // Room in Lambda, gamma and the solver for n_contacts contacts of m_rows rows.
 void reserve_rows(StepOutput& out, StepScratch& s, int n_contacts, int m_rows) {
@@ -117,41 +109,6 @@ const WarmStartStore::Entry* find_warm(const WarmStartStore& store, ContactKey k
                        [](const WarmStartStore::Entry& w, ContactKey k) { return w.key < k; });
   return it != store.warm.end() && it->key == key ? &*it : nullptr;
 }
-
-}  // namespace
-
-double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
-                      std::vector<LinkPose>& P_E, StepScratch& s) {
-  const int nj = n_joints(model);
-  // g_J at P_E, negated into joint_rhs; returns the largest translational gap (max_joint_gap).
-  auto gaps = [&]() {
-    double worst = 0.0;
-    for (int i = 0; i < nj; ++i) {
-      const Vec4 g = joint_gaps(model, i, P_E[i], P_E[i + 1]);
-      s.joint_rhs.segment<4>(4 * i) = -g;
-      worst = std::max(worst, g.head<3>().norm());
-    }
-    return worst;
-  };
-  link_poses(model, q, P_E.data());
-  double worst = gaps();
-  // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
-  // (the gap after a step is ~1e-7 m), so the later iterations converge at a rate of that
-  // order without refactoring.
-  for (int it = 0; it < iterations && nj > 0; ++it) {
-    if (worst < 1e-14) break;
-    if (it == 0) s.joints.factor(model, P_E.data());
-    s.joints.solve(s.joint_rhs);  // lambda = A^-1 (-g_J)
-    s.delta.setZero();
-    s.joints.add_impulse(s.joint_rhs, s.delta);  // M^-1 W_J lambda
-    displace(model, q, s.delta);
-    link_poses(model, q, P_E.data());
-    worst = gaps();
-  }
-  return worst;
-}
-
-namespace {
 
 // The step's fixed inputs, passed to every stage.
 struct StepInput {

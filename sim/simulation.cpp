@@ -144,10 +144,10 @@ long Simulation::Snapshot::steps() const { return d_ ? d_->result.steps : 0; }
 Simulation::Snapshot Simulation::save() const {
   const Driver& d = impl_->drv;
   Snapshot snap;
-  snap.d_ = std::make_shared<const Snapshot::Data>(Snapshot::Data{
-      d.state, d.ws->warm, d.ws->out,
-      d.report, d.result, d.tally, d.ledger, d.totals, impl_->held.ref, d.t0, d.grid, d.stopped,
-      impl_->scene.model.n, impl_->scene.options.step.dt});
+  snap.d_ = std::make_shared<const Snapshot::Data>(
+      Snapshot::Data{d.state, d.ws->warm, d.ws->out, d.report, d.result, d.tally, d.ledger,
+                     d.totals, impl_->held.ref, d.t0, d.grid, d.stopped, impl_->scene.model.n,
+                     impl_->scene.options.step.dt});
   return snap;
 }
 

@@ -289,8 +289,7 @@ TEST_P(ChainDelassusTest, DampedOperatorMatchesBruteForce) {
       ChainDelassus chain;
       chain.reserve(p.model, 4, 4);
       chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
-                  static_cast<int>(p.contacts.size()),
-                  p.u_free, nullptr, &damp);
+                  static_cast<int>(p.contacts.size()), p.u_free, nullptr, &damp);
       std::mt19937 rng(300 + seed);
       std::normal_distribution<double> N(0.0, 1.0);
       Eigen::VectorXd Lambda(p.m), gamma(p.m), u;

@@ -111,9 +111,11 @@ TEST(JointDamping, ImplicitTorquesMeetTheLawWithTheContactImpulses) {
     step(model, opt, opt.dt, nullptr, s, ws, rep);
     ASSERT_TRUE(rep.converged) << name(d);
     double Lambda_N = 0.0;
-    for (std::size_t k = 0; k < ws.out.rows.size(); ++k) Lambda_N += ws.out.Lambda(ws.out.rows[k].row);
+    for (std::size_t k = 0; k < ws.out.rows.size(); ++k)
+      Lambda_N += ws.out.Lambda(ws.out.rows[k].row);
     const double at_end = distance_from_law(model, ws.out.P_M, ws.out.u_E, rep.joint_torque);
-    const double at_free = distance_from_law(model, ws.out.P_M, ws.scratch.u_free, rep.joint_torque);
+    const double at_free =
+        distance_from_law(model, ws.out.P_M, ws.scratch.u_free, rep.joint_torque);
     std::printf(
         "%s, %d contacts, normal impulse %.3f N s: torque vs law at u_E %.2e N m, at u_free,J "
         "%.2e N m\n",

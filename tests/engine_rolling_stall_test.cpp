@@ -104,8 +104,8 @@ Totals run_rolling(double duration, bool print) {
           "  contact %2d link %2d key %d g %+.2e L0 (%+.3e %+.3e %+.3e) L (%+.3e %+.3e "
           "%+.3e) gamma (%+.2e %+.2e %+.2e) c_N %+.2e\n",
           b, cp.link, static_cast<int>(contact_key(cp)), cp.g, rec.Lambda0(a), rec.Lambda0(a + 1),
-          rec.Lambda0(a + 2), ws.out.Lambda(a), ws.out.Lambda(a + 1), ws.out.Lambda(a + 2), ws.out.gamma(a),
-          ws.out.gamma(a + 1), ws.out.gamma(a + 2), rec.c(a));
+          rec.Lambda0(a + 2), ws.out.Lambda(a), ws.out.Lambda(a + 1), ws.out.Lambda(a + 2),
+          ws.out.gamma(a), ws.out.gamma(a + 1), ws.out.gamma(a + 2), rec.c(a));
     }
   }
   set_solver_trace(old);
