@@ -49,7 +49,8 @@ JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose&
 /// n - 1 joint commands of a controller of kind `kind`: references for the PD law, or the
 /// torques themselves. `tau` (n - 1, may be null) receives the joint torques applied. With
 /// ControlParams::implicit_damping the PD law's derivative terms are left out: the joint stage
-/// adds them at its end velocity (engine/joint_damping.hpp).
+/// and the contact problem add them at the step's end velocity u_E (engine/joint_damping.hpp,
+/// engine/chain_delassus.hpp).
 void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorXd& u,
                      Controller::Kind kind, const JointCommand* command, Eigen::VectorXd& tau_C,
                      JointCommand* tau);

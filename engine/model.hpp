@@ -24,8 +24,9 @@ struct ControlParams {
   enum class Damping { Body, Joint };
   Damping damping = Damping::Body;
   // Damping at the step's end velocity u_E instead of u_A (beyond the paper): the derivative
-  // torques become a soft joint constraint of compliance 1 / (K_d dt) in the joint stage
-  // (engine/joint_damping.hpp), stable at any K_d dt.
+  // torques become a soft joint constraint of compliance 1 / (K_d dt), in the joint stage and
+  // inside the contact problem (engine/joint_damping.hpp, engine/chain_delassus.hpp), stable at
+  // any K_d dt.
   bool implicit_damping = false;
 };
 
