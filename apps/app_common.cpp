@@ -85,6 +85,16 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
+void add_detector_option(CLI::App* cmd, std::string& detector) {
+  cmd->add_option("--detector", detector,
+                  "Obstacle detection: auto (brute for up to " +
+                      std::to_string(kAutoBruteMaxObstacles) +
+                      " cylinders and boxes, else fcl), fcl or brute; the same contacts, only "
+                      "the time differs")
+      ->capture_default_str()
+      ->check(CLI::IsMember(detector_kinds()));
+}
+
 std::atomic<bool>& install_stop_signals() {
   static io::StopSignalScope scope(/*restore=*/false);  // the whole process's
   return io::stop_flag();

@@ -40,6 +40,9 @@ bool load_scene_or_report(const std::string& path, const std::vector<std::string
 /// Adds the repeatable `--set KEY.PATH=VALUE` option (one override per occurrence).
 void add_set_option(CLI::App* cmd, std::vector<std::string>& sets);
 
+/// Adds `--detector` (sim/detector.hpp's kinds; `detector` holds the default).
+void add_detector_option(CLI::App* cmd, std::string& detector);
+
 // make_detector(model, kind): sim/detector.hpp (shared with the Simulation facade).
 
 // RunRequest, run_to_dir and write_summary (the run folder): sim/run_dir.hpp, shared with the

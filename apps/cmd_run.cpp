@@ -311,11 +311,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--strict", a->strict, "Exit 3 when any step did not converge to solver.tolerance");
   cmd->add_flag("--show-forces", a->show_forces, "Frames: draw contact force arrows");
   cmd->add_flag("--no-timestamp", a->no_timestamp, "Frames: no time stamp overlay");
-  cmd->add_option("--detector", a->detector,
-                  "Obstacle detection: auto (brute for up to 16 cylinders and boxes, else fcl), "
-                  "fcl or brute; the same contacts, only the time differs")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "fcl", "brute"}));
+  add_detector_option(cmd, a->detector);
   cmd->add_option("--outputs", a->outputs,
                   "Comma list of trajectory, events, joints, contacts, energy, or all "
                   "(summary.json and scene.json are always written)")

@@ -160,11 +160,7 @@ void add_sweep_command(CLI::App& app) {
   add_set_option(cmd, a->sets);
   cmd->add_flag("--keep-runs", a->keep_runs, "Also keep each run's folder in DIR/runs/");
   cmd->add_flag("--quiet", a->quiet, "No progress bar and no summary");
-  cmd->add_option("--detector", a->detector,
-                  "Obstacle detection: auto (brute for up to 16 cylinders and boxes, else fcl), "
-                  "fcl or brute; the same contacts, only the time differs")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "fcl", "brute"}));
+  add_detector_option(cmd, a->detector);
   cmd->callback([a] { set_exit_code(sweep_command(*a)); });
 }
 

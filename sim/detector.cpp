@@ -8,8 +8,14 @@
 
 namespace snake {
 
+const std::vector<std::string>& detector_kinds() {
+  static const std::vector<std::string> kinds = {"auto", "fcl", "brute"};
+  return kinds;
+}
+
 bool is_detector_kind(const std::string& kind) {
-  return kind == "auto" || kind == "fcl" || kind == "brute";
+  const std::vector<std::string>& k = detector_kinds();
+  return std::find(k.begin(), k.end(), kind) != k.end();
 }
 
 std::unique_ptr<ObstacleDetector> make_detector(const Model& model, const std::string& kind) {

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/contact.hpp"
 #include "engine/model.hpp"
@@ -16,7 +17,9 @@ namespace snake {
 /// dense_field.json's 120: 175k against 150k a step).
 constexpr std::size_t kAutoBruteMaxObstacles = 16;
 
-/// Whether `kind` names a detector: "auto", "fcl" or "brute".
+/// The detector kinds, as `--detector` and Simulation take them: "auto", "fcl", "brute".
+const std::vector<std::string>& detector_kinds();
+/// Whether `kind` is one of detector_kinds().
 bool is_detector_kind(const std::string& kind);
 
 /// None without obstacles and terrain; otherwise by `kind`:
