@@ -12,16 +12,22 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 scenes=(paper:3 rolling:1 rubble:0.5 dense_field:1 step:1 slope:1 scales:1 sidewinding:1
   tapered:1 open_ground:1 anisotropic_open_ground:1 reference_gait:1)
 status=0
+# A mesh obstacle (no asset scene has one): the paper scene with its second cylinder replaced by
+# the hex prism, which the snake touches in the first 3 s.
+mesh="obstacles.1={\"shape\":\"mesh\",\"file\":\"$root/assets/meshes/hex_prism.obj\",\"center\":[-0.4,0.35]}"
+scenes+=(paper_mesh:3)
 strip() { grep -v -E '"(step_microseconds|wall_seconds|version|command_line)"' "$1"; }
 for entry in "${scenes[@]}"; do
   name=${entry%%:*}
   dur=${entry##*:}
+  file=$name extra=()
+  [[ $name == paper_mesh ]] && file=paper extra=(--set "$mesh")
   for which in old new; do
     bin=$old
     [[ $which == new ]] && bin=$new
     rm -rf "$work/$which/$name"
-    "$bin" run "$root/assets/scenes/$name.json" --out "$work/$which/$name" --duration "$dur" \
-      --outputs all --quiet || echo "$which $name: exit $?"
+    "$bin" run "$root/assets/scenes/$file.json" --out "$work/$which/$name" --duration "$dur" \
+      --outputs all --quiet "${extra[@]}" || echo "$which $name: exit $?"
   done
   for f in "$work/old/$name"/*; do
     b=$(basename "$f")
