@@ -24,17 +24,10 @@ using nlohmann::json;
 const std::string kExe = SNAKESIM_EXE;
 const std::string kScenes = std::string(SNAKESIM_ASSETS) + "/scenes";
 
+using snake::test::csv_fields;
 using snake::test::first_line;
 using snake::test::read_file;
 using snake::test::TempDir;
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string x;
-  while (std::getline(ss, x, sep)) out.push_back(x);
-  return out;
-}
 
 long count_lines(const fs::path& p) {
   const std::string t = read_file(p);
@@ -97,7 +90,7 @@ TEST(RunFolder, ExplainsItselfAndDescribesEveryColumn) {
   const json cols = read_json(out / "columns.json");
   for (const char* f : {"trajectory.csv", "events.csv", "joints.csv", "energy.csv"}) {
     ASSERT_TRUE(cols.contains(f)) << f;
-    const std::vector<std::string> header = split(first_line(out / f), ',');
+    const std::vector<std::string> header = csv_fields(first_line(out / f));
     ASSERT_EQ(cols[f].size(), header.size()) << f;
     for (std::size_t k = 0; k < header.size(); ++k) {
       EXPECT_EQ(cols[f][k].value("name", std::string()), header[k]) << f;
@@ -158,8 +151,8 @@ TEST(RunFolder, OutputsChooseTheCsvsAndVelocitiesAddU) {
                       "--outputs", "trajectory", "--velocities"},
                      d.path / "log"),
             0);
-  const std::vector<std::string> h0 = split(first_line(only / "trajectory.csv"), ',');
-  const std::vector<std::string> h1 = split(first_line(vel / "trajectory.csv"), ',');
+  const std::vector<std::string> h0 = csv_fields(first_line(only / "trajectory.csv"));
+  const std::vector<std::string> h1 = csv_fields(first_line(vel / "trajectory.csv"));
   ASSERT_EQ(h1.size(), h0.size() + 66);
   EXPECT_EQ(h1[h0.size()], "vx_1");
   EXPECT_EQ(h1.back(), "omega3_11");
@@ -218,7 +211,7 @@ TEST(RunFolder, PlotMakesEveryFigureFromTheFolderAlone) {
   const std::string svg = read_file(out / "plots" / "cg_path.svg");
   EXPECT_NE(svg.find(">10<"), std::string::npos);
   // joint_angles.csv: t and four angle columns per joint, in degrees.
-  EXPECT_EQ(split(first_line(out / "plots" / "joint_angles.csv"), ',').size(), 1u + 4 * 10);
+  EXPECT_EQ(csv_fields(first_line(out / "plots" / "joint_angles.csv")).size(), 1u + 4 * 10);
   // Without the optional CSVs the figures that need them are skipped, the others made.
   fs::remove(out / "contacts.csv");
   fs::remove(out / "joints.csv");

@@ -154,17 +154,11 @@ std::string cell(const std::string& csv, const std::string& prefix, const std::s
   std::istringstream lines(csv);
   std::string header, line;
   std::getline(lines, header);
-  auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::stringstream ss(l);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    return f;
-  };
-  const std::vector<std::string> h = split(header);
+  const std::vector<std::string> h = snake::test::csv_fields(header);
   const size_t k = static_cast<size_t>(std::find(h.begin(), h.end(), column) - h.begin());
   while (std::getline(lines, line))
     if (line.rfind(prefix, 0) == 0) {
-      const std::vector<std::string> f = split(line);
+      const std::vector<std::string> f = snake::test::csv_fields(line);
       return k < f.size() ? f[k] : "";
     }
   return "";

@@ -20,6 +20,7 @@
 #include "scene/scene.hpp"
 #include "sim/driver.hpp"
 #include "test_temp_dir.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/scenes.hpp"
 
 namespace snake {
@@ -42,15 +43,8 @@ Csv read_csv(const std::string& path) {
   Csv c;
   std::ifstream in(path);
   std::string line;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> f;
-    std::stringstream ss(s);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    return f;
-  };
-  if (std::getline(in, line)) c.header = split(line);
-  while (std::getline(in, line)) c.rows.push_back(split(line));
+  if (std::getline(in, line)) c.header = snake::test::csv_fields(line);
+  while (std::getline(in, line)) c.rows.push_back(snake::test::csv_fields(line));
   return c;
 }
 

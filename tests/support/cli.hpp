@@ -50,20 +50,8 @@ using snake::test::SpawnOptions;
 using snake::test::wait_code;
 using snake::test::wait_for;
 
-inline std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
+using snake::test::csv_fields;
+using snake::test::split;
 
 // Lines of a text file; a final newline does not make an empty last line.
 inline std::vector<std::string> lines_of(const std::string& text) {
@@ -142,7 +130,7 @@ inline Csv read_csv(const std::string& path) {
   const std::vector<std::string> l = lines_of(read_file(path));
   if (l.empty()) return c;
   c.header = l[0];
-  for (size_t i = 1; i < l.size(); ++i) c.rows.push_back(split(l[i], ','));
+  for (size_t i = 1; i < l.size(); ++i) c.rows.push_back(csv_fields(l[i]));
   return c;
 }
 

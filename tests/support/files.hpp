@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "sweep/sweep_results.hpp"
 
 namespace snake::test {
 
@@ -22,6 +25,27 @@ inline std::string first_line(const std::filesystem::path& p) {
   std::string l;
   std::getline(in, l);
   return l;
+}
+
+/// `s` cut at every `sep` (an empty string gives one empty field).
+inline std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+/// The fields of one CSV line, read by the product's reader (quoted fields included).
+inline std::vector<std::string> csv_fields(const std::string& line) {
+  return snake::io::split_csv(line);
 }
 
 }  // namespace snake::test
