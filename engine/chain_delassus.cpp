@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 
@@ -218,7 +219,11 @@ void ChainDelassus::gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 }
 
 void ChainDelassus::velocity(const Eigen::Ref<const Eigen::VectorXd>& Lambda, Eigen::VectorXd& u) {
-  if (!v_valid_ || Lambda.head(m_) != Lambda_v_.head(m_)) mobility(Lambda);
+  // Bit for bit (memcmp): the solver's last gamma() was at this very Lambda, and a bitwise
+  // test costs a few vector compares where Eigen's != compares entry by entry.
+  if (!v_valid_ || std::memcmp(Lambda.data(), Lambda_v_.data(),
+                               sizeof(double) * static_cast<std::size_t>(m_)) != 0)
+    mobility(Lambda);
   u = *u_free_ + v_;
 }
 
@@ -482,7 +487,9 @@ bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
         dgamma(b.row) = W3_[k].col(0).dot(du);
     }
   }
-  return d.head(m_).allFinite();
+  // Finite: every d_r * 0 is a zero, an infinite or NaN d_r makes it NaN (a vectorised sum,
+  // where allFinite() tests entry by entry).
+  return (d.head(m_).array() * 0.0).sum() == 0.0;
 }
 
 }  // namespace snake

@@ -13,10 +13,21 @@ inline double prox_R_plus(double x) { return x > 0.0 ? x : 0.0; }
 
 /// C_T = {lambda_T in R^2 : |lambda_T| <= radius}: isotropic Coulomb friction (58), radius =
 /// mu lambda_N. A radius <= 0 is the set {0}.
-inline Eigen::Vector2d prox_disk(const Eigen::Vector2d& x, double radius) {
-  if (radius <= 0.0) return Eigen::Vector2d::Zero();
+/// `branch` tells which case gave it: kDiskEmpty (radius <= 0), kDiskInside (x itself) or
+/// kDiskBoundary (x scaled onto the circle).
+enum DiskBranch : unsigned char { kDiskEmpty, kDiskInside, kDiskBoundary };
+inline Eigen::Vector2d prox_disk(const Eigen::Vector2d& x, double radius, DiskBranch& branch) {
+  if (radius <= 0.0) {
+    branch = kDiskEmpty;
+    return Eigen::Vector2d::Zero();
+  }
   const double n = x.norm();
+  branch = n <= radius ? kDiskInside : kDiskBoundary;
   return n <= radius ? x : Eigen::Vector2d(x * (radius / n));
+}
+inline Eigen::Vector2d prox_disk(const Eigen::Vector2d& x, double radius) {
+  DiskBranch branch;
+  return prox_disk(x, radius, branch);
 }
 
 /// The friction set of scales, the union of two half-ellipses C = {x_1 <= 0 : (x_1 / (rho s_f))^2

@@ -33,6 +33,8 @@ void ProxSolver::reserve(int m) {
   D_a_.resize(capacity_);
   D_b_.resize(capacity_);
   mode_.resize(capacity_);
+  mode_now_.resize(capacity_);
+  mode_trial_.resize(capacity_);
 }
 
 namespace {
@@ -159,12 +161,25 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                             const Eigen::Ref<const Eigen::VectorXd>& gamma,
                             const ContactRows* blocks, int n_blocks,
                             Eigen::Ref<Eigen::VectorXd> Phi) {
+  return residual_modes(Lambda, gamma, blocks, n_blocks, Phi, nullptr);
+}
+
+// The residual, and (modes not null) each contact's branch of (60) at the same point, from the
+// same arithmetic as contact_mode: the Newton matrix and the chord steps' test read them instead
+// of evaluating every contact's prox argument a second time (scales: contact_mode itself, since
+// its half-ellipse's argument is formed differently).
+double ProxSolver::residual_modes(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+                                  const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                                  const ContactRows* blocks, int n_blocks,
+                                  Eigen::Ref<Eigen::VectorXd> Phi, unsigned char* modes) {
   double worst = 0.0;
   for (int b = 0; b < n_blocks; ++b) {
     const ContactRows& k = blocks[b];
     const int a = k.row;
     const double L_N = Lambda(a);
-    Phi(a) = L_N - prox_R_plus(L_N - k.r_N * gamma(a));  // (60), kappa = N
+    const double x_N = L_N - k.r_N * gamma(a);
+    Phi(a) = L_N - prox_R_plus(x_N);  // (60), kappa = N
+    unsigned char mode = x_N > 0.0 ? kNormalActive : 0;
     worst = std::max(worst, std::abs(Phi(a)));
     if (k.nrows == 3) {
       const Eigen::Vector2d L_T = Lambda.segment<2>(a + 1);
@@ -173,16 +188,23 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
         const Eigen::Vector2d x(L_T(0) - h.r_T * h.s1 * h.s1 * gamma(a + 1),
                                 L_T(1) - h.r_T * h.s2 * h.s2 * gamma(a + 2));
         Phi.segment<2>(a + 1) = L_T - prox_scales(x, k.mu * L_N, k.s1, k.s1b, k.s2);
-      } else if (anisotropic(k)) {
-        const Eigen::Vector2d p =
-            prox_disk(scaled_argument(k, L_T, gamma.segment<2>(a + 1)), k.mu * L_N);
-        Phi.segment<2>(a + 1) = L_T - Eigen::Vector2d(k.s1 * p(0), k.s2 * p(1));  // on the ellipse
+        if (modes) mode = contact_mode(k, Lambda, gamma);
       } else {
-        const Eigen::Vector2d y = L_T - k.r_T * gamma.segment<2>(a + 1);
-        Phi.segment<2>(a + 1) = L_T - prox_disk(y, k.mu * L_N);  // (60), kappa = T
+        const Eigen::Vector2d g_T = gamma.segment<2>(a + 1);
+        DiskBranch branch;
+        if (anisotropic(k)) {
+          const Eigen::Vector2d p = prox_disk(scaled_argument(k, L_T, g_T), k.mu * L_N, branch);
+          Phi.segment<2>(a + 1) =
+              L_T - Eigen::Vector2d(k.s1 * p(0), k.s2 * p(1));  // on the ellipse
+        } else {
+          const Eigen::Vector2d y = L_T - k.r_T * g_T;
+          Phi.segment<2>(a + 1) = L_T - prox_disk(y, k.mu * L_N, branch);  // (60), kappa = T
+        }
+        mode |= branch == kDiskInside ? kStick : branch == kDiskBoundary ? kSlip : 0;
       }
       worst = std::max(worst, Phi.segment<2>(a + 1).cwiseAbs().maxCoeff());
     }
+    if (modes) modes[b] = mode;
   }
   return worst;
 }
@@ -211,8 +233,12 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
   for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
+  // mode_now_: each contact's branch at (Lambda, gamma), from the residual that gave Phi;
+  // mode_trial_: the same for the trial point of Pt.
+  unsigned char* now = mode_now_.data();
+  unsigned char* trial = mode_trial_.data();
   op.gamma(Lambda, gamma);
-  double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+  double r = residual_modes(Lambda, gamma, blocks, n_blocks, Phi, now);
   double merit = Phi.squaredNorm();
   bool exact = true;      // gamma from op.gamma, not from the affine updates of the line search
   bool chord_ok = false;  // a chord step may be tried next
@@ -225,7 +251,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       // Converged on the updated gamma: confirm on the exact one (rounding in the updates).
       op.gamma(Lambda, gamma);
       exact = true;
-      r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+      r = residual_modes(Lambda, gamma, blocks, n_blocks, Phi, now);
       merit = Phi.squaredNorm();
       if (r <= opt.tolerance) {
         res.residual = r;
@@ -239,17 +265,17 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     if (chord_ok && opt.chord_steps) {
       chord_ok = false;
       bool same = true;
-      for (int b = 0; b < n_blocks && same; ++b)
-        same = contact_mode(blocks[b], Lambda, gamma) == (mode_[b] & ~kHeld);
+      for (int b = 0; b < n_blocks && same; ++b) same = now[b] == (mode_[b] & ~kHeld);
       Pt = -Phi;
       if (same && op.resolve_newton(Pt, d, dg)) {
         Lt = Lambda + d;
         gt = gamma + dg;
-        const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
+        const double rt = residual_modes(Lt, gt, blocks, n_blocks, Pt, trial);
         if (rt <= 0.1 * r) {
           Lambda = Lt;
           gamma = gt;
           Phi = Pt;
+          std::swap(now, trial);
           merit = Pt.squaredNorm();
           r = rt;
           exact = false;
@@ -266,7 +292,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     int mode_changes = 0;
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
-      const unsigned char mode = contact_mode(k, Lambda, gamma);
+      const unsigned char mode = now[b];
       const unsigned char held = mode_[b] & kHeld;
       mode_changes += it > 0 && mode != (mode_[b] & ~kHeld);
       mode_[b] = mode | held;
@@ -311,13 +337,14 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     for (int ls = 0; ls < 30; ++ls) {
       Lt = Lambda + alpha * d;
       gt = gamma + alpha * dg;
-      const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
+      const double rt = residual_modes(Lt, gt, blocks, n_blocks, Pt, trial);
       const double mt = Pt.squaredNorm();
       if (mt <= (1.0 - 1e-4 * alpha) * merit || rt <= opt.tolerance) {
         chord_ok = ls == 0 && rt <= 1e-3 * r;  // a full step, converging quadratically
         Lambda = Lt;
         gamma = gt;
         Phi = Pt;
+        std::swap(now, trial);
         merit = mt;
         r = rt;
         exact = false;
@@ -447,9 +474,9 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
       }
     }
   }
-  // gamma_ is exact after newton(); after the last Gauss-Seidel round newton() ran too.
+  // newton() ran last (after the last Gauss-Seidel round too): gamma_ is exact at Lambda and
+  // res.residual its residual.
   gamma = gamma_.head(m);
-  res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi_.head(m));
   res.converged = res.residual <= opt.tolerance;
   if (trace_) trace_->end(Lambda, gamma, res.converged);
   return res;

@@ -56,6 +56,11 @@ class ProxSolver {
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
               Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
               SolveResult& res);
+  // residual(), and each contact's branch of (60) into modes (when not null).
+  static double residual_modes(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+                               const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                               const ContactRows* blocks, int n_blocks,
+                               Eigen::Ref<Eigen::VectorXd> Phi, unsigned char* modes);
   void gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
                     const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
                     int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps);
@@ -67,6 +72,7 @@ class ProxSolver {
   Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
+  std::vector<unsigned char> mode_now_, mode_trial_;  // per contact, at the current / trial point
 };
 
 }  // namespace snake
