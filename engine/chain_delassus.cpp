@@ -455,9 +455,19 @@ Vec6 ChainDelassus::damped_joint_force(int i) const {
 bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
                                   Eigen::Ref<Eigen::VectorXd> dgamma) {
   const int nj = joints_->nj;
+  double* __restrict dp = d.data();
+  double* __restrict gp = dgamma.data();
+  const int* __restrict start = link_start_.data();
+  const int* __restrict order = link_contacts_.data();
+  const ContactRows* __restrict rows = rows_;
+  const Mat37* __restrict R = contact_solve_.data();
+  const Mat63* __restrict Y = Y3_.data();
+  const Mat63* __restrict W = W3_.data();
+  const Vec6* __restrict Minv_links = joints_->Minv.data();
   // 3. The contact steps, link by link, and dgamma = W_i^T du_i with du_i = M^-1 (f_i + W_i d_i).
   for (int i = 0; i < n_; ++i) {
-    if (link_start_[i + 1] == link_start_[i]) continue;
+    const int a0 = start[i], a1 = start[i + 1];
+    if (a1 == a0) continue;
     Vec6 f = Vec6::Zero();
     if (damping_ != nullptr) {
       f = damped_joint_force(i);
@@ -465,26 +475,26 @@ bool ChainDelassus::contact_steps(Eigen::Ref<Eigen::VectorXd> d,
       if (i > 0) f += joints_->rear(i - 1).times(joint_impulse_[i - 1]);
       if (i < nj) f += joints_->front(i).times(joint_impulse_[i]);
     }
-    Vec6 du = Minv(i).cwiseProduct(f);
-    for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
-      const int k = link_contacts_[a];
-      const ContactRows& b = rows_[k];
-      Eigen::Vector3d dk = contact_solve_[k].col(6) - contact_solve_[k].leftCols<6>() * f;
+    Vec6 du = Minv_links[i].cwiseProduct(f);
+    for (int a = a0; a < a1; ++a) {
+      const int k = order[a];
+      const ContactRows& b = rows[k];
+      Eigen::Vector3d dk = R[k].col(6) - R[k].leftCols<6>() * f;
       if (b.nrows == 3) {
-        d.segment<3>(b.row) = dk;
+        Eigen::Map<Eigen::Vector3d>(dp + b.row) = dk;
       } else {
-        d(b.row) = dk(0);
+        dp[b.row] = dk(0);
         dk.tail<2>().setZero();
       }
-      du.noalias() += Y3_[k] * dk;
+      du.noalias() += Y[k] * dk;
     }
-    for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
-      const int k = link_contacts_[a];
-      const ContactRows& b = rows_[k];
+    for (int a = a0; a < a1; ++a) {
+      const int k = order[a];
+      const ContactRows& b = rows[k];
       if (b.nrows == 3)
-        dgamma.segment<3>(b.row).noalias() = W3_[k].transpose() * du;
+        Eigen::Map<Eigen::Vector3d>(gp + b.row).noalias() = W[k].transpose() * du;
       else
-        dgamma(b.row) = W3_[k].col(0).dot(du);
+        gp[b.row] = W[k].col(0).dot(du);
     }
   }
   // Finite: every d_r * 0 is a zero, an infinite or NaN d_r makes it NaN (a vectorised sum,
