@@ -41,5 +41,31 @@ TEST(Prox, DiskIsIdempotentNonExpansiveAndRadial) {
   EXPECT_LT((prox_disk(Eigen::Vector2d(3, 4), 1.0) - Eigen::Vector2d(0.6, 0.8)).norm(), 1e-15);
 }
 
+// The branch prox_disk reports (the solver's contact modes, engine/solver.cpp, read it): the set
+// {0} for a radius <= 0, inside when x is its own prox, the boundary when x was scaled onto it.
+TEST(Prox, DiskReportsItsBranch) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> N(0.0, 3.0);
+  for (int k = 0; k < 1000; ++k) {
+    const Eigen::Vector2d x(N(rng), N(rng));
+    const double r = N(rng);
+    DiskBranch branch;
+    const Eigen::Vector2d p = prox_disk(x, r, branch);
+    EXPECT_EQ(p, prox_disk(x, r));
+    if (r <= 0.0) {
+      EXPECT_EQ(branch, kDiskEmpty);
+    } else if (x.norm() <= r) {
+      EXPECT_EQ(branch, kDiskInside);
+      EXPECT_EQ(p, x);
+    } else {
+      EXPECT_EQ(branch, kDiskBoundary);
+      EXPECT_NEAR(p.norm(), r, 1e-14 * r);
+    }
+  }
+  DiskBranch branch;
+  prox_disk(Eigen::Vector2d(0.6, 0.8), 1.0, branch);  // on the circle: inside (x is its prox)
+  EXPECT_EQ(branch, kDiskInside);
+}
+
 }  // namespace
 }  // namespace snake
