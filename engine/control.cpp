@@ -6,27 +6,28 @@
 
 namespace snake {
 
-JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next) {
-  const Mat3 R_rel = R_i.transpose() * R_next;  // R^Bi_B(i+1) (53)
+namespace {
+
+// The pieces below take R_rel = R^Bi_B(i+1) = R_i^T R_(i+1) (53), which a step computes once
+// per joint for the angles, the rates and the torques (52).
+JointAngles angles_of(const Mat3& R_rel) {
   JointAngles a;
   a.alpha_h = std::atan2(-R_rel(2, 0), R_rel(0, 0));
   a.alpha_v = std::atan2(-R_rel(1, 2), R_rel(1, 1));
   return a;
 }
 
-JointRates joint_rates(const LinkPose& P_i, const LinkPose& P_next, const Vec3& omega_i,
-                       const Vec3& omega_next) {
-  const Mat3 R_rel = P_i.R.transpose() * P_next.R;  // R^Bi_B(i+1)
+JointRates rates_of(const Mat3& R_rel, const Vec3& omega_i, const Vec3& omega_next) {
   return JointRates{omega_i(1) - R_rel.row(1).dot(omega_next),
                     R_rel.col(0).dot(omega_i) - omega_next(0)};
 }
 
-JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkPose& P_next,
-                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref) {
-  const JointAngles a = joint_angles(P_i.R, P_next.R);
+JointTorques pd_of(const ControlParams& k, const Mat3& R_rel, const Vec3& omega_i,
+                   const Vec3& omega_next, const JointCommand& ref) {
+  const JointAngles a = angles_of(R_rel);
   JointTorques tq;
   if (k.damping == ControlParams::Damping::Joint) {
-    const JointRates r = joint_rates(P_i, P_next, omega_i, omega_next);
+    const JointRates r = rates_of(R_rel, omega_i, omega_next);
     tq.tau_h = k.K_hp * (a.alpha_h - ref.h) - k.K_hd * r.rate_h;
     tq.tau_v = k.K_vp * (a.alpha_v - ref.v) - k.K_vd * r.rate_v;
   } else {
@@ -34,6 +35,25 @@ JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkP
     tq.tau_v = k.K_vp * (a.alpha_v - ref.v) + k.K_vd * omega_next(0);  // (62)
   }
   return tq;
+}
+
+}  // namespace
+
+JointAngles joint_angles(const Mat3& R_i, const Mat3& R_next) {
+  const Mat3 R_rel = R_i.transpose() * R_next;  // R^Bi_B(i+1) (53)
+  return angles_of(R_rel);
+}
+
+JointRates joint_rates(const LinkPose& P_i, const LinkPose& P_next, const Vec3& omega_i,
+                       const Vec3& omega_next) {
+  const Mat3 R_rel = P_i.R.transpose() * P_next.R;  // R^Bi_B(i+1)
+  return rates_of(R_rel, omega_i, omega_next);
+}
+
+JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkPose& P_next,
+                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref) {
+  const Mat3 R_rel = P_i.R.transpose() * P_next.R;  // R^Bi_B(i+1)
+  return pd_of(k, R_rel, omega_i, omega_next, ref);
 }
 
 JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,
@@ -53,15 +73,15 @@ void control_torques(const Model& model, const LinkPose* P, const Eigen::VectorX
   for (int i = 0; i + 1 < model.n; ++i) {
     const Vec3 w_i = u.segment<3>(6 * i + 3);
     const Vec3 w_next = u.segment<3>(6 * (i + 1) + 3);
+    const Mat3 R_rel = P[i].R.transpose() * P[i + 1].R;  // R^Bi_B(i+1)
     JointTorques tq;
     if (kind == Controller::Kind::References) {
-      tq = pd_torques(k, P[i], P[i + 1], w_i, w_next, command[i]);
+      tq = pd_of(k, R_rel, w_i, w_next, command[i]);
     } else {
       tq.tau_h = command[i].h;
       tq.tau_v = command[i].v;
     }
     if (tau != nullptr) tau[i] = JointCommand{tq.tau_h, tq.tau_v};
-    const Mat3 R_rel = P[i].R.transpose() * P[i + 1].R;  // R^Bi_B(i+1)
     // (52) for link i: +[0 tau_h 0] + R^Bi_B(i+1) [tau_v 0 0];
     //      for link i+1: -R^B(i+1)_Bi [0 tau_h 0] - [tau_v 0 0].
     tau_C.segment<3>(6 * i + 3) += Vec3(0.0, tq.tau_h, 0.0) + R_rel * Vec3(tq.tau_v, 0.0, 0.0);

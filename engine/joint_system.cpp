@@ -21,23 +21,13 @@ void JointSystem::resize(const Model& model) {
   thomas.resize(nj);
 }
 
-namespace {
-
-// B^T of a joint side's rotational rows (rows 3-5 or 9-11 of W_J), with contiguous columns.
-Mat43 side_T(const Mat12x4& W, int row) { return W.block<3, 4>(row, 0).transpose(); }
-
-}  // namespace
-
 // A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1). With the
 // translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
 void JointSystem::factor(const Model& model, const LinkPose* P) {
   assert(nj == std::max(model.n - 1, 0) && (P != nullptr || model.n == 0));
-  for (int i = 0; i < nj; ++i) {
-    W_J[i] = joint_force_directions(model, i, P[i], P[i + 1]);
-    BT_front[i] = side_T(W_J[i], 3);
-    BT_rear[i] = side_T(W_J[i], 9);
-  }
+  for (int i = 0; i < nj; ++i)
+    joint_force_directions(model, i, P[i], P[i + 1], W_J[i], BT_front[i], BT_rear[i]);
   if (nj == 0) return;
   // B_a^T Theta^-1 B_b = (Ba^T Theta^-1) (Bb^T)^T: 4x3 times 3x4, column by column. Joint i
   // joins link i (side a, in front of it) and link i+1 (side b).

@@ -19,6 +19,12 @@ Vec4 joint_gaps(const Model& model, int i, const LinkPose& P_i, const LinkPose& 
 /// W_Ji, 12x4 (eqs. 40, 42): rows 0-5 act on u_i, rows 6-11 on u_(i+1).
 Mat12x4 joint_force_directions(const Model& model, int i, const LinkPose& P_i,
                                const LinkPose& P_next);
+/// The same written into W, and the transposes of its rotational rows (rows 3-5 into BT_i,
+/// rows 9-11 into BT_next, 4x3 each) written from the same values: the joint system's factor
+/// (engine/joint_system.hpp) reads both, and reading W back to transpose it stalled the chain.
+void joint_force_directions(const Model& model, int i, const LinkPose& P_i, const LinkPose& P_next,
+                            Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
+                            Eigen::Matrix<double, 4, 3>& BT_next);
 
 /// Largest translational joint gap |(g_Jx, g_Jy, g_Jz)| over all joints [m].
 double max_joint_gap(const Model& model, const LinkPose* poses);
