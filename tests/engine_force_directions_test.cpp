@@ -114,6 +114,35 @@ TEST(ForceDirections, JointDirectionsMatchJointGapDerivatives) {
     EXPECT_LT(w[chi].err, 1e-8) << "chi " << chi << " sample " << w[chi].sample;
 }
 
+// The joint system's B^T (rows 3-5 and 9-11 of W_J, transposed), written by
+// joint_force_directions beside W_J, is W_J's own rows, and W_J the by-value one, bit for bit;
+// the structural zeros and +-I3 of the translational rows as in (40).
+TEST(ForceDirections, JointDirectionsWithTheirTransposesAreTheSameNumbers) {
+  Model model;
+  model.n = 2;
+  std::mt19937 rng(16);
+  for (int k = 0; k < 200; ++k) {
+    const State s = test::random_state(model, rng);
+    const LinkPose P0 = link_pose(s.q, 0), P1 = link_pose(s.q, 1);
+    Mat12x4 W;
+    Eigen::Matrix<double, 4, 3> BT_i, BT_next;
+    joint_force_directions(model, 0, P0, P1, W, BT_i, BT_next);
+    const Mat12x4 W_value = joint_force_directions(model, 0, P0, P1);
+    const Eigen::Matrix<double, 4, 3> front = W.block<3, 4>(3, 0).transpose();
+    const Eigen::Matrix<double, 4, 3> rear = W.block<3, 4>(9, 0).transpose();
+    ASSERT_TRUE(W == W_value) << "sample " << k;
+    ASSERT_TRUE(BT_i == front) << "sample " << k;
+    ASSERT_TRUE(BT_next == rear) << "sample " << k;
+    Mat12x4 structure = Mat12x4::Zero();
+    structure.block<3, 3>(0, 0).setIdentity();
+    structure.block<3, 3>(6, 0) = -Mat3::Identity();
+    const Eigen::Matrix<double, 3, 4> top = W.topRows<3>(), mid = W.middleRows<3>(6);
+    ASSERT_TRUE(top == structure.topRows<3>()) << "sample " << k;
+    ASSERT_TRUE(mid == structure.middleRows<3>(6)) << "sample " << k;
+    ASSERT_TRUE(W.row(5).head<3>().isZero(0.0) && W.row(11).head<3>().isZero(0.0));
+  }
+}
+
 // The paper's expressions of w_N (NormalForm: the cylinder's (20)-(21) and (25), the ground's
 // (32)) are the gap's gradient at the axis point, [n; R^T ((x - r_G) x n)], to rounding.
 TEST(ForceDirections, NormalFormsAgreeWithTheAxisPointForm) {
