@@ -32,6 +32,9 @@ constexpr double kCylinderHalfHeight = 50.0;  // obstacle cylinders span z in [-
 // The candidate caches' slack [m] (obstacles and terrain triangles of a link, FclDetector::Impl):
 // a link moving at 0.1 m/s keeps its lists for ~200 steps of 1 ms, and the lists stay short.
 constexpr double kSlack = 0.02;
+// The terrain list's slack [m] (TriangleCache): a link resting on terrain touches it along its
+// length, so every cm of slack adds a strip of triangles beside it to every call's cull.
+constexpr double kTerrainSlack = 0.005;
 
 // A CollisionObject whose world AABB we set ourselves (FCL's own is a loose cube when rotated).
 class Object : public fcl::CollisionObjectd {
@@ -78,18 +81,22 @@ struct FclDetector::Impl {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
     std::vector<Vec3> vertices;  // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
-    std::vector<std::uint8_t> flat;  // flat_edges of the triangles
+    std::vector<std::uint8_t> flat;     // flat_edges of the triangles
+    std::vector<TriangleBound> bounds;  // the narrow phase's cull (triangle_bounds)
     TriangleSurface surface;
     double mu = 0.0;
-    std::vector<fcl::AABBd> triangle_box;  // the BVH leaf's box of each triangle
   };
-  // The triangles of one piece near one link, for a box larger than the link's query box by
-  // kSlack on every side: while a later query box lies inside it, its triangles are
-  // those of the cached list whose leaf box meets it, the BVH descent's own test on the same
-  // boxes, so the same triangles in the same (increasing) order.
+  // The triangles of one piece that may come within `reach` of one link's axis [A0, B0]: the
+  // BVH's triangles whose box meets the axis' box grown by reach, less those whose
+  // segment_triangle_bound at [A0, B0] is beyond reach. A triangle within L_SC + margin of a
+  // later axis [A, B] whose ends moved at most `move` from A0, B0 is within L_SC + margin + move
+  // of [A0, B0] (no point of the axis moved farther than its ends), so while
+  // L_SC + margin + move <= reach the list holds every triangle that can give a contact, and
+  // terrain_contacts' own cull at [A, B] leaves exactly those (the contacts do not depend on
+  // which farther triangles the list holds, nor on their order).
   struct TriangleCache {
-    fcl::AABBd box;
-    bool valid = false;
+    Vec3 A0 = Vec3::Zero(), B0 = Vec3::Zero();
+    double reach = -1.0;         // < 0: empty
     std::vector<int> triangles;  // increasing
   };
   std::vector<TriangleCache> triangle_cache;  // link-major: [i * terrain.size() + k]
@@ -100,8 +107,7 @@ struct FclDetector::Impl {
   std::vector<std::unique_ptr<Object>> terrain_objects;
   fcl::DynamicAABBTreeCollisionManagerd terrain_manager;  // 3D AABBs, static, built once
   std::vector<int> terrain_candidates;                    // piece indices of the current link
-  std::vector<int> triangles;  // triangle indices of the current link and piece
-  std::vector<int> stack;      // BVH descent
+  std::vector<int> stack;                                 // BVH descent
   TerrainScratch scratch;
   int last_triangles = 0;
   bool has_ground = false;  // ContactWorld::has_ground: the plane's rows are not repeated
@@ -139,9 +145,9 @@ struct FclDetector::Impl {
         static_cast<int>(reinterpret_cast<std::intptr_t>(obs->getUserData()) - 1));
     return false;
   }
-  // The link's contacts with terrain piece k: the BVH's triangles whose AABB meets [lo, hi].
-  void terrain_narrow(const LinkPose& P, int i, int k, const Vec3& lo, const Vec3& hi,
-                      double margin, std::vector<ContactPoint>& out);
+  // The link's contacts with terrain piece k: the cached triangles near it (TriangleCache).
+  void terrain_narrow(const LinkPose& P, int i, int k, double margin,
+                      std::vector<ContactPoint>& out);
   void terrain_link(const LinkPose& P, int i, double margin, const int* pieces, int n_pieces,
                     std::vector<ContactPoint>& out);
   void mesh_contact(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
@@ -273,16 +279,13 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     }
     e.flat = flat_edges(e.vertices, e.triangles);
     e.surface.flat_edges = e.flat.data();
+    e.bounds = triangle_bounds(e.vertices, e.triangles);
+    e.surface.bounds = e.bounds.data();
     e.bvh = std::make_shared<fcl::BVHModel<fcl::AABBd>>();
     e.bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
     e.bvh->addSubModel(pts, tris);
     e.bvh->endModel();
     e.bvh->computeLocalAABB();
-    e.triangle_box.resize(tris.size());
-    for (int id = 0; id < e.bvh->getNumBVs(); ++id) {
-      const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
-      if (node.isLeaf()) e.triangle_box[static_cast<std::size_t>(node.primitiveId())] = node.bv;
-    }
     auto obj = std::make_unique<Object>(e.bvh, fcl::Transform3d::Identity());
     obj->computeAABB();
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(k + 1)));
@@ -296,7 +299,6 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     m.triangle_cache[c].triangles.reserve(
         std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size()));
   m.terrain_candidates.reserve(world.terrain.size());
-  m.triangles.reserve(256);
   m.stack.reserve(128);
   m.scratch.candidates.reserve(1024);
   m.scratch.kept.reserve(64);
@@ -321,20 +323,25 @@ FclDetector::~FclDetector() = default;
 int FclDetector::last_candidate_count() const { return impl_->last_candidates; }
 int FclDetector::last_terrain_triangle_count() const { return impl_->last_triangles; }
 
-void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, const Vec3& lo,
-                                       const Vec3& hi, double margin,
+void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double margin,
                                        std::vector<ContactPoint>& out) {
   const TerrainEntry& e = terrain[k];
   if (!e.bvh) return;
   const LinkShape& link = shape(i);
-  const fcl::AABBd box(lo, hi);
+  const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
+  const double need = link.L_SC + std::max(margin, 0.0);
   TriangleCache& cache =
       triangle_cache[static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k)];
-  if (!cache.valid || !cache.box.contain(box)) {
-    // Refill: the BVH's triangles near the slackened box, in increasing index (the contacts
-    // do not depend on the tree's layout).
-    cache.box = fcl::AABBd(lo - Vec3::Constant(kSlack), hi + Vec3::Constant(kSlack));
-    cache.valid = true;
+  const double move = std::max((A - cache.A0).norm(), (B - cache.B0).norm());
+  if (!(need + move <= cache.reach)) {
+    // Refill at this axis, with kTerrainSlack to spare: the BVH's triangles near the axis' grown
+    // box, less those the cull puts beyond the reach, in increasing index.
+    cache.A0 = A;
+    cache.B0 = B;
+    cache.reach = need + kTerrainSlack;
+    const Vec3 grow = Vec3::Constant(cache.reach + kTerrainCullTol);
+    const fcl::AABBd box(A.cwiseMin(B) - grow, A.cwiseMax(B) + grow);
+    const Vec3 D = B - A;
     cache.triangles.clear();
     stack.clear();
     stack.push_back(0);
@@ -342,9 +349,14 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, const Ve
       const int id = stack.back();
       stack.pop_back();
       const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
-      if (!node.bv.overlap(cache.box)) continue;
+      if (!overlap(node.bv, box)) continue;
       if (node.isLeaf()) {
-        cache.triangles.push_back(node.primitiveId());
+        const int t = node.primitiveId();
+        const Eigen::Vector3i& tri = e.triangles[static_cast<std::size_t>(t)];
+        if (segment_triangle_bound(A, D, e.vertices[tri(0)], e.vertices[tri(1)], e.vertices[tri(2)],
+                                   e.bounds[static_cast<std::size_t>(t)]) <=
+            cache.reach + kTerrainCullTol)
+          cache.triangles.push_back(t);
       } else {
         stack.push_back(node.rightChild());
         stack.push_back(node.leftChild());
@@ -352,13 +364,9 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, const Ve
     }
     std::sort(cache.triangles.begin(), cache.triangles.end());
   }
-  triangles.clear();
-  for (const int t : cache.triangles)
-    if (overlap(e.triangle_box[static_cast<std::size_t>(t)], box)) triangles.push_back(t);
-  last_triangles += static_cast<int>(triangles.size());
-  terrain_contacts(P, link, e.surface, triangles.data(), static_cast<int>(triangles.size()), i,
-                   terrain_target(k), e.mu, margin, scratch, out,
-                   has_ground ? &ground_normal : nullptr);
+  last_triangles += terrain_contacts(
+      P, link, e.surface, cache.triangles.data(), static_cast<int>(cache.triangles.size()), i,
+      terrain_target(k), e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
 }
 
 void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, const int* pieces,
@@ -368,7 +376,7 @@ void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, co
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
   const Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
   if (pieces) {
-    for (int k = 0; k < n_pieces; ++k) terrain_narrow(P, i, pieces[k], lo, hi, margin, out);
+    for (int k = 0; k < n_pieces; ++k) terrain_narrow(P, i, pieces[k], margin, out);
     return;
   }
   query->setTransform(P.R, P.r_G);
@@ -376,7 +384,7 @@ void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, co
   terrain_candidates.clear();
   terrain_manager.collide(query.get(), this, &Impl::collect_terrain);
   std::sort(terrain_candidates.begin(), terrain_candidates.end());
-  for (const int k : terrain_candidates) terrain_narrow(P, i, k, lo, hi, margin, out);
+  for (const int k : terrain_candidates) terrain_narrow(P, i, k, margin, out);
 }
 long FclDetector::fallback_count() const { return impl_->fallbacks; }
 

@@ -48,10 +48,13 @@ namespace snake::geometry {
 ///
 /// Terrain (ContactWorld::terrain): each piece is an fcl::BVHModel<AABB> of its triangles in a
 /// second DynamicAABBTreeCollisionManager (3D AABBs), built once. Each call, every link queries it
-/// with the same inflated capsule AABB, then descends each candidate piece's BVH to the triangles
-/// whose AABB meets it; terrain_contacts (geometry/terrain_contact.hpp) gives the analytic
-/// contacts of the end spheres and the cylinder side (targets terrain_target(k)). A link's
-/// terrain contacts follow its obstacle contacts. Far pieces and triangles cost one tree
+/// with the same inflated capsule AABB; for each candidate piece the link keeps a list of the
+/// triangles that may come within L_SC + margin + 5 mm of its axis (the BVH's triangles near it,
+/// culled by segment_triangle_bound), refilled only when its axis' ends have moved farther than
+/// that slack allows; terrain_contacts (geometry/terrain_contact.hpp) culls the list again at the
+/// current axis and gives the analytic contacts of the end spheres and the cylinder side
+/// (targets terrain_target(k)). The contacts are exactly those of every triangle of the piece. A
+/// link's terrain contacts follow its obstacle contacts. Far pieces and triangles cost one tree
 /// descent.
 ///
 /// Not thread-safe: detect() reuses internal buffers (no heap allocation in steady state apart
@@ -76,7 +79,8 @@ class FclDetector : public ObstacleDetector {
 
   /// Candidate pairs the broad phase returned in the last detect() call.
   int last_candidate_count() const;
-  /// Terrain triangles the links' BVH descents returned in the last detect() call.
+  /// Terrain triangles with a feature within the margin (terrain_contacts) in the last detect()
+  /// call.
   int last_terrain_triangle_count() const;
   /// Mesh queries that needed the signed-distance or geometric fallback, since construction.
   long fallback_count() const;

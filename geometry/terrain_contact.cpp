@@ -77,6 +77,52 @@ std::vector<std::uint8_t> flat_edges(const std::vector<Vec3>& vertices,
   return flags;
 }
 
+std::vector<TriangleBound> triangle_bounds(const std::vector<Vec3>& vertices,
+                                           const std::vector<Eigen::Vector3i>& triangles) {
+  std::vector<TriangleBound> bounds(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const Vec3 &a = vertices[triangles[t](0)], &b = vertices[triangles[t](1)],
+               &c = vertices[triangles[t](2)];
+    TriangleBound& tb = bounds[t];
+    tb.centre = (a + b + c) / 3.0;
+    tb.rho = std::sqrt(std::max({(a - tb.centre).squaredNorm(), (b - tb.centre).squaredNorm(),
+                                 (c - tb.centre).squaredNorm()}));
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    tb.normal = len > 0.0 ? Vec3(n / len) : Vec3(Vec3::Zero());
+    tb.offset = tb.normal.dot(a);
+  }
+  return bounds;
+}
+
+namespace {
+
+// The plane part of segment_triangle_bound: the smaller plane distance of the segment's ends
+// when both lie on one side (0 otherwise).
+double plane_bound(const Vec3& A, const Vec3& D, const TriangleBound& tb) {
+  const double dA = tb.normal.dot(A) - tb.offset, dB = dA + tb.normal.dot(D);
+  return dA > 0.0 && dB > 0.0 ? std::min(dA, dB) : dA < 0.0 && dB < 0.0 ? -std::max(dA, dB) : 0.0;
+}
+
+// The separation part of segment_triangle_bound (DD = D . D).
+double separation_bound(const Vec3& A, const Vec3& D, double DD, const Vec3& a, const Vec3& b,
+                        const Vec3& c, const Vec3& centre) {
+  const double s = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
+  const Vec3 X = A + s * D;
+  const Vec3 w = centre - X;
+  const double len = w.norm();
+  if (!(len > 0.0)) return 0.0;
+  return std::min({w.dot(a - X), w.dot(b - X), w.dot(c - X)}) / len;
+}
+
+}  // namespace
+
+double segment_triangle_bound(const Vec3& A, const Vec3& D, const Vec3& a, const Vec3& b,
+                              const Vec3& c, const TriangleBound& tb) {
+  return std::max(plane_bound(A, D, tb),
+                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre));
+}
+
 void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, const Vec3& Q1,
                              double& s, double& u) {
   const Vec3 d1 = P1 - P0, d2 = Q1 - Q0, r = P0 - Q0;
@@ -145,16 +191,37 @@ bool on_flat_boundary_only(const Vec3& p, const Vec3& q, const Vec3* corners[3],
   return on_any;
 }
 
-// The three features of the link axis [A, B] against triangle abc (d = INFINITY: none).
+// Whether the end sphere centred at S is surely farther than `far` from the triangle of tb:
+// its plane distance, or its distance to the bounding sphere, is.
+bool sphere_beyond(const Vec3& S, const TriangleBound& tb, double far) {
+  if (std::abs(tb.normal.dot(S) - tb.offset) > far) return true;
+  const double r = far + tb.rho;
+  return (S - tb.centre).squaredNorm() > r * r;
+}
+
+// The three features of the link axis [A, B] against triangle abc (d = INFINITY: none). With tb
+// (the triangle's TriangleBound), an end sphere surely farther than reach + kFeatureGapTol is
+// none without its exact distance: neither its contact (beyond the reach) nor the side test
+// (which compares the side's distance, at most reach when it is a contact, with the spheres'
+// less kFeatureGapTol) can tell it from INFINITY.
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
-                       unsigned flat, Feature f[3]) {
+                       unsigned flat, const TriangleBound* tb, double reach, Feature f[3]) {
   const Vec3* corners[3] = {&a, &b, &c};
+  const double far = reach + kFeatureGapTol + kTerrainCullTol;
   f[1].x = A;
-  f[1].q = closest_point_on_triangle(A, a, b, c);
-  f[1].d = (A - f[1].q).norm();
   f[2].x = B;
-  f[2].q = closest_point_on_triangle(B, a, b, c);
-  f[2].d = (B - f[2].q).norm();
+  if (tb != nullptr && sphere_beyond(A, *tb, far)) {
+    f[1].d = INFINITY;
+  } else {
+    f[1].q = closest_point_on_triangle(A, a, b, c);
+    f[1].d = (A - f[1].q).norm();
+  }
+  if (tb != nullptr && sphere_beyond(B, *tb, far)) {
+    f[2].d = INFINITY;
+  } else {
+    f[2].q = closest_point_on_triangle(B, a, b, c);
+    f[2].d = (B - f[2].q).norm();
+  }
   f[0].d = INFINITY;
   double best = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
@@ -189,15 +256,16 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
   // An end sphere's look-ahead contact on a flat edge is none (after the side test, which
   // compares with the spheres' true distances).
   for (int j = 1; j <= 2; ++j)
-    if (on_flat_boundary_only(f[j].x, f[j].q, corners, flat)) f[j].d = INFINITY;
+    if (f[j].d < INFINITY && on_flat_boundary_only(f[j].x, f[j].q, corners, flat))
+      f[j].d = INFINITY;
 }
 
 }  // namespace
 
-void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
-                      const int* tri_ids, int n_ids, int link_index, int target, double mu,
-                      double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
-                      const Vec3* ground_normal) {
+int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
+                     const int* tri_ids, int n_ids, int link_index, int target, double mu,
+                     double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
+                     const Vec3* ground_normal) {
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
   // Every feature within the margin as a light candidate first (gap, normal, points); the merge
   // below keeps few of them, and only those become ContactPoints (force directions, frame).
@@ -205,19 +273,21 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
   cand.clear();
   const Vec3 D = B - A;
   const double DD = D.squaredNorm();
+  const double reach = link.L_SC + margin, cull = reach + kTerrainCullTol;
+  int n_near = 0;  // triangles with a feature within the margin
   for (int k = 0; k < n_ids; ++k) {
     const int t = tri_ids[k];
     const Eigen::Vector3i& tri = S.triangles[t];
     const Vec3 &a = S.vertices[tri(0)], &b = S.vertices[tri(1)], &cc = S.vertices[tri(2)];
-    // Bounding sphere of the triangle against the axis: a triangle all of whose points are
-    // farther than L_SC + margin gives no contact (the same result, much cheaper).
-    const Vec3 centre = (a + b + cc) / 3.0;
-    const double rho = std::sqrt(std::max(
-        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (cc - centre).squaredNorm()}));
-    const double s_c = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
-    if ((A + s_c * D - centre).norm() - rho > link.L_SC + margin) continue;
+    const TriangleBound* tb = S.bounds ? &S.bounds[t] : nullptr;
+    // The cull: a triangle all of whose points are farther than L_SC + margin from the axis
+    // gives no contact (segment_triangle_bound; the same result, much cheaper).
+    if (tb != nullptr &&
+        (plane_bound(A, D, *tb) > cull || separation_bound(A, D, DD, a, b, cc, tb->centre) > cull))
+      continue;
     Feature f[3];
-    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, f);
+    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, tb, reach, f);
+    const std::size_t n_before = cand.size();
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;
       TerrainScratch::Candidate c;
@@ -229,6 +299,7 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       c.point = f[j].x - link.L_SC * c.normal;
       cand.push_back(c);
     }
+    n_near += cand.size() > n_before ? 1 : 0;
   }
   const double cos_merge = std::cos(kTerrainNormalAngle);
   if (ground_normal != nullptr) {
@@ -287,6 +358,7 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
                           : P.e_z.dot(k.point + link.L_SC * k.normal - P.r_G);
       out.push_back(c);
     }
+  return n_near;
 }
 
 double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
@@ -297,7 +369,7 @@ double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurfa
     const Eigen::Vector3i& tri = S.triangles[tri_ids[k]];
     Feature f[3];
     triangle_features(A, B, S.vertices[tri(0)], S.vertices[tri(1)], S.vertices[tri(2)],
-                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, f);
+                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, nullptr, INFINITY, f);
     g = std::min({g, f[0].d, f[1].d, f[2].d});
   }
   return g - link.L_SC;

@@ -59,6 +59,16 @@ inline constexpr double kTerrainNormalAngle = 10.0 * 3.14159265358979323846 / 18
 /// (the measurement behind 0.2: docs/measurements.md).
 inline constexpr double kTerrainSideMergeDistance = 0.2;
 
+/// What the narrow phase's cull reads of one triangle (TriangleSurface::bounds): its centroid,
+/// the radius of the centroid's sphere through the corners, its unit normal and the plane's
+/// offset (normal . x = offset on its plane; a zero normal for a degenerate triangle).
+struct TriangleBound {
+  Vec3 centre;
+  double rho;
+  Vec3 normal;
+  double offset;
+};
+
 /// A triangle surface in I: vertices and index triples.
 struct TriangleSurface {
   const Vec3* vertices = nullptr;
@@ -67,7 +77,29 @@ struct TriangleSurface {
   // Per triangle (or null: none): bit k set when edge k (corner k to k + 1) lies between two
   // coplanar triangles (see flat_edges): no feature of the surface, no side contact.
   const std::uint8_t* flat_edges = nullptr;
+  // Per triangle (or null: no cull, every triangle given gets the exact features): the cull's
+  // data (triangle_bounds). With it, terrain_contacts skips a triangle, or an end sphere's
+  // feature of it, whose lower bound (segment_triangle_bound) is farther than L_SC + margin:
+  // the same contacts, bit for bit, for a fraction of the work (issue 29).
+  const TriangleBound* bounds = nullptr;
 };
+
+/// The TriangleBound of every triangle.
+std::vector<TriangleBound> triangle_bounds(const std::vector<Vec3>& vertices,
+                                           const std::vector<Eigen::Vector3i>& triangles);
+
+/// A cull rejects only what is farther than its reach by more than this [m] (rounding of the
+/// bounds and of the exact features, ~1e-15 m at terrain coordinates, is far below it).
+inline constexpr double kTerrainCullTol = 1e-9;
+
+/// A lower bound of the distance between the segment [A, A + D] and triangle abc (its
+/// TriangleBound tb): the larger of two separations, along the unit vector u from the segment's
+/// point X nearest to the centroid towards the centroid (every point of the segment has
+/// u . x <= u . X, so the distance is at least min over the corners of u . (v - X): never less
+/// than the bounding sphere's |centroid - X| - rho), and along the normal, when A and A + D lie
+/// on one side of the plane (the smaller of their plane distances).
+double segment_triangle_bound(const Vec3& A, const Vec3& D, const Vec3& a, const Vec3& b,
+                              const Vec3& c, const TriangleBound& tb);
 
 /// The flat edges of a triangle surface (TriangleSurface::flat_edges): an edge shared by
 /// exactly two triangles in one plane (to rounding: the flat stretches of a heightfield, the
@@ -104,11 +136,12 @@ struct TerrainScratch {
 /// and a gap not below the ground gap (terrain lying on the ground, e.g. a heightfield's
 /// zero heights, would otherwise duplicate the ground's rows and make the problem singular);
 /// appended to `out` in the order feature 1, 2, 0 (spheres first), each by increasing gap.
-/// ContactPoint::element is the triangle.
-void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
-                      const int* tri_ids, int n_ids, int link_index, int target, double mu,
-                      double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
-                      const Vec3* ground_normal = nullptr);
+/// ContactPoint::element is the triangle. Returns the number of triangles with a feature
+/// within the margin (before the merge and the ground's rule).
+int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
+                     const int* tri_ids, int n_ids, int link_index, int target, double mu,
+                     double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
+                     const Vec3* ground_normal = nullptr);
 
 /// The smallest gap of link P to the triangles `tri_ids` of S (the minimum over the features).
 double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
