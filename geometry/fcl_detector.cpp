@@ -88,16 +88,22 @@ struct FclDetector::Impl {
   };
   // The triangles of one piece that may come within `reach` of one link's axis [A0, B0]: the
   // BVH's triangles whose box meets the axis' box grown by reach, less those whose
-  // segment_triangle_bound at [A0, B0] is beyond reach. A triangle within L_SC + margin of a
-  // later axis [A, B] whose ends moved at most `move` from A0, B0 is within L_SC + margin + move
-  // of [A0, B0] (no point of the axis moved farther than its ends), so while
-  // L_SC + margin + move <= reach the list holds every triangle that can give a contact, and
+  // segment_triangle_bound b0 at [A0, B0] is beyond reach, by increasing b0. A triangle within
+  // L_SC + margin of a later axis [A, B] whose ends moved at most `move` from A0, B0 is within
+  // L_SC + margin + move of [A0, B0] (no point of the axis moved farther than its ends), so its
+  // b0 is at most that: while L_SC + margin + move <= reach, the list's entries up to
+  // b0 <= L_SC + margin + move hold every triangle that can give a contact, and
   // terrain_contacts' own cull at [A, B] leaves exactly those (the contacts do not depend on
-  // which farther triangles the list holds, nor on their order).
+  // which farther triangles it is given, nor on their order).
   struct TriangleCache {
     Vec3 A0 = Vec3::Zero(), B0 = Vec3::Zero();
-    double reach = -1.0;         // < 0: empty
-    std::vector<int> triangles;  // increasing
+    double reach = -1.0;  // < 0: empty
+    struct Near {
+      double b0;  // segment_triangle_bound at [A0, B0] [m]
+      int t;
+    };
+    std::vector<Near> near;      // by increasing b0 (ties by t)
+    std::vector<int> triangles;  // near's triangles, in its order
   };
   std::vector<TriangleCache> triangle_cache;  // link-major: [i * terrain.size() + k]
   Options opt;
@@ -295,9 +301,12 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
   m.triangle_cache.resize(m.links.size() * m.terrain.size());
-  for (std::size_t c = 0; c < m.triangle_cache.size(); ++c)
-    m.triangle_cache[c].triangles.reserve(
-        std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size()));
+  for (std::size_t c = 0; c < m.triangle_cache.size(); ++c) {
+    const std::size_t n =
+        std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size());
+    m.triangle_cache[c].near.reserve(n);
+    m.triangle_cache[c].triangles.reserve(n);
+  }
   m.terrain_candidates.reserve(world.terrain.size());
   m.stack.reserve(128);
   m.scratch.candidates.reserve(1024);
@@ -335,14 +344,14 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double m
   const double move = std::max((A - cache.A0).norm(), (B - cache.B0).norm());
   if (!(need + move <= cache.reach)) {
     // Refill at this axis, with kTerrainSlack to spare: the BVH's triangles near the axis' grown
-    // box, less those the cull puts beyond the reach, in increasing index.
+    // box, less those the cull puts beyond the reach, by their bound.
     cache.A0 = A;
     cache.B0 = B;
     cache.reach = need + kTerrainSlack;
     const Vec3 grow = Vec3::Constant(cache.reach + kTerrainCullTol);
     const fcl::AABBd box(A.cwiseMin(B) - grow, A.cwiseMax(B) + grow);
     const Vec3 D = B - A;
-    cache.triangles.clear();
+    cache.near.clear();
     stack.clear();
     stack.push_back(0);
     while (!stack.empty()) {
@@ -353,20 +362,30 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double m
       if (node.isLeaf()) {
         const int t = node.primitiveId();
         const Eigen::Vector3i& tri = e.triangles[static_cast<std::size_t>(t)];
-        if (segment_triangle_bound(A, D, e.vertices[tri(0)], e.vertices[tri(1)], e.vertices[tri(2)],
-                                   e.bounds[static_cast<std::size_t>(t)]) <=
-            cache.reach + kTerrainCullTol)
-          cache.triangles.push_back(t);
+        const double b0 =
+            segment_triangle_bound(A, D, e.vertices[tri(0)], e.vertices[tri(1)], e.vertices[tri(2)],
+                                   e.bounds[static_cast<std::size_t>(t)]);
+        if (b0 <= cache.reach + kTerrainCullTol) cache.near.push_back({b0, t});
       } else {
         stack.push_back(node.rightChild());
         stack.push_back(node.leftChild());
       }
     }
-    std::sort(cache.triangles.begin(), cache.triangles.end());
+    std::sort(cache.near.begin(), cache.near.end(),
+              [](const TriangleCache::Near& l, const TriangleCache::Near& r) {
+                return l.b0 != r.b0 ? l.b0 < r.b0 : l.t < r.t;
+              });
+    cache.triangles.clear();
+    for (const TriangleCache::Near& n : cache.near) cache.triangles.push_back(n.t);
   }
-  last_triangles += terrain_contacts(
-      P, link, e.surface, cache.triangles.data(), static_cast<int>(cache.triangles.size()), i,
-      terrain_target(k), e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
+  // The entries that may be within L_SC + margin now (see TriangleCache).
+  const double within = need + move + kTerrainCullTol;
+  int n_near = 0;
+  const int n_list = static_cast<int>(cache.near.size());
+  while (n_near < n_list && cache.near[static_cast<std::size_t>(n_near)].b0 <= within) ++n_near;
+  last_triangles +=
+      terrain_contacts(P, link, e.surface, cache.triangles.data(), n_near, i, terrain_target(k),
+                       e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
 }
 
 void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, const int* pieces,

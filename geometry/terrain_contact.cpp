@@ -104,23 +104,33 @@ double plane_bound(const Vec3& A, const Vec3& D, const TriangleBound& tb) {
   return dA > 0.0 && dB > 0.0 ? std::min(dA, dB) : dA < 0.0 && dB < 0.0 ? -std::max(dA, dB) : 0.0;
 }
 
-// The separation part of segment_triangle_bound (DD = D . D).
+// The separation part of segment_triangle_bound (DD = D . D), and in sep[k] the separation
+// u . (v_k - X) of each corner, whose smaller of two is a lower bound of the distance between
+// the segment and the edge between those corners (all zero when the centroid is on the axis).
 double separation_bound(const Vec3& A, const Vec3& D, double DD, const Vec3& a, const Vec3& b,
-                        const Vec3& c, const Vec3& centre) {
+                        const Vec3& c, const Vec3& centre, double sep[3]) {
   const double s = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
   const Vec3 X = A + s * D;
   const Vec3 w = centre - X;
   const double len = w.norm();
-  if (!(len > 0.0)) return 0.0;
-  return std::min({w.dot(a - X), w.dot(b - X), w.dot(c - X)}) / len;
+  if (!(len > 0.0)) {
+    sep[0] = sep[1] = sep[2] = 0.0;
+    return 0.0;
+  }
+  const double inv = 1.0 / len;
+  sep[0] = w.dot(a - X) * inv;
+  sep[1] = w.dot(b - X) * inv;
+  sep[2] = w.dot(c - X) * inv;
+  return std::min({sep[0], sep[1], sep[2]});
 }
 
 }  // namespace
 
 double segment_triangle_bound(const Vec3& A, const Vec3& D, const Vec3& a, const Vec3& b,
                               const Vec3& c, const TriangleBound& tb) {
+  double sep[3];
   return std::max(plane_bound(A, D, tb),
-                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre));
+                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre, sep));
 }
 
 void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, const Vec3& Q1,
@@ -203,9 +213,12 @@ bool sphere_beyond(const Vec3& S, const TriangleBound& tb, double far) {
 // (the triangle's TriangleBound), an end sphere surely farther than reach + kFeatureGapTol is
 // none without its exact distance: neither its contact (beyond the reach) nor the side test
 // (which compares the side's distance, at most reach when it is a contact, with the spheres'
-// less kFeatureGapTol) can tell it from INFINITY.
+// less kFeatureGapTol) can tell it from INFINITY. The edges of `far_edges` (bit k: edge k
+// surely farther than the reach) are left out of the side's minimum: if one of them were the
+// nearest edge, the side would be beyond the reach, no contact, with or without it.
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
-                       unsigned flat, const TriangleBound* tb, double reach, Feature f[3]) {
+                       unsigned flat, unsigned far_edges, const TriangleBound* tb, double reach,
+                       Feature f[3]) {
   const Vec3* corners[3] = {&a, &b, &c};
   const double far = reach + kFeatureGapTol + kTerrainCullTol;
   f[1].x = A;
@@ -226,7 +239,7 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
   double best = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
   for (int k = 0; k < 3; ++k) {
-    if (flat & (1u << k)) continue;  // between coplanar triangles: no feature of the surface
+    if ((flat | far_edges) & (1u << k)) continue;  // flat (no feature of the surface) or far
     const Vec3& e0 = *corners[k];
     const Vec3& e1 = *corners[(k + 1) % 3];
     double s, u;
@@ -282,11 +295,16 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
     const TriangleBound* tb = S.bounds ? &S.bounds[t] : nullptr;
     // The cull: a triangle all of whose points are farther than L_SC + margin from the axis
     // gives no contact (segment_triangle_bound; the same result, much cheaper).
-    if (tb != nullptr &&
-        (plane_bound(A, D, *tb) > cull || separation_bound(A, D, DD, a, b, cc, tb->centre) > cull))
-      continue;
+    unsigned far_edges = 0u;
+    if (tb != nullptr) {
+      if (plane_bound(A, D, *tb) > cull) continue;
+      double sep[3];
+      if (separation_bound(A, D, DD, a, b, cc, tb->centre, sep) > cull) continue;
+      for (int e = 0; e < 3; ++e)
+        if (std::min(sep[e], sep[(e + 1) % 3]) > cull) far_edges |= 1u << e;
+    }
     Feature f[3];
-    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, tb, reach, f);
+    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, far_edges, tb, reach, f);
     const std::size_t n_before = cand.size();
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;
@@ -369,7 +387,7 @@ double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurfa
     const Eigen::Vector3i& tri = S.triangles[tri_ids[k]];
     Feature f[3];
     triangle_features(A, B, S.vertices[tri(0)], S.vertices[tri(1)], S.vertices[tri(2)],
-                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, nullptr, INFINITY, f);
+                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, 0u, nullptr, INFINITY, f);
     g = std::min({g, f[0].d, f[1].d, f[2].d});
   }
   return g - link.L_SC;
