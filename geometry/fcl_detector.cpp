@@ -106,6 +106,22 @@ struct FclDetector::Impl {
     std::vector<int> triangles;  // near's triangles, in its order
   };
   std::vector<TriangleCache> triangle_cache;  // link-major: [i * terrain.size() + k]
+  // A link's last call on one piece that went through its TriangleCache: its axis [A1, B1], the
+  // reach L_SC + margin of its cull, and the triangles terrain_contacts did not cull there, each
+  // with the smallest distance of its features (TerrainScratch::examined). Every other triangle
+  // was farther than the reach from [A1, B1]. A feature's distance moves no more than the axis'
+  // ends, so a later call at [A, B], margin m, whose ends moved at most `move` from A1, B1 with
+  // L_SC + m + move <= reach (the step end's re-check at margin 0, half a step on) can only get
+  // contacts from the recorded triangles whose distance, less `move`, is within L_SC + m: often
+  // none of them, where the TriangleCache would give the features of every triangle near the
+  // link again (issue 29: the re-check was 21 % of a rubble step).
+  struct LastCall {
+    Vec3 A1 = Vec3::Zero(), B1 = Vec3::Zero();
+    double reach = -INFINITY;  // none yet
+    std::vector<TerrainScratch::Examined> examined;
+  };
+  std::vector<LastCall> last_call;  // as triangle_cache
+  std::vector<int> recorded;        // the recorded triangles a call examines
   Options opt;
   std::vector<LinkShape> links;  // one per link
   const LinkShape& shape(int i) const { return links[static_cast<std::size_t>(i)]; }
@@ -301,6 +317,10 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
   m.triangle_cache.resize(m.links.size() * m.terrain.size());
+  m.last_call.resize(m.triangle_cache.size());
+  for (Impl::LastCall& c : m.last_call) c.examined.reserve(256);
+  m.recorded.reserve(256);
+  m.scratch.examined.reserve(256);
   for (std::size_t c = 0; c < m.triangle_cache.size(); ++c) {
     const std::size_t n =
         std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size());
@@ -339,8 +359,26 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double m
   const LinkShape& link = shape(i);
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
   const double need = link.L_SC + std::max(margin, 0.0);
-  TriangleCache& cache =
-      triangle_cache[static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k)];
+  const std::size_t slot =
+      static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k);
+  LastCall& last = last_call[slot];
+  {
+    const double move = std::max((A - last.A1).norm(), (B - last.B1).norm());
+    // closest_segment_segment's nearest points of nearly parallel segments (sin < 1e-7) may be
+    // off by up to 1e-7 of the axis' length: so much more slack for the recorded distances.
+    const double slack = kTerrainCullTol + 1e-7 * (B - A).norm();
+    const double reach = link.L_SC + margin;
+    if (reach + move + slack <= last.reach) {
+      recorded.clear();
+      for (const TerrainScratch::Examined& x : last.examined)
+        if (std::min(x.nearest, last.reach) - move <= reach + slack) recorded.push_back(x.t);
+      last_triangles += terrain_contacts(
+          P, link, e.surface, recorded.data(), static_cast<int>(recorded.size()), i,
+          terrain_target(k), e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
+      return;
+    }
+  }
+  TriangleCache& cache = triangle_cache[slot];
   const double move = std::max((A - cache.A0).norm(), (B - cache.B0).norm());
   if (!(need + move <= cache.reach)) {
     // Refill at this axis, with kTerrainSlack to spare: the BVH's triangles near the axis' grown
@@ -386,6 +424,10 @@ void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double m
   last_triangles +=
       terrain_contacts(P, link, e.surface, cache.triangles.data(), n_near, i, terrain_target(k),
                        e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
+  last.A1 = A;
+  last.B1 = B;
+  last.reach = link.L_SC + margin;
+  last.examined.assign(scratch.examined.begin(), scratch.examined.end());
 }
 
 void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, const int* pieces,

@@ -215,10 +215,12 @@ bool sphere_beyond(const Vec3& S, const TriangleBound& tb, double far) {
 // (which compares the side's distance, at most reach when it is a contact, with the spheres'
 // less kFeatureGapTol) can tell it from INFINITY. The edges of `far_edges` (bit k: edge k
 // surely farther than the reach) are left out of the side's minimum: if one of them were the
-// nearest edge, the side would be beyond the reach, no contact, with or without it.
+// nearest edge, the side would be beyond the reach, no contact, with or without it. `nearest`
+// (if not null) gets the smallest distance computed (end spheres and edges, before the side's
+// and the flat edges' rules; INFINITY for what was left out, all of it beyond the reach).
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
                        unsigned flat, unsigned far_edges, const TriangleBound* tb, double reach,
-                       Feature f[3]) {
+                       Feature f[3], double* nearest = nullptr) {
   const Vec3* corners[3] = {&a, &b, &c};
   const double far = reach + kFeatureGapTol + kTerrainCullTol;
   f[1].x = A;
@@ -253,9 +255,11 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
       q_best = q;
     }
   }
+  if (nearest != nullptr) *nearest = std::min({f[1].d, f[2].d, best});
   // A strict interior minimum of the axis' distance to the triangle (see the header); the axis
-  // crossing the triangle (distance 0: penetration deeper than L_SC) gives none.
-  if (t_best > kFeatureEndTol && t_best < 1.0 - kFeatureEndTol && best > 1e-12 &&
+  // crossing the triangle (distance 0: penetration deeper than L_SC) gives none; nor does a side
+  // beyond the reach (no contact).
+  if (t_best > kFeatureEndTol && t_best < 1.0 - kFeatureEndTol && best > 1e-12 && best <= far &&
       best < std::min(f[1].d, f[2].d) - kFeatureGapTol) {
     // The edge point must be the triangle's nearest point to x (it is when best is the global
     // minimum of the segment-triangle distance, i.e. the axis does not cross the face).
@@ -284,6 +288,7 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
   // below keeps few of them, and only those become ContactPoints (force directions, frame).
   auto& cand = scratch.candidates;
   cand.clear();
+  scratch.examined.clear();
   const Vec3 D = B - A;
   const double DD = D.squaredNorm();
   const double reach = link.L_SC + margin, cull = reach + kTerrainCullTol;
@@ -304,7 +309,10 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
         if (std::min(sep[e], sep[(e + 1) % 3]) > cull) far_edges |= 1u << e;
     }
     Feature f[3];
-    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, far_edges, tb, reach, f);
+    double nearest;
+    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, far_edges, tb, reach, f,
+                      &nearest);
+    scratch.examined.push_back({nearest, t});
     const std::size_t n_before = cand.size();
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;

@@ -125,6 +125,15 @@ struct TerrainScratch {
     Vec3 x, normal, point;  // axis point (sphere centre or side), unit normal, contact point
   };
   std::vector<Candidate> candidates, kept;
+  // What the last terrain_contacts call left: every triangle it did not cull, with the smallest
+  // distance of its features computed there (end spheres and edges, before the side's and the
+  // flat edges' rules; INFINITY when all were beyond the reach). Each of those distances moves
+  // no more than the axis' ends do (see FclDetector's record of a link's last call).
+  struct Examined {
+    double nearest;  // [m]
+    int t;
+  };
+  std::vector<Examined> examined;
 };
 
 /// The contacts of link P with the triangles `tri_ids` (indices into S) of terrain piece
