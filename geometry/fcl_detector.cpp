@@ -331,6 +331,7 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   m.stack.reserve(128);
   m.scratch.candidates.reserve(1024);
   m.scratch.kept.reserve(64);
+  m.scratch.order.reserve(1024);
   for (const LinkShape& l : m.links) {
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();

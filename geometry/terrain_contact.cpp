@@ -168,8 +168,8 @@ void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, con
 namespace {
 
 struct Feature {
-  double d = INFINITY;                      // distance of the axis point to the triangle [m]
-  Vec3 x = Vec3::Zero(), q = Vec3::Zero();  // axis point, triangle point
+  double d = INFINITY;  // distance of the axis point to the triangle [m]
+  Vec3 x, q;            // axis point, triangle point (set where d < INFINITY)
 };
 
 // Whether the nearest point q of triangle abc to the sphere centre p is no feature of the surface:
@@ -238,7 +238,7 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
     f[2].d = (B - f[2].q).norm();
   }
   f[0].d = INFINITY;
-  double best = INFINITY, t_best = 0.0;
+  double best = INFINITY, best_dd = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
   for (int k = 0; k < 3; ++k) {
     if ((flat | far_edges) & (1u << k)) continue;  // flat (no feature of the surface) or far
@@ -247,9 +247,13 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
     double s, u;
     closest_segment_segment(A, B, e0, e1, s, u);
     const Vec3 x = A + s * (B - A), q = e0 + u * (e1 - e0);
-    const double d = (x - q).norm();
+    // d < best needs d^2 < best^2 (the rounded square root is monotone): the root only then.
+    const double dd = (x - q).squaredNorm();
+    if (!(dd < best_dd)) continue;
+    const double d = std::sqrt(dd);
     if (d < best) {
       best = d;
+      best_dd = dd;
       t_best = s;
       x_best = x;
       q_best = q;
@@ -328,31 +332,39 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
     n_near += cand.size() > n_before ? 1 : 0;
   }
   const double cos_merge = std::cos(kTerrainNormalAngle);
+  // The candidates by index (the candidates themselves stay put): those the ground's rule keeps.
+  auto& order = scratch.order;
+  order.clear();
+  const int n_cand = static_cast<int>(cand.size());
   if (ground_normal != nullptr) {
     const Vec3& n_g = *ground_normal;
     const double g_ground[3] = {0.0, n_g.dot(A) - link.L_SC, n_g.dot(B) - link.L_SC};  // (13)
-    cand.erase(std::remove_if(cand.begin(), cand.end(),
-                              [&](const TerrainScratch::Candidate& c) {
-                                return c.feature != 0 && c.normal.dot(n_g) > cos_merge &&
-                                       c.g >= g_ground[c.feature] - kFeatureGapTol;
-                              }),
-               cand.end());
+    for (int k = 0; k < n_cand; ++k) {
+      const TerrainScratch::Candidate& c = cand[static_cast<std::size_t>(k)];
+      if (!(c.feature != 0 && c.normal.dot(n_g) > cos_merge &&
+            c.g >= g_ground[c.feature] - kFeatureGapTol))
+        order.push_back(k);
+    }
+  } else {
+    for (int k = 0; k < n_cand; ++k) order.push_back(k);
   }
   // All of the link's candidates (every feature) by gap, ties by feature and triangle
   // (deterministic); one is kept unless a kept one (of smaller gap) is about the same row.
-  std::sort(cand.begin(), cand.end(),
-            [](const TerrainScratch::Candidate& l, const TerrainScratch::Candidate& r) {
-              if (l.g != r.g) return l.g < r.g;
-              if (l.feature != r.feature) return l.feature < r.feature;
-              return l.element < r.element;
-            });
+  std::sort(order.begin(), order.end(), [&cand](int li, int ri) {
+    const TerrainScratch::Candidate &l = cand[static_cast<std::size_t>(li)],
+                                    &r = cand[static_cast<std::size_t>(ri)];
+    if (l.g != r.g) return l.g < r.g;
+    if (l.feature != r.feature) return l.feature < r.feature;
+    return l.element < r.element;
+  });
   const double merge_distance = kTerrainSideMergeDistance * link.L_GS;
   auto& kept = scratch.kept;
   kept.clear();
-  for (const TerrainScratch::Candidate& c : cand) {
+  for (const int ci : order) {
+    const TerrainScratch::Candidate& c = cand[static_cast<std::size_t>(ci)];
     bool merged = false;
     for (std::size_t k = 0; k < kept.size() && !merged; ++k) {
-      const TerrainScratch::Candidate& o = kept[k];
+      const TerrainScratch::Candidate& o = cand[static_cast<std::size_t>(kept[k])];
       if (o.normal.dot(c.normal) <= cos_merge) continue;
       // One end sphere's contacts all act at its centre: about the same normal is about the same
       // row. Side contacts act at their own points along the axis, so a side contact is the same
@@ -362,11 +374,12 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
       merged =
           (o.feature == c.feature && c.feature != 0) || (o.point - c.point).norm() < merge_distance;
     }
-    if (!merged) kept.push_back(c);
+    if (!merged) kept.push_back(ci);
   }
   // Spheres first (feature 1, 2, 0), each by increasing gap.
   for (const int j : {1, 2, 0})
-    for (const TerrainScratch::Candidate& k : kept) {
+    for (const int ki : kept) {
+      const TerrainScratch::Candidate& k = cand[static_cast<std::size_t>(ki)];
       if (k.feature != j) continue;
       ContactPoint c;
       c.link = link_index;

@@ -124,7 +124,8 @@ struct TerrainScratch {
     int feature, element;
     Vec3 x, normal, point;  // axis point (sphere centre or side), unit normal, contact point
   };
-  std::vector<Candidate> candidates, kept;
+  std::vector<Candidate> candidates;
+  std::vector<int> order, kept;  // candidates' indices: by gap; kept by the merge
   // What the last terrain_contacts call left: every triangle it did not cull, with the smallest
   // distance of its features computed there (end spheres and edges, before the side's and the
   // flat edges' rules; INFINITY when all were beyond the reach). Each of those distances moves
