@@ -104,33 +104,42 @@ double plane_bound(const Vec3& A, const Vec3& D, const TriangleBound& tb) {
   return dA > 0.0 && dB > 0.0 ? std::min(dA, dB) : dA < 0.0 && dB < 0.0 ? -std::max(dA, dB) : 0.0;
 }
 
-// The separation part of segment_triangle_bound (DD = D . D), and in sep[k] the separation
-// u . (v_k - X) of each corner, whose smaller of two is a lower bound of the distance between
-// the segment and the edge between those corners (all zero when the centroid is on the axis).
+// The separation part of segment_triangle_bound (DD = D . D).
 double separation_bound(const Vec3& A, const Vec3& D, double DD, const Vec3& a, const Vec3& b,
-                        const Vec3& c, const Vec3& centre, double sep[3]) {
+                        const Vec3& c, const Vec3& centre) {
   const double s = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
   const Vec3 X = A + s * D;
   const Vec3 w = centre - X;
   const double len = w.norm();
-  if (!(len > 0.0)) {
-    sep[0] = sep[1] = sep[2] = 0.0;
-    return 0.0;
-  }
-  const double inv = 1.0 / len;
-  sep[0] = w.dot(a - X) * inv;
-  sep[1] = w.dot(b - X) * inv;
-  sep[2] = w.dot(c - X) * inv;
-  return std::min({sep[0], sep[1], sep[2]});
+  if (!(len > 0.0)) return 0.0;
+  return std::min({w.dot(a - X), w.dot(b - X), w.dot(c - X)}) / len;
+}
+
+// The cull of terrain_contacts without a division or a square root: whether the separation
+// part of segment_triangle_bound exceeds `cull` (> 0), and in far_edges the edges whose corners'
+// smaller separation u . (v - X) does, a lower bound of the axis' distance to that edge
+// (inv_DD = 1 / D . D, or 0 when D = 0). With u = w / |w|: w . (v - X) > cull |w| compared
+// squared, both sides positive.
+bool separated_beyond(const Vec3& A, const Vec3& D, double inv_DD, const Vec3& a, const Vec3& b,
+                      const Vec3& c, const Vec3& centre, double cull, unsigned& far_edges) {
+  const double s = std::clamp((centre - A).dot(D) * inv_DD, 0.0, 1.0);
+  const Vec3 X = A + s * D;
+  const Vec3 w = centre - X;
+  const double lim = cull * cull * w.squaredNorm();
+  const double sep[3] = {w.dot(a - X), w.dot(b - X), w.dot(c - X)};
+  auto beyond = [lim](double x) { return x > 0.0 && x * x > lim; };
+  far_edges = 0u;
+  for (int e = 0; e < 3; ++e)
+    if (beyond(std::min(sep[e], sep[(e + 1) % 3]))) far_edges |= 1u << e;
+  return far_edges == 7u;
 }
 
 }  // namespace
 
 double segment_triangle_bound(const Vec3& A, const Vec3& D, const Vec3& a, const Vec3& b,
                               const Vec3& c, const TriangleBound& tb) {
-  double sep[3];
   return std::max(plane_bound(A, D, tb),
-                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre, sep));
+                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre));
 }
 
 void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, const Vec3& Q1,
@@ -294,7 +303,7 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
   cand.clear();
   scratch.examined.clear();
   const Vec3 D = B - A;
-  const double DD = D.squaredNorm();
+  const double DD = D.squaredNorm(), inv_DD = DD > 0.0 ? 1.0 / DD : 0.0;
   const double reach = link.L_SC + margin, cull = reach + kTerrainCullTol;
   int n_near = 0;  // triangles with a feature within the margin
   for (int k = 0; k < n_ids; ++k) {
@@ -306,11 +315,9 @@ int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSur
     // gives no contact (segment_triangle_bound; the same result, much cheaper).
     unsigned far_edges = 0u;
     if (tb != nullptr) {
-      if (plane_bound(A, D, *tb) > cull) continue;
-      double sep[3];
-      if (separation_bound(A, D, DD, a, b, cc, tb->centre, sep) > cull) continue;
-      for (int e = 0; e < 3; ++e)
-        if (std::min(sep[e], sep[(e + 1) % 3]) > cull) far_edges |= 1u << e;
+      if (plane_bound(A, D, *tb) > cull ||
+          separated_beyond(A, D, inv_DD, a, b, cc, tb->centre, cull, far_edges))
+        continue;
     }
     Feature f[3];
     double nearest;

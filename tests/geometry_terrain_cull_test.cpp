@@ -64,7 +64,7 @@ TEST(TerrainCull, BoundNeverExceedsAFeatureDistance) {
     std::vector<Vec3> v(3);
     const double scale = k % 3 == 0 ? 0.02 : 0.1;
     for (Vec3& x : v) x = scale * Vec3(U(rng), U(rng), U(rng));
-    if (k % 5 == 0) v[2] = v[0] + 1e-6 * (v[1] - v[0]) + Vec3(0.0, 0.0, scale);  // vertical
+    if (k % 5 == 0) v[2] = v[0] + 1e-6 * (v[1] - v[0]) + Vec3(0.0, 0.0, scale);        // vertical
     if (k % 7 == 0) v[2] = 0.5 * (v[0] + v[1]) + 1e-9 * Vec3(U(rng), U(rng), U(rng));  // sliver
     const std::vector<Eigen::Vector3i> tri{Eigen::Vector3i(0, 1, 2)};
     const TriangleBound tb = triangle_bounds(v, tri)[0];
@@ -189,12 +189,13 @@ TEST(TerrainCull, CulledCachedAndRecordedContactsEqualEveryTriangle) {
     recheck_contacts += !a.empty();
     ++compared;
   }
-  std::printf("terrain path: %d poses with contacts, %d re-checks with contacts, %d steep, %d on the box\n",
-              with_contacts, recheck_contacts, steep, on_box);
+  std::printf(
+      "terrain path: %d poses with contacts, %d re-checks with contacts, %d steep, %d on the box\n",
+      with_contacts, recheck_contacts, steep, on_box);
   EXPECT_EQ(compared, 400);
   EXPECT_GT(with_contacts, 390);     // the path touches the terrain nearly everywhere
   EXPECT_GT(recheck_contacts, 300);  // and penetrates it (margin 0 contacts) often
-  EXPECT_GT(steep, 1000);              // on the wall's and the box's steep faces
+  EXPECT_GT(steep, 1000);            // on the wall's and the box's steep faces
   EXPECT_GT(on_box, 50);
 }
 
