@@ -29,11 +29,12 @@ namespace snake::geometry {
 namespace {
 
 constexpr double kCylinderHalfHeight = 50.0;  // obstacle cylinders span z in [-50, 50] m
-// The candidate caches' slack [m] (obstacles and terrain triangles of a link, FclDetector::Impl):
-// a link moving at 0.1 m/s keeps its lists for ~200 steps of 1 ms, and the lists stay short.
+// The obstacle candidate cache's slack [m] (the obstacles near a link, FclDetector::Impl): a link
+// moving at 0.1 m/s keeps its list for ~200 steps of 1 ms, and the lists stay short.
 constexpr double kSlack = 0.02;
 // The terrain list's slack [m] (TriangleCache): a link resting on terrain touches it along its
-// length, so every cm of slack adds a strip of triangles beside it to every call's cull.
+// length, so every cm of slack adds a strip of triangles beside it to every call's cull
+// (measured: docs/measurements.md).
 constexpr double kTerrainSlack = 0.005;
 
 // A CollisionObject whose world AABB we set ourselves (FCL's own is a loose cube when rotated).
