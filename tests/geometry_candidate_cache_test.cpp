@@ -11,29 +11,13 @@
 
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_mesh.hpp"
+#include "tests/geometry_test_util.hpp"
 
 namespace {
 
 using namespace snake;
 using namespace snake::geometry;
-
-bool same_bytes(const ContactPoint& a, const ContactPoint& b) {
-  return a.link == b.link && a.target == b.target && a.feature == b.feature &&
-         a.element == b.element && std::memcmp(&a.g, &b.g, sizeof a.g) == 0 && a.point == b.point &&
-         a.normal == b.normal && a.t1 == b.t1 && a.t2 == b.t2 && a.axis_point == b.axis_point &&
-         std::memcmp(&a.axis_s, &b.axis_s, sizeof a.axis_s) == 0 && a.normal_form == b.normal_form;
-}
-
-LinkPose pose(const Vec3& r, double yaw, double pitch) {
-  LinkPose P;
-  const Eigen::Quaterniond q =
-      Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2 + pitch, Vec3::UnitY());
-  P.r_G = r;
-  P.p = Vec4(q.w(), q.x(), q.y(), q.z());
-  P.R = q.toRotationMatrix();
-  P.e_z = P.R.col(2);
-  return P;
-}
+using namespace snake::geometry::testing;
 
 TEST(FclCandidateCache, SameContactsAsAFreshDetectorAlongAPath) {
   // A rough heightfield (2 cm cells, +-3 cm) and a row of cylinders across the path.
@@ -69,8 +53,8 @@ TEST(FclCandidateCache, SameContactsAsAFreshDetectorAlongAPath) {
     x += s % 37 == 0 ? 0.1 : (s % 74 < 37 ? 0.001 : -0.0005);
     std::vector<LinkPose> P;
     for (int i = 0; i < 3; ++i)
-      P.push_back(pose(Vec3(x + 0.2 * i, 0.05 + 0.1 * std::sin(0.05 * s + i), 0.07),
-                       0.3 * std::sin(0.02 * s + i), 0.05 * i));
+      P.push_back(lying_pose(Vec3(x + 0.2 * i, 0.05 + 0.1 * std::sin(0.05 * s + i), 0.07),
+                             0.3 * std::sin(0.02 * s + i), 0.05 * i));
     for (const double margin : {0.05, 0.0}) {
       a.clear();
       b.clear();
@@ -79,7 +63,7 @@ TEST(FclCandidateCache, SameContactsAsAFreshDetectorAlongAPath) {
       fresh.detect(P.data(), margin, 0.5 * margin, b);
       ASSERT_EQ(a.size(), b.size()) << "step " << s << ", margin " << margin;
       for (std::size_t k = 0; k < a.size(); ++k)
-        ASSERT_TRUE(same_bytes(a[k], b[k])) << "step " << s << ", contact " << k;
+        ASSERT_TRUE(same_contact_bytes(a[k], b[k])) << "step " << s << ", contact " << k;
       ASSERT_EQ(cached.last_candidate_count(), fresh.last_candidate_count()) << "step " << s;
       ASSERT_EQ(cached.last_terrain_triangle_count(), fresh.last_terrain_triangle_count())
           << "step " << s;

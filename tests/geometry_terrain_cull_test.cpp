@@ -16,29 +16,14 @@
 #include "geometry/fcl_detector.hpp"
 #include "geometry/terrain_contact.hpp"
 #include "geometry/terrain_mesh.hpp"
+#include "tests/geometry_test_util.hpp"
 
 namespace snake::geometry {
 namespace {
 
+using namespace snake::geometry::testing;
+
 const LinkShape kShape{0.1016, 0.0795};
-
-bool same_bytes(const ContactPoint& a, const ContactPoint& b) {
-  return a.link == b.link && a.target == b.target && a.feature == b.feature &&
-         a.element == b.element && std::memcmp(&a.g, &b.g, sizeof a.g) == 0 && a.point == b.point &&
-         a.normal == b.normal && a.t1 == b.t1 && a.t2 == b.t2 && a.axis_point == b.axis_point &&
-         std::memcmp(&a.axis_s, &b.axis_s, sizeof a.axis_s) == 0 && a.normal_form == b.normal_form;
-}
-
-LinkPose pose(const Vec3& r, double yaw, double pitch) {
-  LinkPose P;
-  const Eigen::Quaterniond q =
-      Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2 + pitch, Vec3::UnitY());
-  P.r_G = r;
-  P.p = Vec4(q.w(), q.x(), q.y(), q.z());
-  P.R = q.toRotationMatrix();
-  P.e_z = P.R.col(2);
-  return P;
-}
 
 // The smallest distance of the features of axis [A, B] against triangle abc: the end spheres'
 // nearest points and the axis' nearest points to the edges (what the exact features compute).
@@ -142,7 +127,7 @@ TEST(TerrainCull, CulledCachedAndRecordedContactsEqualEveryTriangle) {
                    const char* what, int s) {
     ASSERT_EQ(a.size(), b.size()) << what << ", step " << s;
     for (std::size_t k = 0; k < a.size(); ++k)
-      ASSERT_TRUE(same_bytes(a[k], b[k])) << what << ", step " << s << ", contact " << k;
+      ASSERT_TRUE(same_contact_bytes(a[k], b[k])) << what << ", step " << s << ", contact " << k;
   };
 
   std::vector<ContactPoint> a, b;
@@ -157,12 +142,14 @@ TEST(TerrainCull, CulledCachedAndRecordedContactsEqualEveryTriangle) {
       const double xi = x + 0.25 * i, y = 0.05 * std::sin(0.03 * s + i);
       const double h = xi > 0.32 ? 0.06 : xi > 0.28 ? 0.06 * (xi - 0.28) / 0.04 : 0.0;
       const double z = kShape.L_SC + h + 0.004 * std::sin(0.07 * s + 2.0 * i) - 0.0005;
-      P.push_back(pose(Vec3(xi, y, z), 0.4 * std::sin(0.01 * s + i), 0.3 * std::sin(0.02 * s)));
+      P.push_back(
+          lying_pose(Vec3(xi, y, z), 0.4 * std::sin(0.01 * s + i), 0.3 * std::sin(0.02 * s)));
     }
     if (s >= 200 && s < 260) {  // along the box's long side, leaning on it, sliding into it
       const double off = 0.1 + kShape.L_SC + 0.003 - 0.0001 * (s - 200);
-      P[1] = pose(Vec3(std::sin(0.3) * off, 0.55 - std::cos(0.3) * off, 0.04 + 0.0005 * (s % 7)),
-                  0.3 + 0.002 * (s % 5), 0.1);
+      P[1] =
+          lying_pose(Vec3(std::sin(0.3) * off, 0.55 - std::cos(0.3) * off, 0.04 + 0.0005 * (s % 7)),
+                     0.3 + 0.002 * (s % 5), 0.1);
     }
     const double margin = 0.005;
     a.clear();

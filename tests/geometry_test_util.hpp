@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -108,6 +109,26 @@ inline bool read_obj(const std::string& path, std::vector<Eigen::Vector3d>& v,
     }
   }
   return !v.empty() && !f.empty();
+}
+
+/// Whether two contacts are the same bytes (every field a detector sets).
+inline bool same_contact_bytes(const ContactPoint& a, const ContactPoint& b) {
+  return a.link == b.link && a.target == b.target && a.feature == b.feature &&
+         a.element == b.element && std::memcmp(&a.g, &b.g, sizeof a.g) == 0 && a.point == b.point &&
+         a.normal == b.normal && a.t1 == b.t1 && a.t2 == b.t2 && a.axis_point == b.axis_point &&
+         std::memcmp(&a.axis_s, &b.axis_s, sizeof a.axis_s) == 0 && a.normal_form == b.normal_form;
+}
+
+/// A link lying near the horizontal: its axis at heading yaw, tilted down by pitch [rad].
+inline LinkPose lying_pose(const Vec3& r, double yaw, double pitch) {
+  LinkPose P;
+  const Eigen::Quaterniond q =
+      Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2 + pitch, Vec3::UnitY());
+  P.r_G = r;
+  P.p = Vec4(q.w(), q.x(), q.y(), q.z());
+  P.R = q.toRotationMatrix();
+  P.e_z = P.R.col(2);
+  return P;
 }
 
 }  // namespace snake::geometry::testing
