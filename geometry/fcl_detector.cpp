@@ -29,9 +29,13 @@ namespace snake::geometry {
 namespace {
 
 constexpr double kCylinderHalfHeight = 50.0;  // obstacle cylinders span z in [-50, 50] m
-// The candidate caches' slack [m] (obstacles and terrain triangles of a link, FclDetector::Impl):
-// a link moving at 0.1 m/s keeps its lists for ~200 steps of 1 ms, and the lists stay short.
+// The obstacle candidate cache's slack [m] (the obstacles near a link, FclDetector::Impl): a link
+// moving at 0.1 m/s keeps its list for ~200 steps of 1 ms, and the lists stay short.
 constexpr double kSlack = 0.02;
+// The terrain list's slack [m] (TriangleCache): a link resting on terrain touches it along its
+// length, so every cm of slack adds a strip of triangles beside it to every call's cull
+// (measured: docs/measurements.md).
+constexpr double kTerrainSlack = 0.005;
 
 // A CollisionObject whose world AABB we set ourselves (FCL's own is a loose cube when rotated).
 class Object : public fcl::CollisionObjectd {
@@ -78,21 +82,47 @@ struct FclDetector::Impl {
     std::shared_ptr<fcl::BVHModel<fcl::AABBd>> bvh;
     std::vector<Vec3> vertices;  // copies: the ContactWorld's views may not last
     std::vector<Eigen::Vector3i> triangles;
-    std::vector<std::uint8_t> flat;  // flat_edges of the triangles
+    std::vector<std::uint8_t> flat;     // flat_edges of the triangles
+    std::vector<TriangleBound> bounds;  // the narrow phase's cull (triangle_bounds)
     TriangleSurface surface;
     double mu = 0.0;
-    std::vector<fcl::AABBd> triangle_box;  // the BVH leaf's box of each triangle
   };
-  // The triangles of one piece near one link, for a box larger than the link's query box by
-  // kSlack on every side: while a later query box lies inside it, its triangles are
-  // those of the cached list whose leaf box meets it, the BVH descent's own test on the same
-  // boxes, so the same triangles in the same (increasing) order.
+  // The triangles of one piece that may come within `reach` of one link's axis [A0, B0]: the
+  // BVH's triangles whose box meets the axis' box grown by reach, less those whose
+  // segment_triangle_bound b0 at [A0, B0] is beyond reach, by increasing b0. A triangle within
+  // L_SC + margin of a later axis [A, B] whose ends moved at most `move` from A0, B0 is within
+  // L_SC + margin + move of [A0, B0] (no point of the axis moved farther than its ends), so its
+  // b0 is at most that: while L_SC + margin + move <= reach, the list's entries up to
+  // b0 <= L_SC + margin + move hold every triangle that can give a contact, and
+  // terrain_contacts' own cull at [A, B] leaves exactly those (the contacts do not depend on
+  // which farther triangles it is given, nor on their order).
   struct TriangleCache {
-    fcl::AABBd box;
-    bool valid = false;
-    std::vector<int> triangles;  // increasing
+    Vec3 A0 = Vec3::Zero(), B0 = Vec3::Zero();
+    double reach = -1.0;  // < 0: empty
+    struct Near {
+      double b0;  // segment_triangle_bound at [A0, B0] [m]
+      int t;
+    };
+    std::vector<Near> near;      // by increasing b0 (ties by t)
+    std::vector<int> triangles;  // near's triangles, in its order
   };
   std::vector<TriangleCache> triangle_cache;  // link-major: [i * terrain.size() + k]
+  // A link's last call on one piece that went through its TriangleCache: its axis [A1, B1], the
+  // reach L_SC + margin of its cull, and the triangles terrain_contacts did not cull there, each
+  // with the smallest distance of its features (TerrainScratch::examined). Every other triangle
+  // was farther than the reach from [A1, B1]. A feature's distance moves no more than the axis'
+  // ends, so a later call at [A, B], margin m, whose ends moved at most `move` from A1, B1 with
+  // L_SC + m + move <= reach (the step end's re-check at margin 0, half a step on) can only get
+  // contacts from the recorded triangles whose distance, less `move`, is within L_SC + m: often
+  // none of them, where the TriangleCache would give the features of every triangle near the
+  // link again (issue 29: the re-check was 21 % of a rubble step).
+  struct LastCall {
+    Vec3 A1 = Vec3::Zero(), B1 = Vec3::Zero();
+    double reach = -INFINITY;  // none yet
+    std::vector<TerrainScratch::Examined> examined;
+  };
+  std::vector<LastCall> last_call;  // as triangle_cache
+  std::vector<int> recorded;        // the recorded triangles a call examines
   Options opt;
   std::vector<LinkShape> links;  // one per link
   const LinkShape& shape(int i) const { return links[static_cast<std::size_t>(i)]; }
@@ -100,8 +130,7 @@ struct FclDetector::Impl {
   std::vector<std::unique_ptr<Object>> terrain_objects;
   fcl::DynamicAABBTreeCollisionManagerd terrain_manager;  // 3D AABBs, static, built once
   std::vector<int> terrain_candidates;                    // piece indices of the current link
-  std::vector<int> triangles;  // triangle indices of the current link and piece
-  std::vector<int> stack;      // BVH descent
+  std::vector<int> stack;                                 // BVH descent
   TerrainScratch scratch;
   int last_triangles = 0;
   bool has_ground = false;  // ContactWorld::has_ground: the plane's rows are not repeated
@@ -139,9 +168,9 @@ struct FclDetector::Impl {
         static_cast<int>(reinterpret_cast<std::intptr_t>(obs->getUserData()) - 1));
     return false;
   }
-  // The link's contacts with terrain piece k: the BVH's triangles whose AABB meets [lo, hi].
-  void terrain_narrow(const LinkPose& P, int i, int k, const Vec3& lo, const Vec3& hi,
-                      double margin, std::vector<ContactPoint>& out);
+  // The link's contacts with terrain piece k: the cached triangles near it (TriangleCache).
+  void terrain_narrow(const LinkPose& P, int i, int k, double margin,
+                      std::vector<ContactPoint>& out);
   void terrain_link(const LinkPose& P, int i, double margin, const int* pieces, int n_pieces,
                     std::vector<ContactPoint>& out);
   void mesh_contact(const LinkPose& P, int i, int j, double margin, std::vector<ContactPoint>& out);
@@ -273,16 +302,13 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
     }
     e.flat = flat_edges(e.vertices, e.triangles);
     e.surface.flat_edges = e.flat.data();
+    e.bounds = triangle_bounds(e.vertices, e.triangles);
+    e.surface.bounds = e.bounds.data();
     e.bvh = std::make_shared<fcl::BVHModel<fcl::AABBd>>();
     e.bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
     e.bvh->addSubModel(pts, tris);
     e.bvh->endModel();
     e.bvh->computeLocalAABB();
-    e.triangle_box.resize(tris.size());
-    for (int id = 0; id < e.bvh->getNumBVs(); ++id) {
-      const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
-      if (node.isLeaf()) e.triangle_box[static_cast<std::size_t>(node.primitiveId())] = node.bv;
-    }
     auto obj = std::make_unique<Object>(e.bvh, fcl::Transform3d::Identity());
     obj->computeAABB();
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(k + 1)));
@@ -292,14 +318,21 @@ FclDetector::FclDetector(const ContactWorld& world, const Options& options)
   if (!raw_terrain.empty()) m.terrain_manager.registerObjects(raw_terrain);
   m.terrain_manager.setup();
   m.triangle_cache.resize(m.links.size() * m.terrain.size());
-  for (std::size_t c = 0; c < m.triangle_cache.size(); ++c)
-    m.triangle_cache[c].triangles.reserve(
-        std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size()));
+  m.last_call.resize(m.triangle_cache.size());
+  for (Impl::LastCall& c : m.last_call) c.examined.reserve(256);
+  m.recorded.reserve(256);
+  m.scratch.examined.reserve(256);
+  for (std::size_t c = 0; c < m.triangle_cache.size(); ++c) {
+    const std::size_t n =
+        std::min<std::size_t>(1024, m.terrain[c % m.terrain.size()].triangles.size());
+    m.triangle_cache[c].near.reserve(n);
+    m.triangle_cache[c].triangles.reserve(n);
+  }
   m.terrain_candidates.reserve(world.terrain.size());
-  m.triangles.reserve(256);
   m.stack.reserve(128);
   m.scratch.candidates.reserve(1024);
   m.scratch.kept.reserve(64);
+  m.scratch.order.reserve(1024);
   for (const LinkShape& l : m.links) {
     m.capsules.push_back(std::make_shared<fcl::Capsuled>(l.L_SC, 2.0 * l.L_GS));
     m.capsules.back()->computeLocalAABB();
@@ -321,44 +354,82 @@ FclDetector::~FclDetector() = default;
 int FclDetector::last_candidate_count() const { return impl_->last_candidates; }
 int FclDetector::last_terrain_triangle_count() const { return impl_->last_triangles; }
 
-void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, const Vec3& lo,
-                                       const Vec3& hi, double margin,
+void FclDetector::Impl::terrain_narrow(const LinkPose& P, int i, int k, double margin,
                                        std::vector<ContactPoint>& out) {
   const TerrainEntry& e = terrain[k];
   if (!e.bvh) return;
   const LinkShape& link = shape(i);
-  const fcl::AABBd box(lo, hi);
-  TriangleCache& cache =
-      triangle_cache[static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k)];
-  if (!cache.valid || !cache.box.contain(box)) {
-    // Refill: the BVH's triangles near the slackened box, in increasing index (the contacts
-    // do not depend on the tree's layout).
-    cache.box = fcl::AABBd(lo - Vec3::Constant(kSlack), hi + Vec3::Constant(kSlack));
-    cache.valid = true;
-    cache.triangles.clear();
+  const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
+  const double need = link.L_SC + std::max(margin, 0.0);
+  const std::size_t slot =
+      static_cast<std::size_t>(i) * terrain.size() + static_cast<std::size_t>(k);
+  LastCall& last = last_call[slot];
+  {
+    const double move = std::max((A - last.A1).norm(), (B - last.B1).norm());
+    // closest_segment_segment's nearest points of nearly parallel segments (sin < 1e-7) may be
+    // off by up to 1e-7 of the axis' length: so much more slack for the recorded distances.
+    const double slack = kTerrainCullTol + 1e-7 * (B - A).norm();
+    const double reach = link.L_SC + margin;
+    if (reach + move + slack <= last.reach) {
+      recorded.clear();
+      for (const TerrainScratch::Examined& x : last.examined)
+        if (std::min(x.nearest, last.reach) - move <= reach + slack) recorded.push_back(x.t);
+      last_triangles += terrain_contacts(
+          P, link, e.surface, recorded.data(), static_cast<int>(recorded.size()), i,
+          terrain_target(k), e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
+      return;
+    }
+  }
+  TriangleCache& cache = triangle_cache[slot];
+  const double move = std::max((A - cache.A0).norm(), (B - cache.B0).norm());
+  if (!(need + move <= cache.reach)) {
+    // Refill at this axis, with kTerrainSlack to spare: the BVH's triangles near the axis' grown
+    // box, less those the cull puts beyond the reach, by their bound.
+    cache.A0 = A;
+    cache.B0 = B;
+    cache.reach = need + kTerrainSlack;
+    const Vec3 grow = Vec3::Constant(cache.reach + kTerrainCullTol);
+    const fcl::AABBd box(A.cwiseMin(B) - grow, A.cwiseMax(B) + grow);
+    const Vec3 D = B - A;
+    cache.near.clear();
     stack.clear();
     stack.push_back(0);
     while (!stack.empty()) {
       const int id = stack.back();
       stack.pop_back();
       const fcl::BVNode<fcl::AABBd>& node = e.bvh->getBV(id);
-      if (!node.bv.overlap(cache.box)) continue;
+      if (!overlap(node.bv, box)) continue;
       if (node.isLeaf()) {
-        cache.triangles.push_back(node.primitiveId());
+        const int t = node.primitiveId();
+        const Eigen::Vector3i& tri = e.triangles[static_cast<std::size_t>(t)];
+        const double b0 =
+            segment_triangle_bound(A, D, e.vertices[tri(0)], e.vertices[tri(1)], e.vertices[tri(2)],
+                                   e.bounds[static_cast<std::size_t>(t)]);
+        if (b0 <= cache.reach + kTerrainCullTol) cache.near.push_back({b0, t});
       } else {
         stack.push_back(node.rightChild());
         stack.push_back(node.leftChild());
       }
     }
-    std::sort(cache.triangles.begin(), cache.triangles.end());
+    std::sort(cache.near.begin(), cache.near.end(),
+              [](const TriangleCache::Near& l, const TriangleCache::Near& r) {
+                return l.b0 != r.b0 ? l.b0 < r.b0 : l.t < r.t;
+              });
+    cache.triangles.clear();
+    for (const TriangleCache::Near& n : cache.near) cache.triangles.push_back(n.t);
   }
-  triangles.clear();
-  for (const int t : cache.triangles)
-    if (overlap(e.triangle_box[static_cast<std::size_t>(t)], box)) triangles.push_back(t);
-  last_triangles += static_cast<int>(triangles.size());
-  terrain_contacts(P, link, e.surface, triangles.data(), static_cast<int>(triangles.size()), i,
-                   terrain_target(k), e.mu, margin, scratch, out,
-                   has_ground ? &ground_normal : nullptr);
+  // The entries that may be within L_SC + margin now (see TriangleCache).
+  const double within = need + move + kTerrainCullTol;
+  int n_near = 0;
+  const int n_list = static_cast<int>(cache.near.size());
+  while (n_near < n_list && cache.near[static_cast<std::size_t>(n_near)].b0 <= within) ++n_near;
+  last_triangles +=
+      terrain_contacts(P, link, e.surface, cache.triangles.data(), n_near, i, terrain_target(k),
+                       e.mu, margin, scratch, out, has_ground ? &ground_normal : nullptr);
+  last.A1 = A;
+  last.B1 = B;
+  last.reach = link.L_SC + margin;
+  last.examined.assign(scratch.examined.begin(), scratch.examined.end());
 }
 
 void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, const int* pieces,
@@ -368,7 +439,7 @@ void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, co
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
   const Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
   if (pieces) {
-    for (int k = 0; k < n_pieces; ++k) terrain_narrow(P, i, pieces[k], lo, hi, margin, out);
+    for (int k = 0; k < n_pieces; ++k) terrain_narrow(P, i, pieces[k], margin, out);
     return;
   }
   query->setTransform(P.R, P.r_G);
@@ -376,7 +447,7 @@ void FclDetector::Impl::terrain_link(const LinkPose& P, int i, double margin, co
   terrain_candidates.clear();
   terrain_manager.collide(query.get(), this, &Impl::collect_terrain);
   std::sort(terrain_candidates.begin(), terrain_candidates.end());
-  for (const int k : terrain_candidates) terrain_narrow(P, i, k, lo, hi, margin, out);
+  for (const int k : terrain_candidates) terrain_narrow(P, i, k, margin, out);
 }
 long FclDetector::fallback_count() const { return impl_->fallbacks; }
 

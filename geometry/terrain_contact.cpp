@@ -77,6 +77,71 @@ std::vector<std::uint8_t> flat_edges(const std::vector<Vec3>& vertices,
   return flags;
 }
 
+std::vector<TriangleBound> triangle_bounds(const std::vector<Vec3>& vertices,
+                                           const std::vector<Eigen::Vector3i>& triangles) {
+  std::vector<TriangleBound> bounds(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const Vec3 &a = vertices[triangles[t](0)], &b = vertices[triangles[t](1)],
+               &c = vertices[triangles[t](2)];
+    TriangleBound& tb = bounds[t];
+    tb.centre = (a + b + c) / 3.0;
+    tb.rho = std::sqrt(std::max({(a - tb.centre).squaredNorm(), (b - tb.centre).squaredNorm(),
+                                 (c - tb.centre).squaredNorm()}));
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    tb.normal = len > 0.0 ? Vec3(n / len) : Vec3(Vec3::Zero());
+    tb.offset = tb.normal.dot(a);
+  }
+  return bounds;
+}
+
+namespace {
+
+// The plane part of segment_triangle_bound: the smaller plane distance of the segment's ends
+// when both lie on one side (0 otherwise).
+double plane_bound(const Vec3& A, const Vec3& D, const TriangleBound& tb) {
+  const double dA = tb.normal.dot(A) - tb.offset, dB = dA + tb.normal.dot(D);
+  return dA > 0.0 && dB > 0.0 ? std::min(dA, dB) : dA < 0.0 && dB < 0.0 ? -std::max(dA, dB) : 0.0;
+}
+
+// The separation part of segment_triangle_bound (DD = D . D).
+double separation_bound(const Vec3& A, const Vec3& D, double DD, const Vec3& a, const Vec3& b,
+                        const Vec3& c, const Vec3& centre) {
+  const double s = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
+  const Vec3 X = A + s * D;
+  const Vec3 w = centre - X;
+  const double len = w.norm();
+  if (!(len > 0.0)) return 0.0;
+  return std::min({w.dot(a - X), w.dot(b - X), w.dot(c - X)}) / len;
+}
+
+// The cull of terrain_contacts without a division or a square root: whether the separation
+// part of segment_triangle_bound exceeds `cull` (> 0), and in far_edges the edges whose corners'
+// smaller separation u . (v - X) does, a lower bound of the axis' distance to that edge
+// (inv_DD = 1 / D . D, or 0 when D = 0). With u = w / |w|: w . (v - X) > cull |w| compared
+// squared, both sides positive.
+bool separated_beyond(const Vec3& A, const Vec3& D, double inv_DD, const Vec3& a, const Vec3& b,
+                      const Vec3& c, const Vec3& centre, double cull, unsigned& far_edges) {
+  const double s = std::clamp((centre - A).dot(D) * inv_DD, 0.0, 1.0);
+  const Vec3 X = A + s * D;
+  const Vec3 w = centre - X;
+  const double lim = cull * cull * w.squaredNorm();
+  const double sep[3] = {w.dot(a - X), w.dot(b - X), w.dot(c - X)};
+  auto beyond = [lim](double x) { return x > 0.0 && x * x > lim; };
+  far_edges = 0u;
+  for (int e = 0; e < 3; ++e)
+    if (beyond(std::min(sep[e], sep[(e + 1) % 3]))) far_edges |= 1u << e;
+  return far_edges == 7u;
+}
+
+}  // namespace
+
+double segment_triangle_bound(const Vec3& A, const Vec3& D, const Vec3& a, const Vec3& b,
+                              const Vec3& c, const TriangleBound& tb) {
+  return std::max(plane_bound(A, D, tb),
+                  separation_bound(A, D, D.squaredNorm(), a, b, c, tb.centre));
+}
+
 void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, const Vec3& Q1,
                              double& s, double& u) {
   const Vec3 d1 = P1 - P0, d2 = Q1 - Q0, r = P0 - Q0;
@@ -112,8 +177,8 @@ void closest_segment_segment(const Vec3& P0, const Vec3& P1, const Vec3& Q0, con
 namespace {
 
 struct Feature {
-  double d = INFINITY;                      // distance of the axis point to the triangle [m]
-  Vec3 x = Vec3::Zero(), q = Vec3::Zero();  // axis point, triangle point
+  double d = INFINITY;  // distance of the axis point to the triangle [m]
+  Vec3 x, q;            // axis point, triangle point (set where d < INFINITY)
 };
 
 // Whether the nearest point q of triangle abc to the sphere centre p is no feature of the surface:
@@ -145,37 +210,69 @@ bool on_flat_boundary_only(const Vec3& p, const Vec3& q, const Vec3* corners[3],
   return on_any;
 }
 
-// The three features of the link axis [A, B] against triangle abc (d = INFINITY: none).
+// Whether the end sphere centred at S is surely farther than `far` from the triangle of tb:
+// its plane distance, or its distance to the bounding sphere, is.
+bool sphere_beyond(const Vec3& S, const TriangleBound& tb, double far) {
+  if (std::abs(tb.normal.dot(S) - tb.offset) > far) return true;
+  const double r = far + tb.rho;
+  return (S - tb.centre).squaredNorm() > r * r;
+}
+
+// The three features of the link axis [A, B] against triangle abc (d = INFINITY: none). With tb
+// (the triangle's TriangleBound), an end sphere surely farther than reach + kFeatureGapTol is
+// none without its exact distance: neither its contact (beyond the reach) nor the side test
+// (which compares the side's distance, at most reach when it is a contact, with the spheres'
+// less kFeatureGapTol) can tell it from INFINITY. The edges of `far_edges` (bit k: edge k
+// surely farther than the reach) are left out of the side's minimum: if one of them were the
+// nearest edge, the side would be beyond the reach, no contact, with or without it. `nearest`
+// (if not null) gets the smallest distance computed (end spheres and edges, before the side's
+// and the flat edges' rules; INFINITY for what was left out, all of it beyond the reach).
 void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& b, const Vec3& c,
-                       unsigned flat, Feature f[3]) {
+                       unsigned flat, unsigned far_edges, const TriangleBound* tb, double reach,
+                       Feature f[3], double* nearest = nullptr) {
   const Vec3* corners[3] = {&a, &b, &c};
+  const double far = reach + kFeatureGapTol + kTerrainCullTol;
   f[1].x = A;
-  f[1].q = closest_point_on_triangle(A, a, b, c);
-  f[1].d = (A - f[1].q).norm();
   f[2].x = B;
-  f[2].q = closest_point_on_triangle(B, a, b, c);
-  f[2].d = (B - f[2].q).norm();
+  if (tb != nullptr && sphere_beyond(A, *tb, far)) {
+    f[1].d = INFINITY;
+  } else {
+    f[1].q = closest_point_on_triangle(A, a, b, c);
+    f[1].d = (A - f[1].q).norm();
+  }
+  if (tb != nullptr && sphere_beyond(B, *tb, far)) {
+    f[2].d = INFINITY;
+  } else {
+    f[2].q = closest_point_on_triangle(B, a, b, c);
+    f[2].d = (B - f[2].q).norm();
+  }
   f[0].d = INFINITY;
-  double best = INFINITY, t_best = 0.0;
+  double best = INFINITY, best_dd = INFINITY, t_best = 0.0;
   Vec3 x_best = A, q_best = a;
   for (int k = 0; k < 3; ++k) {
-    if (flat & (1u << k)) continue;  // between coplanar triangles: no feature of the surface
+    if ((flat | far_edges) & (1u << k)) continue;  // flat (no feature of the surface) or far
     const Vec3& e0 = *corners[k];
     const Vec3& e1 = *corners[(k + 1) % 3];
     double s, u;
     closest_segment_segment(A, B, e0, e1, s, u);
     const Vec3 x = A + s * (B - A), q = e0 + u * (e1 - e0);
-    const double d = (x - q).norm();
+    // d < best needs d^2 < best^2 (the rounded square root is monotone): the root only then.
+    const double dd = (x - q).squaredNorm();
+    if (!(dd < best_dd)) continue;
+    const double d = std::sqrt(dd);
     if (d < best) {
       best = d;
+      best_dd = dd;
       t_best = s;
       x_best = x;
       q_best = q;
     }
   }
+  if (nearest != nullptr) *nearest = std::min({f[1].d, f[2].d, best});
   // A strict interior minimum of the axis' distance to the triangle (see the header); the axis
-  // crossing the triangle (distance 0: penetration deeper than L_SC) gives none.
-  if (t_best > kFeatureEndTol && t_best < 1.0 - kFeatureEndTol && best > 1e-12 &&
+  // crossing the triangle (distance 0: penetration deeper than L_SC) gives none; nor does a side
+  // beyond the reach (no contact).
+  if (t_best > kFeatureEndTol && t_best < 1.0 - kFeatureEndTol && best > 1e-12 && best <= far &&
       best < std::min(f[1].d, f[2].d) - kFeatureGapTol) {
     // The edge point must be the triangle's nearest point to x (it is when best is the global
     // minimum of the segment-triangle distance, i.e. the axis does not cross the face).
@@ -189,35 +286,45 @@ void triangle_features(const Vec3& A, const Vec3& B, const Vec3& a, const Vec3& 
   // An end sphere's look-ahead contact on a flat edge is none (after the side test, which
   // compares with the spheres' true distances).
   for (int j = 1; j <= 2; ++j)
-    if (on_flat_boundary_only(f[j].x, f[j].q, corners, flat)) f[j].d = INFINITY;
+    if (f[j].d < INFINITY && on_flat_boundary_only(f[j].x, f[j].q, corners, flat))
+      f[j].d = INFINITY;
 }
 
 }  // namespace
 
-void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
-                      const int* tri_ids, int n_ids, int link_index, int target, double mu,
-                      double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
-                      const Vec3* ground_normal) {
+int terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
+                     const int* tri_ids, int n_ids, int link_index, int target, double mu,
+                     double margin, TerrainScratch& scratch, std::vector<ContactPoint>& out,
+                     const Vec3* ground_normal) {
   const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
   // Every feature within the margin as a light candidate first (gap, normal, points); the merge
   // below keeps few of them, and only those become ContactPoints (force directions, frame).
   auto& cand = scratch.candidates;
   cand.clear();
+  scratch.examined.clear();
   const Vec3 D = B - A;
-  const double DD = D.squaredNorm();
+  const double DD = D.squaredNorm(), inv_DD = DD > 0.0 ? 1.0 / DD : 0.0;
+  const double reach = link.L_SC + margin, cull = reach + kTerrainCullTol;
+  int n_near = 0;  // triangles with a feature within the margin
   for (int k = 0; k < n_ids; ++k) {
     const int t = tri_ids[k];
     const Eigen::Vector3i& tri = S.triangles[t];
     const Vec3 &a = S.vertices[tri(0)], &b = S.vertices[tri(1)], &cc = S.vertices[tri(2)];
-    // Bounding sphere of the triangle against the axis: a triangle all of whose points are
-    // farther than L_SC + margin gives no contact (the same result, much cheaper).
-    const Vec3 centre = (a + b + cc) / 3.0;
-    const double rho = std::sqrt(std::max(
-        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (cc - centre).squaredNorm()}));
-    const double s_c = DD > 0.0 ? std::clamp((centre - A).dot(D) / DD, 0.0, 1.0) : 0.0;
-    if ((A + s_c * D - centre).norm() - rho > link.L_SC + margin) continue;
+    const TriangleBound* tb = S.bounds ? &S.bounds[t] : nullptr;
+    // The cull: a triangle all of whose points are farther than L_SC + margin from the axis
+    // gives no contact (segment_triangle_bound; the same result, much cheaper).
+    unsigned far_edges = 0u;
+    if (tb != nullptr) {
+      if (plane_bound(A, D, *tb) > cull ||
+          separated_beyond(A, D, inv_DD, a, b, cc, tb->centre, cull, far_edges))
+        continue;
+    }
     Feature f[3];
-    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, f);
+    double nearest;
+    triangle_features(A, B, a, b, cc, S.flat_edges ? S.flat_edges[t] : 0u, far_edges, tb, reach, f,
+                      &nearest);
+    scratch.examined.push_back({nearest, t});
+    const std::size_t n_before = cand.size();
     for (int j = 0; j < 3; ++j) {
       if (!(f[j].d - link.L_SC <= margin) || f[j].d <= 0.0) continue;
       TerrainScratch::Candidate c;
@@ -229,33 +336,42 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       c.point = f[j].x - link.L_SC * c.normal;
       cand.push_back(c);
     }
+    n_near += cand.size() > n_before ? 1 : 0;
   }
   const double cos_merge = std::cos(kTerrainNormalAngle);
+  // The candidates by index (the candidates themselves stay put): those the ground's rule keeps.
+  auto& order = scratch.order;
+  order.clear();
+  const int n_cand = static_cast<int>(cand.size());
   if (ground_normal != nullptr) {
     const Vec3& n_g = *ground_normal;
     const double g_ground[3] = {0.0, n_g.dot(A) - link.L_SC, n_g.dot(B) - link.L_SC};  // (13)
-    cand.erase(std::remove_if(cand.begin(), cand.end(),
-                              [&](const TerrainScratch::Candidate& c) {
-                                return c.feature != 0 && c.normal.dot(n_g) > cos_merge &&
-                                       c.g >= g_ground[c.feature] - kFeatureGapTol;
-                              }),
-               cand.end());
+    for (int k = 0; k < n_cand; ++k) {
+      const TerrainScratch::Candidate& c = cand[static_cast<std::size_t>(k)];
+      if (!(c.feature != 0 && c.normal.dot(n_g) > cos_merge &&
+            c.g >= g_ground[c.feature] - kFeatureGapTol))
+        order.push_back(k);
+    }
+  } else {
+    for (int k = 0; k < n_cand; ++k) order.push_back(k);
   }
   // All of the link's candidates (every feature) by gap, ties by feature and triangle
   // (deterministic); one is kept unless a kept one (of smaller gap) is about the same row.
-  std::sort(cand.begin(), cand.end(),
-            [](const TerrainScratch::Candidate& l, const TerrainScratch::Candidate& r) {
-              if (l.g != r.g) return l.g < r.g;
-              if (l.feature != r.feature) return l.feature < r.feature;
-              return l.element < r.element;
-            });
+  std::sort(order.begin(), order.end(), [&cand](int li, int ri) {
+    const TerrainScratch::Candidate &l = cand[static_cast<std::size_t>(li)],
+                                    &r = cand[static_cast<std::size_t>(ri)];
+    if (l.g != r.g) return l.g < r.g;
+    if (l.feature != r.feature) return l.feature < r.feature;
+    return l.element < r.element;
+  });
   const double merge_distance = kTerrainSideMergeDistance * link.L_GS;
   auto& kept = scratch.kept;
   kept.clear();
-  for (const TerrainScratch::Candidate& c : cand) {
+  for (const int ci : order) {
+    const TerrainScratch::Candidate& c = cand[static_cast<std::size_t>(ci)];
     bool merged = false;
     for (std::size_t k = 0; k < kept.size() && !merged; ++k) {
-      const TerrainScratch::Candidate& o = kept[k];
+      const TerrainScratch::Candidate& o = cand[static_cast<std::size_t>(kept[k])];
       if (o.normal.dot(c.normal) <= cos_merge) continue;
       // One end sphere's contacts all act at its centre: about the same normal is about the same
       // row. Side contacts act at their own points along the axis, so a side contact is the same
@@ -265,11 +381,12 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
       merged =
           (o.feature == c.feature && c.feature != 0) || (o.point - c.point).norm() < merge_distance;
     }
-    if (!merged) kept.push_back(c);
+    if (!merged) kept.push_back(ci);
   }
   // Spheres first (feature 1, 2, 0), each by increasing gap.
   for (const int j : {1, 2, 0})
-    for (const TerrainScratch::Candidate& k : kept) {
+    for (const int ki : kept) {
+      const TerrainScratch::Candidate& k = cand[static_cast<std::size_t>(ki)];
       if (k.feature != j) continue;
       ContactPoint c;
       c.link = link_index;
@@ -287,6 +404,7 @@ void terrain_contacts(const LinkPose& P, const LinkShape& link, const TriangleSu
                           : P.e_z.dot(k.point + link.L_SC * k.normal - P.r_G);
       out.push_back(c);
     }
+  return n_near;
 }
 
 double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurface& S,
@@ -297,7 +415,7 @@ double terrain_gap(const LinkPose& P, const LinkShape& link, const TriangleSurfa
     const Eigen::Vector3i& tri = S.triangles[tri_ids[k]];
     Feature f[3];
     triangle_features(A, B, S.vertices[tri(0)], S.vertices[tri(1)], S.vertices[tri(2)],
-                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, f);
+                      S.flat_edges ? S.flat_edges[tri_ids[k]] : 0u, 0u, nullptr, INFINITY, f);
     g = std::min({g, f[0].d, f[1].d, f[2].d});
   }
   return g - link.L_SC;
