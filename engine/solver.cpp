@@ -33,6 +33,7 @@ void ProxSolver::reserve(int m) {
   D_a_.resize(capacity_);
   D_b_.resize(capacity_);
   mode_.resize(capacity_);
+  centre_.resize(capacity_);
 }
 
 namespace {
@@ -45,6 +46,14 @@ constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4, kBackwardHalf 
 // Not a branch: in mode_ only, a contact whose normal row the Newton matrix holds at the
 // inactive law for the rest of the solve (see the hold in ProxSolver::newton).
 constexpr unsigned char kHeld = 16;
+
+// The fallback (ProxSolver::solve): Gauss-Seidel sweeps before the proximal-point stage, that
+// stage's budget of Newton iterations, its subproblems' iterations, and its weight eps_p
+// relative to G's diagonal scale (start, least, largest; docs/measurements.md).
+constexpr int kFirstSweeps = 500;
+constexpr int kProximalBudget = 3000;
+constexpr int kProximalInner = 20;
+constexpr double kProximalStart = 1e-3, kProximalMin = 1e-8, kProximalMax = 1e-1;
 
 int worst_block(const Eigen::Ref<const Eigen::VectorXd>& Phi, const ContactRows* blocks,
                 int n_blocks) {
@@ -189,7 +198,7 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 
 bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                         Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
-                        SolveResult& res) {
+                        SolveResult& res, double eps_p) {
   const Index m = op.rows();
   auto gamma = gamma_.head(m);
   auto Phi = Phi_.head(m);
@@ -209,9 +218,19 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   const double eps_min = 1e-9 * scale, eps_max = 1e-4 * scale;
   double eps = eps_min;
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
+  // The proximal subproblem (eps_p > 0, the fallback's proximal-point stage): gamma gains
+  // eps_p (Lambda - centre), so G + eps_p I in the Jacobian and in dgamma too.
+  const auto centre = centre_.head(m);
+  auto exact_gamma = [&] {
+    op.gamma(Lambda, gamma);
+    if (eps_p > 0.0) gamma += eps_p * (Lambda - centre);
+  };
+  auto proximal_dg = [&] {
+    if (eps_p > 0.0) dg += eps_p * d;
+  };
 
   for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
-  op.gamma(Lambda, gamma);
+  exact_gamma();
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
   bool exact = true;      // gamma from op.gamma, not from the affine updates of the line search
@@ -223,7 +242,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         return true;
       }
       // Converged on the updated gamma: confirm on the exact one (rounding in the updates).
-      op.gamma(Lambda, gamma);
+      exact_gamma();
       exact = true;
       r = residual(Lambda, gamma, blocks, n_blocks, Phi);
       merit = Phi.squaredNorm();
@@ -243,6 +262,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         same = contact_mode(blocks[b], Lambda, gamma) == (mode_[b] & ~kHeld);
       Pt = -Phi;
       if (same && op.resolve_newton(Pt, d, dg)) {
+        proximal_dg();
         Lt = Lambda + d;
         gt = gamma + dg;
         const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
@@ -263,6 +283,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       }
     }
     // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact, on its branch of (60).
+    const double eps_J = eps + eps_p;  // the subproblem's G + eps_p I, regularised
     int mode_changes = 0;
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
@@ -277,18 +298,18 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       Db.setZero();
       if ((mode & kNormalActive) && !held) {  // Phi_N = r_N gamma_N
         Db(0, 0) = k.r_N;
-        Da(0, 0) = k.r_N * eps;
+        Da(0, 0) = k.r_N * eps_J;
       } else {  // Phi_N = Lambda_N
         Da(0, 0) = 1.0;
       }
       if (k.nrows != 3) continue;
       if (anisotropic(k)) {
-        ellipse_jacobian(k, mode, Lambda, gamma, eps, Da, Db);
+        ellipse_jacobian(k, mode, Lambda, gamma, eps_J, Da, Db);
         continue;
       }
       if (mode & kStick) {  // Phi_T = r_T gamma_T
         Db.bottomRightCorner<2, 2>() = k.r_T * Eigen::Matrix2d::Identity();
-        Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
+        Da.bottomRightCorner<2, 2>() = k.r_T * eps_J * Eigen::Matrix2d::Identity();
       } else if (mode & kSlip) {  // Phi_T = Lambda_T - rho y/|y|
         const double rho = k.mu * Lambda(a);
         const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
@@ -297,7 +318,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         const Eigen::Matrix2d P = (rho / ny) * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
         // dy/dLambda = E_T - r_T (G_T + eps E_T); drho/dLambda = mu e_N.
         Db.bottomRightCorner<2, 2>() = k.r_T * P;
-        Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
+        Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps_J * P;
         Da.block<2, 1>(1, 0) = -k.mu * yh;
       } else {  // no friction force possible (rho <= 0): Phi_T = Lambda_T
         Da.bottomRightCorner<2, 2>().setIdentity();
@@ -305,6 +326,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     }
     Pt = -Phi;  // the right-hand side (Pt is free until the line search)
     if (!op.solve_newton(J, Pt, d, dg)) break;
+    proximal_dg();
     // Armijo backtracking on |Phi|^2.
     double alpha = 1.0;
     bool accepted = false;
@@ -365,7 +387,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     if (!accepted) break;
   }
   if (!exact) {
-    op.gamma(Lambda, gamma);
+    exact_gamma();
     r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   }
   res.residual = r;
@@ -408,6 +430,72 @@ void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
   }
 }
 
+bool ProxSolver::gauss_seidel_rounds(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                                     Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt,
+                                     int sweeps, SolveResult& res) {
+  const Index m = op.rows();
+  const int round = 50;
+  while (sweeps > 0 && !stopped()) {
+    const int n = std::min(round, sweeps);
+    const Eigen::Ref<const Eigen::MatrixXd> G = op.dense_G();
+    if (G.rows() != m) break;  // too large for a dense G (ChainDelassus::kMaxDenseRows)
+    gauss_seidel(G, op.offset(), blocks, n_blocks, Lambda, n);
+    sweeps -= n;
+    res.iterations += n;
+    if (trace_) {
+      op.gamma(Lambda, gamma_.head(m));
+      const double r = residual(Lambda, gamma_.head(m), blocks, n_blocks, Phi_.head(m));
+      trace(SolverTraceIteration::Kind::GaussSeidel, res, r, 1.0, 0.0, Phi_.head(m), blocks,
+            n_blocks, 0);
+    }
+    if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) return true;
+  }
+  return false;
+}
+
+// The proximal-point stage of the fallback (issue 29, docs/measurements.md); takes its Newton
+// iterations (at most kProximalBudget) from `budget`. Where Newton and
+// Gauss-Seidel both stall (rolling.json: redundant contacts at the stick boundary, G singular
+// with a soft mode of eigenvalue ~1e-6 of its largest, the answer ~5e-3 N s away along it),
+// each round solves the proximal subproblem: (60) with gamma = G Lambda + c + eps_p (Lambda -
+// Lambda_k), centred at the last iterate Lambda_k. Its G + eps_p I is regular, so Newton
+// converges on it in a few iterations; its answer is the next centre. The rounds converge to a
+// solution of (60) itself (the shift vanishes at a fixed point), checked on the exact gamma
+// after every round: the same tolerance. eps_p adapts: halved after a subproblem solved in
+// one or two iterations (the rounds then move further), tenfold after one that did not
+// converge (measured on the 22 hardest problems of rolling.json's first 0.4 s: all converged,
+// 5,234 Newton iterations in all, at most 2,260).
+bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                                Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt,
+                                int& budget, SolveResult& res) {
+  const Index m = op.rows();
+  const double scale = std::max(op.diagonal_scale(), 1e-300);
+  auto gamma = gamma_.head(m);
+  auto Phi = Phi_.head(m);
+  double e = kProximalStart;  // eps_p / scale
+  int used = 0;
+  const int limit = std::min(budget, kProximalBudget);
+  while (used < limit && !stopped()) {
+    centre_.head(m) = Lambda;
+    const int before = res.iterations;
+    const bool ok = newton(op, blocks, n_blocks, Lambda, opt, kProximalInner, res, e * scale);
+    const int it = res.iterations - before;
+    used += std::max(it, 1);
+    op.gamma(Lambda, gamma);
+    const double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+    if (trace_)
+      trace(SolverTraceIteration::Kind::ProximalPoint, res, r, ok ? 1.0 : 0.0, e * scale, Phi,
+            blocks, n_blocks, 0);
+    if (r <= opt.tolerance) break;
+    if (ok && it <= 2)
+      e = std::max(kProximalMin, 0.5 * e);
+    else if (!ok)
+      e = std::min(kProximalMax, 10.0 * e);
+  }
+  budget -= std::min(used, budget);
+  return residual(Lambda, gamma, blocks, n_blocks, Phi) <= opt.tolerance;
+}
+
 SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                               Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
                               const StepOptions& opt) {
@@ -423,29 +511,16 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
   if (ok) {
     res.converged = true;
   } else {
-    // Fallback: rounds of projected Gauss-Seidel on the dense G, each followed by a short
-    // Newton polish.
+    // Fallback, within max_fallback_iterations: rounds of projected Gauss-Seidel on the dense
+    // G, each followed by a short Newton polish (most fallback steps end in the first rounds);
+    // then the proximal-point stage; then the rest of the sweeps.
     res.used_fallback = true;
     int budget = opt.max_fallback_iterations;
-    const int round = 50;
-    while (budget > 0 && !stopped()) {
-      const int sweeps = std::min(round, budget);
-      const Eigen::Ref<const Eigen::MatrixXd> G = op.dense_G();
-      if (G.rows() != m) break;  // too large for a dense G (ChainDelassus::kMaxDenseRows)
-      gauss_seidel(G, op.offset(), blocks, n_blocks, Lambda, sweeps);
-      budget -= sweeps;
-      res.iterations += sweeps;
-      if (trace_) {
-        op.gamma(Lambda, gamma_.head(m));
-        const double r = residual(Lambda, gamma_.head(m), blocks, n_blocks, Phi_.head(m));
-        trace(SolverTraceIteration::Kind::GaussSeidel, res, r, 1.0, 0.0, Phi_.head(m), blocks,
-              n_blocks, 0);
-      }
-      if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) {
-        res.converged = true;
-        break;
-      }
-    }
+    const int first = std::min(budget, kFirstSweeps);
+    budget -= first;
+    res.converged = gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, first, res) ||
+                    proximal_point(op, blocks, n_blocks, Lambda, opt, budget, res) ||
+                    gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, budget, res);
   }
   // gamma_ is exact after newton(); after the last Gauss-Seidel round newton() ran too.
   gamma = gamma_.head(m);

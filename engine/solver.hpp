@@ -52,10 +52,22 @@ class ProxSolver {
                          int n_blocks, Eigen::Ref<Eigen::VectorXd> Phi);
 
  private:
-  // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly.
+  // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly. With
+  // eps_p > 0, on the proximal subproblem instead: gamma = G Lambda + c + eps_p (Lambda -
+  // centre_) (the proximal-point stage of the fallback); eps_p = 0 is the problem itself.
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
               Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
-              SolveResult& res);
+              SolveResult& res, double eps_p = 0.0);
+  // The fallback's proximal-point stage (engine/solver.cpp): Newton iterations on proximal
+  // subproblems centred at the last iterate, taken from `budget`. Returns true when (60) holds
+  // to the tolerance, with gamma_ exact.
+  bool proximal_point(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                      Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int& budget,
+                      SolveResult& res);
+  // Rounds of projected Gauss-Seidel (`sweeps` in all), each followed by a short Newton polish.
+  bool gauss_seidel_rounds(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                           Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int sweeps,
+                           SolveResult& res);
   void gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
                     const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
                     int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps);
@@ -64,7 +76,7 @@ class ProxSolver {
 
   const std::atomic<bool>* stop_ = nullptr;
   int capacity_ = 0;
-  Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_;
+  Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_, centre_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
 };

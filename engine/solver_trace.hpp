@@ -11,12 +11,13 @@
 namespace snake {
 
 struct SolverTraceIteration {
-  enum class Kind { Newton, Chord, GaussSeidel };
+  enum class Kind { Newton, Chord, GaussSeidel, ProximalPoint };
   Kind kind = Kind::Newton;
   int iteration = 0;      // the solve's iteration count after this one
   double residual = 0.0;  // max |Phi| of (60) after it [N s]
   double alpha = 0.0;     // the step length taken (0: none, the line search failed)
   double eps = 0.0;       // the proximal regularisation of the Jacobian it used [m/(N s)]
+                          // (ProximalPoint: the subproblem's weight eps_p)
   int worst_block = -1;   // the contact of the largest |Phi|
   int mode_changes = 0;   // contacts whose branch of (60) differs from the previous Jacobian's
 };

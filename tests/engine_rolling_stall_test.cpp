@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/delassus.hpp"
 #include "engine/kinematics.hpp"
+#include "engine/solver.hpp"
 #include "engine/solver_trace.hpp"
 #include "engine/stepper.hpp"
 #include "scene/scene.hpp"
@@ -25,18 +27,61 @@ struct Recorder final : SolverTrace {
   std::vector<ContactRows> rows;
   Eigen::MatrixXd G;
   Eigen::VectorXd c, Lambda0;
+  double scale = 0.0;
   bool keep_problem = false;
   void begin(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
              const Eigen::Ref<const Eigen::VectorXd>& Lambda) override {
     its.clear();
     rows.assign(blocks, blocks + n_blocks);
     Lambda0 = Lambda;
+    scale = op.diagonal_scale();
     if (keep_problem) {
       G = op.dense_G();
       c = op.offset();
     }
   }
-  void iteration(const SolverTraceIteration& it) override { its.push_back(it); }
+  void iteration(const SolverTraceIteration& it) override {
+    its.push_back(it);
+    if (keep_problem && it.kind == SolverTraceIteration::Kind::GaussSeidel && hard_rows.empty()) {
+      hard_rows = rows;  // the first problem that reached the fallback
+      hard_G = G;
+      hard_c = c;
+      hard_Lambda0 = Lambda0;
+      hard_scale = scale;
+    }
+  }
+  std::vector<ContactRows> hard_rows;
+  Eigen::MatrixXd hard_G;
+  Eigen::VectorXd hard_c, hard_Lambda0;
+  double hard_scale = 0.0;
+};
+
+// A dense G with the chain operator's diagonal scale (the solver's regularisation follows it),
+// so that the solver takes the path it took in the step.
+class ScaledDense final : public DelassusOperator {
+ public:
+  ScaledDense(const Eigen::MatrixXd& G, const Eigen::VectorXd& c, double scale)
+      : dense_(G, c), scale_(scale) {}
+  int rows() const override { return dense_.rows(); }
+  void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+             Eigen::Ref<Eigen::VectorXd> gamma) override {
+    dense_.gamma(Lambda, gamma);
+  }
+  bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                    Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    return dense_.solve_newton(J, rhs, d, dgamma);
+  }
+  bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
+                      Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    return dense_.resolve_newton(rhs, d, dgamma);
+  }
+  double diagonal_scale() const override { return scale_; }
+  Eigen::Ref<const Eigen::MatrixXd> dense_G() override { return dense_.dense_G(); }
+  Eigen::Ref<const Eigen::VectorXd> offset() const override { return dense_.offset(); }
+
+ private:
+  DenseDelassus dense_;
+  double scale_;
 };
 
 struct Totals {
@@ -76,9 +121,10 @@ Totals run_rolling(double duration, bool print) {
                 rep.converged ? "" : ", UNCONVERGED", rec.rows.size(), rep.residual);
     for (const SolverTraceIteration& it : rec.its)
       std::printf("  %c %3d r %.3e alpha %.3g eps %.1e worst %d changes %d\n",
-                  it.kind == SolverTraceIteration::Kind::Newton  ? 'N'
-                  : it.kind == SolverTraceIteration::Kind::Chord ? 'C'
-                                                                 : 'G',
+                  it.kind == SolverTraceIteration::Kind::Newton          ? 'N'
+                  : it.kind == SolverTraceIteration::Kind::Chord         ? 'C'
+                  : it.kind == SolverTraceIteration::Kind::ProximalPoint ? 'P'
+                                                                         : 'G',
                   it.iteration, it.residual, it.alpha, it.eps, it.worst_block, it.mode_changes);
     // The contacts: link, gap, and the normal rows' Delassus spectrum.
     const int nb = static_cast<int>(rec.rows.size());
@@ -121,17 +167,84 @@ Totals run_rolling(double duration, bool print) {
 }
 
 // 20 s of rolling.json. Before the hold of zero-force contacts (engine/solver.cpp, issue 29):
-// 11 unconverged steps, 1,923 on the fallback, 12.5 iterations a step; with it 5, 56 and 4.85
-// (the hard steps are chaotic: a change of rounding elsewhere gave 9, 62 and 6.4). The
-// unconverged steps are all in the first 0.25 s, redundant contacts sliding at the stick
-// boundary (docs/measurements.md). Bounds: a margin over what the code achieves.
+// 11 unconverged steps, 1,923 on the fallback, 12.5 iterations a step; with it 5, 56 and 4.85,
+// the unconverged steps all in the first 0.25 s (redundant contacts at the stick boundary, G
+// singular with a soft mode; docs/measurements.md); with the fallback's proximal-point stage
+// 0, 39 and 3.19. Bounds: a margin over what the code achieves (the hard steps are chaotic).
 TEST(RollingStall, TwentySecondsOnFewIterations) {
   const char* env = std::getenv("SNAKESIM_SOLVER_TRACE");
   const Totals t = run_rolling(20.0, env != nullptr && env[0] == '1');
   EXPECT_EQ(t.steps, 20000);
-  EXPECT_LE(t.unconverged, 10);
-  EXPECT_LE(t.fallback, 150);
-  EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 8.0);
+  EXPECT_EQ(t.unconverged, 0);
+  EXPECT_LE(t.worst, 1e-10);  // the scene's tolerance
+  EXPECT_LE(t.fallback, 80);
+  EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 4.0);
+}
+
+// The first 0.5 s, where the 5 unconverged steps were (t = 0.131-0.245 s; worst residual
+// 1.1e-7 N s) before the proximal-point stage.
+TEST(RollingConverges, FirstHalfSecond) {
+  const Totals t = run_rolling(0.5, false);
+  EXPECT_EQ(t.steps, 500);
+  EXPECT_EQ(t.unconverged, 0);
+  EXPECT_LE(t.worst, 1e-10);
+  EXPECT_LE(t.fallback, 25);                                                          // measured 14
+  EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 40.0);  // 27.5
+}
+
+// The hardest step of the first 0.25 s (the step from t = 0.131 s), solved again on its own
+// from the same warm start with a dense G: Newton stalls, and so do the Gauss-Seidel rounds
+// (500 sweeps, each round polished by Newton: residual ~6e-9 N s); the proximal-point stage
+// solves it to the tolerance, checked on gamma evaluated afresh.
+TEST(RollingConverges, ProximalPointSolvesWhereGaussSeidelStalls) {
+  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rolling.json");
+  ASSERT_TRUE(l.ok);
+  const Model& model = l.scene.model;
+  const StepOptions& opt = l.scene.options.step;
+  State s = initial_state(model, l.scene.start);
+  Workspace ws(model);
+  StepReport rep;
+  Recorder rec;
+  SolverTrace* old = set_solver_trace(&rec);
+  for (int k = 0; k <= 131; ++k) {
+    rec.keep_problem = k == 131;
+    step(model, opt, opt.dt, nullptr, s, ws, rep);
+  }
+  set_solver_trace(old);
+  ASSERT_TRUE(rep.used_fallback);
+  ASSERT_FALSE(rec.hard_rows.empty());
+  const Eigen::MatrixXd& G = rec.hard_G;
+  const Eigen::VectorXd& c = rec.hard_c;
+  const std::vector<ContactRows>& rows = rec.hard_rows;
+  const int m = static_cast<int>(c.size());
+  const int nb = static_cast<int>(rows.size());
+  ASSERT_EQ(m, 3 * nb);
+  Eigen::VectorXd gamma(m), check(m), Phi(m);
+  {  // Gauss-Seidel rounds only: no budget left for the proximal stage
+    ScaledDense op(G, c, rec.hard_scale);
+    StepOptions gs = opt;
+    gs.max_fallback_iterations = 500;
+    ProxSolver solver;
+    Eigen::VectorXd Lambda = rec.hard_Lambda0;
+    const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, gs);
+    std::printf("Gauss-Seidel rounds: %d iterations, residual %.2e N s\n", r.iterations,
+                r.residual);
+    EXPECT_TRUE(r.used_fallback);
+    EXPECT_FALSE(r.converged);
+    EXPECT_GT(r.residual, 1e-9);
+  }
+  ScaledDense op(G, c, rec.hard_scale);
+  ProxSolver solver;
+  Eigen::VectorXd Lambda = rec.hard_Lambda0;
+  const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, opt);
+  std::printf("with the proximal stage: %d iterations, residual %.2e N s\n", r.iterations,
+              r.residual);
+  EXPECT_TRUE(r.used_fallback);
+  EXPECT_TRUE(r.converged);
+  op.gamma(Lambda, check);
+  EXPECT_LE((check - gamma).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LE(ProxSolver::residual(Lambda, check, rows.data(), nb, Phi), opt.tolerance);
+  EXPECT_LE(r.iterations, 2000);  // measured 1,116
 }
 
 }  // namespace
