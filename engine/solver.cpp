@@ -513,14 +513,16 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
   } else {
     // Fallback, within max_fallback_iterations: rounds of projected Gauss-Seidel on the dense
     // G, each followed by a short Newton polish (most fallback steps end in the first rounds);
-    // then the proximal-point stage; then the rest of the sweeps.
+    // then the proximal-point stage; then the rest of the sweeps. None of it for a problem too
+    // large for a dense G (ChainDelassus::kMaxDenseRows): the step returns at once.
     res.used_fallback = true;
     int budget = opt.max_fallback_iterations;
     const int first = std::min(budget, kFirstSweeps);
     budget -= first;
-    res.converged = gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, first, res) ||
-                    proximal_point(op, blocks, n_blocks, Lambda, opt, budget, res) ||
-                    gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, budget, res);
+    res.converged = op.dense_G().rows() == m &&
+                    (gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, first, res) ||
+                     proximal_point(op, blocks, n_blocks, Lambda, opt, budget, res) ||
+                     gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, budget, res));
   }
   // gamma_ is exact after newton(); after the last Gauss-Seidel round newton() ran too.
   gamma = gamma_.head(m);
