@@ -89,14 +89,24 @@ struct Totals {
   double worst = 0.0;
 };
 
-Totals run_rolling(double duration, bool print) {
+// rolling.json from its start, stepped without a detector (the ground plane only).
+struct RollingScene {
   io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rolling.json");
-  EXPECT_TRUE(l.ok);
   const Model& model = l.scene.model;
   const StepOptions& opt = l.scene.options.step;
   State s = initial_state(model, l.scene.start);
-  Workspace ws(model);
+  Workspace ws{model};
   StepReport rep;
+  void step_once() { step(model, opt, opt.dt, nullptr, s, ws, rep); }
+};
+
+Totals run_rolling(double duration, bool print) {
+  RollingScene sc;
+  EXPECT_TRUE(sc.l.ok);
+  const StepOptions& opt = sc.opt;
+  const State& s = sc.s;
+  const Workspace& ws = sc.ws;
+  const StepReport& rep = sc.rep;
   Recorder rec;
   rec.keep_problem = print;
   SolverTrace* old = set_solver_trace(&rec);
@@ -105,7 +115,7 @@ Totals run_rolling(double duration, bool print) {
   const long n = static_cast<long>(duration / opt.dt + 0.5);
   for (long k = 0; k < n; ++k) {
     const double t0 = s.t;
-    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    sc.step_once();
     ++t.steps;
     t.unconverged += !rep.converged;
     t.fallback += rep.used_fallback;
@@ -197,21 +207,17 @@ TEST(RollingConverges, FirstHalfSecond) {
 // (500 sweeps, each round polished by Newton: residual ~6e-9 N s); the proximal-point stage
 // solves it to the tolerance, checked on gamma evaluated afresh.
 TEST(RollingConverges, ProximalPointSolvesWhereGaussSeidelStalls) {
-  io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/rolling.json");
-  ASSERT_TRUE(l.ok);
-  const Model& model = l.scene.model;
-  const StepOptions& opt = l.scene.options.step;
-  State s = initial_state(model, l.scene.start);
-  Workspace ws(model);
-  StepReport rep;
+  RollingScene sc;
+  ASSERT_TRUE(sc.l.ok);
+  const StepOptions& opt = sc.opt;
   Recorder rec;
   SolverTrace* old = set_solver_trace(&rec);
   for (int k = 0; k <= 131; ++k) {
     rec.keep_problem = k == 131;
-    step(model, opt, opt.dt, nullptr, s, ws, rep);
+    sc.step_once();
   }
   set_solver_trace(old);
-  ASSERT_TRUE(rep.used_fallback);
+  ASSERT_TRUE(sc.rep.used_fallback);
   ASSERT_FALSE(rec.hard_rows.empty());
   const Eigen::MatrixXd& G = rec.hard_G;
   const Eigen::VectorXd& c = rec.hard_c;
@@ -219,26 +225,22 @@ TEST(RollingConverges, ProximalPointSolvesWhereGaussSeidelStalls) {
   const int m = static_cast<int>(c.size());
   const int nb = static_cast<int>(rows.size());
   ASSERT_EQ(m, 3 * nb);
-  Eigen::VectorXd gamma(m), check(m), Phi(m);
-  {  // Gauss-Seidel rounds only: no budget left for the proximal stage
-    ScaledDense op(G, c, rec.hard_scale);
-    StepOptions gs = opt;
-    gs.max_fallback_iterations = 500;
-    ProxSolver solver;
-    Eigen::VectorXd Lambda = rec.hard_Lambda0;
-    const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, gs);
-    std::printf("Gauss-Seidel rounds: %d iterations, residual %.2e N s\n", r.iterations,
-                r.residual);
-    EXPECT_TRUE(r.used_fallback);
-    EXPECT_FALSE(r.converged);
-    EXPECT_GT(r.residual, 1e-9);
-  }
+  Eigen::VectorXd gamma(m), check(m), Phi(m), Lambda(m);
   ScaledDense op(G, c, rec.hard_scale);
-  ProxSolver solver;
-  Eigen::VectorXd Lambda = rec.hard_Lambda0;
-  const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, opt);
-  std::printf("with the proximal stage: %d iterations, residual %.2e N s\n", r.iterations,
-              r.residual);
+  auto solve = [&](const StepOptions& o, const char* what) {
+    ProxSolver solver;
+    Lambda = rec.hard_Lambda0;
+    const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, o);
+    std::printf("%s: %d iterations, residual %.2e N s\n", what, r.iterations, r.residual);
+    return r;
+  };
+  StepOptions gs = opt;
+  gs.max_fallback_iterations = 500;  // Gauss-Seidel rounds only: no budget for the proximal stage
+  const SolveResult r_gs = solve(gs, "Gauss-Seidel rounds");
+  EXPECT_TRUE(r_gs.used_fallback);
+  EXPECT_FALSE(r_gs.converged);
+  EXPECT_GT(r_gs.residual, 1e-9);
+  const SolveResult r = solve(opt, "with the proximal stage");
   EXPECT_TRUE(r.used_fallback);
   EXPECT_TRUE(r.converged);
   op.gamma(Lambda, check);
