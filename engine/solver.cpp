@@ -34,6 +34,7 @@ void ProxSolver::reserve(int m) {
   D_b_.resize(capacity_);
   mode_.resize(capacity_);
   centre_.resize(capacity_);
+  D_p_.resize(capacity_);
 }
 
 namespace {
@@ -162,6 +163,46 @@ void ellipse_jacobian(const ContactRows& rows, unsigned char mode,
   }
 }
 
+// The proximal subproblem of the fallback's proximal-point stage as a Delassus operator:
+// gamma = G Lambda + c + eps_p (Lambda - centre), i.e. G + eps_p I; its Newton matrix
+// D_a + D_b (G + eps_p I) = (D_a + eps_p D_b) + D_b G is the operator's with D_a shifted, and
+// dgamma gains eps_p d. No dense G: the stage runs no Gauss-Seidel.
+class ProximalOperator final : public DelassusOperator {
+ public:
+  ProximalOperator(DelassusOperator& op, double eps_p,
+                   const Eigen::Ref<const Eigen::VectorXd>& centre, Eigen::Matrix3d* D_p)
+      : op_(op), eps_p_(eps_p), centre_(centre), D_p_(D_p) {}
+  int rows() const override { return op_.rows(); }
+  void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+             Eigen::Ref<Eigen::VectorXd> gamma) override {
+    op_.gamma(Lambda, gamma);
+    gamma += eps_p_ * (Lambda - centre_);
+  }
+  bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                    Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    for (int k = 0; k < J.n_blocks; ++k) D_p_[k] = J.D_a[k] + eps_p_ * J.D_b[k];
+    const NewtonBlocks Jp{J.blocks, J.n_blocks, D_p_, J.D_b};
+    if (!op_.solve_newton(Jp, rhs, d, dgamma)) return false;
+    dgamma += eps_p_ * d;
+    return true;
+  }
+  bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
+                      Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    if (!op_.resolve_newton(rhs, d, dgamma)) return false;
+    dgamma += eps_p_ * d;
+    return true;
+  }
+  double diagonal_scale() const override { return op_.diagonal_scale(); }
+  Eigen::Ref<const Eigen::MatrixXd> dense_G() override { return op_.dense_G().topLeftCorner(0, 0); }
+  Eigen::Ref<const Eigen::VectorXd> offset() const override { return op_.offset().head(0); }
+
+ private:
+  DelassusOperator& op_;
+  double eps_p_;
+  Eigen::Ref<const Eigen::VectorXd> centre_;
+  Eigen::Matrix3d* D_p_;
+};
+
 }  // namespace
 
 double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
@@ -198,7 +239,7 @@ double ProxSolver::residual(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
 
 bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                         Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
-                        SolveResult& res, double eps_p) {
+                        SolveResult& res) {
   const Index m = op.rows();
   auto gamma = gamma_.head(m);
   auto Phi = Phi_.head(m);
@@ -218,19 +259,9 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   const double eps_min = 1e-9 * scale, eps_max = 1e-4 * scale;
   double eps = eps_min;
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
-  // The proximal subproblem (eps_p > 0, the fallback's proximal-point stage): gamma gains
-  // eps_p (Lambda - centre), so G + eps_p I in the Jacobian and in dgamma too.
-  const auto centre = centre_.head(m);
-  auto exact_gamma = [&] {
-    op.gamma(Lambda, gamma);
-    if (eps_p > 0.0) gamma += eps_p * (Lambda - centre);
-  };
-  auto proximal_dg = [&] {
-    if (eps_p > 0.0) dg += eps_p * d;
-  };
 
   for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
-  exact_gamma();
+  op.gamma(Lambda, gamma);
   double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   double merit = Phi.squaredNorm();
   bool exact = true;      // gamma from op.gamma, not from the affine updates of the line search
@@ -242,7 +273,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         return true;
       }
       // Converged on the updated gamma: confirm on the exact one (rounding in the updates).
-      exact_gamma();
+      op.gamma(Lambda, gamma);
       exact = true;
       r = residual(Lambda, gamma, blocks, n_blocks, Phi);
       merit = Phi.squaredNorm();
@@ -262,7 +293,6 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         same = contact_mode(blocks[b], Lambda, gamma) == (mode_[b] & ~kHeld);
       Pt = -Phi;
       if (same && op.resolve_newton(Pt, d, dg)) {
-        proximal_dg();
         Lt = Lambda + d;
         gt = gamma + dg;
         const double rt = residual(Lt, gt, blocks, n_blocks, Pt);
@@ -283,7 +313,6 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       }
     }
     // The Jacobian dPhi/dLambda = D_a + D_b G, contact by contact, on its branch of (60).
-    const double eps_J = eps + eps_p;  // the subproblem's G + eps_p I, regularised
     int mode_changes = 0;
     for (int b = 0; b < n_blocks; ++b) {
       const ContactRows& k = blocks[b];
@@ -298,18 +327,18 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       Db.setZero();
       if ((mode & kNormalActive) && !held) {  // Phi_N = r_N gamma_N
         Db(0, 0) = k.r_N;
-        Da(0, 0) = k.r_N * eps_J;
+        Da(0, 0) = k.r_N * eps;
       } else {  // Phi_N = Lambda_N
         Da(0, 0) = 1.0;
       }
       if (k.nrows != 3) continue;
       if (anisotropic(k)) {
-        ellipse_jacobian(k, mode, Lambda, gamma, eps_J, Da, Db);
+        ellipse_jacobian(k, mode, Lambda, gamma, eps, Da, Db);
         continue;
       }
       if (mode & kStick) {  // Phi_T = r_T gamma_T
         Db.bottomRightCorner<2, 2>() = k.r_T * Eigen::Matrix2d::Identity();
-        Da.bottomRightCorner<2, 2>() = k.r_T * eps_J * Eigen::Matrix2d::Identity();
+        Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
       } else if (mode & kSlip) {  // Phi_T = Lambda_T - rho y/|y|
         const double rho = k.mu * Lambda(a);
         const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
@@ -318,7 +347,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         const Eigen::Matrix2d P = (rho / ny) * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
         // dy/dLambda = E_T - r_T (G_T + eps E_T); drho/dLambda = mu e_N.
         Db.bottomRightCorner<2, 2>() = k.r_T * P;
-        Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps_J * P;
+        Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
         Da.block<2, 1>(1, 0) = -k.mu * yh;
       } else {  // no friction force possible (rho <= 0): Phi_T = Lambda_T
         Da.bottomRightCorner<2, 2>().setIdentity();
@@ -326,7 +355,6 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     }
     Pt = -Phi;  // the right-hand side (Pt is free until the line search)
     if (!op.solve_newton(J, Pt, d, dg)) break;
-    proximal_dg();
     // Armijo backtracking on |Phi|^2.
     double alpha = 1.0;
     bool accepted = false;
@@ -387,7 +415,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     if (!accepted) break;
   }
   if (!exact) {
-    exact_gamma();
+    op.gamma(Lambda, gamma);
     r = residual(Lambda, gamma, blocks, n_blocks, Phi);
   }
   res.residual = r;
@@ -478,7 +506,8 @@ bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks,
   while (used < limit && !stopped()) {
     centre_.head(m) = Lambda;
     const int before = res.iterations;
-    const bool ok = newton(op, blocks, n_blocks, Lambda, opt, kProximalInner, res, e * scale);
+    ProximalOperator sub(op, e * scale, centre_.head(m), D_p_.data());
+    const bool ok = newton(sub, blocks, n_blocks, Lambda, opt, kProximalInner, res);
     const int it = res.iterations - before;
     used += std::max(it, 1);
     op.gamma(Lambda, gamma);

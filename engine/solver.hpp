@@ -8,7 +8,8 @@
 // (the problem is degenerate: a flat snake has more contacts than vertical freedoms, so G is
 // singular), an Armijo line search on |Phi|^2, chord steps (the factored Newton matrix again)
 // once no contact changes mode and a full step converged, and projected block Gauss-Seidel
-// with per-contact r = 1/G_kk as the fallback when Newton stalls.
+// with per-contact r = 1/G_kk as the fallback when Newton stalls (with a proximal-point stage,
+// Newton on regularised subproblems, for the steps the sweeps do not settle).
 // The solver sees G only through a DelassusOperator (engine/delassus.hpp): the Newton matrix
 // J = D_a + D_b G is passed as its block-diagonal factors, and the operator solves with it.
 #pragma once
@@ -52,12 +53,10 @@ class ProxSolver {
                          int n_blocks, Eigen::Ref<Eigen::VectorXd> Phi);
 
  private:
-  // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly. With
-  // eps_p > 0, on the proximal subproblem instead: gamma = G Lambda + c + eps_p (Lambda -
-  // centre_) (the proximal-point stage of the fallback); eps_p = 0 is the problem itself.
+  // Newton iterations from Lambda; gamma_ ends as G Lambda + c, evaluated exactly.
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
               Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
-              SolveResult& res, double eps_p = 0.0);
+              SolveResult& res);
   // The fallback's proximal-point stage (engine/solver.cpp): Newton iterations on proximal
   // subproblems centred at the last iterate, taken from `budget`. Returns true when (60) holds
   // to the tolerance, with gamma_ exact.
@@ -78,6 +77,7 @@ class ProxSolver {
   int capacity_ = 0;
   Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_, centre_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
+  std::vector<Eigen::Matrix3d> D_p_;        // D_a of the proximal subproblem (proximal_point)
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
 };
 
