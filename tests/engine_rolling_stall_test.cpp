@@ -180,7 +180,7 @@ Totals run_rolling(double duration, bool print) {
 // 11 unconverged steps, 1,923 on the fallback, 12.5 iterations a step; with it 5, 56 and 4.85,
 // the unconverged steps all in the first 0.25 s (redundant contacts at the stick boundary, G
 // singular with a soft mode; docs/measurements.md); with the fallback's proximal-point stage
-// 0, 39 and 3.19. Bounds: a margin over what the code achieves (the hard steps are chaotic).
+// 0, 53 and 3.26. Bounds: a margin over what the code achieves (the hard steps are chaotic).
 TEST(RollingStall, TwentySecondsOnFewIterations) {
   const char* env = std::getenv("SNAKESIM_SOLVER_TRACE");
   const Totals t = run_rolling(20.0, env != nullptr && env[0] == '1');
@@ -199,7 +199,7 @@ TEST(RollingConverges, FirstHalfSecond) {
   EXPECT_EQ(t.unconverged, 0);
   EXPECT_LE(t.worst, 1e-10);
   EXPECT_LE(t.fallback, 25);                                                          // measured 14
-  EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 40.0);  // 27.5
+  EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 40.0);  // 27.6
 }
 
 // The hardest step of the first 0.25 s (the step from t = 0.131 s), solved again on its own
