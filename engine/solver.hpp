@@ -67,6 +67,11 @@ class ProxSolver {
   bool gauss_seidel_rounds(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                            Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int sweeps,
                            SolveResult& res);
+  // residual(), and each contact's branch of (60) into modes (when not null).
+  static double residual_modes(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+                               const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                               const ContactRows* blocks, int n_blocks,
+                               Eigen::Ref<Eigen::VectorXd> Phi, unsigned char* modes);
   void gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
                     const Eigen::Ref<const Eigen::VectorXd>& c, const ContactRows* blocks,
                     int n_blocks, Eigen::Ref<Eigen::VectorXd> Lambda, int sweeps);
@@ -79,6 +84,7 @@ class ProxSolver {
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
   std::vector<Eigen::Matrix3d> D_p_;        // D_a of the proximal subproblem (proximal_point)
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
+  std::vector<unsigned char> mode_now_, mode_trial_;  // per contact, at the current / trial point
 };
 
 }  // namespace snake
