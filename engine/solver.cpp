@@ -33,6 +33,8 @@ void ProxSolver::reserve(int m) {
   D_a_.resize(capacity_);
   D_b_.resize(capacity_);
   mode_.resize(capacity_);
+  centre_.resize(capacity_);
+  D_p_.resize(capacity_);
   mode_now_.resize(capacity_);
   mode_trial_.resize(capacity_);
 }
@@ -47,6 +49,14 @@ constexpr unsigned char kNormalActive = 1, kStick = 2, kSlip = 4, kBackwardHalf 
 // Not a branch: in mode_ only, a contact whose normal row the Newton matrix holds at the
 // inactive law for the rest of the solve (see the hold in ProxSolver::newton).
 constexpr unsigned char kHeld = 16;
+
+// The fallback (ProxSolver::solve): Gauss-Seidel sweeps before the proximal-point stage, that
+// stage's budget of Newton iterations, its subproblems' iterations, and its weight eps_p
+// relative to G's diagonal scale (start, least, largest; docs/measurements.md).
+constexpr int kFirstSweeps = 500;
+constexpr int kProximalBudget = 3000;
+constexpr int kProximalInner = 20;
+constexpr double kProximalStart = 1e-3, kProximalMin = 1e-8, kProximalMax = 1e-1;
 
 int worst_block(const Eigen::Ref<const Eigen::VectorXd>& Phi, const ContactRows* blocks,
                 int n_blocks) {
@@ -154,6 +164,46 @@ void ellipse_jacobian(const ContactRows& rows, unsigned char mode,
     Da.bottomRightCorner<2, 2>().setIdentity();
   }
 }
+
+// The proximal subproblem of the fallback's proximal-point stage as a Delassus operator:
+// gamma = G Lambda + c + eps_p (Lambda - centre), i.e. G + eps_p I; its Newton matrix
+// D_a + D_b (G + eps_p I) = (D_a + eps_p D_b) + D_b G is the operator's with D_a shifted, and
+// dgamma gains eps_p d. No dense G: the stage runs no Gauss-Seidel.
+class ProximalOperator final : public DelassusOperator {
+ public:
+  ProximalOperator(DelassusOperator& op, double eps_p,
+                   const Eigen::Ref<const Eigen::VectorXd>& centre, Eigen::Matrix3d* D_p)
+      : op_(op), eps_p_(eps_p), centre_(centre), D_p_(D_p) {}
+  int rows() const override { return op_.rows(); }
+  void gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
+             Eigen::Ref<Eigen::VectorXd> gamma) override {
+    op_.gamma(Lambda, gamma);
+    gamma += eps_p_ * (Lambda - centre_);
+  }
+  bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
+                    Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    for (int k = 0; k < J.n_blocks; ++k) D_p_[k] = J.D_a[k] + eps_p_ * J.D_b[k];
+    const NewtonBlocks Jp{J.blocks, J.n_blocks, D_p_, J.D_b};
+    if (!op_.solve_newton(Jp, rhs, d, dgamma)) return false;
+    dgamma += eps_p_ * d;
+    return true;
+  }
+  bool resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> d,
+                      Eigen::Ref<Eigen::VectorXd> dgamma) override {
+    if (!op_.resolve_newton(rhs, d, dgamma)) return false;
+    dgamma += eps_p_ * d;
+    return true;
+  }
+  double diagonal_scale() const override { return op_.diagonal_scale(); }
+  Eigen::Ref<const Eigen::MatrixXd> dense_G() override { return op_.dense_G().topLeftCorner(0, 0); }
+  Eigen::Ref<const Eigen::VectorXd> offset() const override { return op_.offset().head(0); }
+
+ private:
+  DelassusOperator& op_;
+  double eps_p_;
+  Eigen::Ref<const Eigen::VectorXd> centre_;
+  Eigen::Matrix3d* D_p_;
+};
 
 }  // namespace
 
@@ -435,6 +485,74 @@ void ProxSolver::gauss_seidel(const Eigen::Ref<const Eigen::MatrixXd>& G,
   }
 }
 
+bool ProxSolver::gauss_seidel_rounds(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                                     Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt,
+                                     int sweeps, SolveResult& res) {
+  const Index m = op.rows();
+  const int round = 50;
+  while (sweeps > 0 && !stopped()) {
+    const int n = std::min(round, sweeps);
+    const Eigen::Ref<const Eigen::MatrixXd> G = op.dense_G();
+    if (G.rows() != m) break;  // too large for a dense G (ChainDelassus::kMaxDenseRows)
+    gauss_seidel(G, op.offset(), blocks, n_blocks, Lambda, n);
+    sweeps -= n;
+    res.iterations += n;
+    if (trace_) {
+      op.gamma(Lambda, gamma_.head(m));
+      const double r = residual(Lambda, gamma_.head(m), blocks, n_blocks, Phi_.head(m));
+      trace(SolverTraceIteration::Kind::GaussSeidel, res, r, 1.0, 0.0, Phi_.head(m), blocks,
+            n_blocks, 0);
+    }
+    if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) return true;
+  }
+  return false;
+}
+
+// The proximal-point stage of the fallback (issue 29, docs/measurements.md); takes its Newton
+// iterations (at most kProximalBudget) from `budget`. Where Newton and
+// Gauss-Seidel both stall (rolling.json: redundant contacts at the stick boundary, G singular
+// with a soft mode of eigenvalue ~1e-6 of its largest, the answer ~5e-3 N s away along it),
+// each round solves the proximal subproblem: (60) with gamma = G Lambda + c + eps_p (Lambda -
+// Lambda_k), centred at the last iterate Lambda_k. Its G + eps_p I is regular, so Newton
+// converges on it in a few iterations; its answer is the next centre. The rounds converge to a
+// solution of (60) itself (the shift vanishes at a fixed point), checked on the exact gamma
+// after every round: the same tolerance. eps_p adapts: halved after a subproblem solved in
+// one or two iterations (the rounds then move further), tenfold after one that did not
+// converge (measured on the 22 hardest problems of rolling.json's first 0.4 s: all converged,
+// 5,234 Newton iterations in all, at most 2,260).
+bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                                Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt,
+                                int& budget, SolveResult& res) {
+  const Index m = op.rows();
+  const double scale = std::max(op.diagonal_scale(), 1e-300);
+  auto gamma = gamma_.head(m);
+  auto Phi = Phi_.head(m);
+  double e = kProximalStart;  // eps_p / scale
+  int used = 0;
+  const int limit = std::min(budget, kProximalBudget);
+  while (used < limit && !stopped()) {
+    centre_.head(m) = Lambda;
+    const int before = res.iterations;
+    ProximalOperator sub(op, e * scale, centre_.head(m), D_p_.data());
+    const bool ok = newton(sub, blocks, n_blocks, Lambda, opt, kProximalInner, res);
+    const int it = res.iterations - before;
+    used += std::max(it, 1);
+    op.gamma(Lambda, gamma);
+    const double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+    if (trace_)
+      trace(SolverTraceIteration::Kind::ProximalPoint, res, r, ok ? 1.0 : 0.0, e * scale, Phi,
+            blocks, n_blocks, 0);
+    if (r <= opt.tolerance) break;
+    if (ok && it <= 2)
+      e = std::max(kProximalMin, 0.5 * e);
+    else if (!ok)
+      e = std::min(kProximalMax, 10.0 * e);
+  }
+  budget -= std::min(used, budget);
+  res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi);  // of (60), not the subproblem
+  return res.residual <= opt.tolerance;
+}
+
 SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
                               Eigen::Ref<Eigen::VectorXd> Lambda, Eigen::Ref<Eigen::VectorXd> gamma,
                               const StepOptions& opt) {
@@ -450,32 +568,21 @@ SolveResult ProxSolver::solve(DelassusOperator& op, const ContactRows* blocks, i
   if (ok) {
     res.converged = true;
   } else {
-    // Fallback: rounds of projected Gauss-Seidel on the dense G, each followed by a short
-    // Newton polish.
+    // Fallback, within max_fallback_iterations: rounds of projected Gauss-Seidel on the dense
+    // G, each followed by a short Newton polish (most fallback steps end in the first rounds);
+    // then the proximal-point stage; then the rest of the sweeps. None of it for a problem too
+    // large for a dense G (ChainDelassus::kMaxDenseRows): the step returns at once.
     res.used_fallback = true;
     int budget = opt.max_fallback_iterations;
-    const int round = 50;
-    while (budget > 0 && !stopped()) {
-      const int sweeps = std::min(round, budget);
-      const Eigen::Ref<const Eigen::MatrixXd> G = op.dense_G();
-      if (G.rows() != m) break;  // too large for a dense G (ChainDelassus::kMaxDenseRows)
-      gauss_seidel(G, op.offset(), blocks, n_blocks, Lambda, sweeps);
-      budget -= sweeps;
-      res.iterations += sweeps;
-      if (trace_) {
-        op.gamma(Lambda, gamma_.head(m));
-        const double r = residual(Lambda, gamma_.head(m), blocks, n_blocks, Phi_.head(m));
-        trace(SolverTraceIteration::Kind::GaussSeidel, res, r, 1.0, 0.0, Phi_.head(m), blocks,
-              n_blocks, 0);
-      }
-      if (newton(op, blocks, n_blocks, Lambda, opt, 10, res)) {
-        res.converged = true;
-        break;
-      }
-    }
+    const int first = std::min(budget, kFirstSweeps);
+    budget -= first;
+    res.converged = op.dense_G().rows() == m &&
+                    (gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, first, res) ||
+                     proximal_point(op, blocks, n_blocks, Lambda, opt, budget, res) ||
+                     gauss_seidel_rounds(op, blocks, n_blocks, Lambda, opt, budget, res));
   }
-  // newton() ran last (after the last Gauss-Seidel round too): gamma_ is exact at Lambda and
-  // res.residual its residual.
+  // newton() ran last (after the last Gauss-Seidel round too), or the proximal stage, which
+  // ends on the exact gamma: gamma_ is exact at Lambda and res.residual its residual.
   gamma = gamma_.head(m);
   res.converged = res.residual <= opt.tolerance;
   if (trace_) trace_->end(Lambda, gamma, res.converged);

@@ -8,7 +8,8 @@
 // (the problem is degenerate: a flat snake has more contacts than vertical freedoms, so G is
 // singular), an Armijo line search on |Phi|^2, chord steps (the factored Newton matrix again)
 // once no contact changes mode and a full step converged, and projected block Gauss-Seidel
-// with per-contact r = 1/G_kk as the fallback when Newton stalls.
+// with per-contact r = 1/G_kk as the fallback when Newton stalls (with a proximal-point stage,
+// Newton on regularised subproblems, for the steps the sweeps do not settle).
 // The solver sees G only through a DelassusOperator (engine/delassus.hpp): the Newton matrix
 // J = D_a + D_b G is passed as its block-diagonal factors, and the operator solves with it.
 #pragma once
@@ -56,6 +57,16 @@ class ProxSolver {
   bool newton(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
               Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
               SolveResult& res);
+  // The fallback's proximal-point stage (engine/solver.cpp): Newton iterations on proximal
+  // subproblems centred at the last iterate, taken from `budget`. Returns true when (60) holds
+  // to the tolerance, with gamma_ exact.
+  bool proximal_point(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                      Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int& budget,
+                      SolveResult& res);
+  // Rounds of projected Gauss-Seidel (`sweeps` in all), each followed by a short Newton polish.
+  bool gauss_seidel_rounds(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
+                           Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int sweeps,
+                           SolveResult& res);
   // residual(), and each contact's branch of (60) into modes (when not null).
   static double residual_modes(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                                const Eigen::Ref<const Eigen::VectorXd>& gamma,
@@ -69,8 +80,9 @@ class ProxSolver {
 
   const std::atomic<bool>* stop_ = nullptr;
   int capacity_ = 0;
-  Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_;
+  Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_, centre_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
+  std::vector<Eigen::Matrix3d> D_p_;        // D_a of the proximal subproblem (proximal_point)
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
   std::vector<unsigned char> mode_now_, mode_trial_;  // per contact, at the current / trial point
 };

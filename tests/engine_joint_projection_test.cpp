@@ -94,12 +94,13 @@ TEST(JointProjection, ClosesEveryGapAndKeepsTheCentreOfGravity) {
         }
         worst_t = std::max(worst_t, after.translational);
         worst_phi = std::max(worst_phi, after.twist);
-        worst_cg = std::max(worst_cg,
-                            (center_of_gravity(model, q) - center_of_gravity(model, q0)).norm());
+        worst_cg =
+            std::max(worst_cg, (center_of_gravity(model, q) - center_of_gravity(model, q0)).norm());
       }
-      std::printf("%s, drift %.0e: gaps after %.1e m, twist %.1e, CG moved %.1e m, "
-                  "links moved up to %.1e m\n",
-                  uniform ? "uniform" : "tapered", drift, worst_t, worst_phi, worst_cg, worst_move);
+      std::printf(
+          "%s, drift %.0e: gaps after %.1e m, twist %.1e, CG moved %.1e m, "
+          "links moved up to %.1e m\n",
+          uniform ? "uniform" : "tapered", drift, worst_t, worst_phi, worst_cg, worst_move);
       // Measured: gaps 6e-16 (drift 1e-7) and 1e-14 m (1e-5: the iterations stop below
       // 1e-14 m), twists 2e-16 and 1.5e-13, the CG within 7e-16 m, links moved 1.4 drift.
       EXPECT_LT(worst_t, 3e-14);
