@@ -19,7 +19,7 @@ struct StepOptions {
   double r_T = 0.5;                    // prox parameter, friction law (60) [kg]
   double tolerance = 1e-10;            // max-norm residual of the prox equations (60) [N s]
   int max_iterations = 100;            // Newton iterations before the fallback takes over [-]
-  int max_fallback_iterations = 5000;  // projected Gauss-Seidel sweeps of the fallback [-]
+  int max_fallback_iterations = 5000;  // Gauss-Seidel sweeps + proximal-stage iterations [-]
   // Chord steps: once a full Newton step converged quadratically and no contact changed mode,
   // the next step solves with the same factored Newton matrix (about a third of the cost); it
   // is taken only if it cuts the residual tenfold. The answer meets the same tolerance.
