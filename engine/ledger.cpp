@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/control.hpp"
 #include "engine/dynamics.hpp"
 
 namespace snake {
@@ -37,10 +38,8 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
     const Vec3 w_i = 0.5 * (step.u_A.segment<3>(6 * i + 3) + step.u_E.segment<3>(6 * i + 3));
     const Vec3 w_n =
         0.5 * (step.u_A.segment<3>(6 * (i + 1) + 3) + step.u_E.segment<3>(6 * (i + 1) + 3));
-    const Mat3 R_rel = P_i.R.transpose() * P_n.R;
-    const double rate_h = w_i(1) - R_rel.row(1).dot(w_n);
-    const double rate_v = R_rel.col(0).dot(w_i) - w_n(0);
-    const double p_h = tq.h * rate_h, p_v = tq.v * rate_v;
+    const JointRates rate = joint_rates(P_i, P_n, w_i, w_n);
+    const double p_h = tq.h * rate.rate_h, p_v = tq.v * rate.rate_v;
     work += p_h + p_v;
     energy += std::abs(p_h) + std::abs(p_v);
   }
