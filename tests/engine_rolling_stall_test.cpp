@@ -32,6 +32,7 @@ struct Recorder final : SolverTrace {
   void begin(DelassusOperator& op, const ContactRows* blocks, int n_blocks,
              const Eigen::Ref<const Eigen::VectorXd>& Lambda) override {
     its.clear();
+    kept = false;
     rows.assign(blocks, blocks + n_blocks);
     Lambda0 = Lambda;
     scale = op.diagonal_scale();
@@ -40,20 +41,22 @@ struct Recorder final : SolverTrace {
       c = op.offset();
     }
   }
+  // Each problem that reached the fallback while keep_problem was on, once.
+  struct Problem {
+    std::vector<ContactRows> rows;
+    Eigen::MatrixXd G;
+    Eigen::VectorXd c, Lambda0;
+    double scale = 0.0;
+  };
+  std::vector<Problem> hard;
+  bool kept = false;  // this solve's problem is in `hard`
   void iteration(const SolverTraceIteration& it) override {
     its.push_back(it);
-    if (keep_problem && it.kind == SolverTraceIteration::Kind::GaussSeidel && hard_rows.empty()) {
-      hard_rows = rows;  // the first problem that reached the fallback
-      hard_G = G;
-      hard_c = c;
-      hard_Lambda0 = Lambda0;
-      hard_scale = scale;
+    if (keep_problem && it.kind == SolverTraceIteration::Kind::GaussSeidel && !kept) {
+      hard.push_back(Problem{rows, G, c, Lambda0, scale});
+      kept = true;
     }
   }
-  std::vector<ContactRows> hard_rows;
-  Eigen::MatrixXd hard_G;
-  Eigen::VectorXd hard_c, hard_Lambda0;
-  double hard_scale = 0.0;
 };
 
 // A dense G with the chain operator's diagonal scale (the solver's regularisation follows it),
@@ -202,51 +205,66 @@ TEST(RollingConverges, FirstHalfSecond) {
   EXPECT_LE(static_cast<double>(t.iterations) / static_cast<double>(t.steps), 40.0);  // 27.6
 }
 
-// The hardest step of the first 0.25 s (the step from t = 0.131 s), solved again on its own
-// from the same warm start with a dense G: Newton stalls, and so do the Gauss-Seidel rounds
-// (500 sweeps, each round polished by Newton: residual ~6e-9 N s); the proximal-point stage
-// solves it to the tolerance, checked on gamma evaluated afresh.
+// The hardest problem of the first 0.25 s, solved again on its own from the same warm start with
+// a dense G: of the problems that reached the fallback there, the one that 500 Gauss-Seidel
+// sweeps (each round polished by Newton) leave farthest from the tolerance. They stall (residual
+// above 1e-9 N s); the proximal-point stage solves it to the tolerance, checked on gamma
+// evaluated afresh. (On today's trajectory the step from t = 0.131 s; picked by search, so that
+// a change of the trajectory does not lose the test its problem.)
 TEST(RollingConverges, ProximalPointSolvesWhereGaussSeidelStalls) {
   RollingScene sc;
   ASSERT_TRUE(sc.l.ok);
   const StepOptions& opt = sc.opt;
   Recorder rec;
+  rec.keep_problem = true;
   SolverTrace* old = set_solver_trace(&rec);
-  for (int k = 0; k <= 131; ++k) {
-    rec.keep_problem = k == 131;
-    sc.step_once();
-  }
+  for (int k = 0; k < 250; ++k) sc.step_once();
   set_solver_trace(old);
-  ASSERT_TRUE(sc.rep.used_fallback);
-  ASSERT_FALSE(rec.hard_rows.empty());
-  const Eigen::MatrixXd& G = rec.hard_G;
-  const Eigen::VectorXd& c = rec.hard_c;
-  const std::vector<ContactRows>& rows = rec.hard_rows;
-  const int m = static_cast<int>(c.size());
-  const int nb = static_cast<int>(rows.size());
-  ASSERT_EQ(m, 3 * nb);
-  Eigen::VectorXd gamma(m), check(m), Phi(m), Lambda(m);
-  ScaledDense op(G, c, rec.hard_scale);
-  auto solve = [&](const StepOptions& o, const char* what) {
-    ProxSolver solver;
-    Lambda = rec.hard_Lambda0;
-    const SolveResult r = solver.solve(op, rows.data(), nb, Lambda, gamma, o);
-    std::printf("%s: %d iterations, residual %.2e N s\n", what, r.iterations, r.residual);
-    return r;
-  };
+  ASSERT_FALSE(rec.hard.empty());
+  ProxSolver solver;
   StepOptions gs = opt;
   gs.max_fallback_iterations = 500;  // Gauss-Seidel rounds only: no budget for the proximal stage
-  const SolveResult r_gs = solve(gs, "Gauss-Seidel rounds");
+  auto solve = [&](const Recorder::Problem& p, const StepOptions& o, Eigen::VectorXd& Lambda,
+                   Eigen::VectorXd& gamma) {
+    ScaledDense op(p.G, p.c, p.scale);
+    Lambda = p.Lambda0;
+    gamma.resize(p.c.size());
+    return solver.solve(op, p.rows.data(), static_cast<int>(p.rows.size()), Lambda, gamma, o);
+  };
+  std::size_t worst = 0;
+  double worst_gs = 0.0;
+  SolveResult r_gs;
+  Eigen::VectorXd Lambda, gamma;
+  for (std::size_t i = 0; i < rec.hard.size(); ++i) {
+    const SolveResult r = solve(rec.hard[i], gs, Lambda, gamma);
+    if (r.residual > worst_gs) {
+      worst_gs = r.residual;
+      worst = i;
+      r_gs = r;
+    }
+  }
+  const Recorder::Problem& p = rec.hard[worst];
+  const int m = static_cast<int>(p.c.size());
+  const int nb = static_cast<int>(p.rows.size());
+  ASSERT_EQ(m, 3 * nb);
+  std::printf(
+      "%zu problems on the fallback; the hardest: Gauss-Seidel rounds %d iterations, "
+      "residual %.2e N s\n",
+      rec.hard.size(), r_gs.iterations, r_gs.residual);
   EXPECT_TRUE(r_gs.used_fallback);
   EXPECT_FALSE(r_gs.converged);
   EXPECT_GT(r_gs.residual, 1e-9);
-  const SolveResult r = solve(opt, "with the proximal stage");
+  const SolveResult r = solve(p, opt, Lambda, gamma);
+  std::printf("with the proximal stage: %d iterations, residual %.2e N s\n", r.iterations,
+              r.residual);
   EXPECT_TRUE(r.used_fallback);
   EXPECT_TRUE(r.converged);
+  Eigen::VectorXd check(m), Phi(m);
+  ScaledDense op(p.G, p.c, p.scale);
   op.gamma(Lambda, check);
   EXPECT_LE((check - gamma).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_LE(ProxSolver::residual(Lambda, check, rows.data(), nb, Phi), opt.tolerance);
-  EXPECT_LE(r.iterations, 2000);  // measured 1,116
+  EXPECT_LE(ProxSolver::residual(Lambda, check, p.rows.data(), nb, Phi), opt.tolerance);
+  EXPECT_LE(r.iterations, 2000);  // measured 723
 }
 
 }  // namespace
