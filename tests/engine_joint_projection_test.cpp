@@ -9,10 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
+#include "engine/contact.hpp"
 #include "engine/joints.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
+#include "geometry/fcl_detector.hpp"
+#include "scene/scene.hpp"
 
 namespace snake {
 namespace {
@@ -101,16 +105,17 @@ TEST(JointProjection, ClosesEveryGapAndKeepsTheCentreOfGravity) {
           "%s, drift %.0e: gaps after %.1e m, twist %.1e, CG moved %.1e m, "
           "links moved up to %.1e m\n",
           uniform ? "uniform" : "tapered", drift, worst_t, worst_phi, worst_cg, worst_move);
-      // Measured: gaps 6e-16 (drift 1e-7) and 1e-14 m (1e-5: the iterations stop below
-      // 1e-14 m), twists 2e-16 and 1.5e-13, the CG within 7e-16 m, links moved 1.4 drift.
-      EXPECT_LT(worst_t, 3e-14);
-      EXPECT_LT(worst_phi, drift < 1e-6 ? 1e-15 : 5e-13);
+      // The iterations stop below 1e-12 m (the scheme's bound). Measured: gaps 8e-14 m (one
+      // iteration at drift 1e-7, two at 1e-5), twists 3.7e-13 and 7.3e-13, the CG within
+      // 5e-16 m, links moved 1.4 drift.
+      EXPECT_LT(worst_t, 1e-12);
+      EXPECT_LT(worst_phi, 2e-12);
       EXPECT_LT(worst_cg, 3e-15);
       EXPECT_LT(worst_move, 3.0 * drift);
     }
 }
 
-// A chain closed to rounding is left alone (the iterations stop below 1e-14 m).
+// A chain closed to rounding is left alone (the iterations stop below 1e-12 m).
 TEST(JointProjection, AClosedChainStaysWhereItIs) {
   Model model;
   model.n = 6;
@@ -120,6 +125,34 @@ TEST(JointProjection, AClosedChainStaysWhereItIs) {
   const double reported = project_joints(model, 3, q, ws.out.P_E, ws.scratch);
   EXPECT_LT(reported, 1e-14);
   EXPECT_EQ(q, q0);
+}
+
+// Every step of the paper scene and of the 3-D sidewinding gait ends with every joint gap below
+// 1e-12 m (the projection's stop), and the gap reported is the one at the poses left in P_E.
+// Measured over 5 s: 9.96e-13 m (paper), 9.98e-13 m (sidewinding): some steps stop just below it.
+TEST(JointProjection, SceneStepsEndWithEveryJointGapBelow1e12) {
+  for (const char* name : {"paper.json", "sidewinding.json"}) {
+    io::SceneLoad l = io::load_scene(std::string(SNAKESIM_ASSETS) + "/scenes/" + name);
+    ASSERT_TRUE(l.ok) << name;
+    const Model& model = l.scene.model;
+    const StepOptions& opt = l.scene.options.step;
+    ASSERT_TRUE(opt.joint_projection);
+    geometry::FclDetector det(contact_world(model));
+    State s = initial_state(model, l.scene.start);
+    Workspace ws(model);
+    StepReport rep;
+    double worst = 0.0;
+    int above = 0;
+    for (int k = 0; k < 5000; ++k) {
+      step(model, opt, opt.dt, &det, s, ws, rep);
+      ASSERT_EQ(rep.joint_gap, max_joint_gap(model, ws.out.P_E.data())) << name << " step " << k;
+      worst = std::max(worst, rep.joint_gap);
+      above += rep.joint_gap >= 1e-12 ? 1 : 0;
+    }
+    std::printf("%s: largest joint gap at a step end over 5 s %.2e m\n", name, worst);
+    EXPECT_EQ(above, 0) << name;
+    EXPECT_LT(worst, 1e-12) << name;
+  }
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "d7d66cef287cc4c2850b263add927e4b5fc08f34f376cda5bb322e390d2ffd75";
+constexpr const char* kPinned = "1fc0b2eb293d7ec4aaab3b7f90e9b71e10b765417eb1014fa288e8f6e586cd42";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
