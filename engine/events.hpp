@@ -37,11 +37,14 @@ class EventTracker {
     int link = 0, target = 0;
     char slipping = 0;                            // the state carried to the next step
     char slip_now = 0, friction = 0, impact = 0;  // scratch of the step that closed it
+    char seen = 0;  // closed_ only: closed again in the step being updated
+    int prev = -1;  // next_ only: index in closed_ of the same pair, or -1
   };
   std::vector<Entry> closed_;     // closed after the previous step, in order of appearance
   std::vector<Entry> next_;       // closed in this step
   std::vector<int> ground_slot_;  // by ground key: index in closed_ (prev) or -1
   std::vector<int> ground_next_;  // by ground key: index in next_ or -1
+  std::vector<int> other_closed_, other_next_;  // indices of the other entries of closed_, next_
 };
 
 }  // namespace snake

@@ -46,16 +46,23 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
   out.actuator_work = work * dt;
   out.actuator_energy = energy * dt;
 
-  // Contacts: their impulses and the work of those on u_mid.
+  // Contacts: their impulses and the work of those on u_mid. Filled in place (resize within
+  // the reserved capacity), every field of every entry written.
   double friction = 0.0, impact = 0.0;
-  out.contacts.clear();
+  const double v_stick = opt.stick_velocity;
+  // slip_speed <= v_stick decided from the squared speed when it lies clearly on one side
+  // (hypot is within an ulp of the exact speed, the squared sum within a few), so the mode is
+  // the same as hypot's everywhere and hypot is called only near the threshold.
+  const bool v2_normal = v_stick > 1e-150 && v_stick < 1e150;
+  const double v2_low = 0.81 * v_stick * v_stick, v2_high = 1.21 * v_stick * v_stick;
+  out.contacts.resize(step.active.size());
   for (std::size_t k = 0; k < step.active.size(); ++k) {
     const ContactPoint& cp = step.active[k];
     const ForceDirections& W = step.W[k];
     const ContactRows& r = step.rows[k];
     const Vec6 uA = step.u_A.segment<6>(6 * cp.link), uE = step.u_E.segment<6>(6 * cp.link);
     const Vec6 u_mid = 0.5 * (uA + uE);
-    ContactImpulse c;
+    ContactImpulse& c = out.contacts[k];
     c.id = step.active_key[k];
     c.link = cp.link;
     c.target = cp.target;
@@ -64,20 +71,30 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
     c.gap = cp.g;
     c.Lambda_N = step.Lambda(r.row);
     impact -= c.Lambda_N * W.w_N.dot(u_mid);
-    double slip_speed = 0.0;
+    bool stick = false;
     if (r.nrows == 3) {
       const double L1 = step.Lambda(r.row + 1), L2 = step.Lambda(r.row + 2);
       c.Lambda_T = cp.t1 * L1 + cp.t2 * L2;
       friction -= L1 * W.w_T1.dot(u_mid) + L2 * W.w_T2.dot(u_mid);
-      slip_speed = std::hypot(W.w_T1.dot(uE), W.w_T2.dot(uE));
+      if (c.Lambda_N > 0.0) {
+        const double g1 = W.w_T1.dot(uE), g2 = W.w_T2.dot(uE);
+        const double s2 = g1 * g1 + g2 * g2;
+        if (v2_normal && s2 <= v2_low)
+          stick = true;
+        else if (v2_normal && s2 >= v2_high)
+          stick = false;
+        else
+          stick = std::hypot(g1, g2) <= v_stick;
+      }
+    } else {
+      c.Lambda_T = Vec3::Zero();
     }
     if (!(c.Lambda_N > 0.0))
       c.mode = ContactMode::Open;
-    else if (r.nrows == 3 && slip_speed <= opt.stick_velocity)
+    else if (stick)
       c.mode = ContactMode::Stick;
     else
       c.mode = ContactMode::Slip;
-    out.contacts.push_back(c);
   }
   out.friction_loss = friction;
   out.impact_loss = impact;

@@ -30,6 +30,10 @@ void stop_non_finite(double t_E, RunResult& res) {
   res.message = "non-finite state (NaN or infinity) in the step ending at t = " + fmt_time(t_E);
 }
 
+// Every entry finite (Eigen's allFinite, without its scalar loop of x - x == 0): x * 0 is 0 for
+// a finite x and NaN for an infinity or a NaN, and a sum with a NaN in it is NaN.
+bool all_finite(const Eigen::VectorXd& x) { return (x.array() * 0.0).sum() == 0.0; }
+
 void tally_step(const StepReport& rep, double t_E, RunTally& tally, RunResult& res) {
   ++res.steps;
   tally.iter_sum += rep.iterations;
@@ -75,7 +79,7 @@ bool advance_step(const Model& model, const StepOptions& opt, double t_E,
   }
   state.t = t_E;
   rep.t = t_E;
-  if (!state.q.allFinite() || !state.u.allFinite()) {
+  if (!all_finite(state.q) || !all_finite(state.u)) {
     // Keep the last good state: everything written so far stays valid.
     state = prev;
     stop_non_finite(t_E, res);

@@ -39,11 +39,20 @@ void JointWriter::on_sample(const Model& model, const State& s, const std::vecto
     const LinkPose& P_i = poses_[static_cast<std::size_t>(i)];
     const LinkPose& P_n = poses_[static_cast<std::size_t>(i + 1)];
     const JointAngles a = joint_angles(P_i.R, P_n.R);
-    const JointTorques tq = pd_torques(model, P_i, P_n, s.u.segment<3>(6 * i + 3),
-                                       s.u.segment<3>(6 * (i + 1) + 3), i, s.t);
-    const double v[6] = {
-        a.alpha_h, a.alpha_v, alpha_h_ref(model.gait, i, s.t), alpha_v_ref(model.gait, i, s.t),
-        tq.tau_h,  tq.tau_v};
+    // The PD law's references (pd_torques(model, ...) with the gait evaluated once): for every
+    // gait but a table they are alpha_h_ref and alpha_v_ref, the columns; a table's columns
+    // are those functions' 0.
+    const JointReference r = gait_reference(model.gait, model.n - 1, i, s.t);
+    const JointTorques tq =
+        pd_torques(model.control, P_i, P_n, s.u.segment<3>(6 * i + 3),
+                   s.u.segment<3>(6 * (i + 1) + 3), JointCommand{r.alpha_h, r.alpha_v});
+    const bool table = model.gait.type == GaitParams::Type::Reference;
+    const double v[6] = {a.alpha_h,
+                         a.alpha_v,
+                         table ? alpha_h_ref(model.gait, i, s.t) : r.alpha_h,
+                         table ? alpha_v_ref(model.gait, i, s.t) : r.alpha_v,
+                         tq.tau_h,
+                         tq.tau_v};
     for (double x : v) line_.field(x);
   }
   line_.put('\n');
