@@ -8,6 +8,10 @@
 #include <cstring>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace snake::io {
 
 namespace {
@@ -129,10 +133,35 @@ constexpr char kDigitPairs[201] =
     "8081828384858687888990919293949596979899";
 
 void write2(char* d, u64 x) { std::memcpy(d, kDigitPairs + 2 * x, 2); }
+#if defined(__SSE2__)
+// The 8 digits of x < 10^8 as eight 16-bit lanes, the most significant first, with SSE2
+// (the scheme of W. Mula's SSE2 itoa): abcd, efgh = x divmod 10^4 (2^45 / 10^4 rounded up,
+// exact below 10^8), each spread over four lanes, times 4, then divided by 10^3, 10^2, 10, 1
+// with two high-half multiplications ((4 y M) >> 16 >> r, M and r checked for every y < 10^4:
+// 8389 and 9, 5243 and 5, 3277 and 1, 32768 and 1), and digit k = (y / 10^(3-k)) - 10 times
+// the lane before it. Checked equal to write8 below for every x < 10^8 (a one-off exhaustive
+// run); tests/io_csv_number_test.cpp compares format_number with std::to_chars.
+inline __m128i lanes8(u64 x) {
+  const __m128i v = _mm_cvtsi32_si128(static_cast<int>(x));
+  const __m128i abcd =
+      _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi32(static_cast<int>(0xd1b71759u))), 45);
+  const __m128i efgh = _mm_sub_epi32(v, _mm_mul_epu32(abcd, _mm_set1_epi32(10000)));
+  const __m128i v1 = _mm_slli_epi64(_mm_unpacklo_epi16(abcd, efgh), 2);
+  const __m128i v2a = _mm_unpacklo_epi16(v1, v1);
+  const __m128i v2 = _mm_unpacklo_epi32(v2a, v2a);  // 4 abcd x 4, 4 efgh x 4
+  constexpr short kM3 = 8389, kM2 = 5243, kM1 = 3277, kM0 = static_cast<short>(32768);
+  constexpr short kS3 = 1 << 7, kS2 = 1 << 11, kS1 = static_cast<short>(32768);
+  const __m128i v3 = _mm_mulhi_epu16(v2, _mm_setr_epi16(kM3, kM2, kM1, kM0, kM3, kM2, kM1, kM0));
+  const __m128i v4 = _mm_mulhi_epu16(v3, _mm_setr_epi16(kS3, kS2, kS1, kS1, kS3, kS2, kS1, kS1));
+  const __m128i v6 = _mm_slli_epi64(_mm_mullo_epi16(v4, _mm_set1_epi16(10)), 16);
+  return _mm_sub_epi16(v4, v6);
+}
+#endif
+
 // The 8 digits of x < 10^8, two at a time from the fixed-point fraction x / 10^6 (2^48 = 1):
 // t = x ceil(2^48 / 10^6) exceeds x 2^48 / 10^6 by less than 1.1e-7 * 2^48, below the
 // 10^-6 * 2^48 that would change a digit.
-inline void write8(char* d, u64 x) {
+[[maybe_unused]] inline void write8(char* d, u64 x) {
   constexpr u64 kMask = (u64{1} << 48) - 1;
   u64 t = x * 281474977;
   write2(d, t >> 48);
@@ -143,13 +172,27 @@ inline void write8(char* d, u64 x) {
   t = (t & kMask) * 100;
   write2(d + 6, t >> 48);
 }
-// The 17 digits of D (10^16 <= D < 10^17).
-void digits17(u64 D, char* d) {
+// The 17 digits of D (10^16 <= D < 10^17) into d[0..16]; returns how many are left without the
+// trailing zeros (%g drops them; the first digit is never 0).
+inline int digits17(u64 D, char* d) {
   const u64 hi = D / 100'000'000;  // 10^8 <= hi < 10^9
   const u64 lead = hi / 100'000'000;
   d[0] = static_cast<char>('0' + lead);
+#if defined(__SSE2__)
+  const __m128i text =
+      _mm_add_epi8(_mm_packus_epi16(lanes8(hi - lead * 100'000'000), lanes8(D - hi * 100'000'000)),
+                   _mm_set1_epi8('0'));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(d + 1), text);
+  const unsigned nonzero =
+      ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(text, _mm_set1_epi8('0')))) & 0xffffu;
+  return nonzero == 0 ? 1 : 2 + (31 - __builtin_clz(nonzero));
+#else
   write8(d + 1, hi - lead * 100'000'000);
   write8(d + 9, D - hi * 100'000'000);
+  int nd = 17;
+  while (d[nd - 1] == '0') --nd;
+  return nd;
+#endif
 }
 
 // 10^X as the nearest double for X in [-40, 40] (a first guess of the decimal exponent; the
@@ -200,9 +243,7 @@ char* format_number(char* first, double v) {
     ++X;
   }
   char d[40] = {};  // the 17 digits, then room for the fixed-size copies below to read
-  digits17(D, d);
-  int nd = 17;  // %g drops trailing zeros
-  while (d[nd - 1] == '0') --nd;
+  const int nd = digits17(D, d);  // %g drops trailing zeros
 
   // Fixed-size copies (what kNumberChars leaves room for), then the end where the text ends.
   if (bits >> 63) *p++ = '-';

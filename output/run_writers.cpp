@@ -65,13 +65,25 @@ Columns EventWriter::columns() {
           {"target", "", "ground_front, ground_rear, obstacle_J or terrain_K (1-based)"}};
 }
 
-void EventWriter::on_start(const Model&, const Options&, const State&) { open(columns()); }
+void EventWriter::on_start(const Model&, const Options&, const State&) {
+  line_.reserve(1, 64);  // t, then the kind, link and target
+  open(columns());
+}
 
+// The row printf's "%.17g,%s,%d,%s\n" would write, built in place (format_number is %.17g).
 void EventWriter::on_event(const Event& e) {
   if (!writable()) return;
-  if (file_.printf("%.17g,%s,%d,%s\n", e.t, event_kind_name(e.kind), e.link + 1,
-                   target_name(e.target).c_str()))
-    ++count_;
+  line_.clear();
+  line_.number(e.t);
+  line_.put(',');
+  line_.text(event_kind_name(e.kind));
+  line_.put(',');
+  line_.integer(e.link + 1);
+  line_.put(',');
+  char name[kTargetNameChars];
+  line_.text({name, static_cast<std::size_t>(write_target_name(name, e.target) - name)});
+  line_.put('\n');
+  if (write_row(line_.view())) ++count_;
 }
 
 const char* run_status(const RunResult& r) {
