@@ -305,19 +305,25 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
       if (f != 0.0) Rhs(A + r * w + P).noalias() -= f * xc;
     }
   }
-  // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6).
-  Mat6 S = Minv(i).asDiagonal();
-  Vec6 sv = Vec6::Zero();
+  // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
+  // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
+  // whole SIMD vectors where a 6-row one takes three half vectors a column, each entry the same
+  // arithmetic (a multiply and two fused multiply-adds over the contact's three rows).
+  using Mat8 = Eigen::Matrix<double, 8, 6>;
+  using Y8 = Eigen::Map<const Eigen::Matrix<double, 8, 3>, Eigen::Unaligned, Eigen::OuterStride<>>;
+  Mat8 S = Mat8::Zero();
+  S.topRows<6>().diagonal() = Minv(i);
+  Eigen::Matrix<double, 8, 1> sv = Eigen::Matrix<double, 8, 1>::Zero();
   for (int a = 0; a < k; ++a) {
-    const int kc = ks[a];
-    Mat37& R = contact_solve_[kc];
+    Mat37& R = contact_solve_[ks[a]];
     for (int r = 0; r < 3; ++r)
       R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
-    S.noalias() -= Y3_[kc] * R.leftCols<6>();
-    sv.noalias() += Y3_[kc] * R.col(6);
+    const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
+    S.noalias() -= Y * R.leftCols<6>();
+    sv.noalias() += Y * R.col(6);
   }
-  response_S_[i] = S;
-  response_s_[i] = sv;
+  response_S_[i] = S.topRows<6>();
+  response_s_[i] = sv.head<6>();
 }
 
 bool ChainDelassus::solve_newton(const NewtonBlocks& J,
