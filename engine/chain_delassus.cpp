@@ -300,10 +300,7 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   // Back substitution on the right-hand columns (the pivot rows are scaled to 1).
   for (int c = nl - 1; c >= 0; --c) {
     const Rhs xc(A + c * w + P);
-    for (int r = 0; r < c; ++r) {
-      const double f = A[r * w + c];
-      if (f != 0.0) Rhs(A + r * w + P).noalias() -= f * xc;
-    }
+    for (int r = 0; r < c; ++r) Rhs(A + r * w + P).noalias() -= A[r * w + c] * xc;
   }
   // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
   // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
