@@ -125,7 +125,8 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   }
   if (lu_size > augmented_.size()) augmented_.resize(lu_size);
   if (lu_size > local_delassus_.size()) local_delassus_.resize(lu_size);
-  if (18 * max_k > static_cast<int>(W_rows_.size())) W_rows_.resize(18 * max_k);
+  if (6 * padded(3 * max_k) > static_cast<int>(W_rows_.size()))
+    W_rows_.resize(6 * padded(3 * max_k));
   if (lm_size > multipliers_.size()) multipliers_.resize(lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
@@ -162,24 +163,28 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
 
 template <int NL>
 void ChainDelassus::local_rows(int i) {
-  constexpr int NF = NL > 0 ? NL : Eigen::Dynamic;
+  // The rows of W_i padded with zeros to P = padded(nl): each row of T's G part is a few whole
+  // SIMD vectors (the padding columns' +-0 are set to 0 after).
+  constexpr int PF = NL > 0 ? padded(NL) : Eigen::Dynamic;
   const LinkRows lr = link_rows<NL>(i);
   const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
-  double* wp = W_rows_.data();  // 6 x nl, row-major: wp[p nl + j] = W_i(p, j)
+  double* wp = W_rows_.data();  // 6 x P, row-major: wp[p P + j] = W_i(p, j), zeros from nl on
   const Vec6& Minv_i = Minv(i);
   for (int a = 0; a < k; ++a) {
     const Mat63& W = W3_[link_contacts_[k0 + a]];
     for (int r = 0; r < 3; ++r)
-      for (int p = 0; p < 6; ++p) wp[p * nl + 3 * a + r] = W(p, r);
+      for (int p = 0; p < 6; ++p) wp[p * P + 3 * a + r] = W(p, r);
   }
+  for (int p = 0; p < 6; ++p)
+    for (int t = nl; t < P; ++t) wp[p * P + t] = 0.0;
   double* T = local_delassus_.data() + lr.offset;
   for (int j = 0; j < nl; ++j) {
     double* row = T + j * w;
-    Eigen::Map<Eigen::Matrix<double, 1, NF>> G(row, nl);
+    Eigen::Map<Eigen::Matrix<double, 1, PF>> G(row, P);
     G.setZero();
     for (int p = 0; p < 6; ++p) {
-      const double y = Minv_i[p] * wp[p * nl + j];  // (M^-1 W_i)(p, j)
-      G.noalias() += y * Eigen::Map<const Eigen::Matrix<double, 1, NF>>(wp + p * nl, nl);
+      const double y = Minv_i[p] * wp[p * P + j];  // (M^-1 W_i)(p, j)
+      G.noalias() += y * Eigen::Map<const Eigen::Matrix<double, 1, PF>>(wp + p * P, P);
       row[P + p] = y;
     }
     for (int t = nl; t < P; ++t) row[t] = 0.0;
