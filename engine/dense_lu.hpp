@@ -4,10 +4,11 @@
 //    the dense prox solver. Eigen's PartialPivLU would reallocate whenever the size changes,
 //    and the size changes with the active set every step.
 //  - pivoted_inverse4: the inverse of a 4x4 by Gauss-Jordan elimination with partial pivoting
-//    (scalar, fixed size: a few hundred instructions), for the ill-conditioned joint blocks of
-//    the chain's Newton solve (engine/chain_delassus.cpp). Eigen's PartialPivLU and inverse
-//    cost 11 % more instructions a paper step, lu_factor and 4 lu_solve 12 % (runtime sizes, a
-//    division per pivot in every solve).
+//    (fixed size, on whole rows of [D | I], two 256-bit vectors each), for the ill-conditioned
+//    joint blocks of the chain's Newton solve (engine/chain_delassus.cpp). Eigen's PartialPivLU
+//    and inverse cost 11 % more instructions a paper step, lu_factor and 4 lu_solve 12 %
+//    (runtime sizes, a division per pivot in every solve); the entry-by-entry version of the
+//    same elimination 1 % (docs/measurements.md).
 //  - spd_inverse4: the inverse of a symmetric positive definite 4x4 (Eigen's cofactor
 //    inverse, one division), for the joint matrix's blocks (engine/joint_system.cpp), which
 //    are well conditioned.
@@ -31,34 +32,31 @@ void lu_solve(const double* A, int lda, int m, const int* piv, double* b);
 /// D^-1 by Gauss-Jordan elimination with partial pivoting (no singularity check: a zero pivot
 /// gives non-finite entries, which the caller's finiteness check catches).
 inline Eigen::Matrix4d pivoted_inverse4(const Eigen::Matrix4d& D) {
-  double a[4][8];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      a[r][c] = D(r, c);
-      a[r][4 + c] = r == c ? 1.0 : 0.0;
-    }
+  // Rows [D | I] of 8 doubles (two 256-bit vectors each): the row operations are whole-vector
+  // operations, each entry the same arithmetic as entry by entry.
+  using Row = Eigen::Matrix<double, 1, 8>;
+  Eigen::Matrix<double, 4, 8, Eigen::RowMajor> a;
+  a.leftCols<4>() = D;
+  a.rightCols<4>().setIdentity();
   for (int c = 0; c < 4; ++c) {
     int p = c;
-    double best = std::abs(a[c][c]);
+    double best = std::abs(a(c, c));
     for (int r = c + 1; r < 4; ++r) {
-      const double v = std::abs(a[r][c]);
+      const double v = std::abs(a(r, c));
       p = v > best ? r : p;
       best = v > best ? v : best;
     }
-    if (p != c)
-      for (int t = 0; t < 8; ++t) std::swap(a[c][t], a[p][t]);
-    const double inv = 1.0 / a[c][c];
-    for (int t = 0; t < 8; ++t) a[c][t] *= inv;
+    if (p != c) a.row(c).swap(a.row(p));
+    const double inv = 1.0 / a(c, c);
+    a.row(c) *= inv;
+    const Row rc = a.row(c);
     for (int r = 0; r < 4; ++r) {
       if (r == c) continue;
-      const double f = a[r][c];
-      for (int t = 0; t < 8; ++t) a[r][t] -= f * a[c][t];
+      const double f = a(r, c);
+      a.row(r) -= f * rc;
     }
   }
-  Eigen::Matrix4d X;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) X(r, c) = a[r][4 + c];
-  return X;
+  return a.rightCols<4>();
 }
 
 /// D^-1 of a symmetric positive definite D (cofactors, one division).

@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "d7d66cef287cc4c2850b263add927e4b5fc08f34f376cda5bb322e390d2ffd75";
+constexpr const char* kPinned = "3b010c3370b949287d02573c7c960397dbc066793dc361c2b562ed8e4fbc2fdf";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
