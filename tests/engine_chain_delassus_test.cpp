@@ -150,23 +150,26 @@ struct Blocks {
   Eigen::MatrixXd Jm;  // D_a + D_b G, dense
 };
 
-Blocks random_blocks(const Problem& p, std::mt19937& rng) {
+// Each contact's branch: normal 0 Lambda_N, 1 r gamma_N; tangent 0 zero (no friction force),
+// 1 stick, 2 slip. `normal` and `tangent` give them contact by contact (tangent only for a
+// contact with friction), in that order.
+template <class Normal, class Tangent>
+Blocks blocks_on(const Problem& p, std::mt19937& rng, Normal&& normal, Tangent&& tangent) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::uniform_int_distribution<int> mode(0, 2);
   const int nb = static_cast<int>(p.rows.size());
   Blocks B{std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
            std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
            Eigen::MatrixXd::Zero(p.m, p.m)};
   const double eps = 1e-6;
   for (int k = 0; k < nb; ++k) {
-    if (mode(rng) == 0) {
+    if (normal() == 0) {
       B.D_a[k](0, 0) = 1.0;
     } else {
       B.D_b[k](0, 0) = 2.0;
       B.D_a[k](0, 0) = 2.0 * eps;
     }
     if (p.rows[k].nrows == 1) continue;
-    const int t = mode(rng);
+    const int t = tangent();
     if (t == 0) {
       B.D_a[k].bottomRightCorner<2, 2>().setIdentity();
     } else if (t == 1) {
@@ -188,11 +191,24 @@ Blocks random_blocks(const Problem& p, std::mt19937& rng) {
   return B;
 }
 
+Blocks random_blocks(const Problem& p, std::mt19937& rng) {
+  std::uniform_int_distribution<int> mode(0, 2);
+  return blocks_on(
+      p, rng, [&] { return mode(rng) == 0 ? 0 : 1; }, [&] { return mode(rng); });
+}
+
 Eigen::VectorXd random_rhs(int m, std::mt19937& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   Eigen::VectorXd rhs(m);
   for (int k = 0; k < m; ++k) rhs(k) = U(rng);
   return rhs;
+}
+
+// The chain operator on p's problem (buffers for up to 64 contacts and 256 rows).
+void set_up(ChainDelassus& chain, const Problem& p) {
+  chain.reserve(p.model, 64, 256);
+  chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
+              static_cast<int>(p.contacts.size()), p.u_free);
 }
 
 TEST_P(ChainDelassusTest, NewtonDirectionMatchesDenseLu) {
@@ -355,9 +371,7 @@ TEST_P(ChainDelassusTest, OverConstrainedLinksSolveToRounding) {
     Problem p = make_problem(n, 40 + seed, 2);
     if (p.m == 0) continue;
     ChainDelassus chain;
-    chain.reserve(p.model, 64, 256);
-    chain.setup(p.joints, p.contacts.data(), p.W_c.data(), p.rows.data(),
-                static_cast<int>(p.contacts.size()), p.u_free);
+    set_up(chain, p);
     std::mt19937 rng(300 + seed);
     const Blocks B = random_blocks(p, rng);
     const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
@@ -410,6 +424,59 @@ TEST_P(ChainDelassusTest, FiveAndSixContactsOnALinkMatchTheDenseOracle) {
         EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
             << extra << " contacts, pass " << pass << ", n " << n << " seed " << seed;
         EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)));
+      }
+    }
+  }
+}
+
+// Every contact of the chain on one branch at a time (separated: Lambda_N with no friction
+// force; normal-only: r gamma_N with no friction force; stick; slip, the paper scene's links),
+// on links of 0 to 4 contacts (every fixed-size kernel, 3 to 12 rows, frictionless contacts among
+// them): the Newton direction and a chord on its factors against the dense LU, by the
+// direction's backward error (many contacts on a link make J near-singular) and by the dense
+// direction where J is well conditioned (condition number below 1e6: the difference within
+// 2e-16 cond). Measured: backward errors up to 0.23 of the bound (stick), differences up to 0.15.
+TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
+  const int n = GetParam();
+  struct Branch {
+    const char* name;
+    int normal, tangent;
+  };
+  const Branch branches[] = {{"separated", 0, 0},
+                             {"normal only", 1, 0},
+                             {"stick", 1, 1},
+                             {"slip", 1, 2},
+                             {"stick, normal free", 0, 1}};
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Problem p = make_problem(n, 90 + seed, 2);
+    if (p.m == 0) continue;
+    ChainDelassus chain;
+    set_up(chain, p);
+    DenseDelassus dense(p.G, p.c);
+    for (const Branch& br : branches) {
+      std::mt19937 rng(700 + seed);
+      const Blocks B = blocks_on(
+          p, rng, [&] { return br.normal; }, [&] { return br.tangent; });
+      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                           B.D_b.data()};
+      const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
+      const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
+      for (int pass = 0; pass < 2; ++pass) {
+        const Eigen::VectorXd rhs = random_rhs(p.m, rng);
+        Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
+                              : chain.resolve_newton(rhs, d, dg));
+        ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
+                              : dense.resolve_newton(rhs, d_ref, dg_ref));
+        EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
+            << br.name << ", pass " << pass << ", n " << n << " seed " << seed;
+        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d))) << br.name;
+        if (cond < 1e6) {
+          EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
+              << br.name << ", pass " << pass << ", n " << n << " seed " << seed << ", cond "
+              << cond;
+        }
       }
     }
   }
