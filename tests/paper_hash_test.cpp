@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPinned = "1fc0b2eb293d7ec4aaab3b7f90e9b71e10b765417eb1014fa288e8f6e586cd42";
+constexpr const char* kPinned = "f44e69f2c6dc4e0722d721338868e375ba39bd928a2884778ef03af2cca47686";
 
 // SHA-256 (FIPS 180-4), enough for a test: the whole message in memory.
 std::string sha256_hex(const std::string& msg) {
