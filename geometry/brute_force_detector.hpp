@@ -17,7 +17,11 @@ namespace snake::geometry {
 ///    FclDetector.
 /// A pair is rejected before the narrow phase when the ground-plane bounding circles of the
 /// link (centre r_G,xy, radius L_GS |A_xy e_z^B| + L_SC) and of the obstacle (cylinder: L_H; box:
-/// its half diagonal in xy) are farther apart than margin. Cost: O(n nu).
+/// its half diagonal in xy) are farther apart than margin. A sweep along x finds the obstacles
+/// that may pass that test (centres within L_GS + L_SC + the largest obstacle radius + margin of
+/// the link's centre in x, plus a slack far above rounding): the same contacts in the same order as
+/// all n * nu pairs, at O(n log nu) plus the pairs near each link (issue 29: the paper scene's 110
+/// pair tests were 2/3 of its detection).
 /// detect() does not allocate beyond `out`'s growth; it is const in effect (no mutable state),
 /// so one instance may serve several threads.
 class BruteForceDetector : public ObstacleDetector {
@@ -34,8 +38,14 @@ class BruteForceDetector : public ObstacleDetector {
   // The narrow phase of link i (bounding circle radius link_radius) against obstacle j.
   void narrow(const LinkPose& P, int i, double link_radius, std::size_t j, double margin,
               std::vector<ContactPoint>& out) const;
+  // All pairs of link i, obstacle by obstacle (the sweep's fallback).
+  void all_pairs(const LinkPose& P, int i, double link_radius, double margin,
+                 std::vector<ContactPoint>& out) const;
   std::vector<LinkShape> links_;
   std::vector<AnalyticObstacle> obstacles_;
+  std::vector<int> by_x_;         // obstacle indices by centre x (ties by index)
+  std::vector<double> x_sorted_;  // their centres' x, ascending [m]
+  double max_radius_ = 0.0;       // the largest AnalyticObstacle::radius [m]
 };
 
 }  // namespace snake::geometry

@@ -521,7 +521,6 @@ void FclDetector::detect(const LinkPose* poses, double margin, double terrain_ma
     const double r = link.L_SC + std::max(margin, 0.0);
     const LinkPose& P = poses[i];
     const Vec3 A = P.r_G - link.L_GS * P.e_z, B = P.r_G + link.L_GS * P.e_z;
-    m.query->setTransform(P.R, P.r_G);
     Vec3 lo = A.cwiseMin(B) - Vec3::Constant(r), hi = A.cwiseMax(B) + Vec3::Constant(r);
     lo.z() = hi.z() = 0.0;              // 2D broad phase
     if (!finite_box(lo, hi)) continue;  // a non-finite pose: nothing to ask FCL (see above)
@@ -529,6 +528,7 @@ void FclDetector::detect(const LinkPose* poses, double margin, double terrain_ma
     Impl::CandidateCache& cache = m.candidate_cache[static_cast<std::size_t>(i)];
     if (!cache.valid || !cache.box.contain(box)) {
       const Vec3 slack(kSlack, kSlack, 0.0);
+      m.query->setTransform(P.R, P.r_G);  // only the tree query needs it (not a cache hit)
       m.query->set_aabb(lo - slack, hi + slack);
       m.candidates.clear();
       m.manager.collide(m.query.get(), &m, &Impl::collect);

@@ -296,6 +296,42 @@ TEST(GeometryDetector, DetectPairsEvaluatesOnlyTheGivenPairs) {
   EXPECT_GT(kept, 50);
 }
 
+// The x sweep (issue 29) finds what all n * nu pairs find, in the same order, bit for bit: every
+// (link, obstacle) pair asked alone (detect_pair, no sweep) is the reference. Margins from 0 to
+// one that puts every obstacle in every link's window (more than the sweep's 32 on the stack), a
+// scene sorted by x and one not, and a link with a non-finite pose.
+TEST(GeometryBruteForceDetector, SweepFindsWhatEveryPairFinds) {
+  std::mt19937_64 rng(2929);
+  int total = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    Model model = random_scene(rng, trial % 3 == 0 ? 40 : 12, false);
+    if (trial % 4 == 1)
+      std::sort(model.obstacles.begin(), model.obstacles.end(),
+                [](const Obstacle& a, const Obstacle& b) { return a.center.x() < b.center.x(); });
+    std::vector<LinkPose> poses = random_snake(rng, model.n);
+    if (trial % 10 == 7) poses[3].r_G.x() = std::nan("");
+    const double margins[] = {0.0, 0.05, 0.3, 10.0};
+    const double margin = margins[trial % 4];
+    BruteForceDetector bf(contact_world(model));
+    std::vector<ContactPoint> got, expected;
+    bf.detect(poses.data(), margin, got);
+    for (int i = 0; i < model.n; ++i)
+      for (int j = 0; j < static_cast<int>(model.obstacles.size()); ++j)
+        bf.detect_pair(poses[static_cast<std::size_t>(i)], i, j, margin, expected);
+    ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].link, expected[k].link) << "trial " << trial;
+      EXPECT_EQ(got[k].target, expected[k].target);
+      EXPECT_EQ(got[k].feature, expected[k].feature);
+      EXPECT_EQ(got[k].g, expected[k].g);
+      EXPECT_EQ(got[k].point, expected[k].point);
+      EXPECT_EQ(got[k].normal, expected[k].normal);
+    }
+    total += static_cast<int>(got.size());
+  }
+  EXPECT_GT(total, 400);
+}
+
 TEST(GeometryBruteForceDetector, RejectsMeshes) {
   Model model;
   model.obstacles = {make_mesh(0, 0, 0)};
