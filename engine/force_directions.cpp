@@ -57,8 +57,17 @@ ForceDirections contact_directions(const LinkPose& P, const ContactPoint& c) {
 
 ForceDirections force_directions(const Model& model, FrictionPoint fp, const LinkPose& P,
                                  ContactPoint& c) {
-  if (!is_ground_target(c.target) && !is_terrain_target(c.target)) return contact_directions(P, c);
   ForceDirections W;
+  force_directions(model, fp, P, c, W);
+  return W;
+}
+
+void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, ContactPoint& c,
+                      ForceDirections& W) {
+  if (!is_ground_target(c.target) && !is_terrain_target(c.target)) {
+    W = contact_directions(P, c);
+    return;
+  }
   W.w_N = normal_direction(P, c);
   SurfaceFrame f;
   f.n = c.normal;
@@ -67,7 +76,6 @@ ForceDirections force_directions(const Model& model, FrictionPoint fp, const Lin
   f.s = c.axis_s;
   f.L_SC = model.body(c.link).L_SC;
   apply_friction_law(model.ground_friction, c.mu, fp, P, f, c, W);
-  return W;
 }
 
 }  // namespace snake

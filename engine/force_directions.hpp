@@ -47,5 +47,8 @@ ForceDirections contact_directions(const LinkPose& P, const ContactPoint& c);
 /// (and c.mu = c.mu) for those.
 ForceDirections force_directions(const Model& model, FrictionPoint fp, const LinkPose& P,
                                  ContactPoint& c);
+/// The same written into W (every column: W's values before do not matter).
+void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, ContactPoint& c,
+                      ForceDirections& W);
 
 }  // namespace snake

@@ -11,9 +11,15 @@ double ground_gap(const Model& model, const LinkPose& P, int link, bool front) {
 }
 
 ContactPoint ground_contact(const Model& model, const LinkPose& P, int link, bool front) {
+  ContactPoint c;
+  set_ground_contact(model, P, link, front, c);
+  return c;
+}
+
+void set_ground_contact(const Model& model, const LinkPose& P, int link, bool front,
+                        ContactPoint& c) {
   // (32), (35), (36) with e_z^I, e_x^I, e_y^I replaced by the plane's normal n and tangents t1,
   // t2 (ground_frame's columns; the identity for the paper's ground).
-  ContactPoint c;
   c.link = link;
   c.target = front ? kGroundFront : kGroundRear;
   const LinkBody& body = model.body(link);
@@ -27,7 +33,6 @@ ContactPoint ground_contact(const Model& model, const LinkPose& P, int link, boo
   c.axis_s = s;
   c.normal_form = NormalForm::EndSphere;
   c.mu = model.ground_friction.max_mu();
-  return c;
 }
 
 }  // namespace snake

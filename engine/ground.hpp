@@ -18,5 +18,8 @@ double ground_gap(const Model& model, const LinkPose& P, int link, bool front);
 /// directions and the friction law's frame (one code path for the flat and the inclined plane,
 /// isotropic or anisotropic, either friction point): force_directions, engine/force_directions.hpp.
 ContactPoint ground_contact(const Model& model, const LinkPose& P, int link, bool front);
+/// The same written into c, a default ContactPoint (the stepper builds its contacts in place).
+void set_ground_contact(const Model& model, const LinkPose& P, int link, bool front,
+                        ContactPoint& c);
 
 }  // namespace snake

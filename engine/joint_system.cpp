@@ -18,6 +18,7 @@ void JointSystem::resize(const Model& model) {
   W_J.resize(nj);
   BT_front.resize(nj);
   BT_rear.resize(nj);
+  for (int i = 0; i < nj; ++i) joint_constant_directions(W_J[i], BT_front[i], BT_rear[i]);
   thomas.resize(nj);
 }
 
@@ -27,7 +28,7 @@ void JointSystem::resize(const Model& model) {
 void JointSystem::factor(const Model& model, const LinkPose* P) {
   assert(nj == std::max(model.n - 1, 0) && (P != nullptr || model.n == 0));
   for (int i = 0; i < nj; ++i)
-    joint_force_directions(model, i, P[i], P[i + 1], W_J[i], BT_front[i], BT_rear[i]);
+    joint_pose_directions(model, i, P[i], P[i + 1], W_J[i], BT_front[i], BT_rear[i]);
   if (nj == 0) return;
   // B_a^T Theta^-1 B_b = (Ba^T Theta^-1) (Bb^T)^T: 4x3 times 3x4, column by column. Joint i
   // joins link i (side a, in front of it) and link i+1 (side b).

@@ -77,9 +77,9 @@ struct JointSystem {
   JointSide front(int j) const { return {1.0, W_J[j].data() + 3, &BT_front[j]}; }
   JointSide rear(int j) const { return {-1.0, W_J[j].data() + 9, &BT_rear[j]}; }
 
-  /// Sizes the blocks for a model (outside the time step).
+  /// Sizes the blocks for a model (outside the time step), with W_J's constant entries.
   void resize(const Model& model);
-  /// W_J at poses P (n of them) and the block LDL^T factor of A.
+  /// W_J at poses P (n of them: its pose-dependent entries) and the block LDL^T factor of A.
   void factor(const Model& model, const LinkPose* P);
 
   /// b = W_J^T v (4 nj rows).

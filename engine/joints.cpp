@@ -23,6 +23,35 @@ Mat12x4 joint_force_directions(const Model& model, int i, const LinkPose& P_i,
 void joint_force_directions(const Model& model, int i, const LinkPose& P_i, const LinkPose& P_next,
                             Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
                             Eigen::Matrix<double, 4, 3>& BT_next) {
+  joint_constant_directions(W, BT_i, BT_next);
+  joint_pose_directions(model, i, P_i, P_next, W, BT_i, BT_next);
+}
+
+void joint_constant_directions(Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
+                               Eigen::Matrix<double, 4, 3>& BT_next) {
+  double* w = W.data();
+  for (int c = 0; c < 3; ++c, w += 12) {
+    w[0] = c == 0 ? 1.0 : 0.0;
+    w[1] = c == 1 ? 1.0 : 0.0;
+    w[2] = c == 2 ? 1.0 : 0.0;
+    w[5] = 0.0;
+    w[6] = c == 0 ? -1.0 : -0.0;  // -I3, as -Mat3::Identity()
+    w[7] = c == 1 ? -1.0 : -0.0;
+    w[8] = c == 2 ? -1.0 : -0.0;
+    w[11] = 0.0;
+    BT_i(c, 2) = 0.0;
+    BT_next(c, 2) = 0.0;
+  }
+  w[0] = w[1] = w[2] = 0.0;
+  w[4] = 0.0;
+  w[6] = w[7] = w[8] = w[9] = 0.0;
+  BT_i(3, 1) = 0.0;
+  BT_next(3, 0) = 0.0;
+}
+
+void joint_pose_directions(const Model& model, int i, const LinkPose& P_i, const LinkPose& P_next,
+                           Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
+                           Eigen::Matrix<double, 4, 3>& BT_next) {
   const double h = 0.5 * model.body(i).L, h_next = 0.5 * model.body(i + 1).L;
   // d/dt (R a_B) = -R a~ omega_B, so the rotational rows of (40) are
   //   (-h R_i e_z~)^T e_chi = h e_z x (R_i^T e_chi) = h (-R_i(chi,1), R_i(chi,0), 0),
@@ -37,34 +66,23 @@ void joint_force_directions(const Model& model, int i, const LinkPose& P_i, cons
   for (int c = 0; c < 3; ++c, w += 12) {
     const double f0 = -h * P_i.R(c, 1), f1 = h * P_i.R(c, 0);
     const double r0 = -h_next * P_next.R(c, 1), r1 = h_next * P_next.R(c, 0);
-    w[0] = c == 0 ? 1.0 : 0.0;
-    w[1] = c == 1 ? 1.0 : 0.0;
-    w[2] = c == 2 ? 1.0 : 0.0;
     w[3] = f0;
     w[4] = f1;
-    w[5] = 0.0;
-    w[6] = c == 0 ? -1.0 : -0.0;  // -I3, as -Mat3::Identity()
-    w[7] = c == 1 ? -1.0 : -0.0;
-    w[8] = c == 2 ? -1.0 : -0.0;
     w[9] = r0;
     w[10] = r1;
-    w[11] = 0.0;
     BT_i(c, 0) = f0;
     BT_i(c, 1) = f1;
-    BT_i(c, 2) = 0.0;
     BT_next(c, 0) = r0;
     BT_next(c, 1) = r1;
-    BT_next(c, 2) = 0.0;
   }
-  w[0] = w[1] = w[2] = 0.0;
   w[3] = a.z();
-  w[4] = 0.0;
   w[5] = -a.x();
-  w[6] = w[7] = w[8] = w[9] = 0.0;
   w[10] = -b.z();
   w[11] = b.y();
-  BT_i.row(3) << a.z(), 0.0, -a.x();
-  BT_next.row(3) << 0.0, -b.z(), b.y();
+  BT_i(3, 0) = a.z();
+  BT_i(3, 2) = -a.x();
+  BT_next(3, 1) = -b.z();
+  BT_next(3, 2) = b.y();
 }
 
 double max_joint_gap(const Model& model, const LinkPose* poses) {

@@ -25,6 +25,14 @@ Mat12x4 joint_force_directions(const Model& model, int i, const LinkPose& P_i,
 void joint_force_directions(const Model& model, int i, const LinkPose& P_i, const LinkPose& P_next,
                             Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
                             Eigen::Matrix<double, 4, 3>& BT_next);
+/// The two halves of that: the entries that do not depend on the poses (the +-I3 translational
+/// rows and the zeros, for any joint) and the others. A W and B^T that hold the constant part
+/// need only the pose part at a new configuration (JointSystem: once at resize, twice a step).
+void joint_constant_directions(Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
+                               Eigen::Matrix<double, 4, 3>& BT_next);
+void joint_pose_directions(const Model& model, int i, const LinkPose& P_i, const LinkPose& P_next,
+                           Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
+                           Eigen::Matrix<double, 4, 3>& BT_next);
 
 /// Largest translational joint gap |(g_Jx, g_Jy, g_Jz)| over all joints [m].
 double max_joint_gap(const Model& model, const LinkPose* poses);

@@ -226,17 +226,22 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
     return cp.g + dt * std::min({0.0, W.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
                                  W.w_N.dot(state.u.segment<6>(6 * cp.link))});
   };
+  auto activates = [&](const ContactPoint& cp, const ForceDirections& W) {
+    return cp.g <= opt.activation_tol ||
+           (opt.predictive_contacts && predicted(cp, W) <= opt.activation_tol);
+  };
   auto activate = [&](const std::vector<ContactPoint>& cand,
                       const std::vector<ForceDirections>& W) {
     for (std::size_t k = 0; k < cand.size(); ++k)
-      if (cand[k].g <= opt.activation_tol ||
-          (opt.predictive_contacts && predicted(cand[k], W[k]) <= opt.activation_tol)) {
+      if (activates(cand[k], W[k])) {
         out.active.push_back(cand[k]);
         out.W.push_back(W[k]);
       }
   };
   // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
-  // activate (and, after the solve, re-check) the others.
+  // activate (and, after the solve, re-check) the others. Built in place in the active set (on
+  // the paper scene nearly all of them activate); those that do not move to ground_candidates,
+  // which the re-checks after the solve go through.
   s.ground_candidates.clear();
   s.ground_W.clear();
   if (model.has_ground)
@@ -245,12 +250,18 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
         const bool front = f == 0;
         if (opt.predictive_contacts ||
             ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol) {
-          s.ground_candidates.push_back(ground_contact(model, out.P_M[i], i, front));
-          s.ground_W.push_back(
-              force_directions(model, opt.friction_point, out.P_M[i], s.ground_candidates.back()));
+          ContactPoint& cp = out.active.emplace_back();
+          ForceDirections& W = out.W.emplace_back();
+          set_ground_contact(model, out.P_M[i], i, front, cp);
+          force_directions(model, opt.friction_point, out.P_M[i], cp, W);
+          if (!activates(cp, W)) {
+            s.ground_candidates.push_back(cp);
+            s.ground_W.push_back(W);
+            out.active.pop_back();
+            out.W.pop_back();
+          }
         }
       }
-  activate(s.ground_candidates, s.ground_W);
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
@@ -260,7 +271,8 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
     in.detector->detect(out.P_M.data(), margin, terrain_margin, s.candidates);
     s.candidate_W.clear();
     for (ContactPoint& cp : s.candidates)
-      s.candidate_W.push_back(force_directions(model, opt.friction_point, out.P_M[cp.link], cp));
+      force_directions(model, opt.friction_point, out.P_M[cp.link], cp,
+                       s.candidate_W.emplace_back());
     activate(s.candidates, s.candidate_W);
   }
   out.rows.clear();

@@ -91,7 +91,7 @@ struct StepScratch {
   Eigen::VectorXd Lambda_J;   // 4(n-1)
   JointDamping damping;       // the implicit damping's soft joint rows (implicit_damping only)
   // 4. contacts
-  std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M that may be active
+  std::vector<ContactPoint> ground_candidates;  // ground sphere contacts at q_M not active at 4.
   std::vector<ContactPoint> candidates;         // obstacle and terrain contacts within the margin
   std::vector<ForceDirections> ground_W, candidate_W;  // their force directions
   std::vector<char> is_active;                         // by ground key: in this step's active set

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "engine/force_directions.hpp"
 #include "engine/ground.hpp"
+#include "engine/joint_system.hpp"
 #include "engine/joints.hpp"
 #include "geometry/cylinder_contact.hpp"
 #include "tests/engine_test_util.hpp"
@@ -140,6 +142,75 @@ TEST(ForceDirections, JointDirectionsWithTheirTransposesAreTheSameNumbers) {
     ASSERT_TRUE(top == structure.topRows<3>()) << "sample " << k;
     ASSERT_TRUE(mid == structure.middleRows<3>(6)) << "sample " << k;
     ASSERT_TRUE(W.row(5).head<3>().isZero(0.0) && W.row(11).head<3>().isZero(0.0));
+  }
+}
+
+// JointSystem writes W_J's constant entries (+-I3, zeros) once at resize and only the pose
+// entries at each factor (issue 29): after factors at two configurations its W_J and B^T are
+// joint_force_directions' at the last one, bit for bit (signed zeros too).
+TEST(ForceDirections, JointSystemHoldsTheWholeWJ) {
+  Model model;
+  model.n = 5;
+  std::mt19937 rng(17);
+  JointSystem js;
+  js.resize(model);
+  std::vector<LinkPose> P(static_cast<std::size_t>(model.n));
+  for (int k = 0; k < 20; ++k) {
+    const State s = test::random_state(model, rng);
+    for (int i = 0; i < model.n; ++i) P[static_cast<std::size_t>(i)] = link_pose(s.q, i);
+    js.factor(model, P.data());
+    for (int j = 0; j + 1 < model.n; ++j) {
+      Mat12x4 W;
+      Eigen::Matrix<double, 4, 3> BT_i, BT_next;
+      joint_force_directions(model, j, P[static_cast<std::size_t>(j)],
+                             P[static_cast<std::size_t>(j) + 1], W, BT_i, BT_next);
+      ASSERT_EQ(std::memcmp(W.data(), js.W_J[j].data(), sizeof(W)), 0) << k << " " << j;
+      ASSERT_EQ(std::memcmp(BT_i.data(), js.BT_front[j].data(), sizeof(BT_i)), 0) << k;
+      ASSERT_EQ(std::memcmp(BT_next.data(), js.BT_rear[j].data(), sizeof(BT_next)), 0) << k;
+    }
+  }
+}
+
+// The in-place forms the stepper uses (issue 29) give the by-value ones' numbers: a ground
+// contact written into a default ContactPoint, and force directions written over any W.
+TEST(ForceDirections, InPlaceFormsAreTheByValueOnes) {
+  Model model;
+  model.n = 3;
+  model.ground_friction.kind = FrictionLaw::Kind::Anisotropic;
+  model.ground_friction.mu_along = 0.05;
+  model.ground_friction.mu_across = 0.5;
+  std::mt19937 rng(18);
+  for (int k = 0; k < 50; ++k) {
+    const State s = test::random_state(model, rng);
+    const int i = k % model.n;
+    const bool front = k % 2 == 0;
+    const LinkPose P = link_pose(s.q, i);
+    ContactPoint a = ground_contact(model, P, i, front), b;
+    set_ground_contact(model, P, i, front, b);
+    EXPECT_EQ(a.link, b.link);
+    EXPECT_EQ(a.target, b.target);
+    EXPECT_EQ(a.g, b.g);
+    EXPECT_EQ(a.mu, b.mu);
+    EXPECT_EQ(a.point, b.point);
+    EXPECT_EQ(a.normal, b.normal);
+    EXPECT_EQ(a.axis_point, b.axis_point);
+    EXPECT_EQ(a.axis_s, b.axis_s);
+    EXPECT_TRUE(a.normal_form == b.normal_form);
+    for (FrictionPoint fp : {FrictionPoint::SphereCentre, FrictionPoint::ContactPoint}) {
+      ContactPoint ca = a, cb = b;
+      const ForceDirections Wa = force_directions(model, fp, P, ca);
+      ForceDirections Wb;
+      Wb.w_N.setConstant(7.0);
+      Wb.w_T1.setConstant(7.0);
+      Wb.w_T2.setConstant(7.0);
+      force_directions(model, fp, P, cb, Wb);
+      EXPECT_EQ(Wa.w_N, Wb.w_N);
+      EXPECT_EQ(Wa.w_T1, Wb.w_T1);
+      EXPECT_EQ(Wa.w_T2, Wb.w_T2);
+      EXPECT_EQ(ca.t1, cb.t1);
+      EXPECT_EQ(ca.t2, cb.t2);
+      EXPECT_EQ(ca.friction_scale, cb.friction_scale);
+    }
   }
 }
 
