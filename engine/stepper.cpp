@@ -337,10 +337,13 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
                             const std::vector<ForceDirections>& W) {
       for (std::size_t k = 0; k < cand.size(); ++k) {
         const ContactPoint& cp = cand[k];
+        // The gap test first: the active-set look-up (a search for obstacle contacts) only
+        // for the contacts u_E drives through the surface.
+        if (!(cp.g + dt * W[k].w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol))
+          continue;
         const ContactKey key = contact_key(cp);
         const bool active = is_ground_key(key) ? s.is_active[key] != 0 : in_active(out, key);
-        if (!active &&
-            cp.g + dt * W[k].w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol) {
+        if (!active) {
           out.active.push_back(cp);
           out.W.push_back(W[k]);
         }

@@ -85,11 +85,10 @@ TEST(StepperStages, GroundSpheresSplitIntoActiveAndCandidates) {
   EXPECT_GE(c, 15u);
   // Whatever the re-checks added comes after the stage-4 contacts, from the candidates.
   for (; a < out.active.size(); ++a)
-    EXPECT_TRUE(std::any_of(sc.ground_candidates.begin(), sc.ground_candidates.end(),
-                            [&](const ContactPoint& g) {
-                              return g.link == out.active[a].link &&
-                                     g.target == out.active[a].target;
-                            }));
+    EXPECT_TRUE(std::any_of(
+        sc.ground_candidates.begin(), sc.ground_candidates.end(), [&](const ContactPoint& g) {
+          return g.link == out.active[a].link && g.target == out.active[a].target;
+        }));
 }
 
 }  // namespace
