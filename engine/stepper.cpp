@@ -300,8 +300,13 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
       const ContactKey key = out.active_key[k];
       if (is_ground_key(key)) {
         const bool last_step = warm.Lambda_prev_step[key] == warm.step_count - 1;
-        for (int j = 0; j < out.rows[k].nrows; ++j)
-          Lambda(out.rows[k].row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
+        const ContactRows& r = out.rows[k];
+        if (r.nrows == 3)
+          Lambda.segment<3>(r.row) =
+              last_step ? Vec3(warm.Lambda_prev.segment<3>(3 * key)) : Vec3::Zero();
+        else
+          for (int j = 0; j < r.nrows; ++j)
+            Lambda(r.row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
       } else {
         const WarmStartStore::Entry* w = find_warm(warm, key);
         for (int j = 0; j < out.rows[k].nrows; ++j)
@@ -368,8 +373,12 @@ void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, 
     const ContactRows& r = out.rows[k];
     const ContactKey key = out.active_key[k];
     if (is_ground_key(key)) {
-      warm.Lambda_prev.segment<3>(3 * key).setZero();
-      for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
+      if (r.nrows == 3) {
+        warm.Lambda_prev.segment<3>(3 * key) = Lambda.segment<3>(r.row);
+      } else {
+        warm.Lambda_prev.segment<3>(3 * key).setZero();
+        for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
+      }
       warm.Lambda_prev_step[key] = warm.step_count;
       s.is_active[key] = 0;
     } else {
