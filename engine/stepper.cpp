@@ -226,17 +226,22 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
     return cp.g + dt * std::min({0.0, W.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
                                  W.w_N.dot(state.u.segment<6>(6 * cp.link))});
   };
+  auto activates = [&](const ContactPoint& cp, const ForceDirections& W) {
+    return cp.g <= opt.activation_tol ||
+           (opt.predictive_contacts && predicted(cp, W) <= opt.activation_tol);
+  };
   auto activate = [&](const std::vector<ContactPoint>& cand,
                       const std::vector<ForceDirections>& W) {
     for (std::size_t k = 0; k < cand.size(); ++k)
-      if (cand[k].g <= opt.activation_tol ||
-          (opt.predictive_contacts && predicted(cand[k], W[k]) <= opt.activation_tol)) {
+      if (activates(cand[k], W[k])) {
         out.active.push_back(cand[k]);
         out.W.push_back(W[k]);
       }
   };
   // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
-  // activate (and, after the solve, re-check) the others.
+  // activate (and, after the solve, re-check) the others. Built in place in the active set (on
+  // the paper scene nearly all of them activate); those that do not move to ground_candidates,
+  // which the re-checks after the solve go through.
   s.ground_candidates.clear();
   s.ground_W.clear();
   if (model.has_ground)
@@ -245,12 +250,18 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
         const bool front = f == 0;
         if (opt.predictive_contacts ||
             ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol) {
-          s.ground_candidates.push_back(ground_contact(model, out.P_M[i], i, front));
-          s.ground_W.push_back(
-              force_directions(model, opt.friction_point, out.P_M[i], s.ground_candidates.back()));
+          ContactPoint& cp = out.active.emplace_back();
+          ForceDirections& W = out.W.emplace_back();
+          set_ground_contact(model, out.P_M[i], i, front, cp);
+          force_directions(model, opt.friction_point, out.P_M[i], cp, W);
+          if (!activates(cp, W)) {
+            s.ground_candidates.push_back(cp);
+            s.ground_W.push_back(W);
+            out.active.pop_back();
+            out.W.pop_back();
+          }
         }
       }
-  activate(s.ground_candidates, s.ground_W);
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
@@ -260,7 +271,8 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
     in.detector->detect(out.P_M.data(), margin, terrain_margin, s.candidates);
     s.candidate_W.clear();
     for (ContactPoint& cp : s.candidates)
-      s.candidate_W.push_back(force_directions(model, opt.friction_point, out.P_M[cp.link], cp));
+      force_directions(model, opt.friction_point, out.P_M[cp.link], cp,
+                       s.candidate_W.emplace_back());
     activate(s.candidates, s.candidate_W);
   }
   out.rows.clear();
@@ -288,8 +300,13 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
       const ContactKey key = out.active_key[k];
       if (is_ground_key(key)) {
         const bool last_step = warm.Lambda_prev_step[key] == warm.step_count - 1;
-        for (int j = 0; j < out.rows[k].nrows; ++j)
-          Lambda(out.rows[k].row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
+        const ContactRows& r = out.rows[k];
+        if (r.nrows == 3)
+          Lambda.segment<3>(r.row) =
+              last_step ? Vec3(warm.Lambda_prev.segment<3>(3 * key)) : Vec3::Zero();
+        else
+          for (int j = 0; j < r.nrows; ++j)
+            Lambda(r.row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
       } else {
         const WarmStartStore::Entry* w = find_warm(warm, key);
         for (int j = 0; j < out.rows[k].nrows; ++j)
@@ -325,10 +342,13 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
                             const std::vector<ForceDirections>& W) {
       for (std::size_t k = 0; k < cand.size(); ++k) {
         const ContactPoint& cp = cand[k];
+        // The gap test first: the active-set look-up (a search for obstacle contacts) only
+        // for the contacts u_E drives through the surface.
+        if (!(cp.g + dt * W[k].w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol))
+          continue;
         const ContactKey key = contact_key(cp);
         const bool active = is_ground_key(key) ? s.is_active[key] != 0 : in_active(out, key);
-        if (!active &&
-            cp.g + dt * W[k].w_N.dot(out.u_E.segment<6>(6 * cp.link)) <= opt.activation_tol) {
+        if (!active) {
           out.active.push_back(cp);
           out.W.push_back(W[k]);
         }
@@ -353,8 +373,12 @@ void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, 
     const ContactRows& r = out.rows[k];
     const ContactKey key = out.active_key[k];
     if (is_ground_key(key)) {
-      warm.Lambda_prev.segment<3>(3 * key).setZero();
-      for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
+      if (r.nrows == 3) {
+        warm.Lambda_prev.segment<3>(3 * key) = Lambda.segment<3>(r.row);
+      } else {
+        warm.Lambda_prev.segment<3>(3 * key).setZero();
+        for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
+      }
       warm.Lambda_prev_step[key] = warm.step_count;
       s.is_active[key] = 0;
     } else {
