@@ -148,6 +148,9 @@ TEST_P(ChainDelassusTest, GammaVelocityAndDenseGMatchBruteForce) {
 struct Blocks {
   std::vector<Eigen::Matrix3d> D_a, D_b;
   Eigen::MatrixXd Jm;  // D_a + D_b G, dense
+  // Each contact's reduction for its branch (NewtonBlocks::basis, the solver's reduction_basis).
+  std::vector<Eigen::Matrix3d> Q = {};
+  std::vector<unsigned char> coupled = {};
 };
 
 // Each contact's branch: normal 0 Lambda_N, 1 r gamma_N; tangent 0 zero (no friction force),
@@ -161,27 +164,35 @@ Blocks blocks_on(const Problem& p, std::mt19937& rng, Normal&& normal, Tangent&&
            std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
            Eigen::MatrixXd::Zero(p.m, p.m)};
   const double eps = 1e-6;
+  B.Q.resize(nb);
+  B.coupled.resize(nb);
   for (int k = 0; k < nb; ++k) {
-    if (normal() == 0) {
+    const bool normal_coupled = normal() != 0;
+    if (!normal_coupled) {
       B.D_a[k](0, 0) = 1.0;
     } else {
       B.D_b[k](0, 0) = 2.0;
       B.D_a[k](0, 0) = 2.0 * eps;
     }
-    if (p.rows[k].nrows == 1) continue;
-    const int t = tangent();
-    if (t == 0) {
+    TangentRows rows = TangentRows::Local;
+    Eigen::Vector2d yh = Eigen::Vector2d::Zero();
+    const int t = p.rows[k].nrows == 1 ? 0 : tangent();
+    if (p.rows[k].nrows == 1) {
+    } else if (t == 0) {
       B.D_a[k].bottomRightCorner<2, 2>().setIdentity();
     } else if (t == 1) {
       B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * Eigen::Matrix2d::Identity();
       B.D_a[k].bottomRightCorner<2, 2>() = 0.5 * eps * Eigen::Matrix2d::Identity();
+      rows = TangentRows::Coupled;
     } else {
-      const Eigen::Vector2d yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
+      yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
       const Eigen::Matrix2d P = 0.7 * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
       B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * P;
       B.D_a[k].bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - P + 0.5 * eps * P;
       B.D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
+      rows = TangentRows::Slip;
     }
+    B.coupled[k] = static_cast<unsigned char>(reduction_basis(normal_coupled, rows, yh, B.Q[k]));
   }
   for (int k = 0; k < nb; ++k) {
     const int a = p.rows[k].row, nr = p.rows[k].nrows;
@@ -442,23 +453,39 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
     const char* name;
     int normal, tangent;
   };
-  const Branch branches[] = {{"separated", 0, 0},
-                             {"normal only", 1, 0},
-                             {"stick", 1, 1},
-                             {"slip", 1, 2},
-                             {"stick, normal free", 0, 1}};
+  // Each branch unreduced and reduced (NewtonBlocks::basis: the rows without G eliminated
+  // locally, a 4x4 local LU for two sliding contacts where unreduced takes 6x6); "mixed" draws
+  // each contact's branch, the last two alternate contact by contact. Seed 3 puts 3 more
+  // contacts on link 0 (sizes at run time).
+  const Branch branches[] = {{"separated", 0, 0},          {"normal only", 1, 0},
+                             {"stick", 1, 1},              {"slip", 1, 2},
+                             {"stick, normal free", 0, 1}, {"slip, normal free", 0, 2},
+                             {"mixed", -1, -1},            {"stick and normal only", 1, -2},
+                             {"stick and slip", 1, -3}};
+  int alternate = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    Problem p = make_problem(n, 90 + seed, 2);
+    Problem p = make_problem(n, 90 + seed, 2, seed == 3 ? 3 : 0);
     if (p.m == 0) continue;
     ChainDelassus chain;
     set_up(chain, p);
     DenseDelassus dense(p.G, p.c);
+    for (int reduced = 0; reduced < 2; ++reduced)
     for (const Branch& br : branches) {
       std::mt19937 rng(700 + seed);
+      std::uniform_int_distribution<int> draw(0, 2);
       const Blocks B = blocks_on(
-          p, rng, [&] { return br.normal; }, [&] { return br.tangent; });
-      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
-                           B.D_b.data()};
+          p, rng, [&] { return br.normal >= 0 ? br.normal : draw(rng) == 0 ? 0 : 1; },
+          [&] {
+            if (br.tangent >= 0) return br.tangent;
+            if (br.tangent == -1) return draw(rng);
+            return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
+          });
+      const NewtonBlocks J{p.rows.data(),
+                           static_cast<int>(p.rows.size()),
+                           B.D_a.data(),
+                           B.D_b.data(),
+                           reduced ? B.Q.data() : nullptr,
+                           reduced ? B.coupled.data() : nullptr};
       const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
       Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
       const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
@@ -470,12 +497,14 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
         ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
                               : dense.resolve_newton(rhs, d_ref, dg_ref));
         EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
-            << br.name << ", pass " << pass << ", n " << n << " seed " << seed;
-        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d))) << br.name;
+            << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n << " seed "
+            << seed;
+        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)))
+            << br.name << ", reduced " << reduced;
         if (cond < 1e6) {
           EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
-              << br.name << ", pass " << pass << ", n " << n << " seed " << seed << ", cond "
-              << cond;
+              << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n
+              << " seed " << seed << ", cond " << cond;
         }
       }
     }
