@@ -98,8 +98,9 @@ void by_reduced_rows(int nq, F&& f) {
 // diagonal taken as 1) and the row swaps (piv) stay for lu_solve. N = n at compile time (0:
 // at run time).
 template <int N>
-void lu_factor(double* A, double* Lm, int* piv, int n) {
+void lu_factor(double* A, double* Lm, int* piv, int n_rows) {
   constexpr int WF = N > 0 ? ChainDelassus::padded(N) + 8 : Eigen::Dynamic;
+  const int n = N > 0 ? N : n_rows;
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
   using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
   const int P = ChainDelassus::padded(n), w = P + 8;
@@ -137,7 +138,8 @@ void lu_factor(double* A, double* Lm, int* piv, int n) {
 // pivots), then U x = y.
 template <int N>
 void lu_solve(const double* __restrict A, const double* __restrict Lm, const int* piv,
-              double* __restrict b, int n) {
+              double* __restrict b, int n_rows) {
+  const int n = N > 0 ? N : n_rows;
   const int w = ChainDelassus::padded(n) + 8;
   for (int c = 0; c < n; ++c) std::swap(b[c], b[piv[c]]);
   for (int c = 0; c < n; ++c) {
@@ -176,6 +178,7 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   local_delassus_.resize(augmented_.size());
   W_rows_.resize(18 * 4);
   multipliers_.resize(12 * 12 * n_);
+  reduced_maps_.resize(2 * multipliers_.size());
   link_nq_.assign(n_, -1);
   comb_.resize(padded(12) + 8);
   v_.resize(6 * n_);
@@ -248,6 +251,7 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   if (6 * padded(3 * max_k) > static_cast<int>(W_rows_.size()))
     W_rows_.resize(6 * padded(3 * max_k));
   if (lm_size > multipliers_.size()) multipliers_.resize(lm_size);
+  if (2 * lm_size > reduced_maps_.size()) reduced_maps_.resize(2 * lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
   if (padded(3 * max_k) + 8 > static_cast<int>(comb_.size())) comb_.resize(padded(3 * max_k) + 8);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
@@ -419,6 +423,7 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
 
 int ChainDelassus::reduce_link(const NewtonBlocks& J, int i) {
   const int k0 = link_start_[i], k = link_start_[i + 1] - k0;
+  if (k > 4) return -1;  // eliminate_link at sizes from run time
   int nq = 0, nloc = 0;
   bool any = false;
   for (int a = 0; a < k; ++a) {
@@ -467,7 +472,31 @@ int ChainDelassus::reduce_link(const NewtonBlocks& J, int i) {
     for (int c = 0, n_kept = 0; c < 3; ++c)
       if (!used[c]) r.kept[n_kept++] = c;
   }
-  return any ? nq : -1;
+  if (!any) return -1;
+  // The maps B_i, C_i: contact by contact, dLambda = B z + C l from the local rows
+  // (triangular, last first): the kept unknowns are z, each dropped one
+  // x(pc_t) = (l_t - Dr_t x) / Dr_t(pc_t).
+  const int nl = 3 * k;
+  double* maps = reduced_maps_.data() + 2 * mult_offset_[i];
+  Eigen::Map<Eigen::MatrixXd> B(maps, nl, nl), C(maps + nl * nl, nl, nl);
+  B.setZero();
+  C.setZero();
+  for (int a = 0; a < k; ++a) {
+    const Reduced& r = reduced_[link_contacts_[k0 + a]];
+    const int nlc = 3 - r.q;
+    for (int col = 0; col < 3; ++col) {  // z's columns kept[0..q), then l's
+      if (col >= r.q && col - r.q >= nlc) break;
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      if (col < r.q) x(r.kept[col]) = 1.0;
+      for (int t = nlc - 1; t >= 0; --t)
+        x(r.pc[t]) = r.inv(t) * ((col - r.q == t ? 1.0 : 0.0) - r.Dr.row(r.q + t).dot(x));
+      if (col < r.q)
+        B.block<3, 1>(3 * a, r.z + col) = x;
+      else
+        C.block<3, 1>(3 * a, r.loc + col - r.q) = x;
+    }
+  }
+  return nq;
 }
 
 void ChainDelassus::reduced_rhs(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
@@ -483,84 +512,73 @@ void ChainDelassus::reduced_rhs(const Eigen::Ref<const Eigen::VectorXd>& rhs, in
 }
 
 // eliminate_link for a link whose contacts have local rows (NewtonBlocks::basis, reduce_link):
-// in the rows Q^T J, each local row involves its own contact's three unknowns only, so it is
-// eliminated first at a few entries' cost: each coupled row takes f = its entry at the local
-// row's pivot column over the pivot, subtracts f times that row (three entries and the
-// right-hand side) and drops the column. What is left is the nq x nq system of the coupled
-// rows in the kept unknowns (a 4x4 for two sliding contacts where eliminate_link takes 6x6),
-// factored as eliminate_link's (the f in multipliers_ after its LU, for resolve_newton); the
-// dropped unknowns follow from the local rows after it, all seven right-hand columns.
+// in the rows Q^T J each local row involves its own contact's three unknowns only, and with
+// them dLambda_i = B_i z + C_i l (reduce_link; z the kept unknowns, l the local rows'
+// right-hand side). The coupled rows g dLambda_i + ... = rhs_c then read (g B_i) z + ... =
+// rhs_c - (g C_i) l: the nq x nq system of the coupled rows in z (a 4x4 for two sliding
+// contacts where eliminate_link takes 6x6), factored as eliminate_link's, with f = g C_i in
+// multipliers_ after its LU (for resolve_newton); R = B_i R_z, plus C_i l in its last column.
 template <int NL>
 void ChainDelassus::eliminate_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
-  constexpr int WF = NL > 0 ? padded(NL) + 8 : Eigen::Dynamic;
+  static_assert(NL > 0, "reduced links have 1 to 4 contacts");
+  constexpr int WF = padded(NL) + 8;
+  using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
+  using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
+  using RowL = Eigen::Matrix<double, 1, NL>;
+  using MapL = Eigen::Map<const Eigen::Matrix<double, NL, NL>>;
   const LinkRows lr = link_rows<NL>(i);
-  const int k0 = lr.first, k = lr.k, PT = lr.pad, wT = lr.width;
-  const int nq = link_nq_[i], P = padded(nq), w = P + 8, nloc = lr.nl - nq;
+  const int k0 = lr.first, PT = lr.pad, wT = lr.width;
+  constexpr int k = NL / 3;
+  const int nq = link_nq_[i], P = padded(nq), w = P + 8, nloc = NL - nq;
   double* A = augmented_.data() + lr.offset;
   double* Lm = multipliers_.data() + lr.mult_offset;
-  double* Fm = Lm + nq * nq;  // nq x nloc: the local rows' multipliers f
+  double* Fm = Lm + nq * nq;  // nq x nloc: f of each coupled row
   int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
   const double* T = local_delassus_.data() + lr.offset;
+  const double* maps = reduced_maps_.data() + 2 * lr.mult_offset;
+  const MapL B(maps), C(maps + NL * NL);
   reduced_rhs(rhs, i);
-  double* comb = comb_.data();
-  using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
-  using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
+  Eigen::Matrix<double, NL, 1> l = Eigen::Matrix<double, NL, 1>::Zero();
   for (int a = 0; a < k; ++a) {
     const Reduced& r = reduced_[ks[a]];
-    const ConstRow T0(T + 3 * a * wT, wT), T1(T + (3 * a + 1) * wT, wT),
-        T2(T + (3 * a + 2) * wT, wT);
+    for (int t = r.q; t < 3; ++t) l(r.loc + t - r.q) = known_[ks[a]](t);
+  }
+  double* comb = comb_.data();
+  for (int a = 0; a < k; ++a) {
+    const Reduced& r = reduced_[ks[a]];
+    const ConstRow T0(T + 3 * a * wT), T1(T + (3 * a + 1) * wT), T2(T + (3 * a + 2) * wT);
     for (int j = 0; j < r.q; ++j) {
-      Row(comb, wT).noalias() = r.Db(j, 0) * T0 + r.Db(j, 1) * T1 + r.Db(j, 2) * T2;
+      Row(comb).noalias() = r.Db(j, 0) * T0 + r.Db(j, 1) * T1 + r.Db(j, 2) * T2;
       for (int t = 0; t < 3; ++t) comb[3 * a + t] += r.Dr(j, t);
+      const Eigen::Map<const RowL> g(comb);
       const int row = r.z + j;
       double* out = A + row * w;
-      double* f = Fm + row * nloc;
-      double rh = known_[ks[a]](j);
-      for (int c = 0; c < k; ++c) {
-        const Reduced& rc = reduced_[ks[c]];
-        const double* g = comb + 3 * c;
-        if (rc.identity) {
-          out[rc.z] = g[0];
-          out[rc.z + 1] = g[1];
-          out[rc.z + 2] = g[2];
-          continue;
-        }
-        Eigen::Vector3d v(g[0], g[1], g[2]);
-        for (int t = 0; t < 3 - rc.q; ++t) {
-          const double ft = v(rc.pc[t]) * rc.inv(t);
-          f[rc.loc + t] = ft;
-          v -= ft * rc.Dr.row(rc.q + t).transpose();
-          rh -= ft * known_[ks[c]](rc.q + t);
-        }
-        for (int t = 0; t < rc.q; ++t) out[rc.z + t] = v(rc.kept[t]);
-      }
+      Eigen::Map<RowL>(out).noalias() = g * B;  // zeros from nq on (B's columns)
+      const RowL f = g * C;
+      for (int u = 0; u < nloc; ++u) Fm[row * nloc + u] = f(u);
+      const double rh = known_[ks[a]](j) - f.dot(l.transpose());
       for (int t = nq; t < P; ++t) out[t] = 0.0;
-      for (int p = 0; p < 6; ++p) out[P + p] = comb[PT + p];
+      Eigen::Map<Eigen::Matrix<double, 1, 8>>(out + P) =
+          Eigen::Map<const Eigen::Matrix<double, 1, 8>>(comb + PT);  // [D_b Y^T | 0 0]
       out[P + 6] = rh;
-      out[P + 7] = 0.0;
     }
   }
   by_reduced_rows(nq, [&](auto NQ) { lu_factor<decltype(NQ)::value>(A, Lm, piv, nq); });
+  Eigen::Matrix<double, NL, 7> Rz = Eigen::Matrix<double, NL, 7>::Zero();
+  for (int t = 0; t < nq; ++t)
+    Rz.row(t) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + t * w + P);
+  Eigen::Matrix<double, NL, 7> Rl;
+  Rl.noalias() = B * Rz;
+  Rl.col(6).noalias() += C * l;
   using Mat8 = Eigen::Matrix<double, 8, 6>;
   using Y8 = Eigen::Map<const Eigen::Matrix<double, 8, 3>, Eigen::Unaligned, Eigen::OuterStride<>>;
-  using Row7 = Eigen::Matrix<double, 1, 7>;
   Mat8 S = Mat8::Zero();
   S.topRows<6>().diagonal() = Minv(i);
   Eigen::Matrix<double, 8, 1> sv = Eigen::Matrix<double, 8, 1>::Zero();
   for (int a = 0; a < k; ++a) {
-    const int kc = ks[a];
-    const Reduced& r = reduced_[kc];
-    Mat37& R = contact_solve_[kc];
-    if (!r.identity) R.setZero();
-    for (int t = 0; t < r.q; ++t)
-      R.row(r.kept[t]) = Eigen::Map<const Row7>(A + (r.z + t) * w + P);
-    for (int t = 2 - r.q; t >= 0; --t) {  // the dropped unknowns, from the local rows
-      const auto l = r.Dr.row(r.q + t);
-      Row7 x = -(l(0) * R.row(0) + l(1) * R.row(1) + l(2) * R.row(2));
-      x(6) += known_[kc](r.q + t);
-      R.row(r.pc[t]) = r.inv(t) * x;
-    }
+    Mat37& R = contact_solve_[ks[a]];
+    R = Rl.template middleRows<3>(3 * a);
     const Y8 Y(T + 3 * a * wT + PT, Eigen::OuterStride<>(wT));
     S.noalias() -= Y * R.leftCols<6>();
     sv.noalias() += Y * R.col(6);
@@ -569,47 +587,48 @@ void ChainDelassus::eliminate_reduced(const Eigen::Ref<const Eigen::VectorXd>& r
   response_s_[i] = sv.head<6>();
 }
 
-// solve_link on a reduced link (eliminate_reduced's factors): the local rows' multipliers on
-// the new right-hand side, the LU solve, the dropped unknowns.
+// solve_link on a reduced link (eliminate_reduced's factors): the coupled rows' right-hand side
+// less f l, the LU solve, dLambda_i = B_i z + C_i l.
 template <int NL>
 void ChainDelassus::solve_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
+  static_assert(NL > 0, "reduced links have 1 to 4 contacts");
+  using MapL = Eigen::Map<const Eigen::Matrix<double, NL, NL>>;
   const LinkRows lr = link_rows<NL>(i);
-  const int k0 = lr.first, k = lr.k;
-  const int nq = link_nq_[i], nloc = lr.nl - nq;
+  const int k0 = lr.first;
+  constexpr int k = NL / 3;
+  const int nq = link_nq_[i], nloc = NL - nq;
   const double* __restrict A = augmented_.data() + lr.offset;
   const double* __restrict Lm = multipliers_.data() + lr.mult_offset;
   const double* __restrict Fm = Lm + nq * nq;
   const int* piv = piv_.data() + 3 * k0;
   const int* ks = link_contacts_.data() + k0;
-  double x[NL > 0 ? NL : 1];
-  double* __restrict b = NL > 0 ? x : rhs_local_.data();
+  const double* maps = reduced_maps_.data() + 2 * lr.mult_offset;
+  const MapL B(maps), C(maps + NL * NL);
   reduced_rhs(rhs, i);
+  Eigen::Matrix<double, NL, 1> l = Eigen::Matrix<double, NL, 1>::Zero();
+  for (int a = 0; a < k; ++a) {
+    const Reduced& r = reduced_[ks[a]];
+    for (int t = r.q; t < 3; ++t) l(r.loc + t - r.q) = known_[ks[a]](t);
+  }
+  Eigen::Matrix<double, NL, 1> z = Eigen::Matrix<double, NL, 1>::Zero();
   for (int a = 0; a < k; ++a) {
     const Reduced& r = reduced_[ks[a]];
     for (int j = 0; j < r.q; ++j) {
       const int row = r.z + j;
-      const double* f = Fm + row * nloc;
       double rh = known_[ks[a]](j);
-      for (int c = 0; c < k; ++c) {
-        const Reduced& rc = reduced_[ks[c]];
-        for (int t = 0; t < 3 - rc.q; ++t) rh -= f[rc.loc + t] * known_[ks[c]](rc.q + t);
-      }
-      b[row] = rh;
+      for (int u = 0; u < nloc; ++u) rh -= Fm[row * nloc + u] * l(u);
+      z(row) = rh;
     }
   }
-  by_reduced_rows(nq, [&](auto NQ) { lu_solve<decltype(NQ)::value>(A, Lm, piv, b, nq); });
+  by_reduced_rows(nq, [&](auto NQ) { lu_solve<decltype(NQ)::value>(A, Lm, piv, z.data(), nq); });
+  Eigen::Matrix<double, NL, 1> x;
+  x.noalias() = B * z;
+  x.noalias() += C * l;
   Vec6 sv = Vec6::Zero();
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
-    const Reduced& r = reduced_[kc];
-    Eigen::Vector3d z = Eigen::Vector3d::Zero();
-    for (int t = 0; t < r.q; ++t) z(r.kept[t]) = b[r.z + t];
-    for (int t = 2 - r.q; t >= 0; --t) {
-      const int pc = r.pc[t];
-      z(pc) = r.inv(t) * (known_[kc](r.q + t) - r.Dr.row(r.q + t).dot(z));
-    }
-    contact_solve_[kc].col(6) = z;
-    sv.noalias() += Y3_[kc] * z;
+    contact_solve_[kc].col(6) = x.template segment<3>(3 * a);
+    sv.noalias() += Y3_[kc] * contact_solve_[kc].col(6);
   }
   response_s_[i] = sv;
 }
@@ -635,7 +654,9 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
     if (nq < 0)
       by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
     else
-      by_link_rows(k_i, [&](auto NL) { eliminate_reduced<decltype(NL)::value>(rhs, i); });
+      by_link_rows(k_i, [&](auto NL) {
+        if constexpr (decltype(NL)::value > 0) eliminate_reduced<decltype(NL)::value>(rhs, i);
+      });
   }
   if (damping_ != nullptr) {
     damped_joint_impulses(true);
@@ -708,7 +729,9 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
     if (const int nq = link_nq_[i]; nq < 0)
       by_link_rows(k, [&](auto NL) { solve_link<decltype(NL)::value>(rhs, i); });
     else
-      by_link_rows(k, [&](auto NL) { solve_reduced<decltype(NL)::value>(rhs, i); });
+      by_link_rows(k, [&](auto NL) {
+        if constexpr (decltype(NL)::value > 0) solve_reduced<decltype(NL)::value>(rhs, i);
+      });
   }
   if (damping_ != nullptr) {
     damped_joint_impulses(false);

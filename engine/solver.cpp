@@ -283,8 +283,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   const double scale = std::max(op.diagonal_scale(), 1e-300);
   const double eps_min = 1e-9 * scale, eps_max = 1e-4 * scale;
   double eps = eps_min;
-  const NewtonBlocks J{blocks,       n_blocks,       D_a_.data(),
-                      D_b_.data(),  basis_.data(),  coupled_.data()};
+  const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data(), basis_.data(), coupled_.data()};
 
   for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
   // mode_now_: each contact's branch at (Lambda, gamma), from the residual that gave Phi;
@@ -391,7 +390,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
         Da.block<2, 1>(1, 0) = -k.mu * yh;
         reduce(TangentRows::Slip, yh);  // yh^T P = 0: yh^T dLambda_T - mu dLambda_N = yh^T rhs_T
-      } else {  // no friction force possible (rho <= 0): Phi_T = Lambda_T
+      } else {                          // no friction force possible (rho <= 0): Phi_T = Lambda_T
         Da.bottomRightCorner<2, 2>().setIdentity();
         reduce(TangentRows::Local, none);
       }

@@ -457,10 +457,14 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
   // locally, a 4x4 local LU for two sliding contacts where unreduced takes 6x6); "mixed" draws
   // each contact's branch, the last two alternate contact by contact. Seed 3 puts 3 more
   // contacts on link 0 (sizes at run time).
-  const Branch branches[] = {{"separated", 0, 0},          {"normal only", 1, 0},
-                             {"stick", 1, 1},              {"slip", 1, 2},
-                             {"stick, normal free", 0, 1}, {"slip, normal free", 0, 2},
-                             {"mixed", -1, -1},            {"stick and normal only", 1, -2},
+  const Branch branches[] = {{"separated", 0, 0},
+                             {"normal only", 1, 0},
+                             {"stick", 1, 1},
+                             {"slip", 1, 2},
+                             {"stick, normal free", 0, 1},
+                             {"slip, normal free", 0, 2},
+                             {"mixed", -1, -1},
+                             {"stick and normal only", 1, -2},
                              {"stick and slip", 1, -3}};
   int alternate = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
@@ -470,44 +474,43 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
     set_up(chain, p);
     DenseDelassus dense(p.G, p.c);
     for (int reduced = 0; reduced < 2; ++reduced)
-    for (const Branch& br : branches) {
-      std::mt19937 rng(700 + seed);
-      std::uniform_int_distribution<int> draw(0, 2);
-      const Blocks B = blocks_on(
-          p, rng, [&] { return br.normal >= 0 ? br.normal : draw(rng) == 0 ? 0 : 1; },
-          [&] {
-            if (br.tangent >= 0) return br.tangent;
-            if (br.tangent == -1) return draw(rng);
-            return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
-          });
-      const NewtonBlocks J{p.rows.data(),
-                           static_cast<int>(p.rows.size()),
-                           B.D_a.data(),
-                           B.D_b.data(),
-                           reduced ? B.Q.data() : nullptr,
-                           reduced ? B.coupled.data() : nullptr};
-      const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
-      const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
-      for (int pass = 0; pass < 2; ++pass) {
-        const Eigen::VectorXd rhs = random_rhs(p.m, rng);
-        Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
-        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
-                              : chain.resolve_newton(rhs, d, dg));
-        ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
-                              : dense.resolve_newton(rhs, d_ref, dg_ref));
-        EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
-            << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n << " seed "
-            << seed;
-        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)))
-            << br.name << ", reduced " << reduced;
-        if (cond < 1e6) {
-          EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
-              << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n
-              << " seed " << seed << ", cond " << cond;
+      for (const Branch& br : branches) {
+        std::mt19937 rng(700 + seed);
+        std::uniform_int_distribution<int> draw(0, 2);
+        const Blocks B = blocks_on(
+            p, rng, [&] { return br.normal >= 0   ? br.normal
+                                 : draw(rng) == 0 ? 0
+                                                  : 1; },
+            [&] {
+              if (br.tangent >= 0) return br.tangent;
+              if (br.tangent == -1) return draw(rng);
+              return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
+            });
+        const NewtonBlocks J{
+            p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+            B.D_b.data(),  reduced ? B.Q.data() : nullptr,  reduced ? B.coupled.data() : nullptr};
+        const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
+        const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
+        for (int pass = 0; pass < 2; ++pass) {
+          const Eigen::VectorXd rhs = random_rhs(p.m, rng);
+          Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+          ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
+                                : chain.resolve_newton(rhs, d, dg));
+          ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
+                                : dense.resolve_newton(rhs, d_ref, dg_ref));
+          EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
+              << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n << " seed "
+              << seed;
+          EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)))
+              << br.name << ", reduced " << reduced;
+          if (cond < 1e6) {
+            EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
+                << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n
+                << " seed " << seed << ", cond " << cond;
+          }
         }
       }
-    }
   }
 }
 
