@@ -40,124 +40,6 @@ void by_link_rows(int k, F&& f) {
   }
 }
 
-// Calls f(std::integral_constant<int, nq>{}) for a reduced link system of nq = 1..12 rows,
-// f(<0>) otherwise (none, or more: sizes at run time).
-template <class F>
-void by_reduced_rows(int nq, F&& f) {
-  switch (nq) {
-    case 1:
-      f(std::integral_constant<int, 1>{});
-      break;
-    case 2:
-      f(std::integral_constant<int, 2>{});
-      break;
-    case 3:
-      f(std::integral_constant<int, 3>{});
-      break;
-    case 4:
-      f(std::integral_constant<int, 4>{});
-      break;
-    case 5:
-      f(std::integral_constant<int, 5>{});
-      break;
-    case 6:
-      f(std::integral_constant<int, 6>{});
-      break;
-    case 7:
-      f(std::integral_constant<int, 7>{});
-      break;
-    case 8:
-      f(std::integral_constant<int, 8>{});
-      break;
-    case 9:
-      f(std::integral_constant<int, 9>{});
-      break;
-    case 10:
-      f(std::integral_constant<int, 10>{});
-      break;
-    case 11:
-      f(std::integral_constant<int, 11>{});
-      break;
-    case 12:
-      f(std::integral_constant<int, 12>{});
-      break;
-    default:
-      f(std::integral_constant<int, 0>{});
-      break;
-  }
-}
-
-// The n x n system in A (rows of w = padded(n) + 8 doubles: the matrix in columns [0, n),
-// zeros up to P = padded(n), then 7 right-hand columns and a zero, so that a row operation is a
-// few whole SIMD vectors) reduced by Gaussian elimination with partial pivoting (whole rows
-// swapped, LAPACK style), then back substitution on the right-hand columns (the pivot rows
-// scaled to 1). Those row operations also run over the eliminated columns, which keep
-// rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
-// that is read back whole next stalls on store forwarding, on the critical path). The
-// multipliers and inverse pivots (Lm, n x n), the scaled U above the diagonal (in A; its
-// diagonal taken as 1) and the row swaps (piv) stay for lu_solve. N = n at compile time (0:
-// at run time).
-template <int N>
-void lu_factor(double* A, double* Lm, int* piv, int n_rows) {
-  constexpr int WF = N > 0 ? ChainDelassus::padded(N) + 8 : Eigen::Dynamic;
-  const int n = N > 0 ? N : n_rows;
-  using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
-  using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
-  const int P = ChainDelassus::padded(n), w = P + 8;
-  for (int c = 0; c < n; ++c) {
-    int p = c;
-    double best = std::abs(A[c * w + c]);
-    for (int r = c + 1; r < n; ++r) {
-      const double v = std::abs(A[r * w + c]);
-      p = v > best ? r : p;
-      best = v > best ? v : best;
-    }
-    piv[c] = p;
-    if (p != c) {
-      Row(A + c * w, w).swap(Row(A + p * w, w));
-      for (int t = 0; t < c; ++t) std::swap(Lm[c * n + t], Lm[p * n + t]);
-    }
-    const double inv = 1.0 / A[c * w + c];
-    Lm[c * n + c] = inv;
-    Row rc(A + c * w, w);
-    rc *= inv;
-    for (int r = c + 1; r < n; ++r) {
-      const double f = A[r * w + c];
-      Lm[r * n + c] = f;
-      Row(A + r * w, w).noalias() -= f * rc;
-    }
-  }
-  for (int c = n - 1; c >= 0; --c) {
-    const Rhs xc(A + c * w + P);
-    for (int r = 0; r < c; ++r) Rhs(A + r * w + P).noalias() -= A[r * w + c] * xc;
-  }
-}
-
-// b := K^-1 b with lu_factor's LU: P K = L U with L's rows swapped by the later pivots too
-// (LAPACK style): all the row swaps first, then L y = P b (L's diagonal holds the inverse
-// pivots), then U x = y.
-template <int N>
-void lu_solve(const double* __restrict A, const double* __restrict Lm, const int* piv,
-              double* __restrict b, int n_rows) {
-  const int n = N > 0 ? N : n_rows;
-  const int w = ChainDelassus::padded(n) + 8;
-  for (int c = 0; c < n; ++c) std::swap(b[c], b[piv[c]]);
-  for (int c = 0; c < n; ++c) {
-    const double bc = b[c] * Lm[c * n + c];
-    b[c] = bc;
-    for (int r = c + 1; r < n; ++r) b[r] -= Lm[r * n + c] * bc;
-  }
-  for (int c = n - 1; c >= 0; --c) {
-    const double bc = b[c];
-    for (int r = 0; r < c; ++r) b[r] -= A[r * w + c] * bc;
-  }
-}
-
-Eigen::Vector3d contact_rhs(const ContactRows& b, const Eigen::Ref<const Eigen::VectorXd>& rhs) {
-  return b.nrows == 3 ? Eigen::Vector3d(rhs.segment<3>(b.row))
-                      : Eigen::Vector3d(rhs(b.row), 0.0, 0.0);
-}
-
 }  // namespace
 
 void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) {
@@ -178,9 +60,6 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   local_delassus_.resize(augmented_.size());
   W_rows_.resize(18 * 4);
   multipliers_.resize(12 * 12 * n_);
-  reduced_maps_.resize(2 * multipliers_.size());
-  link_nq_.assign(n_, -1);
-  comb_.resize(padded(12) + 8);
   v_.resize(6 * n_);
   rhs_.resize(4 * nj);
   lam_.resize(4 * nj);
@@ -195,8 +74,6 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
     W3_.resize(cap);
     Y3_.resize(cap);
     contact_solve_.resize(cap);
-    reduced_.resize(cap);
-    known_.resize(cap);
     piv_.resize(3 * cap);
   }
   if (m_rows > c_.size()) {
@@ -251,9 +128,7 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
   if (6 * padded(3 * max_k) > static_cast<int>(W_rows_.size()))
     W_rows_.resize(6 * padded(3 * max_k));
   if (lm_size > multipliers_.size()) multipliers_.resize(lm_size);
-  if (2 * lm_size > reduced_maps_.size()) reduced_maps_.resize(2 * lm_size);
   if (3 * max_k > static_cast<int>(rhs_local_.size())) rhs_local_.resize(3 * max_k);
-  if (padded(3 * max_k) + 8 > static_cast<int>(comb_.size())) comb_.resize(padded(3 * max_k) + 8);
   std::copy(link_start_.begin(), link_start_.end() - 1, cursor_.begin());
   for (int k = 0; k < nc_; ++k) {
     const int i = contacts[k].link;
@@ -363,17 +238,21 @@ void ChainDelassus::add_damping_torques(double dt, JointCommand* torque) const {
 
 // One link's contacts eliminated (step 1 of solve_newton): with the link's nl = 3 k rows,
 // the augmented system [K | D_b Y^T | rhs] is reduced by Gaussian elimination with partial
-// pivoting (lu_factor), which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_),
-// then S = M^-1 - Y R(:,0:6) and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A
-// holds K in columns [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero
-// from P on. The multipliers and inverse pivots (multipliers_), the scaled U (in A) and the row
-// swaps (piv_) stay for resolve_newton.
+// pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_), then S = M^-1
+// - Y R(:,0:6) and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A holds K in
+// columns [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on,
+// so a row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
+// keep rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
+// that is read back whole next stalls on store forwarding, on the critical path). The
+// multipliers and inverse pivots (multipliers_), the scaled U above the diagonal (in A; its
+// diagonal is taken as 1) and the row swaps (piv_) stay for resolve_newton.
 template <int NL>
 void ChainDelassus::eliminate_link(const NewtonBlocks& J,
                                    const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
   constexpr int WF = NL > 0 ? padded(NL) + 8 : Eigen::Dynamic;
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
   using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
+  using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
   const LinkRows lr = link_rows<NL>(i);
   const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
   double* A = augmented_.data() + lr.offset;
@@ -399,7 +278,35 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
       row[P + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
     }
   }
-  lu_factor<NL>(A, Lm, piv, nl);
+  // Forward elimination with partial pivoting (whole rows swapped, LAPACK style).
+  for (int c = 0; c < nl; ++c) {
+    int p = c;
+    double best = std::abs(A[c * w + c]);
+    for (int r = c + 1; r < nl; ++r) {
+      const double v = std::abs(A[r * w + c]);
+      p = v > best ? r : p;
+      best = v > best ? v : best;
+    }
+    piv[c] = p;
+    if (p != c) {
+      Row(A + c * w, w).swap(Row(A + p * w, w));
+      for (int t = 0; t < c; ++t) std::swap(Lm[c * nl + t], Lm[p * nl + t]);
+    }
+    const double inv = 1.0 / A[c * w + c];
+    Lm[c * nl + c] = inv;
+    Row rc(A + c * w, w);
+    rc *= inv;
+    for (int r = c + 1; r < nl; ++r) {
+      const double f = A[r * w + c];
+      Lm[r * nl + c] = f;
+      Row(A + r * w, w).noalias() -= f * rc;
+    }
+  }
+  // Back substitution on the right-hand columns (the pivot rows are scaled to 1).
+  for (int c = nl - 1; c >= 0; --c) {
+    const Rhs xc(A + c * w + P);
+    for (int r = 0; r < c; ++r) Rhs(A + r * w + P).noalias() -= A[r * w + c] * xc;
+  }
   // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
   // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
   // whole SIMD vectors where a 6-row one takes three half vectors a column, each entry the same
@@ -421,218 +328,6 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   response_s_[i] = sv.head<6>();
 }
 
-int ChainDelassus::reduce_link(const NewtonBlocks& J, int i) {
-  const int k0 = link_start_[i], k = link_start_[i + 1] - k0;
-  if (k > 4) return -1;  // eliminate_link at sizes from run time
-  int nq = 0, nloc = 0;
-  bool any = false;
-  for (int a = 0; a < k; ++a) {
-    const int kc = link_contacts_[k0 + a];
-    Reduced& r = reduced_[kc];
-    Mat3 Da = J.D_a[kc];
-    if (rows_[kc].nrows == 1) {  // padding rows: identity
-      Da.bottomRows<2>().setZero();
-      Da(1, 1) = Da(2, 2) = 1.0;
-    }
-    r.q = J.coupled[kc];
-    r.z = nq;
-    r.loc = nloc;
-    nq += r.q;
-    nloc += 3 - r.q;
-    r.identity = r.q == 3;
-    if (r.identity) {
-      r.Dr = Da;
-      r.Db = J.D_b[kc];
-      r.kept[0] = 0, r.kept[1] = 1, r.kept[2] = 2;
-      continue;
-    }
-    any = true;
-    const Mat3& Q = J.basis[kc];
-    r.Dr.noalias() = Q.transpose() * Da;
-    r.Db.noalias() = Q.transpose() * J.D_b[kc];
-    r.Mr = Q.transpose();
-    // The local rows (q..2) reduced to a triangular set, each pivoting on the largest entry of
-    // the columns not yet taken.
-    bool used[3] = {false, false, false};
-    for (int t = 0; t < 3 - r.q; ++t) {
-      const int row = r.q + t;
-      int pc = 0;
-      double best = -1.0;
-      for (int c = 0; c < 3; ++c)
-        if (!used[c] && std::abs(r.Dr(row, c)) > best) best = std::abs(r.Dr(row, c)), pc = c;
-      used[pc] = true;
-      r.pc[t] = pc;
-      r.inv(t) = 1.0 / r.Dr(row, pc);
-      for (int u = row + 1; u < 3; ++u) {
-        const double g = r.Dr(u, pc) * r.inv(t);
-        r.Dr.row(u) -= g * r.Dr.row(row);
-        r.Mr.row(u) -= g * r.Mr.row(row);
-      }
-    }
-    for (int c = 0, n_kept = 0; c < 3; ++c)
-      if (!used[c]) r.kept[n_kept++] = c;
-  }
-  if (!any) return -1;
-  // The maps B_i, C_i: contact by contact, dLambda = B z + C l from the local rows
-  // (triangular, last first): the kept unknowns are z, each dropped one
-  // x(pc_t) = (l_t - Dr_t x) / Dr_t(pc_t).
-  const int nl = 3 * k;
-  double* maps = reduced_maps_.data() + 2 * mult_offset_[i];
-  Eigen::Map<Eigen::MatrixXd> B(maps, nl, nl), C(maps + nl * nl, nl, nl);
-  B.setZero();
-  C.setZero();
-  for (int a = 0; a < k; ++a) {
-    const Reduced& r = reduced_[link_contacts_[k0 + a]];
-    const int nlc = 3 - r.q;
-    for (int col = 0; col < 3; ++col) {  // z's columns kept[0..q), then l's
-      if (col >= r.q && col - r.q >= nlc) break;
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      if (col < r.q) x(r.kept[col]) = 1.0;
-      for (int t = nlc - 1; t >= 0; --t)
-        x(r.pc[t]) = r.inv(t) * ((col - r.q == t ? 1.0 : 0.0) - r.Dr.row(r.q + t).dot(x));
-      if (col < r.q)
-        B.block<3, 1>(3 * a, r.z + col) = x;
-      else
-        C.block<3, 1>(3 * a, r.loc + col - r.q) = x;
-    }
-  }
-  return nq;
-}
-
-void ChainDelassus::reduced_rhs(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
-  for (int a = link_start_[i]; a < link_start_[i + 1]; ++a) {
-    const int kc = link_contacts_[a];
-    const Reduced& r = reduced_[kc];
-    const Eigen::Vector3d b = contact_rhs(rows_[kc], rhs);
-    if (r.identity)
-      known_[kc] = b;
-    else
-      known_[kc].noalias() = r.Mr * b;
-  }
-}
-
-// eliminate_link for a link whose contacts have local rows (NewtonBlocks::basis, reduce_link):
-// in the rows Q^T J each local row involves its own contact's three unknowns only, and with
-// them dLambda_i = B_i z + C_i l (reduce_link; z the kept unknowns, l the local rows'
-// right-hand side). The coupled rows g dLambda_i + ... = rhs_c then read (g B_i) z + ... =
-// rhs_c - (g C_i) l: the nq x nq system of the coupled rows in z (a 4x4 for two sliding
-// contacts where eliminate_link takes 6x6), factored as eliminate_link's, with f = g C_i in
-// multipliers_ after its LU (for resolve_newton); R = B_i R_z, plus C_i l in its last column.
-template <int NL>
-void ChainDelassus::eliminate_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
-  static_assert(NL > 0, "reduced links have 1 to 4 contacts");
-  constexpr int WF = padded(NL) + 8;
-  using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
-  using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
-  using RowL = Eigen::Matrix<double, 1, NL>;
-  using MapL = Eigen::Map<const Eigen::Matrix<double, NL, NL>>;
-  const LinkRows lr = link_rows<NL>(i);
-  const int k0 = lr.first, PT = lr.pad, wT = lr.width;
-  constexpr int k = NL / 3;
-  const int nq = link_nq_[i], P = padded(nq), w = P + 8, nloc = NL - nq;
-  double* A = augmented_.data() + lr.offset;
-  double* Lm = multipliers_.data() + lr.mult_offset;
-  double* Fm = Lm + nq * nq;  // nq x nloc: f of each coupled row
-  int* piv = piv_.data() + 3 * k0;
-  const int* ks = link_contacts_.data() + k0;
-  const double* T = local_delassus_.data() + lr.offset;
-  const double* maps = reduced_maps_.data() + 2 * lr.mult_offset;
-  const MapL B(maps), C(maps + NL * NL);
-  reduced_rhs(rhs, i);
-  Eigen::Matrix<double, NL, 1> l = Eigen::Matrix<double, NL, 1>::Zero();
-  for (int a = 0; a < k; ++a) {
-    const Reduced& r = reduced_[ks[a]];
-    for (int t = r.q; t < 3; ++t) l(r.loc + t - r.q) = known_[ks[a]](t);
-  }
-  double* comb = comb_.data();
-  for (int a = 0; a < k; ++a) {
-    const Reduced& r = reduced_[ks[a]];
-    const ConstRow T0(T + 3 * a * wT), T1(T + (3 * a + 1) * wT), T2(T + (3 * a + 2) * wT);
-    for (int j = 0; j < r.q; ++j) {
-      Row(comb).noalias() = r.Db(j, 0) * T0 + r.Db(j, 1) * T1 + r.Db(j, 2) * T2;
-      for (int t = 0; t < 3; ++t) comb[3 * a + t] += r.Dr(j, t);
-      const Eigen::Map<const RowL> g(comb);
-      const int row = r.z + j;
-      double* out = A + row * w;
-      Eigen::Map<RowL>(out).noalias() = g * B;  // zeros from nq on (B's columns)
-      const RowL f = g * C;
-      for (int u = 0; u < nloc; ++u) Fm[row * nloc + u] = f(u);
-      const double rh = known_[ks[a]](j) - f.dot(l.transpose());
-      for (int t = nq; t < P; ++t) out[t] = 0.0;
-      Eigen::Map<Eigen::Matrix<double, 1, 8>>(out + P) =
-          Eigen::Map<const Eigen::Matrix<double, 1, 8>>(comb + PT);  // [D_b Y^T | 0 0]
-      out[P + 6] = rh;
-    }
-  }
-  by_reduced_rows(nq, [&](auto NQ) { lu_factor<decltype(NQ)::value>(A, Lm, piv, nq); });
-  Eigen::Matrix<double, NL, 7> Rz = Eigen::Matrix<double, NL, 7>::Zero();
-  for (int t = 0; t < nq; ++t)
-    Rz.row(t) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + t * w + P);
-  Eigen::Matrix<double, NL, 7> Rl;
-  Rl.noalias() = B * Rz;
-  Rl.col(6).noalias() += C * l;
-  using Mat8 = Eigen::Matrix<double, 8, 6>;
-  using Y8 = Eigen::Map<const Eigen::Matrix<double, 8, 3>, Eigen::Unaligned, Eigen::OuterStride<>>;
-  Mat8 S = Mat8::Zero();
-  S.topRows<6>().diagonal() = Minv(i);
-  Eigen::Matrix<double, 8, 1> sv = Eigen::Matrix<double, 8, 1>::Zero();
-  for (int a = 0; a < k; ++a) {
-    Mat37& R = contact_solve_[ks[a]];
-    R = Rl.template middleRows<3>(3 * a);
-    const Y8 Y(T + 3 * a * wT + PT, Eigen::OuterStride<>(wT));
-    S.noalias() -= Y * R.leftCols<6>();
-    sv.noalias() += Y * R.col(6);
-  }
-  response_S_[i] = S.topRows<6>();
-  response_s_[i] = sv.head<6>();
-}
-
-// solve_link on a reduced link (eliminate_reduced's factors): the coupled rows' right-hand side
-// less f l, the LU solve, dLambda_i = B_i z + C_i l.
-template <int NL>
-void ChainDelassus::solve_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
-  static_assert(NL > 0, "reduced links have 1 to 4 contacts");
-  using MapL = Eigen::Map<const Eigen::Matrix<double, NL, NL>>;
-  const LinkRows lr = link_rows<NL>(i);
-  const int k0 = lr.first;
-  constexpr int k = NL / 3;
-  const int nq = link_nq_[i], nloc = NL - nq;
-  const double* __restrict A = augmented_.data() + lr.offset;
-  const double* __restrict Lm = multipliers_.data() + lr.mult_offset;
-  const double* __restrict Fm = Lm + nq * nq;
-  const int* piv = piv_.data() + 3 * k0;
-  const int* ks = link_contacts_.data() + k0;
-  const double* maps = reduced_maps_.data() + 2 * lr.mult_offset;
-  const MapL B(maps), C(maps + NL * NL);
-  reduced_rhs(rhs, i);
-  Eigen::Matrix<double, NL, 1> l = Eigen::Matrix<double, NL, 1>::Zero();
-  for (int a = 0; a < k; ++a) {
-    const Reduced& r = reduced_[ks[a]];
-    for (int t = r.q; t < 3; ++t) l(r.loc + t - r.q) = known_[ks[a]](t);
-  }
-  Eigen::Matrix<double, NL, 1> z = Eigen::Matrix<double, NL, 1>::Zero();
-  for (int a = 0; a < k; ++a) {
-    const Reduced& r = reduced_[ks[a]];
-    for (int j = 0; j < r.q; ++j) {
-      const int row = r.z + j;
-      double rh = known_[ks[a]](j);
-      for (int u = 0; u < nloc; ++u) rh -= Fm[row * nloc + u] * l(u);
-      z(row) = rh;
-    }
-  }
-  by_reduced_rows(nq, [&](auto NQ) { lu_solve<decltype(NQ)::value>(A, Lm, piv, z.data(), nq); });
-  Eigen::Matrix<double, NL, 1> x;
-  x.noalias() = B * z;
-  x.noalias() += C * l;
-  Vec6 sv = Vec6::Zero();
-  for (int a = 0; a < k; ++a) {
-    const int kc = ks[a];
-    contact_solve_[kc].col(6) = x.template segment<3>(3 * a);
-    sv.noalias() += Y3_[kc] * contact_solve_[kc].col(6);
-  }
-  response_s_[i] = sv;
-}
-
 bool ChainDelassus::solve_newton(const NewtonBlocks& J,
                                  const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                  Eigen::Ref<Eigen::VectorXd> d,
@@ -649,14 +344,7 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
       response_s_[i].setZero();
       continue;
     }
-    const int nq = J.basis != nullptr ? reduce_link(J, i) : -1;
-    link_nq_[i] = nq;
-    if (nq < 0)
-      by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
-    else
-      by_link_rows(k_i, [&](auto NL) {
-        if constexpr (decltype(NL)::value > 0) eliminate_reduced<decltype(NL)::value>(rhs, i);
-      });
+    by_link_rows(k_i, [&](auto NL) { eliminate_link<decltype(NL)::value>(J, rhs, i); });
   }
   if (damping_ != nullptr) {
     damped_joint_impulses(true);
@@ -696,7 +384,7 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
 template <int NL>
 void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i) {
   const LinkRows lr = link_rows<NL>(i);
-  const int k0 = lr.first, k = lr.k, nl = lr.nl;
+  const int k0 = lr.first, k = lr.k, nl = lr.nl, w = lr.width;
   const double* __restrict A = augmented_.data() + lr.offset;
   const double* __restrict Lm = multipliers_.data() + lr.mult_offset;
   const int* piv = piv_.data() + 3 * k0;
@@ -707,7 +395,18 @@ void ChainDelassus::solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int
     const ContactRows& r = rows_[ks[a]];
     for (int j = 0; j < 3; ++j) b[3 * a + j] = j < r.nrows ? rhs(r.row + j) : 0.0;
   }
-  lu_solve<NL>(A, Lm, piv, b, nl);
+  // P A = L U with L's rows swapped by the later pivots too (LAPACK style): all the row
+  // swaps first, then L y = P b (L's diagonal holds the inverse pivots), then U x = y.
+  for (int c = 0; c < nl; ++c) std::swap(b[c], b[piv[c]]);
+  for (int c = 0; c < nl; ++c) {
+    const double bc = b[c] * Lm[c * nl + c];
+    b[c] = bc;
+    for (int r = c + 1; r < nl; ++r) b[r] -= Lm[r * nl + c] * bc;
+  }
+  for (int c = nl - 1; c >= 0; --c) {
+    const double bc = b[c];
+    for (int r = 0; r < c; ++r) b[r] -= A[r * w + c] * bc;
+  }
   Vec6 sv = Vec6::Zero();
   for (int a = 0; a < k; ++a) {
     const Eigen::Map<const Eigen::Vector3d> z(b + 3 * a);
@@ -723,16 +422,9 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
   if (!factored_) return false;
   const int nj = joints_->nj;
   // 1. K_i^-1 rhs_i with the stored LU of each link, and s_i.
-  for (int i = 0; i < n_; ++i) {
-    const int k = link_start_[i + 1] - link_start_[i];
-    if (k == 0) continue;
-    if (const int nq = link_nq_[i]; nq < 0)
+  for (int i = 0; i < n_; ++i)
+    if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
       by_link_rows(k, [&](auto NL) { solve_link<decltype(NL)::value>(rhs, i); });
-    else
-      by_link_rows(k, [&](auto NL) {
-        if constexpr (decltype(NL)::value > 0) solve_reduced<decltype(NL)::value>(rhs, i);
-      });
-  }
   if (damping_ != nullptr) {
     damped_joint_impulses(false);
     return contact_steps(d, dgamma);

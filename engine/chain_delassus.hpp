@@ -31,9 +31,6 @@ namespace snake {
 class ChainDelassus final : public DelassusOperator {
  public:
   using Mat6 = Eigen::Matrix<double, 6, 6>;
-  /// A local system's row of nl entries padded to whole SIMD vectors of 4
-  /// (engine/chain_delassus.cpp).
-  static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
 
   /// Sizes the buffers for n links and up to `max_rows` contact rows (outside the time step;
   /// setup grows them if a step ever needs more).
@@ -80,37 +77,13 @@ class ChainDelassus final : public DelassusOperator {
   using Mat63 = Eigen::Matrix<double, 6, 3>;
   using Mat37 = Eigen::Matrix<double, 3, 7>;
   void grow(int n_contacts, int m_rows);
-  // Each contact's Newton rows after its reduction (NewtonBlocks::basis Q): the rows Q^T J,
-  // Dr = Q^T D_a and Q^T D_b, the first q coupled, the others local (no G), those reduced to
-  // a triangular set in the contact's own columns: local row t pivots on column pc[t] (1 / its
-  // pivot in inv[t]), and the coupled unknowns are the q columns kept[] (from row and column z
-  // of the link's reduced system; its local rows from loc of the link's). The rows' right-hand
-  // side is Mr rhs (identity: q = 3, Q = I, no local rows).
-  struct Reduced {
-    int q = 3, z = 0, loc = 0;
-    bool identity = true;
-    int kept[3] = {0, 1, 2}, pc[3] = {0, 0, 0};
-    Eigen::Vector3d inv;
-    Eigen::Matrix3d Dr, Db, Mr;
-  };
-  // Link i's contacts reduced (reduced_, reduced_maps_): returns its coupled unknowns nq, -1
-  // when none of its contacts has a local row or it has more than 4 contacts.
-  int reduce_link(const NewtonBlocks& J, int i);
-  // Each of link i's contacts' rows' right-hand side Mr rhs, into known_.
-  void reduced_rhs(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
   template <int NL>
   void eliminate_link(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
-  // eliminate_link for a link with reduced contacts: its nq x nq system (NL = 3, 6, 9, 12 as
-  // eliminate_link's).
-  template <int NL>
-  void eliminate_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
   // setup: link i's rows T_i.
   template <int NL>
   void local_rows(int i);
   template <int NL>
   void solve_link(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
-  template <int NL>
-  void solve_reduced(const Eigen::Ref<const Eigen::VectorXd>& rhs, int i);
   // Step 3 of a Newton solve: the contact steps d and dgamma = G d from the joint impulses.
   bool contact_steps(Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma);
   // v_ = M_J^-1 W Lambda (M_D^-1 with damping).
@@ -145,6 +118,7 @@ class ChainDelassus final : public DelassusOperator {
   // zero, so that a row operation is a few whole SIMD vectors. Link i's rows start at
   // `offset` in local_delassus_ and augmented_, its nl x nl multipliers at `mult_offset` in
   // multipliers_. NL > 0: nl at compile time (k = NL / 3), 0: from the link's contact count.
+  static constexpr int padded(int nl) { return (nl + 3) / 4 * 4; }
   struct LinkRows {
     int first = 0;                // the link's first entry in link_contacts_
     int k = 0;                    // its contacts
@@ -172,16 +146,9 @@ class ChainDelassus final : public DelassusOperator {
   std::vector<double> W_rows_;  // scratch: W_i by rows (6 x nl)
 
   // Newton scratch
-  std::vector<double> augmented_;       // per link: [K_i | D_b Y^T | rhs] reduced in place to U
-  std::vector<double> multipliers_;     // per link: the multipliers and inverse pivots, nl x nl
-  std::vector<int> piv_;                // row swaps, 3 per contact (in link order)
-  std::vector<Reduced> reduced_;        // per contact, its reduction in the last solve_newton
-  std::vector<int> link_nq_;            // per link, its coupled unknowns (-1: none reduced)
-  std::vector<double> comb_;            // scratch: one combined row of T_i
-  std::vector<Eigen::Vector3d> known_;  // per contact, its rows' right-hand side Mr rhs
-  // Per reduced link, nl x nl each (column-major, at 2 mult_offset): the link's unknowns from
-  // its reduced system's z and its local rows' right-hand side l, dLambda_i = B_i z + C_i l.
-  std::vector<double> reduced_maps_;
+  std::vector<double> augmented_;     // per link: [K_i | D_b Y^T | rhs] reduced in place to U
+  std::vector<double> multipliers_;   // per link: the multipliers and inverse pivots, nl x nl
+  std::vector<int> piv_;              // row swaps, 3 per contact (in link order)
   std::vector<double> rhs_local_;     // a link's right-hand side when it has more contacts
   bool factored_ = false;             // a Newton matrix of this problem is factored
   std::vector<Mat37> contact_solve_;  // per contact: [K_i^-1 D_b Y^T | K_i^-1 rhs] after the solve

@@ -19,29 +19,12 @@ namespace snake {
 /// r = blocks[k].row .. row + nrows - 1, the rows r of J are D_a[k] E_r + D_b[k] G_r
 /// (the top-left nrows x nrows of each 3x3 is used; D_a[k] may couple a contact's tangent
 /// rows to its normal column, as slip does).
-/// Optionally (basis null: none) each contact's reduction: an orthonormal basis Q = [Q_c Q_l]
-/// of its three rows whose first coupled[k] columns Q_c span the rows that involve G, and whose
-/// others are local, Q_l^T D_b = 0 (the rows of a separated contact; the slip direction yh of a
-/// sliding one, yh^T D_b_T = 0). Those rows, Q_l^T D_a dLambda = Q_l^T rhs, fix Q_l^T dLambda
-/// from the others, and an operator may eliminate them before it factors (ChainDelassus: a 4x4
-/// local LU where two sliding contacts took 6x6); the solution is the same.
 struct NewtonBlocks {
   const ContactRows* blocks = nullptr;
   int n_blocks = 0;
   const Eigen::Matrix3d* D_a = nullptr;
   const Eigen::Matrix3d* D_b = nullptr;
-  const Eigen::Matrix3d* basis = nullptr;
-  const unsigned char* coupled = nullptr;
 };
-
-/// A contact's reduction basis (NewtonBlocks::basis) for its branch of (60): the normal row
-/// coupled (Phi_N = r_N gamma_N) or local (Phi_N = Lambda_N); its tangent rows (when it has
-/// them) all local (Phi_T = Lambda_T), all coupled (stick, or an anisotropic law), or a slip on
-/// the disk with direction yh (unit): yh local, the direction across it coupled. Returns the
-/// number of coupled rows.
-enum class TangentRows { Local, Coupled, Slip };
-int reduction_basis(bool normal_coupled, TangentRows tangents, const Eigen::Vector2d& yh,
-                    Eigen::Matrix3d& Q);
 
 class DelassusOperator {
  public:

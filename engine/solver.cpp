@@ -35,8 +35,6 @@ void ProxSolver::reserve(int m) {
   mode_.resize(capacity_);
   centre_.resize(capacity_);
   D_p_.resize(capacity_);
-  basis_.resize(capacity_);
-  coupled_.resize(capacity_);
   mode_now_.resize(capacity_);
   mode_trial_.resize(capacity_);
 }
@@ -185,8 +183,7 @@ class ProximalOperator final : public DelassusOperator {
   bool solve_newton(const NewtonBlocks& J, const Eigen::Ref<const Eigen::VectorXd>& rhs,
                     Eigen::Ref<Eigen::VectorXd> d, Eigen::Ref<Eigen::VectorXd> dgamma) override {
     for (int k = 0; k < J.n_blocks; ++k) D_p_[k] = J.D_a[k] + eps_p_ * J.D_b[k];
-    // The reduction holds: a local row has no D_b, so D_a's and D_p's are the same.
-    const NewtonBlocks Jp{J.blocks, J.n_blocks, D_p_, J.D_b, J.basis, J.coupled};
+    const NewtonBlocks Jp{J.blocks, J.n_blocks, D_p_, J.D_b};
     if (!op_.solve_newton(Jp, rhs, d, dgamma)) return false;
     dgamma += eps_p_ * d;
     return true;
@@ -283,7 +280,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   const double scale = std::max(op.diagonal_scale(), 1e-300);
   const double eps_min = 1e-9 * scale, eps_max = 1e-4 * scale;
   double eps = eps_min;
-  const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data(), basis_.data(), coupled_.data()};
+  const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
   for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
   // mode_now_: each contact's branch at (Lambda, gamma), from the residual that gave Phi;
@@ -354,31 +351,20 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       Eigen::Matrix3d& Db = D_b_[b];
       Da.setZero();
       Db.setZero();
-      // Which rows involve G (the operator may eliminate the others locally).
-      const bool normal_coupled = (mode & kNormalActive) && !held;
-      auto reduce = [&](TangentRows t, const Eigen::Vector2d& yh) {
-        coupled_[b] = static_cast<unsigned char>(reduction_basis(normal_coupled, t, yh, basis_[b]));
-      };
-      const Eigen::Vector2d none = Eigen::Vector2d::Zero();
-      if (normal_coupled) {  // Phi_N = r_N gamma_N
+      if ((mode & kNormalActive) && !held) {  // Phi_N = r_N gamma_N
         Db(0, 0) = k.r_N;
         Da(0, 0) = k.r_N * eps;
       } else {  // Phi_N = Lambda_N
         Da(0, 0) = 1.0;
       }
-      if (k.nrows != 3) {
-        reduce(TangentRows::Local, none);
-        continue;
-      }
+      if (k.nrows != 3) continue;
       if (anisotropic(k)) {
         ellipse_jacobian(k, mode, Lambda, gamma, eps, Da, Db);
-        reduce((mode & (kStick | kSlip)) ? TangentRows::Coupled : TangentRows::Local, none);
         continue;
       }
       if (mode & kStick) {  // Phi_T = r_T gamma_T
         Db.bottomRightCorner<2, 2>() = k.r_T * Eigen::Matrix2d::Identity();
         Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
-        reduce(TangentRows::Coupled, none);
       } else if (mode & kSlip) {  // Phi_T = Lambda_T - rho y/|y|
         const double rho = k.mu * Lambda(a);
         const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
@@ -389,10 +375,8 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Db.bottomRightCorner<2, 2>() = k.r_T * P;
         Da.bottomRightCorner<2, 2>() = (Eigen::Matrix2d::Identity() - P) + k.r_T * eps * P;
         Da.block<2, 1>(1, 0) = -k.mu * yh;
-        reduce(TangentRows::Slip, yh);  // yh^T P = 0: yh^T dLambda_T - mu dLambda_N = yh^T rhs_T
-      } else {                          // no friction force possible (rho <= 0): Phi_T = Lambda_T
+      } else {  // no friction force possible (rho <= 0): Phi_T = Lambda_T
         Da.bottomRightCorner<2, 2>().setIdentity();
-        reduce(TangentRows::Local, none);
       }
     }
     Pt = -Phi;  // the right-hand side (Pt is free until the line search)

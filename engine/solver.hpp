@@ -83,8 +83,6 @@ class ProxSolver {
   Eigen::VectorXd gamma_, Phi_, d_, dg_, Lt_, gt_, Pt_, centre_;
   std::vector<Eigen::Matrix3d> D_a_, D_b_;  // the Newton matrix's blocks, one per contact
   std::vector<Eigen::Matrix3d> D_p_;        // D_a of the proximal subproblem (proximal_point)
-  std::vector<Eigen::Matrix3d> basis_;      // per contact, its reduction (NewtonBlocks::basis)
-  std::vector<unsigned char> coupled_;
   std::vector<unsigned char> mode_;  // per contact, the mode the factored Newton matrix is at
   std::vector<unsigned char> mode_now_, mode_trial_;  // per contact, at the current / trial point
 };

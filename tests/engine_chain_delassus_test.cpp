@@ -148,9 +148,6 @@ TEST_P(ChainDelassusTest, GammaVelocityAndDenseGMatchBruteForce) {
 struct Blocks {
   std::vector<Eigen::Matrix3d> D_a, D_b;
   Eigen::MatrixXd Jm;  // D_a + D_b G, dense
-  // Each contact's reduction for its branch (NewtonBlocks::basis, the solver's reduction_basis).
-  std::vector<Eigen::Matrix3d> Q = {};
-  std::vector<unsigned char> coupled = {};
 };
 
 // Each contact's branch: normal 0 Lambda_N, 1 r gamma_N; tangent 0 zero (no friction force),
@@ -164,35 +161,27 @@ Blocks blocks_on(const Problem& p, std::mt19937& rng, Normal&& normal, Tangent&&
            std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Zero()),
            Eigen::MatrixXd::Zero(p.m, p.m)};
   const double eps = 1e-6;
-  B.Q.resize(nb);
-  B.coupled.resize(nb);
   for (int k = 0; k < nb; ++k) {
-    const bool normal_coupled = normal() != 0;
-    if (!normal_coupled) {
+    if (normal() == 0) {
       B.D_a[k](0, 0) = 1.0;
     } else {
       B.D_b[k](0, 0) = 2.0;
       B.D_a[k](0, 0) = 2.0 * eps;
     }
-    TangentRows rows = TangentRows::Local;
-    Eigen::Vector2d yh = Eigen::Vector2d::Zero();
-    const int t = p.rows[k].nrows == 1 ? 0 : tangent();
-    if (p.rows[k].nrows == 1) {
-    } else if (t == 0) {
+    if (p.rows[k].nrows == 1) continue;
+    const int t = tangent();
+    if (t == 0) {
       B.D_a[k].bottomRightCorner<2, 2>().setIdentity();
     } else if (t == 1) {
       B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * Eigen::Matrix2d::Identity();
       B.D_a[k].bottomRightCorner<2, 2>() = 0.5 * eps * Eigen::Matrix2d::Identity();
-      rows = TangentRows::Coupled;
     } else {
-      yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
+      const Eigen::Vector2d yh = Eigen::Vector2d(U(rng), U(rng)).normalized();
       const Eigen::Matrix2d P = 0.7 * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
       B.D_b[k].bottomRightCorner<2, 2>() = 0.5 * P;
       B.D_a[k].bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - P + 0.5 * eps * P;
       B.D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
-      rows = TangentRows::Slip;
     }
-    B.coupled[k] = static_cast<unsigned char>(reduction_basis(normal_coupled, rows, yh, B.Q[k]));
   }
   for (int k = 0; k < nb; ++k) {
     const int a = p.rows[k].row, nr = p.rows[k].nrows;
@@ -453,10 +442,8 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
     const char* name;
     int normal, tangent;
   };
-  // Each branch unreduced and reduced (NewtonBlocks::basis: the rows without G eliminated
-  // locally, a 4x4 local LU for two sliding contacts where unreduced takes 6x6); "mixed" draws
-  // each contact's branch, the last two alternate contact by contact. Seed 3 puts 3 more
-  // contacts on link 0 (sizes at run time).
+  // "mixed" draws each contact's branch, the last two alternate contact by contact (a link's
+  // contacts on different branches). Seed 3 puts 3 more contacts on link 0 (sizes at run time).
   const Branch branches[] = {{"separated", 0, 0},
                              {"normal only", 1, 0},
                              {"stick", 1, 1},
@@ -473,44 +460,40 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
     ChainDelassus chain;
     set_up(chain, p);
     DenseDelassus dense(p.G, p.c);
-    for (int reduced = 0; reduced < 2; ++reduced)
-      for (const Branch& br : branches) {
-        std::mt19937 rng(700 + seed);
-        std::uniform_int_distribution<int> draw(0, 2);
-        const Blocks B = blocks_on(
-            p, rng, [&] { return br.normal >= 0   ? br.normal
-                                 : draw(rng) == 0 ? 0
-                                                  : 1; },
-            [&] {
-              if (br.tangent >= 0) return br.tangent;
-              if (br.tangent == -1) return draw(rng);
-              return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
-            });
-        const NewtonBlocks J{
-            p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
-            B.D_b.data(),  reduced ? B.Q.data() : nullptr,  reduced ? B.coupled.data() : nullptr};
-        const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
-        Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
-        const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
-        for (int pass = 0; pass < 2; ++pass) {
-          const Eigen::VectorXd rhs = random_rhs(p.m, rng);
-          Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
-          ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
-                                : chain.resolve_newton(rhs, d, dg));
-          ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
-                                : dense.resolve_newton(rhs, d_ref, dg_ref));
-          EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
-              << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n << " seed "
-              << seed;
-          EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)))
-              << br.name << ", reduced " << reduced;
-          if (cond < 1e6) {
-            EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
-                << br.name << ", reduced " << reduced << ", pass " << pass << ", n " << n
-                << " seed " << seed << ", cond " << cond;
-          }
+    for (const Branch& br : branches) {
+      std::mt19937 rng(700 + seed);
+      std::uniform_int_distribution<int> draw(0, 2);
+      const Blocks B = blocks_on(
+          p, rng, [&] { return br.normal >= 0   ? br.normal
+                               : draw(rng) == 0 ? 0
+                                                : 1; },
+          [&] {
+            if (br.tangent >= 0) return br.tangent;
+            if (br.tangent == -1) return draw(rng);
+            return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
+          });
+      const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
+                           B.D_b.data()};
+      const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(B.Jm);
+      const double cond = lu.rcond() > 0.0 ? 1.0 / lu.rcond() : 1e300;
+      for (int pass = 0; pass < 2; ++pass) {
+        const Eigen::VectorXd rhs = random_rhs(p.m, rng);
+        Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
+                              : chain.resolve_newton(rhs, d, dg));
+        ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
+                              : dense.resolve_newton(rhs, d_ref, dg_ref));
+        EXPECT_LT(max_abs(B.Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
+            << br.name << ", pass " << pass << ", n " << n << " seed " << seed;
+        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d))) << br.name;
+        if (cond < 1e6) {
+          EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
+              << br.name << ", pass " << pass << ", n " << n << " seed " << seed << ", cond "
+              << cond;
         }
       }
+    }
   }
 }
 

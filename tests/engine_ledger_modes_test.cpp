@@ -107,8 +107,8 @@ TEST(EngineLedgerModes, OpenWithoutNormalImpulseAndNonFiniteSpeedsSlip) {
   EXPECT_EQ(l.contacts[1].mode, ContactMode::Open);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  step_ledger(model, opt, output_with({{nan, 0.0}, {inf, nan}, {1e-300, 0.0}, {1e300, 1e300}}), 0.0,
-              1e-3, l);
+  step_ledger(model, opt, output_with({{nan, 0.0}, {inf, nan}, {1e-300, 0.0}, {1e300, 1e300}}),
+              0.0, 1e-3, l);
   ASSERT_EQ(l.contacts.size(), 4u);
   EXPECT_EQ(l.contacts[0].mode, ContactMode::Slip);  // hypot(NaN, 0) is NaN: not <= v
   EXPECT_EQ(l.contacts[1].mode, ContactMode::Slip);  // hypot(inf, NaN) is inf
