@@ -442,21 +442,36 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
     const char* name;
     int normal, tangent;
   };
+  // "mixed" draws each contact's branch, the last two alternate contact by contact (a link's
+  // contacts on different branches). Seed 3 puts 3 more contacts on link 0 (sizes at run time).
   const Branch branches[] = {{"separated", 0, 0},
                              {"normal only", 1, 0},
                              {"stick", 1, 1},
                              {"slip", 1, 2},
-                             {"stick, normal free", 0, 1}};
+                             {"stick, normal free", 0, 1},
+                             {"slip, normal free", 0, 2},
+                             {"mixed", -1, -1},
+                             {"stick and normal only", 1, -2},
+                             {"stick and slip", 1, -3}};
+  int alternate = 0;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    Problem p = make_problem(n, 90 + seed, 2);
+    Problem p = make_problem(n, 90 + seed, 2, seed == 3 ? 3 : 0);
     if (p.m == 0) continue;
     ChainDelassus chain;
     set_up(chain, p);
     DenseDelassus dense(p.G, p.c);
     for (const Branch& br : branches) {
       std::mt19937 rng(700 + seed);
+      std::uniform_int_distribution<int> draw(0, 2);
       const Blocks B = blocks_on(
-          p, rng, [&] { return br.normal; }, [&] { return br.tangent; });
+          p, rng, [&] { return br.normal >= 0   ? br.normal
+                               : draw(rng) == 0 ? 0
+                                                : 1; },
+          [&] {
+            if (br.tangent >= 0) return br.tangent;
+            if (br.tangent == -1) return draw(rng);
+            return (alternate++ % 2) + (br.tangent == -3 ? 1 : 0);  // 0, 1, ... or 1, 2, ...
+          });
       const NewtonBlocks J{p.rows.data(), static_cast<int>(p.rows.size()), B.D_a.data(),
                            B.D_b.data()};
       const double norm_J = B.Jm.cwiseAbs().rowwise().sum().maxCoeff();
