@@ -23,7 +23,10 @@ Eigen::Matrix<double, 3, 4> H_of(const Vec4& p) {
   return H;
 }
 
-Eigen::Matrix<double, 3, 4> Hbar_of(const Vec4& p) {
+namespace {
+// The bodies of Hbar_of(), rotation() and p_dot(), inline here for link_poses and advance
+// (issue 29: the calls were a fifth of those loops); the same expressions, so the same bytes.
+inline Eigen::Matrix<double, 3, 4> hbar_of(const Vec4& p) {
   const Vec3 e = p.tail<3>();
   Eigen::Matrix<double, 3, 4> Hb;
   Hb.col(0) = -e;
@@ -31,7 +34,7 @@ Eigen::Matrix<double, 3, 4> Hbar_of(const Vec4& p) {
   return Hb;
 }
 
-Mat3 rotation(const Vec4& p) {
+inline Mat3 rotation_of(const Vec4& p) {
   // H Hbar^T expanded: 2 e e^T + (e0^2 - e.e) I + 2 e0 e~.
   const double e0 = p(0);
   const Vec3 e = p.tail<3>();
@@ -39,7 +42,16 @@ Mat3 rotation(const Vec4& p) {
          2.0 * e0 * skew(e);
 }
 
-Vec4 p_dot(const Vec4& p, const Vec3& omega_B) { return 0.5 * Hbar_of(p).transpose() * omega_B; }
+inline Vec4 p_dot_of(const Vec4& p, const Vec3& omega_B) {
+  return 0.5 * hbar_of(p).transpose() * omega_B;
+}
+}  // namespace
+
+Eigen::Matrix<double, 3, 4> Hbar_of(const Vec4& p) { return hbar_of(p); }
+
+Mat3 rotation(const Vec4& p) { return rotation_of(p); }
+
+Vec4 p_dot(const Vec4& p, const Vec3& omega_B) { return p_dot_of(p, omega_B); }
 
 Vec4 euler_parameters(const Mat3& R) {
   // Shepperd's method: pick the largest of the four squared parameters for stability.
@@ -69,25 +81,32 @@ Vec4 euler_parameters(const Mat3& R) {
   return p.normalized();
 }
 
-LinkPose link_pose(const Eigen::VectorXd& q, int i) {
-  LinkPose P;
+namespace {
+// Pose of link i written in place (link_poses: no copy of a returned pose).
+inline void pose_into(const Eigen::VectorXd& q, int i, LinkPose& P) {
   P.r_G = q.segment<3>(7 * i);
   P.p = q.segment<4>(7 * i + 3).normalized();
-  P.R = rotation(P.p);
+  P.R = rotation_of(P.p);
   P.e_z = P.R.col(2);
+}
+}  // namespace
+
+LinkPose link_pose(const Eigen::VectorXd& q, int i) {
+  LinkPose P;
+  pose_into(q, i, P);
   return P;
 }
 
 void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out) {
   assert(q.size() >= 7 * model.n && (out != nullptr || model.n == 0));
-  for (int i = 0; i < model.n; ++i) out[i] = link_pose(q, i);
+  for (int i = 0; i < model.n; ++i) pose_into(q, i, out[i]);
 }
 
 void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
            Eigen::VectorXd& qdot) {
   for (int i = 0; i < model.n; ++i) {
     qdot.segment<3>(7 * i) = u.segment<3>(6 * i);
-    qdot.segment<4>(7 * i + 3) = p_dot(q.segment<4>(7 * i + 3), u.segment<3>(6 * i + 3));
+    qdot.segment<4>(7 * i + 3) = p_dot_of(q.segment<4>(7 * i + 3), u.segment<3>(6 * i + 3));
   }
 }
 
@@ -95,7 +114,7 @@ void advance(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd
              Eigen::VectorXd& q_out) {
   for (int i = 0; i < model.n; ++i) {
     const Vec4 p = q.segment<4>(7 * i + 3);
-    const Vec4 pd = p_dot(p, u.segment<3>(6 * i + 3));
+    const Vec4 pd = p_dot_of(p, u.segment<3>(6 * i + 3));
     q_out.segment<3>(7 * i) = q.segment<3>(7 * i) + h * u.segment<3>(6 * i);
     q_out.segment<4>(7 * i + 3) = p + h * pd;
   }
