@@ -61,13 +61,22 @@ class BlockThomas {
   /// The back substitution x_j = y_j - X_j x_(j+1): x(j) gives block j, y_j on entry.
   template <class Blocks>
   void back(int nj, Blocks&& x) const {
-    for (int j = nj - 2; j >= 0; --j) x(j).noalias() -= X_[j] * x(j + 1);
+    // The blocks through a local pointer: Eigen's packet stores may alias anything, so X_'s
+    // data pointer would be reloaded after every store.
+    const Block* X = X_.data();
+    for (int j = nj - 2; j >= 0; --j) x(j).noalias() -= X[j] * x(j + 1);
   }
   /// Solves A x = b: rhs(j) gives b_j (an N-vector, computed or read), x(j) block j of the
   /// solution (a writable N-vector or Eigen block; it may hold b: rhs(j) is read first).
   template <class Rhs, class Blocks>
   void solve(int nj, Rhs&& rhs, Blocks&& x) const {
-    for (int j = 0; j < nj; ++j) x(j) = forward_row(j, rhs(j), x(j > 0 ? j - 1 : 0));
+    const Block* lower = lower_.data();  // forward_row's blocks, as in back()
+    const Block* D_inv = D_inv_.data();
+    for (int j = 0; j < nj; ++j) {
+      Vec r = rhs(j);
+      if (j > 0) r.noalias() -= lower[j] * x(j - 1);
+      x(j) = D_inv[j] * r;
+    }
     back(nj, x);
   }
 

@@ -32,13 +32,17 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
   if (nj == 0) return;
   // B_a^T Theta^-1 B_b = (Ba^T Theta^-1) (Bb^T)^T: 4x3 times 3x4, column by column. Joint i
   // joins link i (side a, in front of it) and link i+1 (side b).
+  // Local pointers: Eigen's packet stores may alias anything (see velocities).
+  const Vec6* Mi = Minv.data();
+  const Mat43* Ba = BT_front.data();
+  const Mat43* Bb = BT_rear.data();
   for (int i = 0; i < nj; ++i) {
-    const Vec6& Minv_a = Minv[static_cast<std::size_t>(i)];
-    const Vec6& Minv_b = Minv[static_cast<std::size_t>(i) + 1];
+    const Vec6& Minv_a = Mi[i];
+    const Vec6& Minv_b = Mi[i + 1];
     const Vec3 Theta_inv_a = Minv_a.tail<3>(), Theta_inv_b = Minv_b.tail<3>();
     const double m_inv_b = Minv_b(0);
-    const Mat43& BaT = BT_front[i];
-    const Mat43& BbT = BT_rear[i];
+    const Mat43& BaT = Ba[i];
+    const Mat43& BbT = Bb[i];
     const Mat43 BbTs = BbT * Theta_inv_b.asDiagonal();
     Mat4 D;
     D.noalias() = (BaT * Theta_inv_a.asDiagonal()) * BaT.transpose();
@@ -50,7 +54,7 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     thomas.set_pivot_inverse(i, D_inv);
     if (i + 1 < nj) {
       Mat4 A_next;
-      A_next.noalias() = BbTs * BT_front[i + 1].transpose();  // A_(i,i+1)
+      A_next.noalias() = BbTs * Ba[i + 1].transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
       thomas.set_lower(i + 1, A_next.transpose());
       thomas.set_upper(i, D_inv, A_next);
@@ -58,18 +62,33 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
   }
 }
 
+// The sweeps here read the blocks and vectors through local pointers: Eigen's packet stores
+// may alias anything, so member and Ref data pointers would be reloaded after every store.
 void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const {
-  for (int i = 0; i < nj; ++i)
-    b.segment<4>(4 * i) =
-        front(i).tr_times(v.data() + 6 * i) + rear(i).tr_times(v.data() + 6 * (i + 1));
+  const Mat12x4* W = W_J.data();
+  const Mat43* Ba = BT_front.data();
+  const Mat43* Bb = BT_rear.data();
+  const double* vd = v.data();
+  double* bd = b.data();
+  for (int i = 0; i < nj; ++i) {
+    const JointSide front_i{1.0, W[i].data() + 3, Ba + i}, rear_i{-1.0, W[i].data() + 9, Bb + i};
+    Eigen::Map<Eigen::Vector4d>(bd + 4 * i) =
+        front_i.tr_times(vd + 6 * i) + rear_i.tr_times(vd + 6 * (i + 1));
+  }
 }
 
 void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const {
+  const Mat12x4* W = W_J.data();
+  const Mat43* Ba = BT_front.data();
+  const Mat43* Bb = BT_rear.data();
+  const Vec6* Mi = Minv.data();
+  const double* xd = x.data();
+  double* vd = v.data();
   for (int i = 0; i < nj; ++i) {
-    const Eigen::Vector4d xi = x.segment<4>(4 * i);
-    v.segment<6>(6 * i) += Minv[static_cast<std::size_t>(i)].cwiseProduct(front(i).times(xi));
-    v.segment<6>(6 * (i + 1)) +=
-        Minv[static_cast<std::size_t>(i) + 1].cwiseProduct(rear(i).times(xi));
+    const JointSide front_i{1.0, W[i].data() + 3, Ba + i}, rear_i{-1.0, W[i].data() + 9, Bb + i};
+    const Eigen::Vector4d xi = Eigen::Map<const Eigen::Vector4d>(xd + 4 * i);
+    Eigen::Map<Vec6>(vd + 6 * i) += Mi[i].cwiseProduct(front_i.times(xi));
+    Eigen::Map<Vec6>(vd + 6 * (i + 1)) += Mi[i + 1].cwiseProduct(rear_i.times(xi));
   }
 }
 
@@ -79,7 +98,8 @@ void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
 }
 
 void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
-  auto block = [&](int i) { return b.segment<4>(4 * i); };
+  double* bd = b.data();  // by value: not reloaded through the Ref after every store
+  auto block = [bd](int i) { return Eigen::Map<Eigen::Vector4d>(bd + 4 * i); };
   thomas.solve(
       nj, [&](int i) -> Eigen::Vector4d { return block(i); }, block);
 }
