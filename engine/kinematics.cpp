@@ -82,10 +82,12 @@ Vec4 euler_parameters(const Mat3& R) {
 }
 
 namespace {
-// Pose of link i written in place (link_poses: no copy of a returned pose).
-inline void pose_into(const Eigen::VectorXd& q, int i, LinkPose& P) {
-  P.r_G = q.segment<3>(7 * i);
-  P.p = q.segment<4>(7 * i + 3).normalized();
+// Pose of link i written in place (link_poses: no copy of a returned pose). The loops here read
+// q and u through local pointers and counts: Eigen's packet stores may alias anything, so the
+// vectors' data pointers and model.n would be reloaded after every store.
+inline void pose_into(const double* q, int i, LinkPose& P) {
+  P.r_G = Eigen::Map<const Vec3>(q + 7 * i);
+  P.p = Eigen::Map<const Vec4>(q + 7 * i + 3).normalized();
   P.R = rotation_of(P.p);
   P.e_z = P.R.col(2);
 }
@@ -93,13 +95,15 @@ inline void pose_into(const Eigen::VectorXd& q, int i, LinkPose& P) {
 
 LinkPose link_pose(const Eigen::VectorXd& q, int i) {
   LinkPose P;
-  pose_into(q, i, P);
+  pose_into(q.data(), i, P);
   return P;
 }
 
 void link_poses(const Model& model, const Eigen::VectorXd& q, LinkPose* out) {
   assert(q.size() >= 7 * model.n && (out != nullptr || model.n == 0));
-  for (int i = 0; i < model.n; ++i) pose_into(q, i, out[i]);
+  const double* qd = q.data();
+  const int n = model.n;
+  for (int i = 0; i < n; ++i) pose_into(qd, i, out[i]);
 }
 
 void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
@@ -112,18 +116,26 @@ void q_dot(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& 
 
 void advance(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h,
              Eigen::VectorXd& q_out) {
-  for (int i = 0; i < model.n; ++i) {
-    const Vec4 p = q.segment<4>(7 * i + 3);
-    const Vec4 pd = p_dot_of(p, u.segment<3>(6 * i + 3));
-    q_out.segment<3>(7 * i) = q.segment<3>(7 * i) + h * u.segment<3>(6 * i);
-    q_out.segment<4>(7 * i + 3) = p + h * pd;
+  using CMap3 = Eigen::Map<const Vec3>;
+  const double* qd = q.data();  // q_out may alias q: link i is read before it is written
+  const double* ud = u.data();
+  double* qo = q_out.data();
+  const int n = model.n;
+  for (int i = 0; i < n; ++i) {
+    const Vec4 p = Eigen::Map<const Vec4>(qd + 7 * i + 3);
+    const Vec4 pd = p_dot_of(p, CMap3(ud + 6 * i + 3));
+    Eigen::Map<Vec3>(qo + 7 * i) = CMap3(qd + 7 * i) + h * CMap3(ud + 6 * i);
+    Eigen::Map<Vec4>(qo + 7 * i + 3) = p + h * pd;
   }
 }
 
 void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& delta) {
-  for (int i = 0; i < model.n; ++i) {
-    q.segment<3>(7 * i) += delta.segment<3>(6 * i);
-    const Vec3 w = delta.segment<3>(6 * i + 3);  // rotation vector in B_i
+  double* qd = q.data();  // local pointers, as link_poses
+  const double* dd = delta.data();
+  const int n = model.n;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Map<Vec3>(qd + 7 * i) += Eigen::Map<const Vec3>(dd + 6 * i);
+    const Vec3 w = Eigen::Map<const Vec3>(dd + 6 * i + 3);  // rotation vector in B_i
     const double a = w.norm();
     Vec4 dq;  // quaternion of the body-frame rotation exp(w~)
     if (a < 1e-3) {
@@ -134,17 +146,19 @@ void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& del
     } else {
       dq << std::cos(0.5 * a), std::sin(0.5 * a) / a * w;
     }
-    const Vec4 p = q.segment<4>(7 * i + 3);
+    const Vec4 p = Eigen::Map<const Vec4>(qd + 7 * i + 3);
     // p (x) dq: rotation R(p) R(dq), i.e. a rotation about body axes.
     Vec4 r;
     r(0) = p(0) * dq(0) - p.tail<3>().dot(dq.tail<3>());
     r.tail<3>() = p(0) * dq.tail<3>() + dq(0) * p.tail<3>() + p.tail<3>().cross(dq.tail<3>());
-    q.segment<4>(7 * i + 3) = r.normalized();
+    Eigen::Map<Vec4>(qd + 7 * i + 3) = r.normalized();
   }
 }
 
 void normalize_quaternions(const Model& model, Eigen::VectorXd& q) {
-  for (int i = 0; i < model.n; ++i) q.segment<4>(7 * i + 3).normalize();
+  double* qd = q.data();
+  const int n = model.n;
+  for (int i = 0; i < n; ++i) Eigen::Map<Vec4>(qd + 7 * i + 3).normalize();
 }
 
 Vec3 center_of_gravity(const Model& model, const Eigen::VectorXd& q) {
