@@ -55,8 +55,7 @@ class BlockThomas {
   /// The same with the caller's copy of D'_j^-1 (as set_upper).
   template <class Prev>
   Vec forward_row(int j, const Block& D_inv, Vec r, const Prev& y_prev) const {
-    if (j > 0) r.noalias() -= lower_[j] * y_prev;
-    return D_inv * r;
+    return forward_step(lower_.data(), j, D_inv, r, y_prev);
   }
   /// The back substitution x_j = y_j - X_j x_(j+1): x(j) gives block j, y_j on entry.
   template <class Blocks>
@@ -70,17 +69,22 @@ class BlockThomas {
   /// solution (a writable N-vector or Eigen block; it may hold b: rhs(j) is read first).
   template <class Rhs, class Blocks>
   void solve(int nj, Rhs&& rhs, Blocks&& x) const {
-    const Block* lower = lower_.data();  // forward_row's blocks, as in back()
+    const Block* lower = lower_.data();  // through local pointers, as in back()
     const Block* D_inv = D_inv_.data();
-    for (int j = 0; j < nj; ++j) {
-      Vec r = rhs(j);
-      if (j > 0) r.noalias() -= lower[j] * x(j - 1);
-      x(j) = D_inv[j] * r;
-    }
+    for (int j = 0; j < nj; ++j)
+      x(j) = forward_step(lower, j, D_inv[j], rhs(j), x(j > 0 ? j - 1 : 0));
     back(nj, x);
   }
 
  private:
+  // The forward step of row j with the blocks A_(j,j-1) at `lower` (forward_row and solve).
+  template <class Prev>
+  static Vec forward_step(const Block* lower, int j, const Block& D_inv, Vec r,
+                          const Prev& y_prev) {
+    if (j > 0) r.noalias() -= lower[j] * y_prev;
+    return D_inv * r;
+  }
+
   std::vector<Block> lower_;  // A_(j,j-1), j >= 1
   std::vector<Block> D_inv_;  // D'_j^-1
   std::vector<Block> X_;      // D'_j^-1 A_(j,j+1), j < nj - 1

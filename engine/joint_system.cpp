@@ -71,7 +71,8 @@ void JointSystem::velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const
   const double* vd = v.data();
   double* bd = b.data();
   for (int i = 0; i < nj; ++i) {
-    const JointSide front_i{1.0, W[i].data() + 3, Ba + i}, rear_i{-1.0, W[i].data() + 9, Bb + i};
+    const JointSide front_i = JointSide::front_of(W[i], Ba[i]);
+    const JointSide rear_i = JointSide::rear_of(W[i], Bb[i]);
     Eigen::Map<Eigen::Vector4d>(bd + 4 * i) =
         front_i.tr_times(vd + 6 * i) + rear_i.tr_times(vd + 6 * (i + 1));
   }
@@ -85,7 +86,8 @@ void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) cons
   const double* xd = x.data();
   double* vd = v.data();
   for (int i = 0; i < nj; ++i) {
-    const JointSide front_i{1.0, W[i].data() + 3, Ba + i}, rear_i{-1.0, W[i].data() + 9, Bb + i};
+    const JointSide front_i = JointSide::front_of(W[i], Ba[i]);
+    const JointSide rear_i = JointSide::rear_of(W[i], Bb[i]);
     const Eigen::Vector4d xi = Eigen::Map<const Eigen::Vector4d>(xd + 4 * i);
     Eigen::Map<Vec6>(vd + 6 * i) += Mi[i].cwiseProduct(front_i.times(xi));
     Eigen::Map<Vec6>(vd + 6 * (i + 1)) += Mi[i + 1].cwiseProduct(rear_i.times(xi));

@@ -30,6 +30,15 @@ struct JointSide {
   const double* W;  // W_J (12x4, column-major); B(k, c) = W[12 c + k]
   const Mat43* BT;  // B^T
 
+  /// The two sides of a joint from its W_J block and the sides' B^T (JointSystem::front/rear,
+  /// and the sweeps that hold the blocks' data pointers).
+  static JointSide front_of(const Mat12x4& W_j, const Mat43& BT_j) {
+    return {1.0, W_j.data() + 3, &BT_j};
+  }
+  static JointSide rear_of(const Mat12x4& W_j, const Mat43& BT_j) {
+    return {-1.0, W_j.data() + 9, &BT_j};
+  }
+
   double B(int k, int c) const { return W[12 * c + k]; }
 
   /// W^T v for a link velocity v (6).
@@ -74,8 +83,8 @@ struct JointSystem {
   // D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i), X(i) = D_i^-1 A_(i,i+1)).
   BlockThomas4 thomas;
 
-  JointSide front(int j) const { return {1.0, W_J[j].data() + 3, &BT_front[j]}; }
-  JointSide rear(int j) const { return {-1.0, W_J[j].data() + 9, &BT_rear[j]}; }
+  JointSide front(int j) const { return JointSide::front_of(W_J[j], BT_front[j]); }
+  JointSide rear(int j) const { return JointSide::rear_of(W_J[j], BT_rear[j]); }
 
   /// Sizes the blocks for a model (outside the time step), with W_J's constant entries.
   void resize(const Model& model);
