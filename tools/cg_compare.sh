@@ -3,7 +3,8 @@
 # assets/scenes/paper.json for 4 s with two builds and prints the largest distance between their
 # CG paths (x_cg, y_cg, z_cg of trajectory.csv, every sample) [m].
 #   tools/cg_compare.sh OLD_BINARY NEW_BINARY [SCENE] [DURATION]
-# Exit 0 when that distance is below 1 mm, 1 otherwise.
+# Exit 0 when that distance is below 1 mm, 1 otherwise, 2 when a run fails (its exit code is
+# printed: a run that stops early would otherwise compare a shorter path).
 set -euo pipefail
 old=$1
 new=$2
@@ -15,9 +16,14 @@ trap 'rm -rf "$work"' EXIT
 for which in old new; do
   bin=$old
   [[ $which == new ]] && bin=$new
-  "$bin" run "$scene" --out "$work/$which" --duration "$dur" --quiet >/dev/null
+  rc=0
+  "$bin" run "$scene" --out "$work/$which" --duration "$dur" --quiet >/dev/null || rc=$?
+  if [[ $rc -ne 0 ]]; then
+    echo "$0: $bin run $scene exited $rc (no comparison)" >&2
+    exit 2
+  fi
 done
-paste -d, "$work/old/trajectory.csv" "$work/new/trajectory.csv" | awk -F, -v half=0 '
+paste -d, "$work/old/trajectory.csv" "$work/new/trajectory.csv" | awk -F, -v half=0 -v at=- '
   NR == 1 { half = NF / 2; for (c = 1; c <= half; ++c) col[$c] = c; next }
   { dx = $(col["x_cg"]) - $(half + col["x_cg"]); dy = $(col["y_cg"]) - $(half + col["y_cg"]);
     dz = $(col["z_cg"]) - $(half + col["z_cg"]); d = sqrt(dx * dx + dy * dy + dz * dz);
