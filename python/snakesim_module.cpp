@@ -15,7 +15,6 @@
 
 #include "engine/run.hpp"
 #include "python/module_common.hpp"
-#include "scene/scene_override.hpp"
 
 namespace py = pybind11;
 using namespace snakesim_py;
@@ -66,21 +65,21 @@ PYBIND11_MODULE(snakesim, m) {
   m.def(
       "load_scene",
       [](const std::string& path, const py::object& overrides) {
-        std::vector<snake::io::SceneOverride> sets;
+        std::vector<snake::SceneSet> sets;
         if (!overrides.is_none()) {
           py::object dumps = py::module_::import("json").attr("dumps");
           for (auto item : py::cast<py::dict>(overrides))
-            sets.push_back(
-                {py::cast<std::string>(item.first), py::cast<std::string>(dumps(item.second))});
+            sets.emplace_back(py::cast<std::string>(item.first),
+                              py::cast<std::string>(dumps(item.second)));
         }
         // Validated like `--set KEY.PATH=VALUE`; an override's problem is named
         // "overrides.KEY.PATH: ...".
-        snake::io::SceneLoad load = snake::io::load_scene(path, sets, "overrides.");
-        if (!load.ok) throw snake::SceneError(load.errors);
+        std::vector<std::string> warnings;
+        snake::io::Scene scene = snake::load_scene_or_throw(path, sets, &warnings, "overrides.");
         // The loader's warnings (what `snakesim validate` prints as "warning: ...").
-        for (const std::string& w : load.warnings)
+        for (const std::string& w : warnings)
           if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
-        return std::move(load.scene);
+        return scene;
       },
       py::arg("path"), py::arg("overrides") = py::none(),
       "Reads and validates a scene file. overrides: {\"gait.amplitude_deg\": 20, ...}, as "

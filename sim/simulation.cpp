@@ -28,10 +28,10 @@ SceneError::SceneError(const std::vector<std::string>& errors)
     : std::runtime_error(join_lines(errors)), errors_(errors) {}
 
 io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSet>& overrides,
-                              std::vector<std::string>* warnings) {
+                              std::vector<std::string>* warnings, const std::string& label) {
   std::vector<io::SceneOverride> sets;
   for (const auto& [key, value] : overrides) sets.push_back({key, value});
-  io::SceneLoad load = io::load_scene(path, sets);  // validated like `--set KEY.PATH=VALUE`
+  io::SceneLoad load = io::load_scene(path, sets, label);  // validated like `--set KEY.PATH=VALUE`
   if (!load.ok) throw SceneError(load.errors);
   if (warnings) *warnings = load.warnings;
   return std::move(load.scene);

@@ -46,9 +46,11 @@ class SceneError : public std::runtime_error {
 using SceneSet = std::pair<std::string, std::string>;
 
 /// Loads and validates a scene file with the overrides applied first; throws SceneError with
-/// the validator's messages. The loader's warnings go to `warnings` when given.
+/// the validator's messages. The loader's warnings go to `warnings` when given. An override's
+/// problem is named `label` KEY.PATH (Python's load_scene: "overrides.").
 io::Scene load_scene_or_throw(const std::string& path, const std::vector<SceneSet>& overrides = {},
-                              std::vector<std::string>* warnings = nullptr);
+                              std::vector<std::string>* warnings = nullptr,
+                              const std::string& label = "--set ");
 
 /// Thrown by a Simulation call that would change it while another call is using it: a second
 /// thread's step()/run(), or a step() from inside the controller's command().
