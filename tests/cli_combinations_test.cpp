@@ -81,17 +81,6 @@ struct Outcome {
   std::string log;
 };
 
-std::vector<double> last_row(const std::string& csv) {
-  std::vector<double> v;
-  const size_t end = csv.find_last_not_of('\n');
-  if (end == std::string::npos) return v;
-  const size_t begin = csv.rfind('\n', end);
-  std::stringstream ss(csv.substr(begin == std::string::npos ? 0 : begin + 1, end - begin));
-  std::string x;
-  while (std::getline(ss, x, ',')) v.push_back(std::strtod(x.c_str(), nullptr));
-  return v;
-}
-
 Outcome run(const fs::path& scene, const fs::path& out, const std::vector<std::string>& extra) {
   std::vector<std::string> args = {"run", scene.string(), "--out", out.string(), "--quiet"};
   args.insert(args.end(), extra.begin(), extra.end());
@@ -102,7 +91,7 @@ Outcome run(const fs::path& scene, const fs::path& out, const std::vector<std::s
   std::ifstream s(out / "summary.json");
   if (s) o.summary = json::parse(s, nullptr, false);
   o.trajectory = read_file(out / "trajectory.csv");
-  o.last = last_row(o.trajectory);
+  o.last = snake::test::last_row_numbers(o.trajectory);
   return o;
 }
 

@@ -159,7 +159,7 @@ TEST(CliRun, ShortRunWritesTheContractsFiles) {
 
   // trajectory.csv: the header, 51 rows at 100 Hz from t = 0 to t = 0.5, full precision.
   const Csv traj = read_csv((out / "trajectory.csv").string());
-  EXPECT_EQ(traj.header, trajectory_header(n));
+  EXPECT_EQ(traj.header_line, trajectory_header(n));
   ASSERT_EQ(traj.rows.size(), 51u);
   expect_complete_rows(traj, n);
   for (size_t r = 0; r < traj.rows.size(); ++r)
@@ -182,7 +182,7 @@ TEST(CliRun, ShortRunWritesTheContractsFiles) {
 
   // events.csv: the header and well-formed rows.
   const Csv ev = read_csv((out / "events.csv").string());
-  EXPECT_EQ(ev.header, "t,kind,link,target");
+  EXPECT_EQ(ev.header_line, "t,kind,link,target");
   const std::set<std::string> kinds{"contact_close", "contact_open", "stick", "slip", "impact"};
   for (const auto& row : ev.rows) {
     ASSERT_EQ(row.size(), 4u);
@@ -302,7 +302,7 @@ TEST(CliRun, BlowUpStopsWithReasonTimeAndCompleteRows) {
   EXPECT_LT(t_end, 5.0);
 
   const Csv traj = read_csv((out / "trajectory.csv").string());
-  EXPECT_EQ(traj.header, trajectory_header(11));
+  EXPECT_EQ(traj.header_line, trajectory_header(11));
   ASSERT_FALSE(traj.rows.empty());
   expect_complete_rows(traj, 11);
   EXPECT_LE(num(traj.rows.back()[0]), t_end + 1e-12);
@@ -354,7 +354,7 @@ TEST(CliRun, SigintEndsALongRunCleanly) {
   EXPECT_GT(t_end, 0.0);
   EXPECT_LT(t_end, 600.0);
   const Csv traj = read_csv((out / "trajectory.csv").string());
-  EXPECT_EQ(traj.header, trajectory_header(11));
+  EXPECT_EQ(traj.header_line, trajectory_header(11));
   ASSERT_GE(traj.rows.size(), 2u);
   expect_complete_rows(traj, 11);
   EXPECT_NEAR(num(traj.rows.back()[0]), t_end, 1e-9) << "the last row is the final state";

@@ -28,25 +28,8 @@ namespace {
 
 io::Scene scene(const std::string& name) { return scenes::asset_scene(name); }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t k = 0; k < header.size(); ++k)
-      if (header[k] == name) return static_cast<int>(k);
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  Csv c;
-  std::ifstream in(path);
-  std::string line;
-  if (std::getline(in, line)) c.header = snake::test::csv_fields(line);
-  while (std::getline(in, line)) c.rows.push_back(snake::test::csv_fields(line));
-  return c;
-}
+using test::Csv;
+using test::read_csv;
 
 // Runs `s` with a ContactWriter and an EnergyWriter into `dir`; returns the final state.
 State run_with_ledger(const io::Scene& s, const std::string& dir, LedgerTotals& totals,

@@ -50,7 +50,9 @@ using snake::test::SpawnOptions;
 using snake::test::wait_code;
 using snake::test::wait_for;
 
+using snake::test::Csv;
 using snake::test::csv_fields;
+using snake::test::read_csv;
 using snake::test::split;
 
 // Lines of a text file; a final newline does not make an empty last line.
@@ -118,20 +120,6 @@ inline std::string trajectory_header(int n) {
     h += ",x_" + k + ",y_" + k + ",z_" + k + ",e0_" + k + ",e1_" + k + ",e2_" + k + ",e3_" + k;
   }
   return h;
-}
-
-struct Csv {
-  std::string header;
-  std::vector<std::vector<std::string>> rows;
-};
-
-inline Csv read_csv(const std::string& path) {
-  Csv c;
-  const std::vector<std::string> l = lines_of(read_file(path));
-  if (l.empty()) return c;
-  c.header = l[0];
-  for (size_t i = 1; i < l.size(); ++i) c.rows.push_back(csv_fields(l[i]));
-  return c;
 }
 
 inline double num(const std::string& s) {
