@@ -23,8 +23,9 @@ JointRates rates_of(const Mat3& R_rel, const Vec3& omega_i, const Vec3& omega_ne
 }
 
 JointTorques pd_of(const ControlParams& k, const Mat3& R_rel, const Vec3& omega_i,
-                   const Vec3& omega_next, const JointCommand& ref) {
+                   const Vec3& omega_next, const JointCommand& ref, JointAngles* angles = nullptr) {
   const JointAngles a = angles_of(R_rel);
+  if (angles != nullptr) *angles = a;
   JointTorques tq;
   if (k.damping == ControlParams::Damping::Joint) {
     const JointRates r = rates_of(R_rel, omega_i, omega_next);
@@ -51,9 +52,10 @@ JointRates joint_rates(const LinkPose& P_i, const LinkPose& P_next, const Vec3& 
 }
 
 JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkPose& P_next,
-                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref) {
+                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref,
+                        JointAngles* angles) {
   const Mat3 R_rel = P_i.R.transpose() * P_next.R;  // R^Bi_B(i+1)
-  return pd_of(k, R_rel, omega_i, omega_next, ref);
+  return pd_of(k, R_rel, omega_i, omega_next, ref, angles);
 }
 
 JointTorques pd_torques(const Model& model, const LinkPose& P_i, const LinkPose& P_next,

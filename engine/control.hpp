@@ -35,8 +35,10 @@ struct JointTorques {
   double tau_h = 0.0;  // [N m]
   double tau_v = 0.0;  // [N m]
 };
+/// With `angles` non-null it also receives joint_angles(P_i.R, P_next.R), from the same R_rel.
 JointTorques pd_torques(const ControlParams& k, const LinkPose& P_i, const LinkPose& P_next,
-                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref);
+                        const Vec3& omega_i, const Vec3& omega_next, const JointCommand& ref,
+                        JointAngles* angles = nullptr);
 
 /// The same with the references of the model's gait for joint i at time t (any gait type).
 /// Not what a plugged-in Controller commands: for the torques a step applied, read

@@ -30,8 +30,9 @@ class EventTracker {
 
  private:
   // One (link, target) contact closed in a step. Ground sphere contacts are found by their key
-  // (0..2n-1) through ground_slot_; the others (obstacles, terrain) by a search of the step's
-  // short list, so nothing here grows with the number of obstacles or terrain triangles.
+  // (0..2n-1) through ground_slot_, and each is one contact (keys are unique within a step); the
+  // others (obstacles, terrain) by a search of the step's short list, so nothing here grows with
+  // the number of obstacles or terrain triangles.
   struct Entry {
     ContactKey key = 0;  // pair_key of the contact
     int link = 0, target = 0;
@@ -43,7 +44,6 @@ class EventTracker {
   std::vector<Entry> closed_;     // closed after the previous step, in order of appearance
   std::vector<Entry> next_;       // closed in this step
   std::vector<int> ground_slot_;  // by ground key: index in closed_ (prev) or -1
-  std::vector<int> ground_next_;  // by ground key: index in next_ or -1
   std::vector<int> other_closed_, other_next_;  // indices of the other entries of closed_, next_
 };
 

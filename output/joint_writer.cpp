@@ -38,14 +38,14 @@ void JointWriter::on_sample(const Model& model, const State& s, const std::vecto
   for (int i = 0; i + 1 < model.n; ++i) {
     const LinkPose& P_i = poses_[static_cast<std::size_t>(i)];
     const LinkPose& P_n = poses_[static_cast<std::size_t>(i + 1)];
-    const JointAngles a = joint_angles(P_i.R, P_n.R);
     // The PD law's references (pd_torques(model, ...) with the gait evaluated once): for every
     // gait but a table they are alpha_h_ref and alpha_v_ref, the columns; a table's columns
-    // are those functions' 0.
+    // are those functions' 0. The measured angles come from the same R_rel as the torques.
     const JointReference r = gait_reference(model.gait, model.n - 1, i, s.t);
+    JointAngles a;
     const JointTorques tq =
         pd_torques(model.control, P_i, P_n, s.u.segment<3>(6 * i + 3),
-                   s.u.segment<3>(6 * (i + 1) + 3), JointCommand{r.alpha_h, r.alpha_v});
+                   s.u.segment<3>(6 * (i + 1) + 3), JointCommand{r.alpha_h, r.alpha_v}, &a);
     const bool table = model.gait.type == GaitParams::Type::Reference;
     const double v[6] = {a.alpha_h,
                          a.alpha_v,
