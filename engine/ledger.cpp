@@ -55,25 +55,36 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
   // the same as hypot's everywhere and hypot is called only near the threshold.
   const bool v2_normal = v_stick > 1e-150 && v_stick < 1e150;
   const double v2_low = 0.81 * v_stick * v_stick, v2_high = 1.21 * v_stick * v_stick;
-  out.contacts.resize(step.active.size());
-  for (std::size_t k = 0; k < step.active.size(); ++k) {
-    const ContactPoint& cp = step.active[k];
-    const ForceDirections& W = step.W[k];
-    const ContactRows& r = step.rows[k];
-    const Vec6 uA = step.u_A.segment<6>(6 * cp.link), uE = step.u_E.segment<6>(6 * cp.link);
+  // The step's arrays through local pointers (the stores into out.contacts would otherwise make
+  // every vector's size and data be read again for each contact).
+  const std::size_t n_active = step.active.size();
+  out.contacts.resize(n_active);
+  ContactImpulse* const contacts = out.contacts.data();
+  const ContactPoint* const active = step.active.data();
+  const ForceDirections* const Ws = step.W.data();
+  const ContactRows* const rows = step.rows.data();
+  const ContactKey* const keys = step.active_key.data();
+  const double* const Lambda = step.Lambda.data();
+  const double *const u_A = step.u_A.data(), *const u_E = step.u_E.data();
+  for (std::size_t k = 0; k < n_active; ++k) {
+    const ContactPoint& cp = active[k];
+    const ForceDirections& W = Ws[k];
+    const ContactRows& r = rows[k];
+    const Vec6 uA = Eigen::Map<const Vec6>(u_A + 6 * cp.link),
+               uE = Eigen::Map<const Vec6>(u_E + 6 * cp.link);
     const Vec6 u_mid = 0.5 * (uA + uE);
-    ContactImpulse& c = out.contacts[k];
-    c.id = step.active_key[k];
+    ContactImpulse& c = contacts[k];
+    c.id = keys[k];
     c.link = cp.link;
     c.target = cp.target;
     c.point = cp.point;
     c.normal = cp.normal;
     c.gap = cp.g;
-    c.Lambda_N = step.Lambda(r.row);
+    c.Lambda_N = Lambda[r.row];
     impact -= c.Lambda_N * W.w_N.dot(u_mid);
     bool stick = false;
     if (r.nrows == 3) {
-      const double L1 = step.Lambda(r.row + 1), L2 = step.Lambda(r.row + 2);
+      const double L1 = Lambda[r.row + 1], L2 = Lambda[r.row + 2];
       c.Lambda_T = cp.t1 * L1 + cp.t2 * L2;
       friction -= L1 * W.w_T1.dot(u_mid) + L2 * W.w_T2.dot(u_mid);
       if (c.Lambda_N > 0.0) {
