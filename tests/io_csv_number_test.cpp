@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -124,6 +125,70 @@ TEST(CsvNumber, EdgesAndSpecialValues) {
   EXPECT_EQ(ours(1e17), "1e+17");
   EXPECT_EQ(ours(0.0001), "0.0001");
   EXPECT_EQ(ours(-0.0), "-0");
+}
+
+// The format itself is printf's "%.17g" (what the README promises for every CSV number), not only
+// to_chars': format_number against snprintf over subnormals, integers, signed zeros, 1e16..1e22
+// and their neighbours (where %g turns to exponents), round-trip edge cases and random bits.
+TEST(CsvNumber, SameBytesAsPrintf17g) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  long checked = 0, mismatches = 0;
+  auto cmp = [&](double v) {
+    ++checked;
+    char buf[64];
+    const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
+    const std::string printf_text(buf, static_cast<std::size_t>(len)), a = ours(v);
+    if (a != printf_text && ++mismatches <= 5)
+      ADD_FAILURE() << "bits 0x" << std::hex << std::bit_cast<std::uint64_t>(v)
+                    << ": format_number " << a << ", printf " << printf_text;
+  };
+  const double denorm = std::numeric_limits<double>::denorm_min();
+  for (double v : {0.0,
+                   -0.0,
+                   denorm,
+                   -denorm,
+                   2 * denorm,
+                   3 * denorm,
+                   std::numeric_limits<double>::min(),
+                   std::nextafter(std::numeric_limits<double>::min(), 0.0),
+                   std::numeric_limits<double>::max(),
+                   std::numeric_limits<double>::epsilon(),
+                   0.1 + 0.2,
+                   1.0 / 3.0,
+                   2.0 / 3.0,
+                   5e-324,
+                   2.2250738585072009e-308,
+                   4.9406564584124654e-324,
+                   1.7976931348623157e308,
+                   9007199254740991.0,
+                   9007199254740992.0,
+                   9007199254740994.0,
+                   18014398509481988.0})
+    for (double s : {1.0, -1.0}) cmp(s * v);
+  std::mt19937_64 rng(29);
+  for (int i = 0; i < 2000; ++i) {  // subnormals: random mantissas below 2^-1022
+    const std::uint64_t bits = rng() & ((std::uint64_t{1} << 52) - 1);
+    cmp(std::bit_cast<double>(bits | (i % 2 ? std::uint64_t{1} << 63 : 0)));
+  }
+  for (long i = -100000; i <= 100000; i += 7) cmp(static_cast<double>(i));  // integers
+  for (int x = 14; x <= 23; ++x) {  // 1e14..1e23 and their neighbours, the %g switch at 1e17
+    const double p = std::pow(10.0, x);
+    for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, kInf), p - 1, p + 1, p / 3})
+      cmp(v);
+  }
+  for (int x = -6; x <= -3; ++x) {  // the switch to exponents below 1e-4
+    const double p = std::pow(10.0, x);
+    for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, kInf), 9.9999999999999995 * p})
+      cmp(v);
+  }
+  for (int i = 0; i < 200000; ++i) {
+    const double v = std::bit_cast<double>(rng());
+    if (std::isfinite(v)) cmp(v);
+  }
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < 50000; ++i) cmp(normal(rng) * std::pow(10.0, i % 40 - 20));
+  EXPECT_EQ(mismatches, 0) << "of " << checked;
+  EXPECT_GE(checked, 270000);
 }
 
 }  // namespace
