@@ -38,21 +38,15 @@ void JointWriter::on_sample(const Model& model, const State& s, const std::vecto
   for (int i = 0; i + 1 < model.n; ++i) {
     const LinkPose& P_i = poses_[static_cast<std::size_t>(i)];
     const LinkPose& P_n = poses_[static_cast<std::size_t>(i + 1)];
-    // The PD law's references (pd_torques(model, ...) with the gait evaluated once): for every
-    // gait but a table they are alpha_h_ref and alpha_v_ref, the columns; a table's columns
-    // are those functions' 0. The measured angles come from the same R_rel as the torques.
+    // The gait's references at the row's t (a table's too: gait_reference reads every gait
+    // type) and the PD law (61)-(62) on them; the measured angles come from the same R_rel as
+    // the torques.
     const JointReference r = gait_reference(model.gait, model.n - 1, i, s.t);
     JointAngles a;
     const JointTorques tq =
         pd_torques(model.control, P_i, P_n, s.u.segment<3>(6 * i + 3),
                    s.u.segment<3>(6 * (i + 1) + 3), JointCommand{r.alpha_h, r.alpha_v}, &a);
-    const bool table = model.gait.type == GaitParams::Type::Reference;
-    const double v[6] = {a.alpha_h,
-                         a.alpha_v,
-                         table ? alpha_h_ref(model.gait, i, s.t) : r.alpha_h,
-                         table ? alpha_v_ref(model.gait, i, s.t) : r.alpha_v,
-                         tq.tau_h,
-                         tq.tau_v};
+    const double v[6] = {a.alpha_h, a.alpha_v, r.alpha_h, r.alpha_v, tq.tau_h, tq.tau_v};
     for (double x : v) line_.field(x);
   }
   line_.put('\n');

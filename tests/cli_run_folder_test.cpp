@@ -159,6 +159,46 @@ TEST(RunFolder, OutputsChooseTheCsvsAndVelocitiesAddU) {
   EXPECT_EQ(read_json(vel / "columns.json")["trajectory.csv"].size(), h1.size());
 }
 
+// joints.csv's reference columns are the gait's at the row's t for a table gait too (they
+// were 0): reference_gait.csv's rows at 0, 0.05 and 0.10 s, and halfway between two rows the
+// mean of the two (linear interpolation); the table is in degrees, the columns in radians.
+TEST(RunFolder, JointsCsvReferencesOfATableGaitAreTheTable) {
+  TempDir d;
+  const fs::path out = d.path / "table";
+  ASSERT_EQ(
+      snakesim({"run", kScenes + "/reference_gait.json", "--out", out.string(), "--duration", "0.1",
+                "--quiet", "--outputs", "joints", "--set", "simulation.sample_rate=40"},
+               d.path / "log"),
+      0)
+      << read_file(d.path / "log");
+  const snake::test::Csv joints = snake::test::read_csv(out / "joints.csv");
+  const snake::test::Csv table = snake::test::read_csv(kScenes + "/reference_gait.csv");
+  ASSERT_EQ(joints.rows.size(), 5u);  // t = 0, 0.025, 0.05, 0.075, 0.1
+  ASSERT_GE(table.rows.size(), 3u);
+  const double deg = 3.14159265358979323846 / 180.0;
+  auto table_at = [&](std::size_t row, const std::string& col) {
+    return std::stod(table.rows[row][static_cast<std::size_t>(table.col(col))]) * deg;
+  };
+  for (int j = 1; j <= 10; ++j) {
+    const std::string h = "alpha_h_" + std::to_string(j), v = "alpha_v_" + std::to_string(j);
+    const std::string hr = "alpha_h_ref_" + std::to_string(j),
+                      vr = "alpha_v_ref_" + std::to_string(j);
+    for (std::size_t k = 0; k < 5; ++k) {
+      const auto& row = joints.rows[k];
+      const double want_h =
+          k % 2 == 0 ? table_at(k / 2, h) : 0.5 * (table_at(k / 2, h) + table_at(k / 2 + 1, h));
+      const double want_v =
+          k % 2 == 0 ? table_at(k / 2, v) : 0.5 * (table_at(k / 2, v) + table_at(k / 2 + 1, v));
+      EXPECT_NEAR(std::stod(row[static_cast<std::size_t>(joints.col(hr))]), want_h, 1e-12)
+          << hr << " at row " << k;
+      EXPECT_NEAR(std::stod(row[static_cast<std::size_t>(joints.col(vr))]), want_v, 1e-12)
+          << vr << " at row " << k;
+    }
+  }
+  // Not all zero: the table's second joint starts at 7.66 deg.
+  EXPECT_GT(std::stod(joints.rows[0][static_cast<std::size_t>(joints.col("alpha_h_ref_2"))]), 0.13);
+}
+
 TEST(RunFolder, RerunLeavesNothingOfTheEarlierRun) {
   TempDir d;
   const fs::path out = d.path / "out";
