@@ -310,21 +310,39 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
   // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
   // whole SIMD vectors where a 6-row one takes three half vectors a column, each entry the same
-  // arithmetic (a multiply and two fused multiply-adds over the contact's three rows).
-  using Mat8 = Eigen::Matrix<double, 8, 6>;
+  // arithmetic (a multiply and two fused multiply-adds over the contact's three rows). S is
+  // built column by column over the contacts, in registers, and stored once into response_S_
+  // (a whole 8 x 6 S on the stack was zeroed, loaded and stored again for every contact and
+  // copied at the end: 479 of eliminate_link<6>'s 1,502 instructions). Its column q starts as
+  // M^-1 e_q: m_q times a unit column (m_q * 1 = m_q, m_q * 0 = +0, the entries of the
+  // diagonal matrix it replaces), then S(p, q) = ((M^-1)(p, q) - (Y_0 R_0)(p, q)) - ... in
+  // the contacts' order, as before.
+  using Col8 = Eigen::Matrix<double, 8, 1>;
   using Y8 = Eigen::Map<const Eigen::Matrix<double, 8, 3>, Eigen::Unaligned, Eigen::OuterStride<>>;
-  Mat8 S = Mat8::Zero();
-  S.topRows<6>().diagonal() = Minv(i);
-  Eigen::Matrix<double, 8, 1> sv = Eigen::Matrix<double, 8, 1>::Zero();
+  using RCol = Eigen::Map<const Eigen::Vector3d, Eigen::Unaligned, Eigen::InnerStride<>>;
+  alignas(32) static constexpr double kUnit[6][8] = {
+      {1, 0, 0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0, 0, 0},
+      {0, 0, 0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1, 0, 0}};
   for (int a = 0; a < k; ++a) {
     Mat37& R = contact_solve_[ks[a]];
     for (int r = 0; r < 3; ++r)
       R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
-    const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
-    S.noalias() -= Y * R.leftCols<6>();
-    sv.noalias() += Y * R.col(6);
   }
-  response_S_[i] = S.topRows<6>();
+  const Vec6& Minv_i = Minv(i);
+  Mat6& S = response_S_[i];
+  for (int q = 0; q < 6; ++q) {
+    Col8 col = Minv_i[q] * Eigen::Map<const Col8, Eigen::Aligned32>(kUnit[q]);
+    for (int a = 0; a < k; ++a) {
+      const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
+      col.noalias() -= Y * RCol(A + 3 * a * w + P + q, Eigen::InnerStride<>(w));
+    }
+    S.col(q) = col.head<6>();
+  }
+  Col8 sv = Col8::Zero();
+  for (int a = 0; a < k; ++a) {
+    const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
+    sv.noalias() += Y * RCol(A + 3 * a * w + P + 6, Eigen::InnerStride<>(w));
+  }
   response_s_[i] = sv.head<6>();
 }
 
