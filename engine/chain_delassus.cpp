@@ -178,6 +178,31 @@ void ChainDelassus::local_rows(int i) {
   for (int p = 0; p < 6; ++p)
     for (int t = nl; t < P; ++t) wp[p * P + t] = 0.0;
   double* T = local_delassus_.data() + lr.offset;
+  if constexpr (NL > 0) {
+    // Fixed sizes: row j's G part is summed in a local (registers) and stored once, where the
+    // row in place was stored again after each of its six updates (the stores of y may alias
+    // it); y = (M^-1 W_i)(:, j) is one vector product of the contact's column of W (the same
+    // products m_p^-1 W_i(p, j)), stored whole.
+    double scale = diag_scale_;
+    for (int a = 0; a < k; ++a) {
+      const Mat63& W = W3_[link_contacts_[k0 + a]];
+      for (int r = 0; r < 3; ++r) {
+        const int j = 3 * a + r;
+        double* row = T + j * w;
+        Eigen::Map<Vec6>(row + P) = Minv_i.cwiseProduct(W.col(r));
+        Eigen::Matrix<double, 1, PF> G = Eigen::Matrix<double, 1, PF>::Zero();
+        for (int p = 0; p < 6; ++p)
+          G.noalias() += row[P + p] * Eigen::Map<const Eigen::Matrix<double, 1, PF>>(wp + p * P);
+        Eigen::Map<Eigen::Matrix<double, 1, PF>> G_row(row);
+        G_row = G;
+        for (int t = nl; t < P; ++t) row[t] = 0.0;
+        row[P + 6] = row[P + 7] = 0.0;
+        scale = std::max(scale, row[j]);
+      }
+    }
+    diag_scale_ = scale;
+    return;
+  }
   for (int j = 0; j < nl; ++j) {
     double* row = T + j * w;
     Eigen::Map<Eigen::Matrix<double, 1, PF>> G(row, P);
