@@ -150,8 +150,13 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     }
     Y3_[k] = Minv(cp.link).asDiagonal() * W;
     const Eigen::Vector3d ck = W.transpose() * u_free.segment<6>(6 * cp.link);
-    c_.segment(rows[k].row, rows[k].nrows) = ck.head(rows[k].nrows);
-    if (normal_offset) c_(rows[k].row) += normal_offset[k];
+    // Entry by entry: a segment of run-time length was an aligned copy with a memcpy call.
+    double* c = c_.data() + rows[k].row;
+    c[0] = normal_offset ? ck[0] + normal_offset[k] : ck[0];
+    if (rows[k].nrows == 3) {
+      c[1] = ck[1];
+      c[2] = ck[2];
+    }
   }
   // The local rows of each link, T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0 0] (nl x w, the
   // layout of eliminate_link's system): with w_p the row p of W_i (nl entries, p = 0..5), the
@@ -289,12 +294,17 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     const ContactRows& b = rows_[kc];
-    Mat3 Da = J.D_a[kc];
-    const Mat3& Db = J.D_b[kc];
+    // D_a read in place; a frictionless contact's copy has identity padding rows.
+    const Mat3* Da_k = &J.D_a[kc];
+    Mat3 Da_pad;
     if (b.nrows == 1) {  // padding rows: identity
-      Da.bottomRows<2>().setZero();
-      Da(1, 1) = Da(2, 2) = 1.0;
+      Da_pad = *Da_k;
+      Da_pad.bottomRows<2>().setZero();
+      Da_pad(1, 1) = Da_pad(2, 2) = 1.0;
+      Da_k = &Da_pad;
     }
+    const Mat3& Da = *Da_k;
+    const Mat3& Db = J.D_b[kc];
     const ConstRow T0(T + 3 * a * w, w), T1(T + (3 * a + 1) * w, w), T2(T + (3 * a + 2) * w, w);
     for (int r = 0; r < 3; ++r) {
       Row row(A + (3 * a + r) * w, w);
