@@ -150,13 +150,8 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
     }
     Y3_[k] = Minv(cp.link).asDiagonal() * W;
     const Eigen::Vector3d ck = W.transpose() * u_free.segment<6>(6 * cp.link);
-    // Entry by entry: a segment of run-time length was an aligned copy with a memcpy call.
-    double* c = c_.data() + rows[k].row;
-    c[0] = normal_offset ? ck[0] + normal_offset[k] : ck[0];
-    if (rows[k].nrows == 3) {
-      c[1] = ck[1];
-      c[2] = ck[2];
-    }
+    c_.segment(rows[k].row, rows[k].nrows) = ck.head(rows[k].nrows);
+    if (normal_offset) c_(rows[k].row) += normal_offset[k];
   }
   // The local rows of each link, T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0 0] (nl x w, the
   // layout of eliminate_link's system): with w_p the row p of W_i (nl entries, p = 0..5), the
