@@ -178,6 +178,31 @@ void ChainDelassus::local_rows(int i) {
   for (int p = 0; p < 6; ++p)
     for (int t = nl; t < P; ++t) wp[p * P + t] = 0.0;
   double* T = local_delassus_.data() + lr.offset;
+  if constexpr (NL > 0) {
+    // Fixed sizes: row j's G part is summed in a local (registers) and stored once, where the
+    // row in place was stored again after each of its six updates (the stores of y may alias
+    // it); y = (M^-1 W_i)(:, j) is one vector product of the contact's column of W (the same
+    // products m_p^-1 W_i(p, j)), stored whole.
+    double scale = diag_scale_;
+    for (int a = 0; a < k; ++a) {
+      const Mat63& W = W3_[link_contacts_[k0 + a]];
+      for (int r = 0; r < 3; ++r) {
+        const int j = 3 * a + r;
+        double* row = T + j * w;
+        Eigen::Map<Vec6>(row + P) = Minv_i.cwiseProduct(W.col(r));
+        Eigen::Matrix<double, 1, PF> G = Eigen::Matrix<double, 1, PF>::Zero();
+        for (int p = 0; p < 6; ++p)
+          G.noalias() += row[P + p] * Eigen::Map<const Eigen::Matrix<double, 1, PF>>(wp + p * P);
+        Eigen::Map<Eigen::Matrix<double, 1, PF>> G_row(row);
+        G_row = G;
+        for (int t = nl; t < P; ++t) row[t] = 0.0;
+        row[P + 6] = row[P + 7] = 0.0;
+        scale = std::max(scale, row[j]);
+      }
+    }
+    diag_scale_ = scale;
+    return;
+  }
   for (int j = 0; j < nl; ++j) {
     double* row = T + j * w;
     Eigen::Map<Eigen::Matrix<double, 1, PF>> G(row, P);
@@ -264,12 +289,17 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   for (int a = 0; a < k; ++a) {
     const int kc = ks[a];
     const ContactRows& b = rows_[kc];
-    Mat3 Da = J.D_a[kc];
-    const Mat3& Db = J.D_b[kc];
+    // D_a read in place; a frictionless contact's copy has identity padding rows.
+    const Mat3* Da_k = &J.D_a[kc];
+    Mat3 Da_pad;
     if (b.nrows == 1) {  // padding rows: identity
-      Da.bottomRows<2>().setZero();
-      Da(1, 1) = Da(2, 2) = 1.0;
+      Da_pad = *Da_k;
+      Da_pad.bottomRows<2>().setZero();
+      Da_pad(1, 1) = Da_pad(2, 2) = 1.0;
+      Da_k = &Da_pad;
     }
+    const Mat3& Da = *Da_k;
+    const Mat3& Db = J.D_b[kc];
     const ConstRow T0(T + 3 * a * w, w), T1(T + (3 * a + 1) * w, w), T2(T + (3 * a + 2) * w, w);
     for (int r = 0; r < 3; ++r) {
       Row row(A + (3 * a + r) * w, w);
@@ -310,21 +340,39 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
   // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
   // whole SIMD vectors where a 6-row one takes three half vectors a column, each entry the same
-  // arithmetic (a multiply and two fused multiply-adds over the contact's three rows).
-  using Mat8 = Eigen::Matrix<double, 8, 6>;
+  // arithmetic (a multiply and two fused multiply-adds over the contact's three rows). S is
+  // built column by column over the contacts, in registers, and stored once into response_S_
+  // (a whole 8 x 6 S on the stack was zeroed, loaded and stored again for every contact and
+  // copied at the end: 479 of eliminate_link<6>'s 1,502 instructions). Its column q starts as
+  // M^-1 e_q: m_q times a unit column (m_q * 1 = m_q, m_q * 0 = +0, the entries of the
+  // diagonal matrix it replaces), then S(p, q) = ((M^-1)(p, q) - (Y_0 R_0)(p, q)) - ... in
+  // the contacts' order, as before.
+  using Col8 = Eigen::Matrix<double, 8, 1>;
   using Y8 = Eigen::Map<const Eigen::Matrix<double, 8, 3>, Eigen::Unaligned, Eigen::OuterStride<>>;
-  Mat8 S = Mat8::Zero();
-  S.topRows<6>().diagonal() = Minv(i);
-  Eigen::Matrix<double, 8, 1> sv = Eigen::Matrix<double, 8, 1>::Zero();
+  using RCol = Eigen::Map<const Eigen::Vector3d, Eigen::Unaligned, Eigen::InnerStride<>>;
+  alignas(32) static constexpr double kUnit[6][8] = {
+      {1, 0, 0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0, 0, 0},
+      {0, 0, 0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1, 0, 0}};
   for (int a = 0; a < k; ++a) {
     Mat37& R = contact_solve_[ks[a]];
     for (int r = 0; r < 3; ++r)
       R.row(r) = Eigen::Map<const Eigen::Matrix<double, 1, 7>>(A + (3 * a + r) * w + P);
-    const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
-    S.noalias() -= Y * R.leftCols<6>();
-    sv.noalias() += Y * R.col(6);
   }
-  response_S_[i] = S.topRows<6>();
+  const Vec6& Minv_i = Minv(i);
+  Mat6& S = response_S_[i];
+  for (int q = 0; q < 6; ++q) {
+    Col8 col = Minv_i[q] * Eigen::Map<const Col8, Eigen::Aligned32>(kUnit[q]);
+    for (int a = 0; a < k; ++a) {
+      const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
+      col.noalias() -= Y * RCol(A + 3 * a * w + P + q, Eigen::InnerStride<>(w));
+    }
+    S.col(q) = col.head<6>();
+  }
+  Col8 sv = Col8::Zero();
+  for (int a = 0; a < k; ++a) {
+    const Y8 Y(T + 3 * a * w + P, Eigen::OuterStride<>(w));
+    sv.noalias() += Y * RCol(A + 3 * a * w + P + 6, Eigen::InnerStride<>(w));
+  }
   response_s_[i] = sv.head<6>();
 }
 
