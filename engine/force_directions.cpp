@@ -14,11 +14,37 @@ Vec6 point_force_direction(const LinkPose& P, const Vec3& point, const Vec3& dir
   return w;
 }
 
-Vec6 axis_force_direction(const LinkPose& P, double s, const Vec3& dir) {
-  const Vec3 b = P.R.transpose() * dir;
-  Vec6 w;
-  w << dir, Vec3(-s * b.y(), s * b.x(), 0.0);
+namespace {
+
+// axis_force_direction with b = R^T dir given.
+Vec6 axis_force_direction_b(double s, const Vec3& dir, const Vec3& b) {
+  Vec6 w;  // entry by entry: Eigen's comma initializer kept this a call
+  w.head<3>() = dir;
+  w(3) = -s * b.y();
+  w(4) = s * b.x();
+  w(5) = 0.0;
   return w;
+}
+
+// The friction law's view of a ground or terrain contact c.
+SurfaceFrame surface_frame(const Model& model, const ContactPoint& c) {
+  SurfaceFrame f;
+  f.n = c.normal;
+  f.t1 = c.t1;
+  f.t2 = c.t2;
+  f.s = c.axis_s;
+  f.L_SC = model.body(c.link).L_SC;
+  return f;
+}
+
+}  // namespace
+
+Vec6 axis_force_direction(const LinkPose& P, double s, const Vec3& dir) {
+  return axis_force_direction_b(s, dir, P.R.transpose() * dir);
+}
+
+BodyFrame body_frame(const LinkPose& P, const Vec3& n, const Vec3& t1, const Vec3& t2) {
+  return BodyFrame{P.R.transpose() * n, P.R.transpose() * t1, P.R.transpose() * t2};
 }
 
 namespace {
@@ -64,18 +90,22 @@ ForceDirections force_directions(const Model& model, FrictionPoint fp, const Lin
 
 void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, ContactPoint& c,
                       ForceDirections& W) {
+  if (is_ground_target(c.target) && c.normal_form == NormalForm::EndSphere) {  // engine/ground.hpp
+    ground_force_directions(model, fp, P, body_frame(P, c.normal, c.t1, c.t2), c, W);
+    return;
+  }
   if (!is_ground_target(c.target) && !is_terrain_target(c.target)) {
     W = contact_directions(P, c);
     return;
   }
   W.w_N = normal_direction(P, c);
-  SurfaceFrame f;
-  f.n = c.normal;
-  f.t1 = c.t1;
-  f.t2 = c.t2;
-  f.s = c.axis_s;
-  f.L_SC = model.body(c.link).L_SC;
-  apply_friction_law(model.ground_friction, c.mu, fp, P, f, c, W);
+  apply_friction_law(model.ground_friction, c.mu, fp, P, surface_frame(model, c), c, W);
+}
+
+void ground_force_directions(const Model& model, FrictionPoint fp, const LinkPose& P,
+                             const BodyFrame& B, ContactPoint& c, ForceDirections& W) {
+  W.w_N = axis_force_direction_b(c.axis_s, c.normal, B.n);  // (32), as normal_direction
+  apply_friction_law(model.ground_friction, c.mu, fp, P, surface_frame(model, c), B.t1, B.t2, c, W);
 }
 
 }  // namespace snake

@@ -51,4 +51,17 @@ ForceDirections force_directions(const Model& model, FrictionPoint fp, const Lin
 void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, ContactPoint& c,
                       ForceDirections& W);
 
+/// A surface's normal n and tangents t1, t2 (in I) in link i's frame: R^T n, R^T t1, R^T t2, the
+/// rotation products that the force directions of the link's contacts with that surface share
+/// (the ground plane's two end spheres: one product a link, not a sphere).
+struct BodyFrame {
+  Vec3 n, t1, t2;
+};
+BodyFrame body_frame(const LinkPose& P, const Vec3& n, const Vec3& t1, const Vec3& t2);
+
+/// force_directions of a ground sphere contact c (engine/ground.hpp: NormalForm::EndSphere, the
+/// plane's frame), given B = body_frame of the plane's frame at P: the same W and c bit for bit.
+void ground_force_directions(const Model& model, FrictionPoint fp, const LinkPose& P,
+                             const BodyFrame& B, ContactPoint& c, ForceDirections& W);
+
 }  // namespace snake

@@ -20,23 +20,28 @@ double FrictionLaw::max_mu() const {
 
 void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
                         const SurfaceFrame& f, ContactPoint& c, ForceDirections& W) {
+  apply_friction_law(law, mu, fp, P, f, P.R.transpose() * f.t1, P.R.transpose() * f.t2, c, W);
+}
+
+void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
+                        const SurfaceFrame& f, const Vec3& b1, const Vec3& b2, ContactPoint& c,
+                        ForceDirections& W) {
   const Mat3& R = P.R;
   const double s = f.s;
   // The velocity of the axis point A = r_G + s e_z is v_G - R r_GA~ omega_B, so a force
   // direction v in I has the rotational part r_GA x (R^T v) = s (-(R^T v)_y, (R^T v)_x, 0)
-  // (32), (35).
-  auto lever = [&](const Vec3& v) {
-    const Vec3 b = R.transpose() * v;
-    return Vec3(-s * b.y(), s * b.x(), 0.0);
-  };
-  Vec3 rot_1 = lever(f.t1), rot_2 = lever(f.t2);
+  // (32), (35); b = R^T v.
+  auto lever = [&](const Vec3& b) { return Vec3(-s * b.y(), s * b.x(), 0.0); };
+  Vec3 rot_1 = lever(b1), rot_2 = lever(b2);
   if (fp == FrictionPoint::ContactPoint) {
     // C = A - L_SC n: v_C . v = v_A . v - L_SC omega_B . R^T (n x v).
     rot_1 -= f.L_SC * (R.transpose() * f.n.cross(f.t1));
     rot_2 -= f.L_SC * (R.transpose() * f.n.cross(f.t2));
   }
-  W.w_T1 << f.t1, rot_1;  // (35)/(36), zeta = t1
-  W.w_T2 << f.t2, rot_2;  // zeta = t2
+  W.w_T1.head<3>() = f.t1;  // (35)/(36), zeta = t1
+  W.w_T1.tail<3>() = rot_1;
+  W.w_T2.head<3>() = f.t2;  // zeta = t2
+  W.w_T2.tail<3>() = rot_2;
   c.t1 = f.t1;
   c.t2 = f.t2;
   c.mu = mu;

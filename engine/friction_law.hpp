@@ -71,5 +71,9 @@ struct SurfaceFrame {
 /// c.mu = mu. With n = e_z, t1 = e_x, t2 = e_y the arithmetic is the paper's closed form.
 void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
                         const SurfaceFrame& f, ContactPoint& c, ForceDirections& W);
+/// The same with b1 = R^T f.t1, b2 = R^T f.t2 given (body_frame, engine/force_directions.hpp).
+void apply_friction_law(const FrictionLaw& law, double mu, FrictionPoint fp, const LinkPose& P,
+                        const SurfaceFrame& f, const Vec3& b1, const Vec3& b2, ContactPoint& c,
+                        ForceDirections& W);
 
 }  // namespace snake

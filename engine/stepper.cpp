@@ -183,10 +183,14 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
 
 // Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
 void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
-  for (std::size_t k = out.rows.size(); k < out.active.size(); ++k) {
-    const ContactPoint& cp = out.active[k];
+  // Through locals: the stores into rows and active_key could alias the vectors' members.
+  const std::size_t first = out.rows.size(), end = out.active.size();
+  const ContactPoint* active = out.active.data();
+  int m = out.m;
+  for (std::size_t k = first; k < end; ++k) {
+    const ContactPoint& cp = active[k];
     ContactRows r;
-    r.row = out.m;
+    r.row = m;
     r.mu = cp.mu;
     r.s1 = cp.friction_scale(0);
     r.s2 = cp.friction_scale(1);
@@ -202,12 +206,16 @@ void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
     // Scales: the geometric mean of the two halves' s1 (engine/solver.cpp, half_rows).
     r.r_T = opt.r_T / ((r.s1b == r.s1 ? r.s1 : std::sqrt(r.s1 * r.s1b)) * r.s2);
     out.rows.push_back(r);
-    const ContactKey key = contact_key(cp);
-    out.active_key.push_back(key);
-    if (is_ground_key(key)) s.is_active[key] = 1;
-    out.m += r.nrows;
+    out.active_key.push_back(contact_key(cp));
+    m += r.nrows;
   }
-  reserve_rows(out, s, static_cast<int>(out.active.size()), out.m);
+  out.m = m;
+  // After the pushes: a char store may alias anything, the vectors' pointers too.
+  const ContactKey* keys = out.active_key.data();
+  char* is_active = s.is_active.data();
+  for (std::size_t k = first; k < end; ++k)
+    if (is_ground_key(keys[k])) is_active[keys[k]] = 1;
+  reserve_rows(out, s, static_cast<int>(end), m);
 }
 
 // 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49) at q_M and their
@@ -245,15 +253,18 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   s.ground_candidates.clear();
   s.ground_W.clear();
   if (model.has_ground)
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+      const LinkPose& P = out.P_M[i];
+      // The plane's frame in B_i, shared by the link's two spheres.
+      const BodyFrame B = body_frame(P, model.ground_frame.col(2), model.ground_frame.col(0),
+                                     model.ground_frame.col(1));
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
-        if (opt.predictive_contacts ||
-            ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol) {
+        if (opt.predictive_contacts || ground_gap(model, P, i, front) <= opt.activation_tol) {
           ContactPoint& cp = out.active.emplace_back();
           ForceDirections& W = out.W.emplace_back();
-          set_ground_contact(model, out.P_M[i], i, front, cp);
-          force_directions(model, opt.friction_point, out.P_M[i], cp, W);
+          set_ground_contact(model, P, i, front, cp);
+          ground_force_directions(model, opt.friction_point, P, B, cp, W);
           if (!activates(cp, W)) {
             s.ground_candidates.push_back(cp);
             s.ground_W.push_back(W);
@@ -262,6 +273,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
           }
         }
       }
+    }
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
