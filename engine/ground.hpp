@@ -24,10 +24,10 @@ inline double ground_gap(const Model& model, const LinkPose& P, int link, bool f
 /// directions and the friction law's frame (one code path for the flat and the inclined plane,
 /// isotropic or anisotropic, either friction point): force_directions, engine/force_directions.hpp.
 ContactPoint ground_contact(const Model& model, const LinkPose& P, int link, bool front);
-/// The same written into c, a default ContactPoint (the stepper builds its contacts in place;
-/// inline, so that the stepper does not store c's defaults first).
-inline void set_ground_contact(const Model& model, const LinkPose& P, int link, bool front,
-                               ContactPoint& c) {
+/// The same written into c, a default ContactPoint, with mu = Model::ground_friction.max_mu()
+/// given (the stepper builds its contacts in place, mu once a step).
+inline void set_ground_contact(const Model& model, double mu, const LinkPose& P, int link,
+                               bool front, ContactPoint& c) {
   // (32), (35), (36) with e_z^I, e_x^I, e_y^I replaced by the plane's normal n and tangents t1,
   // t2 (ground_frame's columns; the identity for the paper's ground).
   c.link = link;
@@ -42,7 +42,11 @@ inline void set_ground_contact(const Model& model, const LinkPose& P, int link, 
   c.point = c.axis_point - body.L_SC * c.normal;
   c.axis_s = s;
   c.normal_form = NormalForm::EndSphere;
-  c.mu = model.ground_friction.max_mu();
+  c.mu = mu;
+}
+inline void set_ground_contact(const Model& model, const LinkPose& P, int link, bool front,
+                               ContactPoint& c) {
+  set_ground_contact(model, model.ground_friction.max_mu(), P, link, front, c);
 }
 
 }  // namespace snake

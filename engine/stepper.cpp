@@ -252,6 +252,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   // which the re-checks after the solve go through.
   s.ground_candidates.clear();
   s.ground_W.clear();
+  const double ground_mu = model.ground_friction.max_mu();
   if (model.has_ground)
     for (int i = 0; i < n; ++i) {
       const LinkPose& P = out.P_M[i];
@@ -263,7 +264,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
         if (opt.predictive_contacts || ground_gap(model, P, i, front) <= opt.activation_tol) {
           ContactPoint& cp = out.active.emplace_back();
           ForceDirections& W = out.W.emplace_back();
-          set_ground_contact(model, P, i, front, cp);
+          set_ground_contact(model, ground_mu, P, i, front, cp);
           ground_force_directions(model, opt.friction_point, P, B, cp, W);
           if (!activates(cp, W)) {
             s.ground_candidates.push_back(cp);
