@@ -309,21 +309,24 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
     const int m = out.m;
     auto Lambda = out.Lambda.head(m);
     auto gamma = out.gamma.head(m);
-    for (std::size_t k = solved; k < out.active.size(); ++k) {
-      const ContactKey key = out.active_key[k];
-      if (is_ground_key(key)) {
-        const bool last_step = warm.Lambda_prev_step[key] == warm.step_count - 1;
-        const ContactRows& r = out.rows[k];
-        if (r.nrows == 3)
-          Lambda.segment<3>(r.row) =
-              last_step ? Vec3(warm.Lambda_prev.segment<3>(3 * key)) : Vec3::Zero();
-        else
-          for (int j = 0; j < r.nrows; ++j)
-            Lambda(r.row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
-      } else {
-        const WarmStartStore::Entry* w = find_warm(warm, key);
-        for (int j = 0; j < out.rows[k].nrows; ++j)
-          Lambda(out.rows[k].row + j) = w ? w->Lambda[j] : 0.0;
+    {  // warm start, through locals (Eigen's packet stores may alias the vectors' members)
+      const std::size_t n = out.active.size();
+      const ContactKey* keys = out.active_key.data();
+      const ContactRows* rows = out.rows.data();
+      const long* prev_step = warm.Lambda_prev_step.data();
+      const double* Lambda_prev = warm.Lambda_prev.data();
+      double* L0 = out.Lambda.data();
+      for (std::size_t k = solved; k < n; ++k) {
+        const ContactKey key = keys[k];
+        const ContactRows& r = rows[k];
+        double* L = L0 + r.row;
+        if (is_ground_key(key)) {
+          const bool last_step = prev_step[key] == warm.step_count - 1;
+          for (int j = 0; j < r.nrows; ++j) L[j] = last_step ? Lambda_prev[3 * key + j] : 0.0;
+        } else {
+          const WarmStartStore::Entry* w = find_warm(warm, key);
+          for (int j = 0; j < r.nrows; ++j) L[j] = w ? w->Lambda[j] : 0.0;
+        }
       }
     }
     s.gap_offset.clear();
@@ -378,37 +381,48 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
 
 // The step's impulses into the warm-start store, and the contact forces for display.
 void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, StepScratch& s) {
-  auto Lambda = out.Lambda.head(out.m);
-  out.forces.clear();
+  // Through locals and scalar stores: Eigen's packet stores may alias anything, the vectors'
+  // members too, and so may a char store (is_active, reset after the loop).
+  const std::size_t n = out.active.size();
+  const ContactPoint* active = out.active.data();
+  const ContactRows* rows = out.rows.data();
+  const ContactKey* keys = out.active_key.data();
+  const double* Lambda = out.Lambda.data();
+  double* Lambda_prev = warm.Lambda_prev.data();
+  long* prev_step = warm.Lambda_prev_step.data();
+  const long step = warm.step_count;
+  const double dt = in.dt;
+  out.forces.resize(n);
+  ContactForce* forces = out.forces.data();
   warm.warm_next.clear();
-  for (std::size_t k = 0; k < out.active.size(); ++k) {
-    const ContactPoint& cp = out.active[k];
-    const ContactRows& r = out.rows[k];
-    const ContactKey key = out.active_key[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const ContactPoint& cp = active[k];
+    const ContactRows& r = rows[k];
+    const ContactKey key = keys[k];
+    const double* L = Lambda + r.row;
     if (is_ground_key(key)) {
-      if (r.nrows == 3) {
-        warm.Lambda_prev.segment<3>(3 * key) = Lambda.segment<3>(r.row);
-      } else {
-        warm.Lambda_prev.segment<3>(3 * key).setZero();
-        for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
-      }
-      warm.Lambda_prev_step[key] = warm.step_count;
-      s.is_active[key] = 0;
+      double* L_prev = Lambda_prev + 3 * key;
+      for (int j = 0; j < 3; ++j) L_prev[j] = j < r.nrows ? L[j] : 0.0;
+      prev_step[key] = step;
     } else {
       WarmStartStore::Entry w;
       w.key = key;
-      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = Lambda(r.row + j);
+      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = L[j];
       warm.warm_next.push_back(w);
     }
-    ContactForce f;
+    ContactForce& f = forces[k];
     f.link = cp.link;
     f.target = cp.target;
     f.point = cp.point;
-    f.normal_force = cp.normal * (Lambda(r.row) / in.dt);
+    f.normal_force = cp.normal * (L[0] / dt);
     if (r.nrows == 3)
-      f.friction_force = (cp.t1 * Lambda(r.row + 1) + cp.t2 * Lambda(r.row + 2)) / in.dt;
-    out.forces.push_back(f);
+      f.friction_force = (cp.t1 * L[1] + cp.t2 * L[2]) / dt;
+    else
+      f.friction_force.setZero();
   }
+  char* is_active = s.is_active.data();
+  for (std::size_t k = 0; k < n; ++k)
+    if (is_ground_key(keys[k])) is_active[keys[k]] = 0;
   // Insertion sort: the active list is link-major already, so this is about linear.
   for (std::size_t a = 1; a < warm.warm_next.size(); ++a)
     for (std::size_t b = a; b > 0 && warm.warm_next[b].key < warm.warm_next[b - 1].key; --b)
