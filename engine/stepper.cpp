@@ -322,18 +322,29 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
         double* L = L0 + r.row;
         if (is_ground_key(key)) {
           const bool last_step = prev_step[key] == warm.step_count - 1;
-          for (int j = 0; j < r.nrows; ++j) L[j] = last_step ? Lambda_prev[3 * key + j] : 0.0;
+          const double* L_prev = Lambda_prev + 3 * key;
+          if (r.nrows == 3 && last_step) {
+            L[0] = L_prev[0];
+            L[1] = L_prev[1];
+            L[2] = L_prev[2];
+          } else {
+            for (int j = 0; j < r.nrows; ++j) L[j] = last_step ? L_prev[j] : 0.0;
+          }
         } else {
           const WarmStartStore::Entry* w = find_warm(warm, key);
           for (int j = 0; j < r.nrows; ++j) L[j] = w ? w->Lambda[j] : 0.0;
         }
       }
     }
-    s.gap_offset.clear();
-    if (opt.predictive_contacts)
-      for (const ContactPoint& cp : out.active)  // resting contacts (|g| <= tol) get none
-        s.gap_offset.push_back(resting(opt, cp.g) ? 0.0
-                                                  : std::max(cp.g / dt, -opt.max_correction_speed));
+    if (opt.predictive_contacts) {
+      s.gap_offset.resize(out.active.size());
+      double* offset = s.gap_offset.data();
+      const ContactPoint* active = out.active.data();
+      for (std::size_t k = 0; k < out.active.size(); ++k) {  // resting contacts get none
+        const double g = active[k].g;
+        offset[k] = resting(opt, g) ? 0.0 : std::max(g / dt, -opt.max_correction_speed);
+      }
+    }
     s.delassus.setup(s.joints, out.active.data(), out.W.data(), out.rows.data(),
                      static_cast<int>(out.active.size()), s.u_free,
                      opt.predictive_contacts ? s.gap_offset.data() : nullptr,
@@ -402,7 +413,10 @@ void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, 
     const double* L = Lambda + r.row;
     if (is_ground_key(key)) {
       double* L_prev = Lambda_prev + 3 * key;
-      for (int j = 0; j < 3; ++j) L_prev[j] = j < r.nrows ? L[j] : 0.0;
+      const bool friction = r.nrows == 3;
+      L_prev[0] = L[0];
+      L_prev[1] = friction ? L[1] : 0.0;
+      L_prev[2] = friction ? L[2] : 0.0;
       prev_step[key] = step;
     } else {
       WarmStartStore::Entry w;
