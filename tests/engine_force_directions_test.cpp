@@ -2,10 +2,12 @@
 // qdot = F(q) u: gamma = w^T u = dg/dt (paper-notes: "test each one against a central difference").
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 
 #include "engine/force_directions.hpp"
+#include "engine/friction_law.hpp"
 #include "engine/ground.hpp"
 #include "engine/joint_system.hpp"
 #include "engine/joints.hpp"
@@ -210,6 +212,56 @@ TEST(ForceDirections, InPlaceFormsAreTheByValueOnes) {
       EXPECT_EQ(ca.t1, cb.t1);
       EXPECT_EQ(ca.t2, cb.t2);
       EXPECT_EQ(ca.friction_scale, cb.friction_scale);
+    }
+  }
+}
+
+// The stepper's ground spheres (the plane's frame in B_i once a link, body_frame, and
+// ground_force_directions) give the general forms' numbers bit for bit: w_N of (32) as
+// axis_force_direction, W_T and the contact's tangents and scales as apply_friction_law with
+// its own rotation products, for every law, both friction points and an inclined plane.
+TEST(ForceDirections, GroundSpheresFromTheLinkFrameAreTheGeneralForms) {
+  Model model;
+  model.n = 3;
+  model.ground_frame = Eigen::AngleAxisd(0.3, Vec3(0.2, -0.5, 0.1).normalized()).toRotationMatrix();
+  std::mt19937 rng(19);
+  for (FrictionLaw::Kind kind :
+       {FrictionLaw::Kind::Isotropic, FrictionLaw::Kind::Anisotropic, FrictionLaw::Kind::Scales}) {
+    model.ground_friction.kind = kind;
+    model.ground_friction.mu_along = 0.05;
+    model.ground_friction.mu_backward = 0.2;
+    model.ground_friction.mu_across = 0.5;
+    for (int k = 0; k < 40; ++k) {
+      const State s = test::random_state(model, rng);
+      const int i = k % model.n;
+      const LinkPose P = link_pose(s.q, i);
+      const BodyFrame B = body_frame(P, model.ground_frame.col(2), model.ground_frame.col(0),
+                                     model.ground_frame.col(1));
+      for (bool front : {true, false})
+        for (FrictionPoint fp : {FrictionPoint::SphereCentre, FrictionPoint::ContactPoint}) {
+          ContactPoint a = ground_contact(model, P, i, front), b;
+          set_ground_contact(model, model.ground_friction.max_mu(), P, i, front, b);
+          EXPECT_EQ(a.g, b.g);
+          EXPECT_EQ(a.point, b.point);
+          EXPECT_EQ(a.mu, b.mu);
+          ForceDirections Wa, Wb;
+          Wa.w_N = axis_force_direction(P, a.axis_s, a.normal);
+          SurfaceFrame f;
+          f.n = a.normal;
+          f.t1 = a.t1;
+          f.t2 = a.t2;
+          f.s = a.axis_s;
+          f.L_SC = model.body(i).L_SC;
+          apply_friction_law(model.ground_friction, a.mu, fp, P, f, a, Wa);
+          ground_force_directions(model, fp, P, B, b, Wb);
+          EXPECT_EQ(Wa.w_N, Wb.w_N);
+          EXPECT_EQ(Wa.w_T1, Wb.w_T1);
+          EXPECT_EQ(Wa.w_T2, Wb.w_T2);
+          EXPECT_EQ(a.t1, b.t1);
+          EXPECT_EQ(a.t2, b.t2);
+          EXPECT_EQ(a.friction_scale, b.friction_scale);
+          EXPECT_EQ(a.friction_scale_backward, b.friction_scale_backward);
+        }
     }
   }
 }
