@@ -175,6 +175,18 @@ TEST(ForceDirections, JointSystemHoldsTheWholeWJ) {
 
 // The in-place forms the stepper uses (issue 29) give the by-value ones' numbers: a ground
 // contact written into a default ContactPoint, and force directions written over any W.
+// Two ways to the same W and friction frame of a contact: the same numbers bit for bit.
+void expect_same_directions(const ContactPoint& a, const ContactPoint& b, const ForceDirections& Wa,
+                            const ForceDirections& Wb) {
+  EXPECT_EQ(Wa.w_N, Wb.w_N);
+  EXPECT_EQ(Wa.w_T1, Wb.w_T1);
+  EXPECT_EQ(Wa.w_T2, Wb.w_T2);
+  EXPECT_EQ(a.t1, b.t1);
+  EXPECT_EQ(a.t2, b.t2);
+  EXPECT_EQ(a.friction_scale, b.friction_scale);
+  EXPECT_EQ(a.friction_scale_backward, b.friction_scale_backward);
+}
+
 TEST(ForceDirections, InPlaceFormsAreTheByValueOnes) {
   Model model;
   model.n = 3;
@@ -206,12 +218,7 @@ TEST(ForceDirections, InPlaceFormsAreTheByValueOnes) {
       Wb.w_T1.setConstant(7.0);
       Wb.w_T2.setConstant(7.0);
       force_directions(model, fp, P, cb, Wb);
-      EXPECT_EQ(Wa.w_N, Wb.w_N);
-      EXPECT_EQ(Wa.w_T1, Wb.w_T1);
-      EXPECT_EQ(Wa.w_T2, Wb.w_T2);
-      EXPECT_EQ(ca.t1, cb.t1);
-      EXPECT_EQ(ca.t2, cb.t2);
-      EXPECT_EQ(ca.friction_scale, cb.friction_scale);
+      expect_same_directions(ca, cb, Wa, Wb);
     }
   }
 }
@@ -254,13 +261,7 @@ TEST(ForceDirections, GroundSpheresFromTheLinkFrameAreTheGeneralForms) {
           f.L_SC = model.body(i).L_SC;
           apply_friction_law(model.ground_friction, a.mu, fp, P, f, a, Wa);
           ground_force_directions(model, fp, P, B, b, Wb);
-          EXPECT_EQ(Wa.w_N, Wb.w_N);
-          EXPECT_EQ(Wa.w_T1, Wb.w_T1);
-          EXPECT_EQ(Wa.w_T2, Wb.w_T2);
-          EXPECT_EQ(a.t1, b.t1);
-          EXPECT_EQ(a.t2, b.t2);
-          EXPECT_EQ(a.friction_scale, b.friction_scale);
-          EXPECT_EQ(a.friction_scale_backward, b.friction_scale_backward);
+          expect_same_directions(a, b, Wa, Wb);
         }
     }
   }
