@@ -183,10 +183,14 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
 
 // Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
 void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
-  for (std::size_t k = out.rows.size(); k < out.active.size(); ++k) {
-    const ContactPoint& cp = out.active[k];
+  // Through locals: the stores into rows and active_key could alias the vectors' members.
+  const std::size_t first = out.rows.size(), end = out.active.size();
+  const ContactPoint* active = out.active.data();
+  int m = out.m;
+  for (std::size_t k = first; k < end; ++k) {
+    const ContactPoint& cp = active[k];
     ContactRows r;
-    r.row = out.m;
+    r.row = m;
     r.mu = cp.mu;
     r.s1 = cp.friction_scale(0);
     r.s2 = cp.friction_scale(1);
@@ -202,12 +206,16 @@ void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
     // Scales: the geometric mean of the two halves' s1 (engine/solver.cpp, half_rows).
     r.r_T = opt.r_T / ((r.s1b == r.s1 ? r.s1 : std::sqrt(r.s1 * r.s1b)) * r.s2);
     out.rows.push_back(r);
-    const ContactKey key = contact_key(cp);
-    out.active_key.push_back(key);
-    if (is_ground_key(key)) s.is_active[key] = 1;
-    out.m += r.nrows;
+    out.active_key.push_back(contact_key(cp));
+    m += r.nrows;
   }
-  reserve_rows(out, s, static_cast<int>(out.active.size()), out.m);
+  out.m = m;
+  // After the pushes: a char store may alias anything, the vectors' pointers too.
+  const ContactKey* keys = out.active_key.data();
+  char* is_active = s.is_active.data();
+  for (std::size_t k = first; k < end; ++k)
+    if (is_ground_key(keys[k])) is_active[keys[k]] = 1;
+  reserve_rows(out, s, static_cast<int>(end), m);
 }
 
 // 4. contacts: the active sets I (ground, eq. 48) and H (obstacles, eq. 49) at q_M and their
@@ -244,16 +252,20 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   // which the re-checks after the solve go through.
   s.ground_candidates.clear();
   s.ground_W.clear();
+  const double ground_mu = model.ground_friction.max_mu();
   if (model.has_ground)
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+      const LinkPose& P = out.P_M[i];
+      // The plane's frame in B_i, shared by the link's two spheres.
+      const BodyFrame B = body_frame(P, model.ground_frame.col(2), model.ground_frame.col(0),
+                                     model.ground_frame.col(1));
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
-        if (opt.predictive_contacts ||
-            ground_gap(model, out.P_M[i], i, front) <= opt.activation_tol) {
+        if (opt.predictive_contacts || ground_gap(model, P, i, front) <= opt.activation_tol) {
           ContactPoint& cp = out.active.emplace_back();
           ForceDirections& W = out.W.emplace_back();
-          set_ground_contact(model, out.P_M[i], i, front, cp);
-          force_directions(model, opt.friction_point, out.P_M[i], cp, W);
+          set_ground_contact(model, ground_mu, P, i, front, cp);
+          ground_force_directions(model, opt.friction_point, P, B, cp, W);
           if (!activates(cp, W)) {
             s.ground_candidates.push_back(cp);
             s.ground_W.push_back(W);
@@ -262,6 +274,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
           }
         }
       }
+    }
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
@@ -296,28 +309,42 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
     const int m = out.m;
     auto Lambda = out.Lambda.head(m);
     auto gamma = out.gamma.head(m);
-    for (std::size_t k = solved; k < out.active.size(); ++k) {
-      const ContactKey key = out.active_key[k];
-      if (is_ground_key(key)) {
-        const bool last_step = warm.Lambda_prev_step[key] == warm.step_count - 1;
-        const ContactRows& r = out.rows[k];
-        if (r.nrows == 3)
-          Lambda.segment<3>(r.row) =
-              last_step ? Vec3(warm.Lambda_prev.segment<3>(3 * key)) : Vec3::Zero();
-        else
-          for (int j = 0; j < r.nrows; ++j)
-            Lambda(r.row + j) = last_step ? warm.Lambda_prev(3 * key + j) : 0.0;
-      } else {
-        const WarmStartStore::Entry* w = find_warm(warm, key);
-        for (int j = 0; j < out.rows[k].nrows; ++j)
-          Lambda(out.rows[k].row + j) = w ? w->Lambda[j] : 0.0;
+    {  // warm start, through locals (Eigen's packet stores may alias the vectors' members)
+      const std::size_t n = out.active.size();
+      const ContactKey* keys = out.active_key.data();
+      const ContactRows* rows = out.rows.data();
+      const long* prev_step = warm.Lambda_prev_step.data();
+      const double* Lambda_prev = warm.Lambda_prev.data();
+      double* L0 = out.Lambda.data();
+      for (std::size_t k = solved; k < n; ++k) {
+        const ContactKey key = keys[k];
+        const ContactRows& r = rows[k];
+        double* L = L0 + r.row;
+        if (is_ground_key(key)) {
+          const bool last_step = prev_step[key] == warm.step_count - 1;
+          const double* L_prev = Lambda_prev + 3 * key;
+          if (r.nrows == 3 && last_step) {
+            L[0] = L_prev[0];
+            L[1] = L_prev[1];
+            L[2] = L_prev[2];
+          } else {
+            for (int j = 0; j < r.nrows; ++j) L[j] = last_step ? L_prev[j] : 0.0;
+          }
+        } else {
+          const WarmStartStore::Entry* w = find_warm(warm, key);
+          for (int j = 0; j < r.nrows; ++j) L[j] = w ? w->Lambda[j] : 0.0;
+        }
       }
     }
-    s.gap_offset.clear();
-    if (opt.predictive_contacts)
-      for (const ContactPoint& cp : out.active)  // resting contacts (|g| <= tol) get none
-        s.gap_offset.push_back(resting(opt, cp.g) ? 0.0
-                                                  : std::max(cp.g / dt, -opt.max_correction_speed));
+    if (opt.predictive_contacts) {
+      s.gap_offset.resize(out.active.size());
+      double* offset = s.gap_offset.data();
+      const ContactPoint* active = out.active.data();
+      for (std::size_t k = 0; k < out.active.size(); ++k) {  // resting contacts get none
+        const double g = active[k].g;
+        offset[k] = resting(opt, g) ? 0.0 : std::max(g / dt, -opt.max_correction_speed);
+      }
+    }
     s.delassus.setup(s.joints, out.active.data(), out.W.data(), out.rows.data(),
                      static_cast<int>(out.active.size()), s.u_free,
                      opt.predictive_contacts ? s.gap_offset.data() : nullptr,
@@ -365,37 +392,51 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
 
 // The step's impulses into the warm-start store, and the contact forces for display.
 void store_impulses(const StepInput& in, StepOutput& out, WarmStartStore& warm, StepScratch& s) {
-  auto Lambda = out.Lambda.head(out.m);
-  out.forces.clear();
+  // Through locals and scalar stores: Eigen's packet stores may alias anything, the vectors'
+  // members too, and so may a char store (is_active, reset after the loop).
+  const std::size_t n = out.active.size();
+  const ContactPoint* active = out.active.data();
+  const ContactRows* rows = out.rows.data();
+  const ContactKey* keys = out.active_key.data();
+  const double* Lambda = out.Lambda.data();
+  double* Lambda_prev = warm.Lambda_prev.data();
+  long* prev_step = warm.Lambda_prev_step.data();
+  const long step = warm.step_count;
+  const double dt = in.dt;
+  out.forces.resize(n);
+  ContactForce* forces = out.forces.data();
   warm.warm_next.clear();
-  for (std::size_t k = 0; k < out.active.size(); ++k) {
-    const ContactPoint& cp = out.active[k];
-    const ContactRows& r = out.rows[k];
-    const ContactKey key = out.active_key[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const ContactPoint& cp = active[k];
+    const ContactRows& r = rows[k];
+    const ContactKey key = keys[k];
+    const double* L = Lambda + r.row;
     if (is_ground_key(key)) {
-      if (r.nrows == 3) {
-        warm.Lambda_prev.segment<3>(3 * key) = Lambda.segment<3>(r.row);
-      } else {
-        warm.Lambda_prev.segment<3>(3 * key).setZero();
-        for (int j = 0; j < r.nrows; ++j) warm.Lambda_prev(3 * key + j) = Lambda(r.row + j);
-      }
-      warm.Lambda_prev_step[key] = warm.step_count;
-      s.is_active[key] = 0;
+      double* L_prev = Lambda_prev + 3 * key;
+      const bool friction = r.nrows == 3;
+      L_prev[0] = L[0];
+      L_prev[1] = friction ? L[1] : 0.0;
+      L_prev[2] = friction ? L[2] : 0.0;
+      prev_step[key] = step;
     } else {
       WarmStartStore::Entry w;
       w.key = key;
-      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = Lambda(r.row + j);
+      for (int j = 0; j < r.nrows; ++j) w.Lambda[j] = L[j];
       warm.warm_next.push_back(w);
     }
-    ContactForce f;
+    ContactForce& f = forces[k];
     f.link = cp.link;
     f.target = cp.target;
     f.point = cp.point;
-    f.normal_force = cp.normal * (Lambda(r.row) / in.dt);
+    f.normal_force = cp.normal * (L[0] / dt);
     if (r.nrows == 3)
-      f.friction_force = (cp.t1 * Lambda(r.row + 1) + cp.t2 * Lambda(r.row + 2)) / in.dt;
-    out.forces.push_back(f);
+      f.friction_force = (cp.t1 * L[1] + cp.t2 * L[2]) / dt;
+    else
+      f.friction_force.setZero();
   }
+  char* is_active = s.is_active.data();
+  for (std::size_t k = 0; k < n; ++k)
+    if (is_ground_key(keys[k])) is_active[keys[k]] = 0;
   // Insertion sort: the active list is link-major already, so this is about linear.
   for (std::size_t a = 1; a < warm.warm_next.size(); ++a)
     for (std::size_t b = a; b > 0 && warm.warm_next[b].key < warm.warm_next[b - 1].key; --b)
