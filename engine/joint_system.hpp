@@ -25,6 +25,8 @@ using Mat43 = Eigen::Matrix<double, 4, 3>;
 /// its rotational rows B (3x4) are dense. These helpers use it to halve the products, on
 /// B^T (4x3, contiguous columns: the products are whole 4-vectors) and on whole columns
 /// (partial stores read back whole stall on store forwarding in these latency-bound chains).
+/// The 4x6 products are inlined by force (issue 29): as calls (GCC's choice) each result went
+/// through memory; inline, the chain's Newton sweep keeps them in registers.
 struct JointSide {
   double sign;      // +1 rows 0-5 (link i), -1 rows 6-11 (link i+1)
   const double* W;  // W_J (12x4, column-major); B(k, c) = W[12 c + k]
@@ -57,14 +59,15 @@ struct JointSide {
     return r;
   }
   /// W^T S (4x6) for a 6x6 S.
-  Eigen::Matrix<double, 4, 6> tr_times(const Eigen::Matrix<double, 6, 6>& S) const {
+  EIGEN_ALWAYS_INLINE Eigen::Matrix<double, 4, 6> tr_times(
+      const Eigen::Matrix<double, 6, 6>& S) const {
     Eigen::Matrix<double, 4, 6> r = sign * S.topRows<4>();
     r.row(3).setZero();
     r.noalias() += *BT * S.bottomRows<3>();
     return r;
   }
   /// X W (4x4) for a 4x6 X.
-  Eigen::Matrix4d right_times(const Eigen::Matrix<double, 4, 6>& X) const {
+  EIGEN_ALWAYS_INLINE Eigen::Matrix4d right_times(const Eigen::Matrix<double, 4, 6>& X) const {
     Eigen::Matrix4d r;
     r.leftCols<3>() = sign * X.leftCols<3>();
     r.col(3).setZero();

@@ -85,6 +85,53 @@ TEST(JointSystem, SweepsMatchDenseProducts) {
   }
 }
 
+// factor's products use the zeros of each side's B^T (issue 29): every block of the factor is
+// the same bits as with the whole 4x3 by 3x4 products (the formulas before that change).
+TEST(JointSystem, FactorBlocksAreTheFullProductsBitForBit) {
+  using Mat4 = Eigen::Matrix4d;
+  Model model;
+  model.n = 8;
+  std::mt19937 rng(37);
+  JointSystem js;
+  js.resize(model);
+  std::vector<LinkPose> P(static_cast<std::size_t>(model.n));
+  const int nj = js.nj;
+  auto same = [](const Mat4& a, const Mat4& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(Mat4)) == 0;
+  };
+  for (int k = 0; k < 10; ++k) {
+    const State s = test::random_state(model, rng);
+    link_poses(model, s.q, P.data());
+    js.factor(model, P.data());
+    Mat4 X_prev = Mat4::Zero();
+    for (int i = 0; i < nj; ++i) {
+      const Vec6& Ma = js.Minv[static_cast<std::size_t>(i)];
+      const Vec6& Mb = js.Minv[static_cast<std::size_t>(i) + 1];
+      const Mat43& BaT = js.BT_front[static_cast<std::size_t>(i)];
+      const Mat43& BbT = js.BT_rear[static_cast<std::size_t>(i)];
+      const Mat43 BbTs = BbT * Mb.tail<3>().asDiagonal();
+      Mat4 D;
+      D.noalias() = (BaT * Ma.tail<3>().asDiagonal()) * BaT.transpose();
+      D.noalias() += BbTs * BbT.transpose();
+      D.topLeftCorner<3, 3>().diagonal().array() += Ma(0) + Mb(0);
+      if (i > 0) {
+        ASSERT_TRUE(same(js.thomas.X(i - 1), X_prev)) << k << " " << i;
+        D.noalias() -= js.thomas.lower(i) * X_prev;
+      }
+      const Mat4 D_inv = D.inverse();
+      EXPECT_TRUE(same(js.thomas.pivot_inverse(i), D_inv)) << k << " " << i;
+      if (i + 1 < nj) {
+        Mat4 A_next;
+        A_next.noalias() = BbTs * js.BT_front[static_cast<std::size_t>(i) + 1].transpose();
+        A_next.topLeftCorner<3, 3>().diagonal().array() -= Mb(0);
+        const Mat4 A_lower = A_next.transpose();
+        EXPECT_TRUE(same(js.thomas.lower(i + 1), A_lower)) << k << " " << i;
+        X_prev.noalias() = D_inv * A_next;
+      }
+    }
+  }
+}
+
 // link_poses writes each pose in place (issue 29): the same bits as link_pose, R = rotation(p)
 // and e_z = R's third column; advance is q + h F(q) u link by link.
 TEST(Kinematics, InPlacePosesAndAdvanceAreTheByValueOnes) {
