@@ -41,10 +41,20 @@ void joint_constant_directions(Mat12x4& W, Eigen::Matrix<double, 4, 3>& BT_i,
   BT_next(3, 0) = 0.0;
 }
 
+namespace {
+// joint_gaps as a call, as before it was inline: inlined into this loop GCC fuses its sums
+// differently (the gaps differ in the last bits from the projection's, which
+// JointProjection.ClosesEveryGapAndKeepsTheCentreOfGravity holds equal).
+[[gnu::noinline]] Vec4 joint_gaps_call(const Model& model, int i, const LinkPose& P_i,
+                                       const LinkPose& P_next) {
+  return joint_gaps(model, i, P_i, P_next);
+}
+}  // namespace
+
 double max_joint_gap(const Model& model, const LinkPose* poses) {
   double worst = 0.0;
   for (int i = 0; i + 1 < model.n; ++i)
-    worst = std::max(worst, joint_gaps(model, i, poses[i], poses[i + 1]).head<3>().norm());
+    worst = std::max(worst, joint_gaps_call(model, i, poses[i], poses[i + 1]).head<3>().norm());
   return worst;
 }
 
