@@ -22,27 +22,6 @@ void JointSystem::resize(const Model& model) {
   thomas.resize(nj);
 }
 
-namespace {
-using Mat42 = Eigen::Matrix<double, 4, 2>;
-
-// X Y^T (4x4) for a 4x3 X and a side's B^T as Y (JointSide): Y's rows 0-2 end in a zero, its
-// row 3 has one zero (in column 1 for the front side, 0 for the rear). Eigen's 4x3 by 3x4
-// product sums column j as x_0 y_j0 + x_1 y_j1 + x_2 y_j2 (a product, then two FMAs); a term
-// with y_jk = 0 adds only a zero, so the two nonzero terms in the same order (one product, one
-// FMA: Eigen's 4x2 by 2xN product) give the same numbers with a third fewer operations.
-// Inlined by force: as calls (GCC's choice) they cost more than they save.
-template <bool front>
-EIGEN_ALWAYS_INLINE Mat4 times_side_transpose(const Mat43& X, const Mat43& Y) {
-  constexpr int k3 = front ? 0 : 1;  // the first nonzero entry of Y's row 3 (the other is 2)
-  Mat4 P;
-  P.leftCols<3>().noalias() = X.leftCols<2>() * Y.topLeftCorner<3, 2>().transpose();
-  Mat42 X3;
-  X3 << X.col(k3), X.col(2);
-  P.col(3).noalias() = X3 * Eigen::Vector2d(Y(3, k3), Y(3, 2));
-  return P;
-}
-}  // namespace
-
 // A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1). With the
 // translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
@@ -65,21 +44,19 @@ void JointSystem::factor(const Model& model, const LinkPose* P) {
     const Mat43& BaT = Ba[i];
     const Mat43& BbT = Bb[i];
     const Mat43 BbTs = BbT * Theta_inv_b.asDiagonal();
-    Mat4 D = times_side_transpose<true>(BaT * Theta_inv_a.asDiagonal(), BaT);
-    D += times_side_transpose<false>(BbTs, BbT);
+    Mat4 D;
+    D.noalias() = (BaT * Theta_inv_a.asDiagonal()) * BaT.transpose();
+    D.noalias() += BbTs * BbT.transpose();
     D.topLeftCorner<3, 3>().diagonal().array() += Minv_a(0) + m_inv_b;  // 2 m^-1 if uniform
     thomas.eliminate(i, D);
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
     const Mat4 D_inv = spd_inverse4(D);
     thomas.set_pivot_inverse(i, D_inv);
     if (i + 1 < nj) {
-      // A_(i,i+1) and its transpose A_(i+1,i) as two products (the same terms, each entry's
-      // products commuted), cheaper than the transpose's shuffles.
-      Mat4 A_next = times_side_transpose<true>(BbTs, Ba[i + 1]);
-      Mat4 A_lower = times_side_transpose<false>(Ba[i + 1], BbTs);
+      Mat4 A_next;
+      A_next.noalias() = BbTs * Ba[i + 1].transpose();  // A_(i,i+1)
       A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
-      A_lower.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
-      thomas.set_lower(i + 1, A_lower);
+      thomas.set_lower(i + 1, A_next.transpose());
       thomas.set_upper(i, D_inv, A_next);
     }
   }

@@ -85,8 +85,9 @@ TEST(JointSystem, SweepsMatchDenseProducts) {
   }
 }
 
-// factor's products use the zeros of each side's B^T (issue 29): every block of the factor is
-// the same bits as with the whole 4x3 by 3x4 products (the formulas before that change).
+// Every block of the factor is the same bits as the whole 4x3 by 3x4 products written out here:
+// a guard for rewrites of factor's products that must keep the bytes (issue 29 tried one on the
+// zeros of each side's B^T: the same bits, but slower; docs/measurements.md).
 TEST(JointSystem, FactorBlocksAreTheFullProductsBitForBit) {
   using Mat4 = Eigen::Matrix4d;
   Model model;
