@@ -87,11 +87,31 @@ void Driver::add_observer(RunObserver* o) {
 
 RunResult Driver::finish() {
   const double eps_t = 1e-9 * opt.step.dt;
+  // Out of memory in a last sample or an on_finish ends the run as out of memory like one in a
+  // step, and every observer still finishes (a writer commits its complete rows in on_finish:
+  // thrown through, the uncommitted files would be removed).
+  const auto out_of_memory = [&] {
+    if (result.reason != StopReason::OutOfMemory)
+      stop_run(StopReason::OutOfMemory, state.t, result);
+    stopped = true;
+  };
   // A sample at the final time for every observer that has not had one there.
-  for (Schedule& s : schedule_)
-    if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws->out.forces);
-  const RunResult res = summary();
-  for (RunObserver* o : observers_) o->on_finish(model, state, res);
+  for (Schedule& s : schedule_) {
+    try {
+      if (s.last_t < state.t - eps_t) s.obs->on_sample(model, state, ws->out.forces);
+    } catch (const std::bad_alloc&) {
+      out_of_memory();
+    }
+  }
+  RunResult res = summary();
+  for (RunObserver* o : observers_) {
+    try {
+      o->on_finish(model, state, res);
+    } catch (const std::bad_alloc&) {  // the later observers and the caller see it
+      out_of_memory();
+      res = summary();
+    }
+  }
   observers_.clear();
   ledger_observers_.clear();
   schedule_.clear();

@@ -136,6 +136,53 @@ TEST(OutOfMemory, BadAllocInAStepStopsTheRunAndTheObserversFinish) {
   EXPECT_EQ(obs.reason, StopReason::OutOfMemory);
 }
 
+// Out of memory in the last sample (which finish() emits) or in an on_finish: the run ends as
+// out of memory and every observer still finishes (a writer commits its rows there; thrown
+// through finish(), its uncommitted file would have been removed).
+class ThrowsAtSample : public RunObserver {
+ public:
+  ThrowsAtSample(int at_sample, bool at_finish) : at_(at_sample), at_finish_(at_finish) {}
+  double sample_rate() const override { return 100.0; }
+  void on_sample(const Model&, const State&, const std::vector<ContactForce>&) override {
+    if (++samples == at_) throw std::bad_alloc();
+  }
+  void on_finish(const Model&, const State&, const RunResult& r) override {
+    ++finishes;
+    reason = r.reason;
+    if (at_finish_) throw std::bad_alloc();
+  }
+  int samples = 0, finishes = 0;
+  StopReason reason = StopReason::Completed;
+
+ private:
+  int at_;
+  bool at_finish_;
+};
+
+TEST(OutOfMemory, BadAllocInTheLastSampleOrAFinishStillFinishesEveryObserver) {
+  const Model m = scenes::straight_snake();
+  Options opt;
+  opt.run.duration = 0.1;  // samples at t = 0, 0.01, ..., 0.1: the 11th is finish()'s
+  struct Case {
+    int at_sample;
+    bool at_finish;
+  };
+  for (const Case c : {Case{11, false}, Case{0, true}}) {
+    State s = initial_state(m, StartParams{});
+    ThrowsAtSample first(c.at_sample, c.at_finish);
+    ThrowsAtSample second(0, false);  // after it: must still be finished
+    const RunResult r = run(m, opt, s, nullptr, {&first, &second});
+    EXPECT_EQ(r.reason, StopReason::OutOfMemory) << c.at_sample;
+    EXPECT_NE(r.message.find("out of memory"), std::string::npos) << r.message;
+    EXPECT_EQ(r.steps, 100);  // every step was taken
+    EXPECT_EQ(first.finishes, 1);
+    EXPECT_EQ(second.finishes, 1);
+    EXPECT_EQ(second.samples, 11);
+    // An on_finish after the failure sees it.
+    EXPECT_EQ(second.reason, StopReason::OutOfMemory) << c.at_sample;
+  }
+}
+
 // ---- items 4, 8, 19: what is read as an input file ---------------------------------------
 
 TEST(InputFile, FifosDevicesDirectoriesAndHugeFilesAreRefusedUnread) {
