@@ -266,7 +266,9 @@ void ChainDelassus::add_damping_torques(double dt, JointCommand* torque) const {
 // pivoting, which leaves R = [K^-1 D_b Y^T | K^-1 rhs] per contact (contact_solve_), then S = M^-1
 // - Y R(:,0:6) and s = Y R(:,6). NL = nl at compile time (0: from k). Each row of A holds K in
 // columns [0, nl), zeros up to P = padded(nl), and the 7 right-hand columns and a zero from P on,
-// so a row operation is a few whole SIMD vectors. Those also run over the eliminated columns, which
+// so a row operation is a few whole SIMD vectors. K's row operations run on its P columns, the
+// right-hand columns' after them (the same operations on each entry, in the same order, as when
+// they ran over whole rows). Those also run over the eliminated columns, which
 // keep rounding-level leftovers that nothing reads (no scalar fix-ups: a scalar store into a row
 // that is read back whole next stalls on store forwarding, on the critical path). The
 // multipliers and inverse pivots (multipliers_), the scaled U above the diagonal (in A; its
@@ -278,6 +280,8 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   using Row = Eigen::Map<Eigen::Matrix<double, 1, WF>>;
   using ConstRow = Eigen::Map<const Eigen::Matrix<double, 1, WF>>;
   using Rhs = Eigen::Map<Eigen::Matrix<double, 1, 8>>;
+  constexpr int PF = NL > 0 ? padded(NL) : Eigen::Dynamic;
+  using KRow = Eigen::Map<Eigen::Matrix<double, 1, PF>>;
   const LinkRows lr = link_rows<NL>(i);
   const int k0 = lr.first, k = lr.k, nl = lr.nl, P = lr.pad, w = lr.width;
   double* A = augmented_.data() + lr.offset;
@@ -308,7 +312,8 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
       row[P + 6] = r < b.nrows ? rhs(b.row + r) : 0.0;
     }
   }
-  // Forward elimination with partial pivoting (whole rows swapped, LAPACK style).
+  // Forward elimination of K with partial pivoting (whole rows swapped, LAPACK style, so the
+  // right-hand columns end as P [D_b Y^T | rhs]); the row operations on K's P columns only.
   for (int c = 0; c < nl; ++c) {
     int p = c;
     double best = std::abs(A[c * w + c]);
@@ -324,18 +329,41 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
     }
     const double inv = 1.0 / A[c * w + c];
     Lm[c * nl + c] = inv;
-    Row rc(A + c * w, w);
+    KRow rc(A + c * w, P);
     rc *= inv;
     for (int r = c + 1; r < nl; ++r) {
       const double f = A[r * w + c];
       Lm[r * nl + c] = f;
-      Row(A + r * w, w).noalias() -= f * rc;
+      KRow(A + r * w, P).noalias() -= f * rc;
     }
   }
-  // Back substitution on the right-hand columns (the pivot rows are scaled to 1).
-  for (int c = nl - 1; c >= 0; --c) {
-    const Rhs xc(A + c * w + P);
-    for (int r = 0; r < c; ++r) Rhs(A + r * w + P).noalias() -= A[r * w + c] * xc;
+  // Then the right-hand columns, X = [D_b Y^T | rhs] 8 wide: L y = P X (L's diagonal holds the
+  // inverse pivots), U x = y (U's diagonal is 1). Each entry takes the same operations in the
+  // same order as when they ran with K's row operations (row c scaled, then each row below
+  // updated, column by column), so the same bits; with fixed sizes the nl x 8 block stays in
+  // registers for both sweeps instead of a load and a store a vector and update.
+  // (Unrolled whole for fixed sizes, so that every index is a constant and X a set of registers.)
+  auto sweeps = [&](auto&& x) {
+#pragma GCC unroll 12
+    for (int c = 0; c < nl; ++c) {
+      x(c) *= Lm[c * nl + c];
+#pragma GCC unroll 12
+      for (int r = c + 1; r < nl; ++r) x(r).noalias() -= Lm[r * nl + c] * x(c);
+    }
+#pragma GCC unroll 12
+    for (int c = nl - 1; c >= 0; --c)
+#pragma GCC unroll 12
+      for (int r = 0; r < c; ++r) x(r).noalias() -= A[r * w + c] * x(c);
+  };
+  if constexpr (NL > 0) {
+    Eigen::Matrix<double, 1, 8> X[NL];
+#pragma GCC unroll 12
+    for (int r = 0; r < NL; ++r) X[r] = Rhs(A + r * w + P);
+    sweeps([&](int r) -> Eigen::Matrix<double, 1, 8>& { return X[r]; });
+#pragma GCC unroll 12
+    for (int r = 0; r < NL; ++r) Rhs(A + r * w + P) = X[r];
+  } else {
+    sweeps([&](int r) { return Rhs(A + r * w + P); });
   }
   // R per contact; S = M^-1 - Y R(:,0:6), s = Y R(:,6). Y's columns, padded to 8 rows with
   // zeros, are T's rows from column P on (the same products as Y3_): the 8-row products run on
