@@ -314,28 +314,57 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   }
   // Forward elimination of K with partial pivoting (whole rows swapped, LAPACK style, so the
   // right-hand columns end as P [D_b Y^T | rhs]); the row operations on K's P columns only.
-  for (int c = 0; c < nl; ++c) {
+  // kr(r): K's row r. pivot: the pivot row of column c; step: the row operations of column c.
+  auto pivot = [&](auto&& kr, int c) {
     int p = c;
-    double best = std::abs(A[c * w + c]);
+    double best = std::abs(kr(c)[c]);
+#pragma GCC unroll 12
     for (int r = c + 1; r < nl; ++r) {
-      const double v = std::abs(A[r * w + c]);
+      const double v = std::abs(kr(r)[c]);
       p = v > best ? r : p;
       best = v > best ? v : best;
     }
+    return p;
+  };
+  auto step = [&](auto&& kr, int c) {
+    const double inv = 1.0 / kr(c)[c];
+    Lm[c * nl + c] = inv;
+    kr(c) *= inv;
+#pragma GCC unroll 12
+    for (int r = c + 1; r < nl; ++r) {
+      const double f = kr(r)[c];
+      Lm[r * nl + c] = f;
+      kr(r).noalias() -= f * kr(c);
+    }
+  };
+  int c0 = 0;  // the columns from c0 on in memory
+  if constexpr (NL > 0 && NL <= 6) {
+    // K in registers (6 rows of 2 vectors), every index a constant once unrolled, up to the
+    // first row swap (rare; a swap by a run-time index would put K in memory): from there on,
+    // in memory.
+    using KVec = Eigen::Matrix<double, 1, PF>;
+    KVec K[NL];
+    auto kr = [&](int r) -> KVec& { return K[r]; };
+#pragma GCC unroll 12
+    for (int r = 0; r < NL; ++r) K[r] = KRow(A + r * w, P);
+#pragma GCC unroll 12
+    for (; c0 < NL; ++c0) {
+      if (pivot(kr, c0) != c0) break;
+      piv[c0] = c0;
+      step(kr, c0);
+    }
+#pragma GCC unroll 12
+    for (int r = 0; r < NL; ++r) KRow(A + r * w, P) = K[r];
+  }
+  auto krm = [&](int r) { return KRow(A + r * w, P); };
+  for (int c = c0; c < nl; ++c) {
+    const int p = pivot(krm, c);
     piv[c] = p;
     if (p != c) {
       Row(A + c * w, w).swap(Row(A + p * w, w));
       for (int t = 0; t < c; ++t) std::swap(Lm[c * nl + t], Lm[p * nl + t]);
     }
-    const double inv = 1.0 / A[c * w + c];
-    Lm[c * nl + c] = inv;
-    KRow rc(A + c * w, P);
-    rc *= inv;
-    for (int r = c + 1; r < nl; ++r) {
-      const double f = A[r * w + c];
-      Lm[r * nl + c] = f;
-      KRow(A + r * w, P).noalias() -= f * rc;
-    }
+    step(krm, c);
   }
   // Then the right-hand columns, X = [D_b Y^T | rhs] 8 wide: L y = P X (L's diagonal holds the
   // inverse pivots), U x = y (U's diagonal is 1). Each entry takes the same operations in the

@@ -497,6 +497,61 @@ TEST_P(ChainDelassusTest, EveryBranchOnEveryContactMatchesDenseLu) {
   }
 }
 
+// Row swaps at a link's first column and after it (eliminate_link keeps K in registers up to
+// its first swap and finishes in memory from there): each contact's D_a needs a swap of its
+// first two rows (a pivot of 1e-12 over a 1: without it the direction would lose ~12 digits and
+// fail), on every contact with friction ("every") or on all but the first contact of each link
+// ("later": the swap at column 3, 6 or 9), with a small D_b G coupling the link's rows. The
+// direction and a chord against the dense LU, by backward error and by the dense direction (J is
+// well conditioned here: within 2e-16 cond).
+TEST_P(ChainDelassusTest, RowSwapsAtAndAfterTheFirstColumnMatchDenseLu) {
+  const int n = GetParam();
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Problem p = make_problem(n, 40 + seed, 2);
+    if (p.m == 0) continue;
+    ChainDelassus chain;
+    set_up(chain, p);
+    DenseDelassus dense(p.G, p.c);
+    for (const bool every : {true, false}) {
+      const int nb = static_cast<int>(p.rows.size());
+      std::vector<Eigen::Matrix3d> D_a(nb), D_b(nb, 1e-3 * Eigen::Matrix3d::Identity());
+      std::vector<bool> seen(n, false);
+      Eigen::MatrixXd Jm = Eigen::MatrixXd::Zero(p.m, p.m);
+      for (int k = 0; k < nb; ++k) {
+        const bool first = !seen[p.contacts[k].link];
+        seen[p.contacts[k].link] = true;
+        D_a[k].setIdentity();
+        if ((every || !first) && p.rows[k].nrows == 3) {
+          D_a[k](0, 0) = 1e-12;
+          D_a[k](0, 1) = D_a[k](1, 0) = 1.0;
+        }
+        const int a = p.rows[k].row, nr = p.rows[k].nrows;
+        Jm.middleRows(a, nr) = D_b[k].topLeftCorner(nr, nr) * p.G.middleRows(a, nr);
+        Jm.block(a, a, nr, nr) += D_a[k].topLeftCorner(nr, nr);
+      }
+      const NewtonBlocks J{p.rows.data(), nb, D_a.data(), D_b.data()};
+      const double norm_J = Jm.cwiseAbs().rowwise().sum().maxCoeff();
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
+      const double cond = 1.0 / lu.rcond();
+      std::mt19937 rng(900 + seed);
+      for (int pass = 0; pass < 2; ++pass) {
+        const Eigen::VectorXd rhs = random_rhs(p.m, rng);
+        Eigen::VectorXd d(p.m), dg(p.m), d_ref(p.m), dg_ref(p.m);
+        ASSERT_TRUE(pass == 0 ? chain.solve_newton(J, rhs, d, dg)
+                              : chain.resolve_newton(rhs, d, dg));
+        ASSERT_TRUE(pass == 0 ? dense.solve_newton(J, rhs, d_ref, dg_ref)
+                              : dense.resolve_newton(rhs, d_ref, dg_ref));
+        EXPECT_LT(max_abs(Jm * d - rhs), 1e-13 * (1.0 + norm_J * max_abs(d)))
+            << (every ? "every" : "later") << ", pass " << pass << ", n " << n << " seed " << seed;
+        EXPECT_LT(max_abs(dg - p.G * d), 1e-12 * (1.0 + norm_J * max_abs(d)));
+        EXPECT_LT(max_abs(d - d_ref), 2e-16 * cond * (1.0 + max_abs(d_ref)))
+            << (every ? "every" : "later") << ", pass " << pass << ", n " << n << " seed " << seed
+            << ", cond " << cond;
+      }
+    }
+  }
+}
+
 TEST(ChainDelassus, ResolveBeforeAnyFactorSolvesNothing) {
   Problem p = make_problem(5, 3);
   ChainDelassus chain;
