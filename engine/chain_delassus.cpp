@@ -339,7 +339,7 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   };
   int c0 = 0;  // the columns from c0 on in memory
   if constexpr (NL > 0 && NL <= 6) {
-    // K in registers (6 rows of 2 vectors), every index a constant once unrolled, up to the
+    // K in registers (up to 6 rows of 2 vectors), every index a constant once unrolled, up to the
     // first row swap (rare; a swap by a run-time index would put K in memory): from there on,
     // in memory.
     using KVec = Eigen::Matrix<double, 1, PF>;
@@ -369,9 +369,9 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   // Then the right-hand columns, X = [D_b Y^T | rhs] 8 wide: L y = P X (L's diagonal holds the
   // inverse pivots), U x = y (U's diagonal is 1). Each entry takes the same operations in the
   // same order as when they ran with K's row operations (row c scaled, then each row below
-  // updated, column by column), so the same bits; with fixed sizes the nl x 8 block stays in
-  // registers for both sweeps instead of a load and a store a vector and update.
-  // (Unrolled whole for fixed sizes, so that every index is a constant and X a set of registers.)
+  // updated, column by column), so the same bits. With fixed sizes the loops unroll whole, every
+  // index is a constant and the nl x 8 block stays in registers for both sweeps (in memory, each
+  // update was a load and a store a vector).
   auto sweeps = [&](auto&& x) {
 #pragma GCC unroll 12
     for (int c = 0; c < nl; ++c) {

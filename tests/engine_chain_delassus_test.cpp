@@ -150,6 +150,16 @@ struct Blocks {
   Eigen::MatrixXd Jm;  // D_a + D_b G, dense
 };
 
+// B.Jm = D_a + D_b G from B's blocks.
+void newton_matrix(const Problem& p, Blocks& B) {
+  B.Jm = Eigen::MatrixXd::Zero(p.m, p.m);
+  for (std::size_t k = 0; k < p.rows.size(); ++k) {
+    const int a = p.rows[k].row, nr = p.rows[k].nrows;
+    B.Jm.middleRows(a, nr) = B.D_b[k].topLeftCorner(nr, nr) * p.G.middleRows(a, nr);
+    B.Jm.block(a, a, nr, nr) += B.D_a[k].topLeftCorner(nr, nr);
+  }
+}
+
 // Each contact's branch: normal 0 Lambda_N, 1 r gamma_N; tangent 0 zero (no friction force),
 // 1 stick, 2 slip. `normal` and `tangent` give them contact by contact (tangent only for a
 // contact with friction), in that order.
@@ -183,11 +193,7 @@ Blocks blocks_on(const Problem& p, std::mt19937& rng, Normal&& normal, Tangent&&
       B.D_a[k].block<2, 1>(1, 0) = -0.4 * yh;
     }
   }
-  for (int k = 0; k < nb; ++k) {
-    const int a = p.rows[k].row, nr = p.rows[k].nrows;
-    B.Jm.middleRows(a, nr) = B.D_b[k].topLeftCorner(nr, nr) * p.G.middleRows(a, nr);
-    B.Jm.block(a, a, nr, nr) += B.D_a[k].topLeftCorner(nr, nr);
-  }
+  newton_matrix(p, B);
   return B;
 }
 
@@ -514,22 +520,21 @@ TEST_P(ChainDelassusTest, RowSwapsAtAndAfterTheFirstColumnMatchDenseLu) {
     DenseDelassus dense(p.G, p.c);
     for (const bool every : {true, false}) {
       const int nb = static_cast<int>(p.rows.size());
-      std::vector<Eigen::Matrix3d> D_a(nb), D_b(nb, 1e-3 * Eigen::Matrix3d::Identity());
+      Blocks B{std::vector<Eigen::Matrix3d>(nb, Eigen::Matrix3d::Identity()),
+               std::vector<Eigen::Matrix3d>(nb, 1e-3 * Eigen::Matrix3d::Identity()),
+               Eigen::MatrixXd()};
       std::vector<bool> seen(n, false);
-      Eigen::MatrixXd Jm = Eigen::MatrixXd::Zero(p.m, p.m);
       for (int k = 0; k < nb; ++k) {
         const bool first = !seen[p.contacts[k].link];
         seen[p.contacts[k].link] = true;
-        D_a[k].setIdentity();
         if ((every || !first) && p.rows[k].nrows == 3) {
-          D_a[k](0, 0) = 1e-12;
-          D_a[k](0, 1) = D_a[k](1, 0) = 1.0;
+          B.D_a[k](0, 0) = 1e-12;
+          B.D_a[k](0, 1) = B.D_a[k](1, 0) = 1.0;
         }
-        const int a = p.rows[k].row, nr = p.rows[k].nrows;
-        Jm.middleRows(a, nr) = D_b[k].topLeftCorner(nr, nr) * p.G.middleRows(a, nr);
-        Jm.block(a, a, nr, nr) += D_a[k].topLeftCorner(nr, nr);
       }
-      const NewtonBlocks J{p.rows.data(), nb, D_a.data(), D_b.data()};
+      newton_matrix(p, B);
+      const Eigen::MatrixXd& Jm = B.Jm;
+      const NewtonBlocks J{p.rows.data(), nb, B.D_a.data(), B.D_b.data()};
       const double norm_J = Jm.cwiseAbs().rowwise().sum().maxCoeff();
       Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
       const double cond = 1.0 / lu.rcond();
