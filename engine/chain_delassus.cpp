@@ -218,14 +218,26 @@ void ChainDelassus::local_rows(int i) {
   }
 }
 
+// Link by link through local pointers: each link's sum starts at zero and takes its contacts in
+// their order (the sums of a zeroed v_ that every contact adds to), in registers, stored once.
 void ChainDelassus::mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda) {
-  v_.setZero();
-  for (int k = 0; k < nc_; ++k) {
-    const ContactRows& b = rows_[k];
-    if (b.nrows == 3)
-      v_.segment<6>(6 * contact_link_[k]).noalias() += Y3_[k] * Lambda.segment<3>(b.row);
-    else
-      v_.segment<6>(6 * contact_link_[k]) += Y3_[k].col(0) * Lambda(b.row);
+  const double* __restrict L = Lambda.data();
+  double* __restrict v = v_.data();
+  const int* __restrict start = link_start_.data();
+  const int* __restrict order = link_contacts_.data();
+  const ContactRows* __restrict rows = rows_;
+  const Mat63* __restrict Y = Y3_.data();
+  for (int i = 0; i < n_; ++i) {
+    Vec6 v_i = Vec6::Zero();
+    for (int a = start[i]; a < start[i + 1]; ++a) {
+      const int k = order[a];
+      const ContactRows& b = rows[k];
+      if (b.nrows == 3)
+        v_i.noalias() += Y[k] * Eigen::Map<const Eigen::Vector3d>(L + b.row);
+      else
+        v_i += Y[k].col(0) * L[b.row];
+    }
+    Eigen::Map<Vec6>(v + 6 * i) = v_i;
   }
   if (damping_ != nullptr)
     damping_->remove_violation(v_, damp_x_);
@@ -238,13 +250,25 @@ void ChainDelassus::mobility(const Eigen::Ref<const Eigen::VectorXd>& Lambda) {
 void ChainDelassus::gamma(const Eigen::Ref<const Eigen::VectorXd>& Lambda,
                           Eigen::Ref<Eigen::VectorXd> gamma) {
   mobility(Lambda);
-  for (int k = 0; k < nc_; ++k) {
-    const ContactRows& b = rows_[k];
-    const Vec6 v = v_.segment<6>(6 * contact_link_[k]);
-    if (b.nrows == 3)
-      gamma.segment<3>(b.row).noalias() = c_.segment<3>(b.row) + W3_[k].transpose() * v;
-    else
-      gamma(b.row) = c_(b.row) + W3_[k].col(0).dot(v);
+  const double* __restrict v = v_.data();
+  const double* __restrict c = c_.data();
+  double* __restrict g = gamma.data();
+  const int* __restrict start = link_start_.data();
+  const int* __restrict order = link_contacts_.data();
+  const ContactRows* __restrict rows = rows_;
+  const Mat63* __restrict W = W3_.data();
+  for (int i = 0; i < n_; ++i) {  // link by link: v_i loaded once
+    if (start[i + 1] == start[i]) continue;
+    const Vec6 v_i = Eigen::Map<const Vec6>(v + 6 * i);
+    for (int a = start[i]; a < start[i + 1]; ++a) {
+      const int k = order[a];
+      const ContactRows& b = rows[k];
+      if (b.nrows == 3)
+        Eigen::Map<Eigen::Vector3d>(g + b.row).noalias() =
+            Eigen::Map<const Eigen::Vector3d>(c + b.row) + W[k].transpose() * v_i;
+      else
+        g[b.row] = c[b.row] + W[k].col(0).dot(v_i);
+    }
   }
 }
 

@@ -92,6 +92,10 @@ void trace(SolverTraceIteration::Kind kind, const SolveResult& res, double r, do
 // code below then does exactly the isotropic arithmetic.
 bool anisotropic(const ContactRows& k) { return k.s1 != 1.0 || k.s2 != 1.0 || k.s1b != k.s1; }
 bool scales(const ContactRows& k) { return k.s1b != k.s1; }
+// !anisotropic(k) in one test without branches (the residual's and the Jacobian's common case).
+bool isotropic(const ContactRows& k) {
+  return static_cast<bool>((k.s1 == 1.0) & (k.s2 == 1.0) & (k.s1b == 1.0));
+}
 
 // Scales (k.s1b != k.s1): the friction set is the union of two half-ellipses, semi-axis mu s1
 // lambda_N toward -t1, mu s1b lambda_N toward +t1, mu s2 lambda_N across; convex, and smooth
@@ -263,13 +267,15 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
                         Eigen::Ref<Eigen::VectorXd> Lambda, const StepOptions& opt, int max_iter,
                         SolveResult& res) {
   const Index m = op.rows();
-  auto gamma = gamma_.head(m);
-  auto Phi = Phi_.head(m);
+  // gamma, Phi and their trial values gt, Pt: an accepted trial point swaps the vectors (their
+  // storage), where it was copied.
+  auto gamma = [&] { return gamma_.head(m); };
+  auto Phi = [&] { return Phi_.head(m); };
   auto d = d_.head(m);
   auto dg = dg_.head(m);
   auto Lt = Lt_.head(m);
-  auto gt = gt_.head(m);
-  auto Pt = Pt_.head(m);
+  auto gt = [&] { return gt_.head(m); };
+  auto Pt = [&] { return Pt_.head(m); };
   // Proximal regularisation of G inside the Jacobian only: the equations stay exact, the
   // step stays finite in the null space of a singular G. Adapted as in Levenberg-Marquardt:
   // eps_min while full steps are taken (the easy steps keep their quadratic convergence);
@@ -282,14 +288,14 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
   double eps = eps_min;
   const NewtonBlocks J{blocks, n_blocks, D_a_.data(), D_b_.data()};
 
-  for (int b = 0; b < n_blocks; ++b) mode_[b] = 0;  // no contact held
+  std::fill_n(mode_.begin(), n_blocks, static_cast<unsigned char>(0));  // no contact held
   // mode_now_: each contact's branch at (Lambda, gamma), from the residual that gave Phi;
   // mode_trial_: the same for the trial point of Pt.
   unsigned char* now = mode_now_.data();
   unsigned char* trial = mode_trial_.data();
-  op.gamma(Lambda, gamma);
-  double r = residual_modes(Lambda, gamma, blocks, n_blocks, Phi, now);
-  double merit = Phi.squaredNorm();
+  op.gamma(Lambda, gamma());
+  double r = residual_modes(Lambda, gamma(), blocks, n_blocks, Phi(), now);
+  double merit = Phi().squaredNorm();
   bool exact = true;      // gamma from op.gamma, not from the affine updates of the line search
   bool chord_ok = false;  // a chord step may be tried next
   for (int it = 0; it <= max_iter; ++it) {
@@ -299,10 +305,10 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         return true;
       }
       // Converged on the updated gamma: confirm on the exact one (rounding in the updates).
-      op.gamma(Lambda, gamma);
+      op.gamma(Lambda, gamma());
       exact = true;
-      r = residual_modes(Lambda, gamma, blocks, n_blocks, Phi, now);
-      merit = Phi.squaredNorm();
+      r = residual_modes(Lambda, gamma(), blocks, n_blocks, Phi(), now);
+      merit = Phi().squaredNorm();
       if (r <= opt.tolerance) {
         res.residual = r;
         return true;
@@ -316,24 +322,24 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
       chord_ok = false;
       bool same = true;
       for (int b = 0; b < n_blocks && same; ++b) same = now[b] == (mode_[b] & ~kHeld);
-      Pt = -Phi;
-      if (same && op.resolve_newton(Pt, d, dg)) {
+      Pt() = -Phi();
+      if (same && op.resolve_newton(Pt(), d, dg)) {
         Lt = Lambda + d;
-        gt = gamma + dg;
-        const double rt = residual_modes(Lt, gt, blocks, n_blocks, Pt, trial);
+        gt() = gamma() + dg;
+        const double rt = residual_modes(Lt, gt(), blocks, n_blocks, Pt(), trial);
         if (rt <= 0.1 * r) {
           Lambda = Lt;
-          gamma = gt;
-          Phi = Pt;
+          gamma_.swap(gt_);
+          Phi_.swap(Pt_);
           std::swap(now, trial);
-          merit = Pt.squaredNorm();
+          merit = Phi().squaredNorm();
           r = rt;
           exact = false;
           chord_ok = true;
           ++res.iterations;
           ++res.chord_steps;
           if (trace_)
-            trace(SolverTraceIteration::Kind::Chord, res, r, 1.0, eps, Phi, blocks, n_blocks, 0);
+            trace(SolverTraceIteration::Kind::Chord, res, r, 1.0, eps, Phi(), blocks, n_blocks, 0);
           continue;
         }
       }
@@ -358,8 +364,8 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Da(0, 0) = 1.0;
       }
       if (k.nrows != 3) continue;
-      if (anisotropic(k)) {
-        ellipse_jacobian(k, mode, Lambda, gamma, eps, Da, Db);
+      if (!isotropic(k)) {
+        ellipse_jacobian(k, mode, Lambda, gamma(), eps, Da, Db);
         continue;
       }
       if (mode & kStick) {  // Phi_T = r_T gamma_T
@@ -367,7 +373,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Da.bottomRightCorner<2, 2>() = k.r_T * eps * Eigen::Matrix2d::Identity();
       } else if (mode & kSlip) {  // Phi_T = Lambda_T - rho y/|y|
         const double rho = k.mu * Lambda(a);
-        const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma.segment<2>(a + 1);
+        const Eigen::Vector2d y = Lambda.segment<2>(a + 1) - k.r_T * gamma().segment<2>(a + 1);
         const double ny = y.norm();
         const Eigen::Vector2d yh = y / ny;
         const Eigen::Matrix2d P = (rho / ny) * (Eigen::Matrix2d::Identity() - yh * yh.transpose());
@@ -379,21 +385,21 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
         Da.bottomRightCorner<2, 2>().setIdentity();
       }
     }
-    Pt = -Phi;  // the right-hand side (Pt is free until the line search)
-    if (!op.solve_newton(J, Pt, d, dg)) break;
+    Pt() = -Phi();  // the right-hand side (Pt is free until the line search)
+    if (!op.solve_newton(J, Pt(), d, dg)) break;
     // Armijo backtracking on |Phi|^2.
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
       Lt = Lambda + alpha * d;
-      gt = gamma + alpha * dg;
-      const double rt = residual_modes(Lt, gt, blocks, n_blocks, Pt, trial);
-      const double mt = Pt.squaredNorm();
+      gt() = gamma() + alpha * dg;
+      const double rt = residual_modes(Lt, gt(), blocks, n_blocks, Pt(), trial);
+      const double mt = Pt().squaredNorm();
       if (mt <= (1.0 - 1e-4 * alpha) * merit || rt <= opt.tolerance) {
         chord_ok = ls == 0 && rt <= 1e-3 * r;  // a full step, converging quadratically
         Lambda = Lt;
-        gamma = gt;
-        Phi = Pt;
+        gamma_.swap(gt_);
+        Phi_.swap(Pt_);
         std::swap(now, trial);
         merit = mt;
         r = rt;
@@ -405,7 +411,7 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     }
     ++res.iterations;
     if (trace_)
-      trace(SolverTraceIteration::Kind::Newton, res, r, accepted ? alpha : 0.0, eps, Phi, blocks,
+      trace(SolverTraceIteration::Kind::Newton, res, r, accepted ? alpha : 0.0, eps, Phi(), blocks,
             n_blocks, mode_changes);
     // The hold (issue 29, docs/measurements.md): redundant resting contacts share their load
     // anywhere in G's null space, and the Newton step may have a contact that carries no force
@@ -442,8 +448,8 @@ bool ProxSolver::newton(DelassusOperator& op, const ContactRows* blocks, int n_b
     if (!accepted) break;
   }
   if (!exact) {
-    op.gamma(Lambda, gamma);
-    r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+    op.gamma(Lambda, gamma());
+    r = residual(Lambda, gamma(), blocks, n_blocks, Phi());
   }
   res.residual = r;
   return r <= opt.tolerance;
@@ -525,8 +531,9 @@ bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks,
                                 int& budget, SolveResult& res) {
   const Index m = op.rows();
   const double scale = std::max(op.diagonal_scale(), 1e-300);
-  auto gamma = gamma_.head(m);
-  auto Phi = Phi_.head(m);
+  // Not kept as views: newton() swaps these vectors' storage.
+  auto gamma = [&] { return gamma_.head(m); };
+  auto Phi = [&] { return Phi_.head(m); };
   double e = kProximalStart;  // eps_p / scale
   int used = 0;
   const int limit = std::min(budget, kProximalBudget);
@@ -537,10 +544,10 @@ bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks,
     const bool ok = newton(sub, blocks, n_blocks, Lambda, opt, kProximalInner, res);
     const int it = res.iterations - before;
     used += std::max(it, 1);
-    op.gamma(Lambda, gamma);
-    const double r = residual(Lambda, gamma, blocks, n_blocks, Phi);
+    op.gamma(Lambda, gamma());
+    const double r = residual(Lambda, gamma(), blocks, n_blocks, Phi());
     if (trace_)
-      trace(SolverTraceIteration::Kind::ProximalPoint, res, r, ok ? 1.0 : 0.0, e * scale, Phi,
+      trace(SolverTraceIteration::Kind::ProximalPoint, res, r, ok ? 1.0 : 0.0, e * scale, Phi(),
             blocks, n_blocks, 0);
     if (r <= opt.tolerance) break;
     if (ok && it <= 2)
@@ -549,7 +556,7 @@ bool ProxSolver::proximal_point(DelassusOperator& op, const ContactRows* blocks,
       e = std::min(kProximalMax, 10.0 * e);
   }
   budget -= std::min(used, budget);
-  res.residual = residual(Lambda, gamma, blocks, n_blocks, Phi);  // of (60), not the subproblem
+  res.residual = residual(Lambda, gamma(), blocks, n_blocks, Phi());  // of (60), not the subproblem
   return res.residual <= opt.tolerance;
 }
 
