@@ -40,6 +40,22 @@ void by_link_rows(int k, F&& f) {
   }
 }
 
+// w^T u for 6-vectors, summed as Eigen sums W^T u_free's 3x6 product here (two-wide packets: the
+// products of entries 2-3, entries 4-5 and 0-1 multiplied and added in, fused with FMA, then the
+// two lanes added), written out: c = W^T u_free then goes to c_ entry by entry (the segment of
+// run-time length was a memcpy call a contact) with the same bits whatever GCC's contraction
+// would make of the product (it changed them when the stores changed).
+inline double dot6(const double* w, const double* u) {
+#ifdef __FMA__
+  const double even = std::fma(w[0], u[0], std::fma(w[4], u[4], w[2] * u[2]));
+  const double odd = std::fma(w[1], u[1], std::fma(w[5], u[5], w[3] * u[3]));
+#else
+  const double even = w[0] * u[0] + (w[4] * u[4] + w[2] * u[2]);
+  const double odd = w[1] * u[1] + (w[5] * u[5] + w[3] * u[3]);
+#endif
+  return even + odd;
+}
+
 }  // namespace
 
 void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) {
@@ -149,9 +165,14 @@ void ChainDelassus::setup(const JointSystem& joints, const ContactPoint* contact
       W.rightCols<2>().setZero();
     }
     Y3_[k] = Minv(cp.link).asDiagonal() * W;
-    const Eigen::Vector3d ck = W.transpose() * u_free.segment<6>(6 * cp.link);
-    c_.segment(rows[k].row, rows[k].nrows) = ck.head(rows[k].nrows);
-    if (normal_offset) c_(rows[k].row) += normal_offset[k];
+    const double* u = u_free.data() + 6 * cp.link;
+    double* c = c_.data() + rows[k].row;
+    c[0] = dot6(W.col(0).data(), u);
+    if (rows[k].nrows == 3) {
+      c[1] = dot6(W.col(1).data(), u);
+      c[2] = dot6(W.col(2).data(), u);
+    }
+    if (normal_offset) c[0] += normal_offset[k];
   }
   // The local rows of each link, T_i = [W_i^T M^-1 W_i | 0 | W_i^T M^-1 | 0 0] (nl x w, the
   // layout of eliminate_link's system): with w_p the row p of W_i (nl entries, p = 0..5), the
