@@ -1,8 +1,10 @@
 // The end point's joint projection (stage 7 of engine/stepper.hpp): q_E back onto g_J = 0.
 #include <algorithm>
+#include <cmath>
 
 #include "engine/joints.hpp"
 #include "engine/kinematics.hpp"
+#include "engine/link_motion.hpp"
 #include "engine/stepper.hpp"
 
 namespace snake {
@@ -16,32 +18,57 @@ namespace {
 constexpr double kJointGapTol = 1e-12;
 }  // namespace
 
+// Per iteration, link k's displacement (M^-1 W_J lambda)_k is summed and applied in one sweep
+// (issue 29), without the zeroed 6n displacement vector of add_impulse and displace: the same
+// sums in the same order (same bytes). The poses stay link_poses' own loop: inlined here (with
+// the gaps in the same sweep) GCC contracts the products differently and the last bits change.
 double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
                       std::vector<LinkPose>& P_E, StepScratch& s) {
-  const int nj = std::max(model.n - 1, 0);
-  // g_J at P_E, negated into joint_rhs; returns the largest translational gap (max_joint_gap).
-  auto gaps = [&]() {
-    double worst = 0.0;
-    for (int i = 0; i < nj; ++i) {
-      const Vec4 g = joint_gaps(model, i, P_E[i], P_E[i + 1]);
-      s.joint_rhs.segment<4>(4 * i) = -g;
-      worst = std::max(worst, g.head<3>().norm());
-    }
-    return worst;
+  const int n = model.n;
+  const int nj = std::max(n - 1, 0);
+  // Local pointers: Eigen's packet stores may alias anything, so the vectors' data pointers
+  // would be reloaded after every store.
+  double* qd = q.data();
+  LinkPose* P = P_E.data();
+  double* b = s.joint_rhs.data();
+  // g_J of joint i at P, negated into joint_rhs; returns |(g_Jx, g_Jy, g_Jz)|^2 (the largest
+  // norm is the root of the largest square: the square root is monotonic and correctly rounded).
+  auto gap = [&](int i) {
+    const Vec4 g = joint_gaps(model, i, P[i], P[i + 1]);
+    Eigen::Map<Vec4>(b + 4 * i) = -g;
+    return g.head<3>().squaredNorm();
   };
-  link_poses(model, q, P_E.data());
+  auto gaps = [&]() {
+    double worst2 = 0.0;
+    for (int i = 0; i < nj; ++i) worst2 = std::max(worst2, gap(i));
+    return std::sqrt(worst2);
+  };
+  link_poses(model, q, P);
   double worst = gaps();
   // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
   // (the gap after a step is 1e-8 to 3e-5 m), so a later iteration converges at a rate of that
   // order without refactoring.
+  const Vec6* Minv = s.joints.Minv.data();
+  const Mat12x4* W = s.joints.W_J.data();
+  const Mat43* Ba = s.joints.BT_front.data();
+  const Mat43* Bb = s.joints.BT_rear.data();
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < kJointGapTol) break;
-    if (it == 0) s.joints.factor(model, P_E.data());
-    s.joints.solve(s.joint_rhs);  // lambda = A^-1 (-g_J)
-    s.delta.setZero();
-    s.joints.add_impulse(s.joint_rhs, s.delta);  // M^-1 W_J lambda
-    displace(model, q, s.delta);
-    link_poses(model, q, P_E.data());
+    if (it == 0) s.joints.factor(model, P);
+    s.joints.solve(s.joint_rhs);  // lambda = A^-1 (-g_J), in b
+    for (int k = 0; k < n; ++k) {
+      // (M^-1 W_J lambda)_k from the joint behind link k (its rear side) and the one in front
+      // (its front side), summed onto zero in add_impulse's order.
+      Vec6 d = Vec6::Zero();
+      if (k > 0)
+        d += Minv[k].cwiseProduct(
+            JointSide::rear_of(W[k - 1], Bb[k - 1]).times(Eigen::Map<Vec4>(b + 4 * (k - 1))));
+      if (k < nj)
+        d += Minv[k].cwiseProduct(
+            JointSide::front_of(W[k], Ba[k]).times(Eigen::Map<Vec4>(b + 4 * k)));
+      displace_link(qd + 7 * k, d.data());
+    }
+    link_poses(model, q, P);
     worst = gaps();
   }
   return worst;

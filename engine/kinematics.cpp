@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/link_motion.hpp"
 #include "engine/state.hpp"
 
 namespace snake {
@@ -133,26 +134,7 @@ void displace(const Model& model, Eigen::VectorXd& q, const Eigen::VectorXd& del
   double* qd = q.data();  // local pointers, as link_poses
   const double* dd = delta.data();
   const int n = model.n;
-  for (int i = 0; i < n; ++i) {
-    Eigen::Map<Vec3>(qd + 7 * i) += Eigen::Map<const Vec3>(dd + 6 * i);
-    const Vec3 w = Eigen::Map<const Vec3>(dd + 6 * i + 3);  // rotation vector in B_i
-    const double a = w.norm();
-    Vec4 dq;  // quaternion of the body-frame rotation exp(w~)
-    if (a < 1e-3) {
-      // Taylor series of cos(a/2) and sin(a/2)/a, exact to rounding below 1e-3 rad (the next
-      // terms are below 1e-22): the projection's displacements are about 1e-7.
-      const double a2 = a * a;
-      dq << 1.0 - a2 / 8.0 + a2 * a2 / 384.0, (0.5 - a2 / 48.0 + a2 * a2 / 3840.0) * w;
-    } else {
-      dq << std::cos(0.5 * a), std::sin(0.5 * a) / a * w;
-    }
-    const Vec4 p = Eigen::Map<const Vec4>(qd + 7 * i + 3);
-    // p (x) dq: rotation R(p) R(dq), i.e. a rotation about body axes.
-    Vec4 r;
-    r(0) = p(0) * dq(0) - p.tail<3>().dot(dq.tail<3>());
-    r.tail<3>() = p(0) * dq.tail<3>() + dq(0) * p.tail<3>() + p.tail<3>().cross(dq.tail<3>());
-    Eigen::Map<Vec4>(qd + 7 * i + 3) = r.normalized();
-  }
+  for (int i = 0; i < n; ++i) displace_link(qd + 7 * i, dd + 6 * i);
 }
 
 void normalize_quaternions(const Model& model, Eigen::VectorXd& q) {
