@@ -10,8 +10,10 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "engine/contact.hpp"
+#include "engine/joint_system.hpp"
 #include "engine/joints.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/stepper.hpp"
@@ -113,6 +115,40 @@ TEST(JointProjection, ClosesEveryGapAndKeepsTheCentreOfGravity) {
       EXPECT_LT(worst_cg, 3e-15);
       EXPECT_LT(worst_move, 3.0 * drift);
     }
+}
+
+// One iteration is, bit for bit, the factor at the poses, the solve for -g_J, add_impulse into a
+// zero 6n vector and displace (the projection sums each link's displacement and applies it in
+// one sweep: the same sums in the same order), and P_E holds the poses of the result.
+TEST(JointProjection, OneIterationIsFactorSolveAddImpulseAndDisplaceBitForBit) {
+  for (const bool uniform : {true, false}) {
+    Model model;
+    if (uniform)
+      model.n = 11;
+    else
+      model = tapered(11);
+    Workspace ws(model);
+    JointSystem joints;
+    joints.resize(model);
+    std::vector<LinkPose> P(static_cast<std::size_t>(model.n));
+    Eigen::VectorXd rhs(4 * (model.n - 1)), delta(6 * model.n);
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      Eigen::VectorXd q = bent_chain(model, 1e-5, seed);
+      Eigen::VectorXd q_ref = q;
+      project_joints(model, 1, q, ws.out.P_E, ws.scratch);
+      link_poses(model, q_ref, P.data());
+      for (int i = 0; i + 1 < model.n; ++i)
+        rhs.segment<4>(4 * i) = -joint_gaps(model, i, P[i], P[i + 1]);
+      joints.factor(model, P.data());
+      joints.solve(rhs);
+      delta.setZero();
+      joints.add_impulse(rhs, delta);
+      displace(model, q_ref, delta);
+      EXPECT_EQ(q, q_ref) << (uniform ? "uniform" : "tapered") << ", seed " << seed;
+      link_poses(model, q_ref, P.data());
+      for (int i = 0; i < model.n; ++i) EXPECT_EQ(ws.out.P_E[i].R, P[i].R);
+    }
+  }
 }
 
 // A chain closed to rounding is left alone (the iterations stop below 1e-12 m).
