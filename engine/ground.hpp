@@ -24,14 +24,19 @@ inline double ground_gap(const Model& model, const LinkPose& P, int link, bool f
 /// directions and the friction law's frame (one code path for the flat and the inclined plane,
 /// isotropic or anisotropic, either friction point): force_directions, engine/force_directions.hpp.
 ContactPoint ground_contact(const Model& model, const LinkPose& P, int link, bool front);
-/// The same written into c, a default ContactPoint, with mu = Model::ground_friction.max_mu()
-/// given (the stepper builds its contacts in place, mu once a step).
+/// The same written into c, every field (c may hold an earlier contact: the stepper builds its
+/// contacts in place, in the slots of the last step's), with mu = Model::ground_friction.max_mu()
+/// given (mu once a step).
 inline void set_ground_contact(const Model& model, double mu, const LinkPose& P, int link,
                                bool front, ContactPoint& c) {
   // (32), (35), (36) with e_z^I, e_x^I, e_y^I replaced by the plane's normal n and tangents t1,
   // t2 (ground_frame's columns; the identity for the paper's ground).
   c.link = link;
   c.target = front ? kGroundFront : kGroundRear;
+  c.feature = 0;
+  c.element = 0;
+  c.friction_scale.setOnes();
+  c.friction_scale_backward = 0.0;
   const LinkBody& body = model.body(link);
   const double s = front ? body.L_GS : -body.L_GS;  // r_GiSQi = s e_z in B_i
   c.g = ground_gap(model, P, link, front);

@@ -225,14 +225,26 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   const StepOptions& opt = in.opt;
   const int n = model.n;
   const double dt = in.dt;
-  out.active.clear();
-  out.W.clear();
   out.active_key.clear();
+  // The active set is written in place, into the slots (ContactPoint, ForceDirections) of the
+  // last step's, which every write fills in full: no construction of the 2n ground contacts a
+  // step (issue 29); a slot is added only when the set grows beyond its size so far.
+  std::size_t n_active = 0;
+  auto next_slot = [&]() {
+    if (n_active == out.active.size()) {
+      out.active.emplace_back();
+      out.W.emplace_back();
+    }
+  };
   // Predicted gap at the next step's midpoint q_M + dt u, from the free approach or the last
-  // velocity, whichever closes faster (predictive_contacts only).
+  // velocity, whichever closes faster (predictive_contacts only): min(0, a, b) in that order.
   auto predicted = [&](const ContactPoint& cp, const ForceDirections& W) {
-    return cp.g + dt * std::min({0.0, W.w_N.dot(s.u_free.segment<6>(6 * cp.link)),
-                                 W.w_N.dot(state.u.segment<6>(6 * cp.link))});
+    double v = 0.0;
+    const double a = W.w_N.dot(s.u_free.segment<6>(6 * cp.link));
+    const double b = W.w_N.dot(state.u.segment<6>(6 * cp.link));
+    if (a < v) v = a;
+    if (b < v) v = b;
+    return cp.g + dt * v;
   };
   auto activates = [&](const ContactPoint& cp, const ForceDirections& W) {
     return cp.g <= opt.activation_tol ||
@@ -242,14 +254,16 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
                       const std::vector<ForceDirections>& W) {
     for (std::size_t k = 0; k < cand.size(); ++k)
       if (activates(cand[k], W[k])) {
-        out.active.push_back(cand[k]);
-        out.W.push_back(W[k]);
+        next_slot();
+        out.active[n_active] = cand[k];
+        out.W[n_active] = W[k];
+        ++n_active;
       }
   };
   // Ground sphere contacts: the touching ones, or all of them when predictive contacts may
   // activate (and, after the solve, re-check) the others. Built in place in the active set (on
-  // the paper scene nearly all of them activate); those that do not move to ground_candidates,
-  // which the re-checks after the solve go through.
+  // the paper scene nearly all of them activate); those that do not are copied to
+  // ground_candidates, which the re-checks after the solve go through, and their slot is reused.
   s.ground_candidates.clear();
   s.ground_W.clear();
   const double ground_mu = model.ground_friction.max_mu();
@@ -262,15 +276,16 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
         if (opt.predictive_contacts || ground_gap(model, P, i, front) <= opt.activation_tol) {
-          ContactPoint& cp = out.active.emplace_back();
-          ForceDirections& W = out.W.emplace_back();
+          next_slot();
+          ContactPoint& cp = out.active[n_active];
+          ForceDirections& W = out.W[n_active];
           set_ground_contact(model, ground_mu, P, i, front, cp);
           ground_force_directions(model, opt.friction_point, P, B, cp, W);
-          if (!activates(cp, W)) {
+          if (activates(cp, W)) {
+            ++n_active;
+          } else {
             s.ground_candidates.push_back(cp);
             s.ground_W.push_back(W);
-            out.active.pop_back();
-            out.W.pop_back();
           }
         }
       }
@@ -288,6 +303,8 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
                        s.candidate_W.emplace_back());
     activate(s.candidates, s.candidate_W);
   }
+  out.active.resize(n_active);  // shrinks (or keeps): no construction
+  out.W.resize(n_active);
   out.rows.clear();
   out.m = 0;
   number_rows(opt, out, s);
