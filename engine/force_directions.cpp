@@ -71,13 +71,18 @@ Vec6 normal_direction(const LinkPose& P, const ContactPoint& c) {
   return w_N;
 }
 
+// contact_directions written into W (force_directions: no copy of a returned W).
+void contact_directions_into(const LinkPose& P, const ContactPoint& c, ForceDirections& W) {
+  W.w_N = normal_direction(P, c);
+  W.w_T1 = point_force_direction(P, c.point, c.t1);  // (35)-(36) at the contact point
+  W.w_T2 = point_force_direction(P, c.point, c.t2);
+}
+
 }  // namespace
 
 ForceDirections contact_directions(const LinkPose& P, const ContactPoint& c) {
   ForceDirections W;
-  W.w_N = normal_direction(P, c);
-  W.w_T1 = point_force_direction(P, c.point, c.t1);  // (35)-(36) at the contact point
-  W.w_T2 = point_force_direction(P, c.point, c.t2);
+  contact_directions_into(P, c, W);
   return W;
 }
 
@@ -95,7 +100,7 @@ void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, C
     return;
   }
   if (!is_ground_target(c.target) && !is_terrain_target(c.target)) {
-    W = contact_directions(P, c);
+    contact_directions_into(P, c, W);
     return;
   }
   W.w_N = normal_direction(P, c);

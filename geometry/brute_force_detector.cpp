@@ -40,9 +40,11 @@ void BruteForceDetector::narrow(const LinkPose& P, int i, double link_radius, st
   analytic_contacts(e, P, links_[static_cast<std::size_t>(i)], i, static_cast<int>(j), margin, out);
 }
 
-// The ground-plane bounding circle radius of link i: L_GS |A_xy e_z^B| + L_SC.
+// The ground-plane bounding circle radius of link i: L_GS |A_xy e_z^B| + L_SC. The norm of a
+// unit vector's part needs none of hypot's guards against overflow (issue 29: hypot was 15 % of
+// the paper scene's detection); the radius only bounds the pair test below.
 static double bounding_radius(const LinkShape& L, const LinkPose& P) {
-  return L.L_GS * std::hypot(P.e_z.x(), P.e_z.y()) + L.L_SC;
+  return L.L_GS * std::sqrt(P.e_z.x() * P.e_z.x() + P.e_z.y() * P.e_z.y()) + L.L_SC;
 }
 
 void BruteForceDetector::all_pairs(const LinkPose& P, int i, double link_radius, double margin,
