@@ -181,15 +181,21 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
     s.joints.remove_violation(s.u_free, s.joint_rhs, s.Lambda_J);
 }
 
-// Rows in Lambda of the active contacts not numbered yet (stage 4, and stage 5's re-checks).
-void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
-  // Through locals: the stores into rows and active_key could alias the vectors' members.
-  const std::size_t first = out.rows.size(), end = out.active.size();
+// Rows in Lambda of the active contacts from `first` on, the ones not numbered yet (stage 4:
+// all, and stage 5's re-checks: those added), and their keys.
+void number_rows(const StepOptions& opt, std::size_t first, StepOutput& out, StepScratch& s) {
+  // rows and active_key keep their slots from step to step (a resize constructs only beyond the
+  // largest size so far), written through locals: the stores could alias the vectors' members.
+  const std::size_t end = out.active.size();
+  out.rows.resize(end);
+  out.active_key.resize(end);
   const ContactPoint* active = out.active.data();
-  int m = out.m;
+  ContactRows* rows = out.rows.data();
+  ContactKey* keys = out.active_key.data();
+  int m = first == 0 ? 0 : out.m;
   for (std::size_t k = first; k < end; ++k) {
     const ContactPoint& cp = active[k];
-    ContactRows r;
+    ContactRows& r = rows[k];
     r.row = m;
     r.mu = cp.mu;
     r.s1 = cp.friction_scale(0);
@@ -205,13 +211,11 @@ void number_rows(const StepOptions& opt, StepOutput& out, StepScratch& s) {
     // ~2.0 iterations a step). The solution does not depend on r.
     // Scales: the geometric mean of the two halves' s1 (engine/solver.cpp, half_rows).
     r.r_T = opt.r_T / ((r.s1b == r.s1 ? r.s1 : std::sqrt(r.s1 * r.s1b)) * r.s2);
-    out.rows.push_back(r);
-    out.active_key.push_back(contact_key(cp));
+    keys[k] = contact_key(cp);
     m += r.nrows;
   }
   out.m = m;
-  // After the pushes: a char store may alias anything, the vectors' pointers too.
-  const ContactKey* keys = out.active_key.data();
+  // After the loop: a char store may alias anything, the pointers above too.
   char* is_active = s.is_active.data();
   for (std::size_t k = first; k < end; ++k)
     if (is_ground_key(keys[k])) is_active[keys[k]] = 1;
@@ -225,7 +229,6 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   const StepOptions& opt = in.opt;
   const int n = model.n;
   const double dt = in.dt;
-  out.active_key.clear();
   // The active set is written in place, into the slots (ContactPoint, ForceDirections) of the
   // last step's, which every write fills in full: no construction of the 2n ground contacts a
   // step (issue 29); a slot is added only when the set grows beyond its size so far.
@@ -267,18 +270,27 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   s.ground_candidates.clear();
   s.ground_W.clear();
   const double ground_mu = model.ground_friction.max_mu();
-  if (model.has_ground)
+  if (model.has_ground) {
+    // 2n slots (constructed once, in the first step), written through local pointers: the
+    // vectors' members are not reloaded after every store.
+    const std::size_t slots = 2 * static_cast<std::size_t>(n);
+    if (out.active.size() < slots) {
+      out.active.resize(slots);
+      out.W.resize(slots);
+    }
+    ContactPoint* const active = out.active.data();
+    ForceDirections* const W_active = out.W.data();
+    const LinkPose* const P_M = out.P_M.data();
     for (int i = 0; i < n; ++i) {
-      const LinkPose& P = out.P_M[i];
+      const LinkPose& P = P_M[i];
       // The plane's frame in B_i, shared by the link's two spheres.
       const BodyFrame B = body_frame(P, model.ground_frame.col(2), model.ground_frame.col(0),
                                      model.ground_frame.col(1));
       for (int f = 0; f < 2; ++f) {
         const bool front = f == 0;
         if (opt.predictive_contacts || ground_gap(model, P, i, front) <= opt.activation_tol) {
-          next_slot();
-          ContactPoint& cp = out.active[n_active];
-          ForceDirections& W = out.W[n_active];
+          ContactPoint& cp = active[n_active];
+          ForceDirections& W = W_active[n_active];
           set_ground_contact(model, ground_mu, P, i, front, cp);
           ground_force_directions(model, opt.friction_point, P, B, cp, W);
           if (activates(cp, W)) {
@@ -290,6 +302,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
         }
       }
     }
+  }
   if (in.detects()) {
     s.candidates.clear();
     const double travel = 2.0 * max_point_speed(model, state.u) * dt;
@@ -305,9 +318,7 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   }
   out.active.resize(n_active);  // shrinks (or keeps): no construction
   out.W.resize(n_active);
-  out.rows.clear();
-  out.m = 0;
-  number_rows(opt, out, s);
+  number_rows(opt, 0, out, s);
 }
 
 // 5. contact problem, on the joint-consistent free velocity u_free,J, warm-started by contact
@@ -401,7 +412,7 @@ SolveResult stage_contact_problem(const StepInput& in, StageClock& clock, StepOu
     add_violated(s.ground_candidates, s.ground_W);
     add_violated(s.candidates, s.candidate_W);
     if (out.active.size() == before) break;
-    number_rows(opt, out, s);
+    number_rows(opt, before, out, s);
   }
   s.delassus.add_damping_torques(dt, out.joint_torque.data());
   return sr;
