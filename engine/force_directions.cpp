@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>  // cross()
 
 #include "engine/friction_law.hpp"
+#include "engine/friction_law_body.hpp"
 #include "engine/model.hpp"
 
 namespace snake {
@@ -110,7 +111,9 @@ void force_directions(const Model& model, FrictionPoint fp, const LinkPose& P, C
 void ground_force_directions(const Model& model, FrictionPoint fp, const LinkPose& P,
                              const BodyFrame& B, ContactPoint& c, ForceDirections& W) {
   W.w_N = axis_force_direction_b(c.axis_s, c.normal, B.n);  // (32), as normal_direction
-  apply_friction_law(model.ground_friction, c.mu, fp, P, surface_frame(model, c), B.t1, B.t2, c, W);
+  // apply_friction_law, inline (engine/friction_law_body.hpp).
+  friction_law_directions(model.ground_friction, c.mu, fp, P, surface_frame(model, c), B.t1, B.t2,
+                          c, W);
 }
 
 }  // namespace snake

@@ -56,7 +56,11 @@ void BruteForceDetector::detect(const LinkPose* poses, double margin, double /*t
                                 std::vector<ContactPoint>& out) {
   assert(poses != nullptr || links_.empty());
   constexpr int kWindow = 32;  // obstacles near one link, on the stack (more: all pairs)
-  for (std::size_t i = 0; i < links_.size(); ++i) {
+  // The members through locals: the narrow phase's stores into `out` may alias them.
+  const std::size_t n_links = links_.size(), nu = x_sorted_.size();
+  const double* const xs = x_sorted_.data();
+  const int* const by_x = by_x_.data();
+  for (std::size_t i = 0; i < n_links; ++i) {
     const LinkPose& P = poses[i];
     const int link = static_cast<int>(i);
     const double link_radius = bounding_radius(links_[i], P);
@@ -74,16 +78,14 @@ void BruteForceDetector::detect(const LinkPose* poses, double margin, double /*t
     // The window's obstacles by index, as all pairs would visit them (insertion sort: few).
     int js[kWindow];
     int m = 0;
-    const std::size_t nu = x_sorted_.size();
-    std::size_t k = static_cast<std::size_t>(
-        std::lower_bound(x_sorted_.begin(), x_sorted_.end(), lo) - x_sorted_.begin());
-    for (; k < nu && x_sorted_[k] <= hi && m < kWindow; ++k) {
-      const int j = by_x_[k];
+    std::size_t k = static_cast<std::size_t>(std::lower_bound(xs, xs + nu, lo) - xs);
+    for (; k < nu && xs[k] <= hi && m < kWindow; ++k) {
+      const int j = by_x[k];
       int b = m++;
       for (; b > 0 && js[b - 1] > j; --b) js[b] = js[b - 1];
       js[b] = j;
     }
-    if (k < nu && x_sorted_[k] <= hi) {  // more than kWindow near this link
+    if (k < nu && xs[k] <= hi) {  // more than kWindow near this link
       all_pairs(P, link, link_radius, margin, out);
       continue;
     }
