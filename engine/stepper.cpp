@@ -55,7 +55,6 @@ Workspace::Workspace(const Model& model) {
   StepOutput& o = out;
   StepScratch& s = scratch;
   o.q_M.resize(7 * n);
-  s.q_A.resize(7 * n);
   o.P_M.resize(n);
   s.link_contacts.assign(n, 0);
   o.P_E.resize(n);
@@ -120,8 +119,7 @@ struct StepInput {
 };
 
 // 1. midpoint: q_M = q_A + dt/2 F(q_A) u_A and the poses there.
-void stage_midpoint(const StepInput& in, const State& state, StepOutput& out, StepScratch& s) {
-  s.q_A = state.q;
+void stage_midpoint(const StepInput& in, const State& state, StepOutput& out) {
   out.u_A = state.u;
   advance(in.model, state.q, state.u, 0.5 * in.dt, out.q_M);
   normalize_quaternions(in.model, out.q_M);
@@ -536,7 +534,7 @@ void step(const Model& model, const StepOptions& opt, double dt, ObstacleDetecto
   GaitController gait;
   Controller& controller = hooks.controller ? *hooks.controller : gait;
 
-  stage_midpoint(in, state, out, s);                   // 1.
+  stage_midpoint(in, state, out);                      // 1.
   stage_smooth_forces(in, state, controller, out, s);  // 2.
   clock.lap(Stage::Smooth);
   stage_joints(in, out, s);  // 3.

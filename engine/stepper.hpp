@@ -80,8 +80,6 @@ struct WarmStartStore {
 
 /// Pure scratch of one step, by the stage that fills it: nothing here is read after the step.
 struct StepScratch {
-  // 1. midpoint
-  Eigen::VectorXd q_A;  // 7n: the step's start
   // 2. smooth forces and control
   Eigen::VectorXd h_M, tau_C;  // 6n [N, N m]
   Eigen::VectorXd u_free;      // 6n, u_A + M^-1 (h_M + tau_C) dt (then joint-consistent)
