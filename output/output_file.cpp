@@ -16,7 +16,11 @@ namespace snake::io {
 
 namespace {
 
-constexpr std::size_t kBufferBytes = 256 * 1024;
+// 64 KiB: each page of a buffer is a page fault the first time it is filled (about 10 us on the
+// virtual machines we measure on), while a write(2) costs a few us; a 3 MB trajectory.csv
+// then takes 50 writes instead of 13, and the four CSV buffers of a run touch 64 pages instead
+// of 220 (docs/measurements.md, "overhead").
+constexpr std::size_t kBufferBytes = 64 * 1024;
 
 std::string errno_text(int err) {
   return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")";

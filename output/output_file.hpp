@@ -15,7 +15,7 @@
 //    write() call is one record, e.g. one CSV row) under the final name, and returns false.
 //  - An OutputFile destroyed without commit() removes its temporary.
 //
-// Data is buffered (256 KiB) and written with write(2); no FILE*, so nothing is lost in a
+// Data is buffered (64 KiB) and written with write(2); no FILE*, so nothing is lost in a
 // stdio buffer and the errno of the failing write is kept.
 #pragma once
 
