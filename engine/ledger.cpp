@@ -21,10 +21,22 @@ const char* contact_mode_name(ContactMode m) {
   return "open";
 }
 
-StepLedger::StepLedger(const Model& model) { contacts.reserve(8 * model.n + 16); }
+StepLedger::StepLedger(const Model& model) {
+  contacts.reserve(8 * model.n + 16);
+  impulses.reserve(8 * model.n + 16);
+}
+
+namespace {
+
+// LedgerTotals' source of a contact: 0 the ground and the terrain, 1 + j obstacle j.
+std::size_t impulse_source(int target) {
+  return target < 0 ? 0 : 1 + static_cast<std::size_t>(target);
+}
+
+}  // namespace
 
 void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& step, double t_A,
-                 double dt, StepLedger& out) {
+                 double dt, StepLedger& out, bool with_contacts) {
   out.t_A = t_A;
   out.t_E = t_A + dt;
   // Actuator work and energy: the joint torques the step applied (StepOutput::joint_torque:
@@ -47,7 +59,8 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
   out.actuator_energy = energy * dt;
 
   // Contacts: their impulses and the work of those on u_mid. Filled in place (resize within
-  // the reserved capacity), every field of every entry written.
+  // the reserved capacity), every field of every entry written. Without the contact list only
+  // the impulses and the work are computed (the same expressions: the same bytes).
   double friction = 0.0, impact = 0.0;
   const double v_stick = opt.stick_velocity;
   // slip_speed <= v_stick decided from the squared speed when it lies clearly on one side
@@ -58,8 +71,11 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
   // The step's arrays through local pointers (the stores into out.contacts would otherwise make
   // every vector's size and data be read again for each contact).
   const std::size_t n_active = step.active.size();
-  out.contacts.resize(n_active);
+  out.with_contacts = with_contacts;
+  out.contacts.resize(with_contacts ? n_active : 0);
+  out.impulses.resize(n_active);
   ContactImpulse* const contacts = out.contacts.data();
+  SourceImpulse* const impulses = out.impulses.data();
   const ContactPoint* const active = step.active.data();
   const ForceDirections* const Ws = step.W.data();
   const ContactRows* const rows = step.rows.data();
@@ -73,6 +89,18 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
     const Vec6 uA = Eigen::Map<const Vec6>(u_A + 6 * cp.link),
                uE = Eigen::Map<const Vec6>(u_E + 6 * cp.link);
     const Vec6 u_mid = 0.5 * (uA + uE);
+    const double Lambda_N = Lambda[r.row];
+    impact -= Lambda_N * W.w_N.dot(u_mid);
+    Vec3 Lambda_T = Vec3::Zero();
+    if (r.nrows == 3) {
+      const double L1 = Lambda[r.row + 1], L2 = Lambda[r.row + 2];
+      Lambda_T = cp.t1 * L1 + cp.t2 * L2;
+      friction -= L1 * W.w_T1.dot(u_mid) + L2 * W.w_T2.dot(u_mid);
+    }
+    SourceImpulse& s = impulses[k];
+    s.P = cp.normal * Lambda_N + Lambda_T;
+    s.source = impulse_source(cp.target);
+    if (!with_contacts) continue;
     ContactImpulse& c = contacts[k];
     c.id = keys[k];
     c.link = cp.link;
@@ -80,27 +108,20 @@ void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& st
     c.point = cp.point;
     c.normal = cp.normal;
     c.gap = cp.g;
-    c.Lambda_N = Lambda[r.row];
-    impact -= c.Lambda_N * W.w_N.dot(u_mid);
+    c.Lambda_N = Lambda_N;
+    c.Lambda_T = Lambda_T;
     bool stick = false;
-    if (r.nrows == 3) {
-      const double L1 = Lambda[r.row + 1], L2 = Lambda[r.row + 2];
-      c.Lambda_T = cp.t1 * L1 + cp.t2 * L2;
-      friction -= L1 * W.w_T1.dot(u_mid) + L2 * W.w_T2.dot(u_mid);
-      if (c.Lambda_N > 0.0) {
-        const double g1 = W.w_T1.dot(uE), g2 = W.w_T2.dot(uE);
-        const double s2 = g1 * g1 + g2 * g2;
-        if (v2_normal && s2 <= v2_low)
-          stick = true;
-        else if (v2_normal && s2 >= v2_high)
-          stick = false;
-        else
-          stick = std::hypot(g1, g2) <= v_stick;
-      }
-    } else {
-      c.Lambda_T = Vec3::Zero();
+    if (r.nrows == 3 && Lambda_N > 0.0) {
+      const double g1 = W.w_T1.dot(uE), g2 = W.w_T2.dot(uE);
+      const double s2 = g1 * g1 + g2 * g2;
+      if (v2_normal && s2 <= v2_low)
+        stick = true;
+      else if (v2_normal && s2 >= v2_high)
+        stick = false;
+      else
+        stick = std::hypot(g1, g2) <= v_stick;
     }
-    if (!(c.Lambda_N > 0.0))
+    if (!(Lambda_N > 0.0))
       c.mode = ContactMode::Open;
     else if (stick)
       c.mode = ContactMode::Stick;
@@ -162,11 +183,9 @@ void LedgerTotals::on_ledger(const Model& model, const State& s, const StepLedge
   balance_error = snake::balance_error(kinetic, potential, kinetic_start + potential_start,
                                        actuator_work, friction_loss, impact_loss);
   max_balance_error = std::max(max_balance_error, std::abs(balance_error));
-  for (const ContactImpulse& c : l.contacts) {
-    const std::size_t src = c.target < 0 ? 0 : 1 + static_cast<std::size_t>(c.target);
-    const Vec3 P = c.normal * c.Lambda_N + c.Lambda_T;
-    impulse[src] += P;
-    horizontal_impulse[src] += P.head<2>().norm();
+  for (const SourceImpulse& c : l.impulses) {
+    impulse[c.source] += c.P;
+    horizontal_impulse[c.source] += c.P.head<2>().norm();
   }
 }
 

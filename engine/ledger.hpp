@@ -43,6 +43,13 @@ struct ContactImpulse {
   ContactMode mode = ContactMode::Open;
 };
 
+/// The impulse Lambda_N n + Lambda_T [N s] of one active contact and its source (0 the ground and
+/// the terrain, 1 + j obstacle j), for LedgerTotals.
+struct SourceImpulse {
+  Vec3 P = Vec3::Zero();
+  std::size_t source = 0;
+};
+
 struct StepLedger {
   explicit StepLedger(const Model& model);
   double t_A = 0.0, t_E = 0.0;           // the step [s]
@@ -50,13 +57,17 @@ struct StepLedger {
   double actuator_energy = 0.0;          // [J]
   double friction_loss = 0.0;            // [J]
   double impact_loss = 0.0;              // [J]
-  std::vector<ContactImpulse> contacts;  // the active contacts of the step
+  std::vector<ContactImpulse> contacts;  // the active contacts of the step (if with_contacts)
+  std::vector<SourceImpulse> impulses;   // the impulse of each active contact (always)
+  bool with_contacts = true;             // contacts was filled
 };
 
-/// Fills `out` from the output of the step just taken (from t_A, length dt). Allocates
-/// nothing unless the step had more active contacts than any before (like the Workspace).
+/// Fills `out` from the output of the step just taken (from t_A, length dt); `with_contacts`
+/// false leaves out.contacts empty (the totals need only out.impulses: contacts.csv and
+/// Simulation::contacts() need the list). Allocates nothing unless the step had more active
+/// contacts than any before (like the Workspace).
 void step_ledger(const Model& model, const RunOptions& opt, const StepOutput& step, double t_A,
-                 double dt, StepLedger& out);
+                 double dt, StepLedger& out, bool with_contacts = true);
 
 /// The part of a step [t_A, t_E] that falls into sample intervals: a sample at t_s takes the
 /// fraction of the step between the last sample (or t_A) and t_s, and the rest goes to the next

@@ -178,7 +178,7 @@ bool Driver::advance(double t_E) {
     }
     stepped = true;
     if (std::abs(t_E - grid_end) <= 1e-9 * opt.step.dt) ++grid;
-    step_ledger(model, opt.run, ws->out, t_A, t_E - t_A, ledger);
+    step_ledger(model, opt.run, ws->out, t_A, t_E - t_A, ledger, ledger_contacts);
     totals.on_ledger(model, state, ledger);
     if (!observers_.empty()) observe(t_A, t_E);
   } catch (const std::bad_alloc&) {

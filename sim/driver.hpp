@@ -90,6 +90,9 @@ class Driver {
   long grid = 0;  // full steps taken: the next one ends at t_0 + (grid + 1) dt
   bool stopped = false;
   bool interrupted = false;  // the last steps()/run_until() ended on the poll
+  // The step ledger lists the step's contacts (ContactImpulse: contacts.csv, a Python
+  // Simulation's contacts()); false: only what the totals and energy.csv need.
+  bool ledger_contacts = true;
 
  private:
   Controller* controller_ = nullptr;  // asked at t_M (StepHooks); null: the model's gait

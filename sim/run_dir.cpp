@@ -73,6 +73,10 @@ RunResult run_to_dir(const io::Scene& scene, const RunRequest& req, std::string&
     sim.add_observer(w);
   }
   for (RunObserver* o : req.extra_observers) sim.add_observer(o);
+  // The step ledger's contact list only for contacts.csv (or an extra observer of the ledger).
+  bool list_contacts = out.contacts;
+  for (const RunObserver* o : req.extra_observers) list_contacts |= o->wants_ledger();
+  sim.set_ledger_contacts(list_contacts);
   sim.run(std::max(0.0, scene.options.run.duration - sim.time()));  // to the scene's end time
   RunResult res = sim.finish();
   const LedgerTotals& totals = sim.totals();

@@ -213,6 +213,8 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& u, c
   d.prev = d.state;
   clear_warm_starts(d.ws->warm);
   d.ledger.contacts.clear();
+  d.ledger.impulses.clear();
+  d.ledger.with_contacts = true;
   d.stopped = false;
   d.interrupted = false;
   d.result.reason = StopReason::Completed;
@@ -231,6 +233,11 @@ void Simulation::set_poll(std::function<bool()> poll, double interval) {
 }
 
 void Simulation::set_stop_flag(const std::atomic<bool>* stop) { impl_->drv.set_stop_flag(stop); }
+
+void Simulation::set_ledger_contacts(bool on) {
+  const Busy busy(*this);
+  impl_->drv.ledger_contacts = on;
+}
 
 void Simulation::add_observer(RunObserver* observer) {
   const Busy busy(*this);
@@ -297,9 +304,19 @@ std::vector<io::ContactRow> Simulation::contacts() const {
   std::vector<io::ContactRow> out;
   if (d.result.steps == 0) return out;
   // contacts.csv with one step per interval: in key order, impulses over the step's length.
+  // A ledger kept without its list (set_ledger_contacts(false)) has it made from the step's
+  // output, which is still the last step's.
+  const StepLedger* ledger = &d.ledger;
+  std::unique_ptr<StepLedger> listed;
+  if (!d.ledger.with_contacts) {
+    listed = std::make_unique<StepLedger>(impl_->scene.model);
+    step_ledger(impl_->scene.model, impl_->scene.options.run, d.ws->out, d.ledger.t_A,
+                d.ledger.t_E - d.ledger.t_A, *listed, true);
+    ledger = listed.get();
+  }
   std::vector<const ContactImpulse*> by_key;
-  by_key.reserve(d.ledger.contacts.size());
-  for (const ContactImpulse& c : d.ledger.contacts) by_key.push_back(&c);
+  by_key.reserve(ledger->contacts.size());
+  for (const ContactImpulse& c : ledger->contacts) by_key.push_back(&c);
   std::sort(by_key.begin(), by_key.end(),
             [](const ContactImpulse* a, const ContactImpulse* b) { return a->id < b->id; });
   const double T = d.report.t - d.ledger.t_A;

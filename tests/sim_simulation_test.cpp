@@ -163,6 +163,42 @@ TEST(Simulation, JointAnglesAndContacts) {
   EXPECT_NEAR(fn, 11 * 7.0 * 9.81, 0.2 * 11 * 7.0 * 9.81);  // the ground carries the weight
 }
 
+// A ledger kept without its contact list (set_ledger_contacts(false), what `snakesim run` does
+// without contacts.csv) gives the same totals bit for bit, and contacts() makes the same rows
+// from the last step; the list comes back when it is switched on again.
+TEST(Simulation, LedgerWithoutContactListKeepsTotalsAndContacts) {
+  Simulation listed(load_scene_or_throw(kPaper)), bare(load_scene_or_throw(kPaper));
+  bare.set_ledger_contacts(false);
+  ASSERT_TRUE(listed.run(0.5));
+  ASSERT_TRUE(bare.run(0.5));
+  const LedgerTotals &a = listed.totals(), &b = bare.totals();
+  EXPECT_EQ(a.actuator_work, b.actuator_work);
+  EXPECT_EQ(a.actuator_energy, b.actuator_energy);
+  EXPECT_EQ(a.friction_loss, b.friction_loss);
+  EXPECT_EQ(a.impact_loss, b.impact_loss);
+  EXPECT_EQ(a.max_balance_error, b.max_balance_error);
+  ASSERT_EQ(a.impulse.size(), b.impulse.size());
+  for (std::size_t k = 0; k < a.impulse.size(); ++k) {
+    EXPECT_TRUE(a.impulse[k] == b.impulse[k]) << k;
+    EXPECT_EQ(a.horizontal_impulse[k], b.horizontal_impulse[k]) << k;
+  }
+  const std::vector<io::ContactRow> ca = listed.contacts(), cb = bare.contacts();
+  ASSERT_GE(ca.size(), 11u);  // the ground carries the snake
+  ASSERT_EQ(ca.size(), cb.size());
+  for (std::size_t k = 0; k < ca.size(); ++k) {
+    EXPECT_EQ(ca[k].link, cb[k].link);
+    EXPECT_EQ(ca[k].target, cb[k].target);
+    EXPECT_TRUE(ca[k].point == cb[k].point);
+    EXPECT_EQ(ca[k].fn, cb[k].fn);
+    EXPECT_TRUE(ca[k].ft == cb[k].ft);
+    EXPECT_EQ(ca[k].mode, cb[k].mode);
+  }
+  bare.set_ledger_contacts(true);
+  ASSERT_TRUE(bare.step(1));
+  ASSERT_TRUE(listed.step(1));
+  EXPECT_EQ(bare.contacts().size(), listed.contacts().size());
+}
+
 // The built-in gait's references from a plugged-in controller (eq. 63 at t_M, as the stepper
 // evaluates it) drive the snake as the gait itself does.
 struct GaitAsController final : Controller {

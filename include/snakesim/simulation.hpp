@@ -123,6 +123,10 @@ class Simulation {
   /// When set (e.g. by a signal handler), the run stops before its next step with
   /// StopReason::Interrupted, and a solve under way ends at once. Not owned; nullptr: none.
   void set_stop_flag(const std::atomic<bool>* stop);
+  /// Whether every step's ledger lists its contacts for the observers that read them
+  /// (contacts.csv's writer); default true. False saves that work when no observer reads the
+  /// list (snakesim run without contacts.csv); contacts() works either way.
+  void set_ledger_contacts(bool on);
 
   /// A poll asked between steps, at most every `interval` seconds of wall time: returning true
   /// ends the current step() or run() after the step just completed (interrupted() is then true
