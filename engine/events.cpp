@@ -20,8 +20,6 @@ void EventTracker::update(const Model&, const RunOptions& opt, const StepOutput&
   // The step's arrays and the slots through local pointers: the entries' char fields may alias
   // anything, so members read in the loops would be read again after every store.
   const double v_stick = opt.stick_velocity, v_impact = opt.impact_velocity;
-  const bool v2_normal = v_stick > 1e-150 && v_stick < 1e150;
-  const double v2_low = 0.81 * v_stick * v_stick, v2_high = 1.21 * v_stick * v_stick;
   const std::size_t n_active = step.active.size();
   const ContactPoint* active = step.active.data();
   const ContactRows* rows = step.rows.data();
@@ -60,14 +58,7 @@ void EventTracker::update(const Model&, const RunOptions& opt, const StepOutput&
     }
     if (r.nrows == 3) {
       e.friction = 1;
-      // |gamma_T| > v_stick, decided from the squared speed when it lies clearly on one side
-      // (as step_ledger's modes): the same answer as the norm's, whose sqrt is then skipped.
-      const Eigen::Map<const Eigen::Vector2d> gamma_T(gamma + r.row + 1);
-      const double s2 = gamma_T.squaredNorm();
-      if (v2_normal && s2 >= v2_high)
-        e.slip_now = 1;
-      else if (!(v2_normal && s2 <= v2_low) && gamma_T.norm() > v_stick)
-        e.slip_now = 1;
+      if (Eigen::Map<const Eigen::Vector2d>(gamma + r.row + 1).norm() > v_stick) e.slip_now = 1;
     }
     if (e.prev < 0 && !e.impact && step.W[k].w_N.dot(step.u_A.segment<6>(6 * cp.link)) < -v_impact)
       e.impact = 1;
