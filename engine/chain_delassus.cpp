@@ -51,7 +51,7 @@ void ChainDelassus::reserve(const Model& model, int max_contacts, int max_rows) 
   response_s_.resize(n_);
   joint_thomas_.resize(nj);
   joint_impulse_.resize(nj);
-  damped_thomas_.resize(nj, nj - 1);  // one-sided, as JointDamping::resize
+  damped_thomas_.resize(nj);
   damped_impulse_.resize(nj);
   damp_x_.resize(6 * nj);
   row_offset_.resize(n_ + 1);
@@ -80,8 +80,7 @@ void ChainDelassus::grow(int n_contacts, int m_rows) {
     const int cap = std::max<int>(m_rows, 2 * static_cast<int>(c_.size()));
     c_.resize(cap);
     Lambda_v_.resize(cap);
-    first_joint_.resize(cap);
-    last_joint_.resize(cap);  // G_, Qt_, Qd_: in dense_G(), when the fallback needs them
+    first_joint_.resize(cap);  // G_, Qt_, Qd_: in dense_G(), when the fallback needs them
   }
 }
 
@@ -377,56 +376,11 @@ void ChainDelassus::eliminate_link(const NewtonBlocks& J,
   response_s_[i] = sv.head<6>();
 }
 
-// Step 2 of solve_newton: the joint impulses' system factored and forward-solved row by row, in
-// block Thomas's twisted order (each row builds both off-diagonal blocks: a head row eliminates
-// with L_j, a tail row with U_j), then the back substitution. Flattened: every product and the
-// pivot inverses inline (as calls, the blocks go through memory and the two chains of the
-// twisted order no longer overlap; docs/measurements.md, thomas).
-__attribute__((flatten)) static void joint_impulse_sweep(const JointSystem& joints, const Mat6* S,
-                                                         const Vec6* s, BlockThomas4& thomas,
-                                                         Eigen::Vector4d* x) {
-  const int nj = joints.nj;
-  auto impulse = [x](int j) -> Eigen::Vector4d& { return x[j]; };
-  thomas.for_each_row([&](int j, auto side) __attribute__((always_inline)) {
-    constexpr int Side = decltype(side)::value;
-    const JointSide Wa = joints.front(j);
-    const JointSide Wb = joints.rear(j);
-    const Eigen::Matrix<double, 4, 6> WaS = Wa.tr_times(S[j]);
-    const Eigen::Matrix<double, 4, 6> WbS = Wb.tr_times(S[j + 1]);
-    Mat4 D = Wa.right_times(WaS) + Wb.right_times(WbS);
-    Mat4 L, U;
-    if (j > 0) L = joints.rear(j - 1).right_times(WaS);
-    if (j + 1 < nj) U = joints.front(j + 1).right_times(WbS);
-    if (Side != kTailRow && j > 0) thomas.set_lower(j, L);
-    if (Side != kHeadRow && j + 1 < nj) thomas.set_upper(j, U);
-    thomas.eliminate(j, D, side);
-    // A pivoted LU: with over-constrained links S_j is near-singular and D_j ill-conditioned,
-    // where the cofactor inverse loses up to 1e-11 of backward error (tested).
-    const Mat4 D_inv = pivoted_inverse4(D);
-    thomas.set_pivot_inverse(j, D_inv);
-    if constexpr (Side == kHeadRow) thomas.set_X(j, D_inv, U);  // j + 1 < nj
-    if constexpr (Side == kTailRow) thomas.set_X(j, D_inv, L);  // j > 0
-    x[j] =
-        thomas.forward_row(j, D_inv, -(Wa.tr_times(s[j]) + Wb.tr_times(s[j + 1])), impulse, side);
-  });
-  thomas.back(impulse);
-}
-
-// The same system solved again with the stored factors (resolve_newton), flattened likewise.
-__attribute__((flatten)) static void joint_impulse_solve(const JointSystem& joints, const Vec6* s,
-                                                         const BlockThomas4& thomas,
-                                                         Eigen::Vector4d* x) {
-  thomas.solve(
-      [&](int j) -> Eigen::Vector4d {
-        return -(joints.front(j).tr_times(s[j]) + joints.rear(j).tr_times(s[j + 1]));
-      },
-      [x](int j) -> Eigen::Vector4d& { return x[j]; });
-}
-
 bool ChainDelassus::solve_newton(const NewtonBlocks& J,
                                  const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                  Eigen::Ref<Eigen::VectorXd> d,
                                  Eigen::Ref<Eigen::VectorXd> dgamma) {
+  const int nj = joints_->nj;
   // 1. Each link's contacts eliminated locally: K_i dLambda_i = rhs_i - D_b Y_i^T f_i with
   //    K_i = D_a + D_b W_i^T M^-1 W_i, so dLambda_i = z_i - Z_i f_i and
   //    du_i = M^-1 (f_i + W_i dLambda_i) = S_i f_i + s_i.
@@ -449,10 +403,26 @@ bool ChainDelassus::solve_newton(const NewtonBlocks& J,
   // 2. The joint impulses x: W_J^T u = 0 with u_i = S_i f_i + s_i, f = W_J x, is block
   //    tridiagonal, D_j = Wa_j^T S_j Wa_j + Wb_j^T S_j+1 Wb_j, L_j = Wa_j^T S_j Wb_j-1,
   //    U_j = Wb_j^T S_j+1 Wa_j+1, b_j = -(Wa_j^T s_j + Wb_j^T s_j+1). Block Thomas.
-  //    Factored and forward-solved row by row, in block Thomas's twisted order (each row both
-  //    off-diagonal blocks: a head row eliminates with L_j, a tail row with U_j).
-  joint_impulse_sweep(*joints_, response_S_.data(), response_s_.data(), joint_thomas_,
-                      joint_impulse_.data());
+  auto impulse = [&](int j) -> Eigen::Vector4d& { return joint_impulse_[j]; };
+  for (int j = 0; j < nj; ++j) {
+    const JointSide Wa = joints_->front(j);
+    const JointSide Wb = joints_->rear(j);
+    const Eigen::Matrix<double, 4, 6> WaS = Wa.tr_times(response_S_[j]);
+    const Eigen::Matrix<double, 4, 6> WbS = Wb.tr_times(response_S_[j + 1]);
+    Mat4 D = Wa.right_times(WaS) + Wb.right_times(WbS);
+    if (j > 0) joint_thomas_.set_lower(j, joints_->rear(j - 1).right_times(WaS));
+    joint_thomas_.eliminate(j, D);
+    // A pivoted LU: with over-constrained links S_j is near-singular and D_j ill-conditioned,
+    // where the cofactor inverse loses up to 1e-11 of backward error (tested).
+    const Mat4 D_inv = pivoted_inverse4(D);
+    joint_thomas_.set_pivot_inverse(j, D_inv);
+    if (j + 1 < nj) joint_thomas_.set_upper(j, D_inv, joints_->front(j + 1).right_times(WbS));
+    // The forward sweep row by row, as the rows are factored.
+    joint_impulse_[j] = joint_thomas_.forward_row(
+        j, D_inv, -(Wa.tr_times(response_s_[j]) + Wb.tr_times(response_s_[j + 1])),
+        joint_impulse_[j > 0 ? j - 1 : 0]);
+  }
+  joint_thomas_.back(nj, impulse);
   factored_ = true;
   return contact_steps(d, dgamma);
 }
@@ -498,6 +468,7 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                    Eigen::Ref<Eigen::VectorXd> d,
                                    Eigen::Ref<Eigen::VectorXd> dgamma) {
   if (!factored_) return false;
+  const int nj = joints_->nj;
   // 1. K_i^-1 rhs_i with the stored LU of each link, and s_i.
   for (int i = 0; i < n_; ++i)
     if (const int k = link_start_[i + 1] - link_start_[i]; k > 0)
@@ -507,15 +478,23 @@ bool ChainDelassus::resolve_newton(const Eigen::Ref<const Eigen::VectorXd>& rhs,
     return contact_steps(d, dgamma);
   }
   // 2. The joint impulses with the stored block Thomas factors.
-  joint_impulse_solve(*joints_, response_s_.data(), joint_thomas_, joint_impulse_.data());
+  joint_thomas_.solve(
+      nj,
+      [&](int j) -> Eigen::Vector4d {
+        return -(joints_->front(j).tr_times(response_s_[j]) +
+                 joints_->rear(j).tr_times(response_s_[j + 1]));
+      },
+      [&](int j) -> Eigen::Vector4d& { return joint_impulse_[j]; });
   return contact_steps(d, dgamma);
 }
 
 // Step 2 with damping: (L^T S R + C) x = -L^T s, the joint's six rows read L_j, its impulses
 // act along R_j (engine/joint_damping.hpp), S_i and s_i the links' responses of step 1.
 void ChainDelassus::damped_joint_impulses(bool factor) {
+  const int nj = joints_->nj;
   if (factor) damping_->factor_system(response_S_.data(), damped_thomas_);
   damped_thomas_.solve(
+      nj,
       [&](int j) -> JointDamping::Vec6d {
         return -damping_->rows_times(j, response_s_[j], response_s_[j + 1]);
       },

@@ -167,8 +167,8 @@ class ChainDelassus final : public DelassusOperator {
 
   // dense fallback
   bool dense_valid_ = false;
-  Eigen::MatrixXd G_, Qt_, Qd_;  // dense G; z = N^-1 W_J^T M^-1 W and Delta^-1 z by column
-  std::vector<int> first_joint_, last_joint_;  // each column of z: its nonzero joint blocks
+  Eigen::MatrixXd G_, Qt_, Qd_;  // dense G; z = L^-1 W_J^T M^-1 W and D^-1 z by column
+  std::vector<int> first_joint_;
 };
 
 }  // namespace snake

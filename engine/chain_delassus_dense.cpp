@@ -32,42 +32,37 @@ Eigen::Ref<const Eigen::MatrixXd> ChainDelassus::dense_G() {
   }
   auto Qt = Qt_.leftCols(m_);
   Qt.setZero();
-  // z = N^-1 W_J^T M^-1 w per row (A = N Delta N^T, engine/joint_system.hpp): link l is the
-  // rear side of joint l-1, the front of joint l.
+  // z = L^-1 W_J^T M^-1 w per row (A = L D L^T): link l is the rear side of joint l-1, the
+  // front of joint l.
   for (int k = 0; k < nc_; ++k) {
     const int l = contact_link_[k];
     for (int j = 0; j < rows_[k].nrows; ++j) {
       const int col = rows_[k].row + j;
       const Vec6 y = Y3_[k].col(j);
       first_joint_[col] = nj;
-      last_joint_[col] = -1;
       if (nj == 0) continue;
-      int first = nj, last = -1;
+      int first = nj;
       if (l >= 1) {
         Qt.col(col).segment<4>(4 * (l - 1)) = joints_->W_J[l - 1].bottomRows<6>().transpose() * y;
-        first = last = l - 1;
+        first = l - 1;
       }
       if (l < nj) {
         Qt.col(col).segment<4>(4 * l) = joints_->W_J[l].topRows<6>().transpose() * y;
         first = std::min(first, l);
-        last = l;
       }
-      joints_->forward(first, last, Qt_.col(col));
-      first = std::min(first, joints_->thomas.meet());
-      last = std::max(last, joints_->thomas.meet());
-      for (int i = first; i <= last; ++i)
+      joints_->forward(first, Qt_.col(col));
+      for (int i = first; i < nj; ++i)
         Qd_.col(col).segment<4>(4 * i).noalias() =
             joints_->thomas.pivot_inverse(i) * Qt_.col(col).segment<4>(4 * i);
       first_joint_[col] = first;
-      last_joint_[col] = last;
     }
   }
-  // G = W^T M^-1 W - z^T Delta^-1 z. A column of z is zero outside its joint blocks, so each
-  // entry is the dot product over the two columns' common blocks (all hold the meeting row).
+  // G = W^T M^-1 W - z^T D^-1 z. A column of z is zero above its first joint, so each entry
+  // is the dot product of two columns' common tails.
   for (int a = 0; a < m_; ++a)
     for (int b = a; b < m_; ++b) {
       const int start = 4 * std::max(first_joint_[a], first_joint_[b]);
-      const int len = 4 * (std::min(last_joint_[a], last_joint_[b]) + 1) - start;
+      const int len = 4 * nj - start;
       const double v =
           len > 0 ? -Qt.col(a).segment(start, len).dot(Qd_.col(b).segment(start, len)) : 0.0;
       G(a, b) = v;

@@ -11,9 +11,7 @@ void JointDamping::resize(const Model& model) {
   left_.resize(n);
   right_.resize(n);
   Minv_.resize(static_cast<std::size_t>(std::max(model.n, 0)));
-  // One-sided (meeting row nj - 1): the twisted order lost accuracy on Damping::Body (the
-  // damped operator 1.07e-11 from its oracle at 11 links, above the test's 1e-11).
-  thomas_.resize(nj_, nj_ - 1);
+  thomas_.resize(nj_);
   x_.resize(6 * nj_);
 }
 
@@ -57,10 +55,7 @@ void JointDamping::factor(const Model& model, double dt, const LinkPose* P,
 // b: rows 6-11, link j+1). A general LU inverse of each pivot: with Damping::Body A is not
 // symmetric.
 void JointDamping::factor_system(const Mat6* S, BlockThomas6& thomas) const {
-  // In block Thomas's twisted order (engine/block_thomas.hpp): each row keeps the coupling to
-  // the neighbour eliminated before it and factors the one towards the meeting row into X_j.
-  thomas.for_each_row([&](int j, auto side) __attribute__((always_inline)) {
-    constexpr int S_ = decltype(side)::value;
+  for (int j = 0; j < nj_; ++j) {
     const Mat12x6& L = left_[j];
     const Mat12x6& R = right_[j];
     const Mat6 LbS = L.bottomRows<6>().transpose() * S[j + 1];
@@ -70,20 +65,19 @@ void JointDamping::factor_system(const Mat6* S, BlockThomas6& thomas) const {
     D.noalias() += LbS * R.bottomRows<6>();
     D(4, 4) += 1.0;
     D(5, 5) += 1.0;
-    if (S_ != kTailRow && j > 0) thomas.set_lower(j, LaS * right_[j - 1].bottomRows<6>());
-    if (S_ != kHeadRow && j + 1 < nj_) thomas.set_upper(j, LbS * right_[j + 1].topRows<6>());
-    thomas.eliminate(j, D, side);
+    if (j > 0) thomas.set_lower(j, LaS * right_[j - 1].bottomRows<6>());
+    thomas.eliminate(j, D);
     const Mat6 D_inv = D.inverse();
     thomas.set_pivot_inverse(j, D_inv);
-    if constexpr (S_ == kHeadRow) thomas.set_X(j, D_inv, LbS * right_[j + 1].topRows<6>());
-    if constexpr (S_ == kTailRow) thomas.set_X(j, D_inv, LaS * right_[j - 1].bottomRows<6>());
-  });
+    if (j + 1 < nj_) thomas.set_upper(j, D_inv, LbS * right_[j + 1].topRows<6>());
+  }
 }
 
 void JointDamping::remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& x) const {
   if (nj_ == 0) return;
   const std::vector<Vec6>& Minv = joints_->Minv;
   thomas_.solve(
+      nj_,
       [&](int j) -> Vec6d {
         return -rows_times(j, v.segment<6>(6 * j), v.segment<6>(6 * (j + 1)));
       },

@@ -25,9 +25,7 @@ void JointSystem::resize(const Model& model) {
 // A_ii = Wa_i^T M^-1 Wa_i + Wb_i^T M^-1 Wb_i,  A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1). With the
 // translational rows +-[I3 0] of each side, the translational parts are m^-1 diag(1,1,1,0)
 // (twice on the diagonal, negated off it) and only the rotational rows need products.
-// Flattened: every product and the 4x4 inverses inline (as calls, the blocks go through memory and
-// the two chains of the twisted order no longer overlap; docs/measurements.md, thomas).
-__attribute__((flatten)) void JointSystem::factor(const Model& model, const LinkPose* P) {
+void JointSystem::factor(const Model& model, const LinkPose* P) {
   assert(nj == std::max(model.n - 1, 0) && (P != nullptr || model.n == 0));
   for (int i = 0; i < nj; ++i)
     joint_pose_directions(model, i, P[i], P[i + 1], W_J[i], BT_front[i], BT_rear[i]);
@@ -38,41 +36,30 @@ __attribute__((flatten)) void JointSystem::factor(const Model& model, const Link
   const Vec6* Mi = Minv.data();
   const Mat43* Ba = BT_front.data();
   const Mat43* Bb = BT_rear.data();
-  // In block Thomas's twisted order (engine/block_thomas.hpp): a head row couples forward to
-  // joint i+1 through link i+1 (A_(i,i+1) = Wb_i^T M^-1 Wa_(i+1)), a tail row back to joint
-  // i-1 through link i (A_(i,i-1) = Wa_i^T M^-1 Wb_(i-1)); each keeps the transpose for its
-  // inner neighbour, the product with the shared link's inertia done once for both uses.
-  thomas.for_each_row([&](int i, auto side) {
-    constexpr int S = decltype(side)::value;
+  for (int i = 0; i < nj; ++i) {
     const Vec6& Minv_a = Mi[i];
     const Vec6& Minv_b = Mi[i + 1];
     const Vec3 Theta_inv_a = Minv_a.tail<3>(), Theta_inv_b = Minv_b.tail<3>();
+    const double m_inv_b = Minv_b(0);
     const Mat43& BaT = Ba[i];
     const Mat43& BbT = Bb[i];
-    const Mat43 BaTs = BaT * Theta_inv_a.asDiagonal();
     const Mat43 BbTs = BbT * Theta_inv_b.asDiagonal();
     Mat4 D;
-    D.noalias() = BaTs * BaT.transpose();
+    D.noalias() = (BaT * Theta_inv_a.asDiagonal()) * BaT.transpose();
     D.noalias() += BbTs * BbT.transpose();
-    D.topLeftCorner<3, 3>().diagonal().array() += Minv_a(0) + Minv_b(0);  // 2 m^-1 if uniform
-    thomas.eliminate(i, D, side);
+    D.topLeftCorner<3, 3>().diagonal().array() += Minv_a(0) + m_inv_b;  // 2 m^-1 if uniform
+    thomas.eliminate(i, D);
     // D_i is SPD (a Schur complement of the SPD A): a cofactor inverse, one division.
     const Mat4 D_inv = spd_inverse4(D);
     thomas.set_pivot_inverse(i, D_inv);
-    if constexpr (S == kHeadRow) {
+    if (i + 1 < nj) {
       Mat4 A_next;
       A_next.noalias() = BbTs * Ba[i + 1].transpose();  // A_(i,i+1)
-      A_next.topLeftCorner<3, 3>().diagonal().array() -= Minv_b(0);
+      A_next.topLeftCorner<3, 3>().diagonal().array() -= m_inv_b;
       thomas.set_lower(i + 1, A_next.transpose());
-      thomas.set_X(i, D_inv, A_next);
-    } else if constexpr (S == kTailRow) {
-      Mat4 A_prev;
-      A_prev.noalias() = BaTs * Bb[i - 1].transpose();  // A_(i,i-1)
-      A_prev.topLeftCorner<3, 3>().diagonal().array() -= Minv_a(0);
-      thomas.set_upper(i - 1, A_prev.transpose());
-      thomas.set_X(i, D_inv, A_prev);
+      thomas.set_upper(i, D_inv, A_next);
     }
-  });
+  }
 }
 
 // The sweeps here read the blocks and vectors through local pointers: Eigen's packet stores
@@ -107,20 +94,16 @@ void JointSystem::add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) cons
   }
 }
 
-void JointSystem::forward(int first, int last, Eigen::Ref<Eigen::VectorXd> b) const {
-  // N z = b: N_(i,i-1) = X_(i-1)^T towards the meeting row from the head, N_(i,i+1) =
-  // X_(i+1)^T from the tail (engine/block_thomas.hpp); the zero blocks of b stay zero.
-  const int m = thomas.meet();
-  for (int i = first + 1; i <= m; ++i)
+void JointSystem::forward(int first, Eigen::Ref<Eigen::VectorXd> b) const {
+  for (int i = first + 1; i < nj; ++i)
     b.segment<4>(4 * i).noalias() -= thomas.X(i - 1).transpose() * b.segment<4>(4 * (i - 1));
-  for (int i = last - 1; i >= m; --i)
-    b.segment<4>(4 * i).noalias() -= thomas.X(i + 1).transpose() * b.segment<4>(4 * (i + 1));
 }
 
-__attribute__((flatten)) void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
+void JointSystem::solve(Eigen::Ref<Eigen::VectorXd> b) const {
   double* bd = b.data();  // by value: not reloaded through the Ref after every store
   auto block = [bd](int i) { return Eigen::Map<Eigen::Vector4d>(bd + 4 * i); };
-  thomas.solve([&](int i) -> Eigen::Vector4d { return block(i); }, block);
+  thomas.solve(
+      nj, [&](int i) -> Eigen::Vector4d { return block(i); }, block);
 }
 
 void JointSystem::remove_violation(Eigen::VectorXd& v, Eigen::VectorXd& rhs,

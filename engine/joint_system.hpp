@@ -1,5 +1,5 @@
 // The joints of the chain as one linear system (sections III-C and VI): the force directions
-// W_J of all n-1 joints at one configuration and the symmetric block factor of
+// W_J of all n-1 joints at one configuration and the block LDL^T factor of
 //   A = W_J^T M^-1 W_J,
 // which is block tridiagonal with 4x4 blocks (joint i touches links i and i+1 only), so it is
 // factored and solved in O(n) (block Thomas: one 4x4 inverse per joint, and products; no
@@ -81,10 +81,9 @@ struct JointSystem {
   std::vector<Vec6> Minv;                // diagonal of M_i^-1 (47), link by link
   std::vector<Mat12x4> W_J;              // nj blocks (40), (42): rows 0-5 link i, 6-11 link i+1
   std::vector<Mat43> BT_front, BT_rear;  // B^T of each joint's two sides (rows 3-5, 9-11)
-  // A = N Delta N^T as block Thomas factors in the twisted order (engine/block_thomas.hpp):
-  // Delta = diag(pivot_inverse(i)^-1), N unit with N_(i,i-1) = X(i-1)^T for i <= meet and
-  // N_(i,i+1) = X(i+1)^T for i >= meet; lower(i) = A_(i,i-1) (i <= meet), upper(i) =
-  // A_(i,i+1) (i >= meet).
+  // A = L D L^T with D block diagonal and L unit block lower bidiagonal, L_(i+1,i) = X_i^T,
+  // as block Thomas factors (lower(i) = A_(i,i-1), pivot_inverse(i) = D_i^-1 with
+  // D_i = A_ii - A_(i,i-1) D_(i-1)^-1 A_(i-1,i), X(i) = D_i^-1 A_(i,i+1)).
   BlockThomas4 thomas;
 
   JointSide front(int j) const { return JointSide::front_of(W_J[j], BT_front[j]); }
@@ -92,16 +91,16 @@ struct JointSystem {
 
   /// Sizes the blocks for a model (outside the time step), with W_J's constant entries.
   void resize(const Model& model);
-  /// W_J at poses P (n of them: its pose-dependent entries) and the block N Delta N^T factor of A.
+  /// W_J at poses P (n of them: its pose-dependent entries) and the block LDL^T factor of A.
   void factor(const Model& model, const LinkPose* P);
 
   /// b = W_J^T v (4 nj rows).
   void velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const;
   /// v += M^-1 W_J x.
   void add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const;
-  /// N z = b in place (A = N Delta N^T above) for a b whose nonzero blocks are first..last;
-  /// z's are min(first, meet)..max(last, meet), and b^T A^-1 c = z_b^T Delta^-1 z_c.
-  void forward(int first, int last, Eigen::Ref<Eigen::VectorXd> b) const;
+  /// L z = b in place (L unit lower), starting at joint block `first` (the blocks of b
+  /// before it are zero). Then b^T A^-1 c = z_b^T D^-1 z_c.
+  void forward(int first, Eigen::Ref<Eigen::VectorXd> b) const;
   /// x = A^-1 b in place.
   void solve(Eigen::Ref<Eigen::VectorXd> b) const;
   /// v <- v - M^-1 W_J A^-1 W_J^T v: the joint-consistent part of v (W_J^T v = 0 after).

@@ -509,7 +509,7 @@ TEST(ChainDelassus, ResolveBeforeAnyFactorSolvesNothing) {
   EXPECT_FALSE(dense.resolve_newton(rhs, d, dg));
 }
 
-INSTANTIATE_TEST_SUITE_P(Links, ChainDelassusTest, ::testing::Values(1, 2, 3, 4, 5, 11));
+INSTANTIATE_TEST_SUITE_P(Links, ChainDelassusTest, ::testing::Values(1, 2, 5, 11));
 
 }  // namespace
 }  // namespace snake

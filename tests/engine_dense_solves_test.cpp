@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -54,64 +53,40 @@ TEST(EngineDenseSolves, FourByFourInverses) {
   }
 }
 
-// A random block-tridiagonal system (diagonally dominant blocks) against a dense LU, in the
-// twisted order at odd and even sizes (the meeting row nj / 2), from the tail only (meeting row
-// 0) and from the head only (nj - 1, the one-sided order).
+// A random block-tridiagonal system (diagonally dominant blocks) against a dense LU.
 TEST(EngineDenseSolves, BlockThomasMatchesDenseSolve) {
   std::mt19937_64 rng(7);
-  for (int nj : {1, 2, 3, 4, 10, 11})
-    for (int meet : {nj / 2, 0, nj - 1}) {
-      std::vector<Eigen::Matrix4d> diag, lower, upper;
-      for (int j = 0; j < nj; ++j) {
-        diag.push_back(Eigen::Matrix4d(random_matrix(rng, 4, 4)) +
-                       6.0 * Eigen::Matrix4d::Identity());
-        lower.push_back(random_matrix(rng, 4, 4));  // A_(j,j-1), unused for j = 0
-        upper.push_back(random_matrix(rng, 4, 4));  // A_(j,j+1), unused for the last
-      }
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4 * nj, 4 * nj);
-      for (int j = 0; j < nj; ++j) {
-        A.block<4, 4>(4 * j, 4 * j) = diag[j];
-        if (j > 0) A.block<4, 4>(4 * j, 4 * (j - 1)) = lower[j];
-        if (j + 1 < nj) A.block<4, 4>(4 * j, 4 * (j + 1)) = upper[j];
-      }
-      BlockThomas4 thomas;
-      thomas.resize(nj, meet);
-      ASSERT_EQ(thomas.meet(), meet);
-      const Eigen::VectorXd b = random_matrix(rng, 4 * nj, 1);
-      // Factored and forward-solved in one sweep (as the Newton step's joint impulses), then
-      // solved again with the stored factors.
-      std::vector<Eigen::Vector4d> y(static_cast<std::size_t>(nj));
-      auto y_of = [&](int j) -> Eigen::Vector4d& { return y[static_cast<std::size_t>(j)]; };
-      std::vector<int> order;
-      thomas.for_each_row([&](int j, auto side) {
-        constexpr int S = decltype(side)::value;
-        order.push_back(j);
-        Eigen::Matrix4d D = diag[j];
-        if (j > 0) thomas.set_lower(j, lower[j]);
-        if (j + 1 < nj) thomas.set_upper(j, upper[j]);
-        thomas.eliminate(j, D, side);
-        const Eigen::Matrix4d D_inv = pivoted_inverse4(D);
-        thomas.set_pivot_inverse(j, D_inv);
-        if constexpr (S == kHeadRow) thomas.set_X(j, D_inv, upper[j]);
-        if constexpr (S == kTailRow) thomas.set_X(j, D_inv, lower[j]);
-        y_of(j) = thomas.forward_row(j, D_inv, b.segment<4>(4 * j), y_of, side);
-      });
-      ASSERT_EQ(static_cast<int>(order.size()), nj);
-      if (nj > 0) {
-        EXPECT_EQ(order.back(), meet);
-      }
-      std::sort(order.begin(), order.end());
-      for (int j = 0; j < nj; ++j) EXPECT_EQ(order[static_cast<std::size_t>(j)], j);
-      thomas.back(y_of);
-      Eigen::VectorXd x = b;
-      auto block = [&](int j) { return x.segment<4>(4 * j); };
-      thomas.solve([&](int j) -> Eigen::Vector4d { return block(j); }, block);
-      const Eigen::VectorXd expected = A.partialPivLu().solve(b);
-      EXPECT_LE((x - expected).norm(), 1e-12 * (1.0 + expected.norm())) << nj << " " << meet;
-      for (int j = 0; j < nj; ++j)
-        EXPECT_LE((y_of(j) - expected.segment<4>(4 * j)).norm(), 1e-12 * (1.0 + expected.norm()))
-            << nj << " " << meet << " " << j;
+  for (int nj : {1, 2, 3, 10}) {
+    std::vector<Eigen::Matrix4d> diag, lower, upper;
+    for (int j = 0; j < nj; ++j) {
+      diag.push_back(Eigen::Matrix4d(random_matrix(rng, 4, 4)) + 6.0 * Eigen::Matrix4d::Identity());
+      lower.push_back(random_matrix(rng, 4, 4));  // A_(j,j-1), unused for j = 0
+      upper.push_back(random_matrix(rng, 4, 4));  // A_(j,j+1), unused for the last
     }
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4 * nj, 4 * nj);
+    for (int j = 0; j < nj; ++j) {
+      A.block<4, 4>(4 * j, 4 * j) = diag[j];
+      if (j > 0) A.block<4, 4>(4 * j, 4 * (j - 1)) = lower[j];
+      if (j + 1 < nj) A.block<4, 4>(4 * j, 4 * (j + 1)) = upper[j];
+    }
+    BlockThomas4 thomas;
+    thomas.resize(nj);
+    for (int j = 0; j < nj; ++j) {
+      Eigen::Matrix4d D = diag[j];
+      if (j > 0) thomas.set_lower(j, lower[j]);
+      thomas.eliminate(j, D);
+      const Eigen::Matrix4d D_inv = pivoted_inverse4(D);
+      thomas.set_pivot_inverse(j, D_inv);
+      if (j + 1 < nj) thomas.set_upper(j, D_inv, upper[j]);
+    }
+    const Eigen::VectorXd b = random_matrix(rng, 4 * nj, 1);
+    Eigen::VectorXd x = b;
+    auto block = [&](int j) { return x.segment<4>(4 * j); };
+    thomas.solve(
+        nj, [&](int j) -> Eigen::Vector4d { return block(j); }, block);
+    const Eigen::VectorXd expected = A.partialPivLu().solve(b);
+    EXPECT_LE((x - expected).norm(), 1e-12 * (1.0 + expected.norm())) << nj;
+  }
 }
 
 }  // namespace

@@ -31,60 +31,57 @@ Dense dense_of(const Model& model, const JointSystem& js) {
   return d;
 }
 
-// At 1, 2, 3, 6, 10 and 11 joints: the twisted factor's meeting row at odd and even sizes.
 TEST(JointSystem, SweepsMatchDenseProducts) {
-  for (int n : {2, 3, 4, 7, 11, 12}) {
-    Model model;
-    model.n = n;
-    std::mt19937 rng(29);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    JointSystem js;
-    js.resize(model);
-    std::vector<LinkPose> P(static_cast<std::size_t>(model.n));
-    const int nj = js.nj;
-    for (int k = 0; k < 10; ++k) {
-      const State s = test::random_state(model, rng);
-      link_poses(model, s.q, P.data());
-      js.factor(model, P.data());
-      const Dense d = dense_of(model, js);
-      const Eigen::MatrixXd MW = d.Minv.asDiagonal() * d.W;
-      const Eigen::MatrixXd A = d.W.transpose() * MW;
-      Eigen::VectorXd v = s.u, x(4 * nj);
-      for (int r = 0; r < 4 * nj; ++r) x(r) = U(rng);
+  Model model;
+  model.n = 7;
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  JointSystem js;
+  js.resize(model);
+  std::vector<LinkPose> P(static_cast<std::size_t>(model.n));
+  const int nj = js.nj;
+  for (int k = 0; k < 10; ++k) {
+    const State s = test::random_state(model, rng);
+    link_poses(model, s.q, P.data());
+    js.factor(model, P.data());
+    const Dense d = dense_of(model, js);
+    const Eigen::MatrixXd MW = d.Minv.asDiagonal() * d.W;
+    const Eigen::MatrixXd A = d.W.transpose() * MW;
+    Eigen::VectorXd v = s.u, x(4 * nj);
+    for (int r = 0; r < 4 * nj; ++r) x(r) = U(rng);
 
-      Eigen::VectorXd b(4 * nj);
-      js.velocities(v, b);
-      EXPECT_LT((b - d.W.transpose() * v).lpNorm<Eigen::Infinity>(), 1e-14) << n << " " << k;
+    Eigen::VectorXd b(4 * nj);
+    js.velocities(v, b);
+    EXPECT_LT((b - d.W.transpose() * v).lpNorm<Eigen::Infinity>(), 1e-14) << k;
 
-      Eigen::VectorXd w = v;
-      js.add_impulse(x, w);
-      const Eigen::VectorXd w_dense = v + MW * x;  // entries up to ~1e3 (Theta_axial^-1 ~ 180)
-      EXPECT_LT((w - w_dense).lpNorm<Eigen::Infinity>(), 1e-15 * w_dense.lpNorm<Eigen::Infinity>())
-          << n << " " << k;
+    Eigen::VectorXd w = v;
+    js.add_impulse(x, w);
+    const Eigen::VectorXd w_dense = v + MW * x;  // entries up to ~1e3 (Theta_axial^-1 ~ 180)
+    EXPECT_LT((w - w_dense).lpNorm<Eigen::Infinity>(), 1e-15 * w_dense.lpNorm<Eigen::Infinity>())
+        << k;
 
-      Eigen::VectorXd y = x;
-      js.solve(y);
-      const Eigen::VectorXd y_dense = A.ldlt().solve(x);
-      EXPECT_LT((y - y_dense).lpNorm<Eigen::Infinity>(), 1e-11 * y_dense.lpNorm<Eigen::Infinity>())
-          << n << " " << k;
+    Eigen::VectorXd y = x;
+    js.solve(y);
+    const Eigen::VectorXd y_dense = A.ldlt().solve(x);
+    EXPECT_LT((y - y_dense).lpNorm<Eigen::Infinity>(), 1e-11 * y_dense.lpNorm<Eigen::Infinity>())
+        << k;
 
-      // forward: N z = b with Delta^-1 between, so b^T A^-1 b = z^T Delta^-1 z.
-      Eigen::VectorXd z = x;
-      js.forward(0, nj - 1, z);
-      double zDz = 0.0;
-      for (int j = 0; j < nj; ++j)
-        zDz += z.segment<4>(4 * j).dot(js.thomas.pivot_inverse(j) * z.segment<4>(4 * j));
-      EXPECT_NEAR(zDz, x.dot(y_dense), 1e-11 * std::abs(x.dot(y_dense))) << n << " " << k;
+    // forward: L z = b with D^-1 between, so b^T A^-1 b = z^T D^-1 z.
+    Eigen::VectorXd z = x;
+    js.forward(0, z);
+    double zDz = 0.0;
+    for (int j = 0; j < nj; ++j)
+      zDz += z.segment<4>(4 * j).dot(js.thomas.pivot_inverse(j) * z.segment<4>(4 * j));
+    EXPECT_NEAR(zDz, x.dot(y_dense), 1e-11 * std::abs(x.dot(y_dense))) << k;
 
-      Eigen::VectorXd v_c = v, rhs(4 * nj), lambda(4 * nj);
-      js.remove_violation(v_c, rhs, lambda);
-      const Eigen::VectorXd lambda_dense = -A.ldlt().solve(d.W.transpose() * v);
-      EXPECT_LT((lambda - lambda_dense).lpNorm<Eigen::Infinity>(),
-                1e-11 * lambda_dense.lpNorm<Eigen::Infinity>())
-          << n << " " << k;
-      EXPECT_LT((v_c - (v + MW * lambda_dense)).lpNorm<Eigen::Infinity>(), 1e-12) << n << " " << k;
-      EXPECT_LT((d.W.transpose() * v_c).lpNorm<Eigen::Infinity>(), 1e-12) << n << " " << k;
-    }
+    Eigen::VectorXd v_c = v, rhs(4 * nj), lambda(4 * nj);
+    js.remove_violation(v_c, rhs, lambda);
+    const Eigen::VectorXd lambda_dense = -A.ldlt().solve(d.W.transpose() * v);
+    EXPECT_LT((lambda - lambda_dense).lpNorm<Eigen::Infinity>(),
+              1e-11 * lambda_dense.lpNorm<Eigen::Infinity>())
+        << k;
+    EXPECT_LT((v_c - (v + MW * lambda_dense)).lpNorm<Eigen::Infinity>(), 1e-12) << k;
+    EXPECT_LT((d.W.transpose() * v_c).lpNorm<Eigen::Infinity>(), 1e-12) << k;
   }
 }
 
@@ -107,54 +104,32 @@ TEST(JointSystem, FactorBlocksAreTheFullProductsBitForBit) {
     const State s = test::random_state(model, rng);
     link_poses(model, s.q, P.data());
     js.factor(model, P.data());
-    // Row i's blocks: BaTs / BbTs the sides' B^T times the links' Theta^-1.
-    auto BaTs = [&](int i) -> Mat43 {
-      return js.BT_front[static_cast<std::size_t>(i)] *
-             js.Minv[static_cast<std::size_t>(i)].tail<3>().asDiagonal();
-    };
-    auto BbTs = [&](int i) -> Mat43 {
-      return js.BT_rear[static_cast<std::size_t>(i)] *
-             js.Minv[static_cast<std::size_t>(i) + 1].tail<3>().asDiagonal();
-    };
-    auto A_next = [&](int i) {  // A_(i,i+1)
-      Mat4 A;
-      A.noalias() = BbTs(i) * js.BT_front[static_cast<std::size_t>(i) + 1].transpose();
-      A.topLeftCorner<3, 3>().diagonal().array() -= js.Minv[static_cast<std::size_t>(i) + 1](0);
-      return A;
-    };
-    auto A_prev = [&](int i) {  // A_(i,i-1)
-      Mat4 A;
-      A.noalias() = BaTs(i) * js.BT_rear[static_cast<std::size_t>(i) - 1].transpose();
-      A.topLeftCorner<3, 3>().diagonal().array() -= js.Minv[static_cast<std::size_t>(i)](0);
-      return A;
-    };
-    std::vector<Mat4> X(static_cast<std::size_t>(nj), Mat4::Zero());
-    int rows = 0;
-    js.thomas.for_each_row([&](int i, auto side) {
-      constexpr int S = decltype(side)::value;
-      ++rows;
-      const auto u = static_cast<std::size_t>(i);
+    Mat4 X_prev = Mat4::Zero();
+    for (int i = 0; i < nj; ++i) {
+      const Vec6& Ma = js.Minv[static_cast<std::size_t>(i)];
+      const Vec6& Mb = js.Minv[static_cast<std::size_t>(i) + 1];
+      const Mat43& BaT = js.BT_front[static_cast<std::size_t>(i)];
+      const Mat43& BbT = js.BT_rear[static_cast<std::size_t>(i)];
+      const Mat43 BbTs = BbT * Mb.tail<3>().asDiagonal();
       Mat4 D;
-      D.noalias() = BaTs(i) * js.BT_front[u].transpose();
-      D.noalias() += BbTs(i) * js.BT_rear[u].transpose();
-      D.topLeftCorner<3, 3>().diagonal().array() += js.Minv[u](0) + js.Minv[u + 1](0);
-      if (S != kTailRow && i > 0) {
-        EXPECT_TRUE(same(js.thomas.lower(i), Mat4(A_next(i - 1).transpose()))) << k << " " << i;
-        D.noalias() -= js.thomas.lower(i) * X[u - 1];
-      }
-      if (S != kHeadRow && i + 1 < nj) {
-        EXPECT_TRUE(same(js.thomas.upper(i), Mat4(A_prev(i + 1).transpose()))) << k << " " << i;
-        D.noalias() -= js.thomas.upper(i) * X[u + 1];
+      D.noalias() = (BaT * Ma.tail<3>().asDiagonal()) * BaT.transpose();
+      D.noalias() += BbTs * BbT.transpose();
+      D.topLeftCorner<3, 3>().diagonal().array() += Ma(0) + Mb(0);
+      if (i > 0) {
+        ASSERT_TRUE(same(js.thomas.X(i - 1), X_prev)) << k << " " << i;
+        D.noalias() -= js.thomas.lower(i) * X_prev;
       }
       const Mat4 D_inv = D.inverse();
       EXPECT_TRUE(same(js.thomas.pivot_inverse(i), D_inv)) << k << " " << i;
-      if (S == kHeadRow) X[u].noalias() = D_inv * A_next(i);
-      if (S == kTailRow) X[u].noalias() = D_inv * A_prev(i);
-      if (S != kMeetRow) {
-        EXPECT_TRUE(same(js.thomas.X(i), X[u])) << k << " " << i;
+      if (i + 1 < nj) {
+        Mat4 A_next;
+        A_next.noalias() = BbTs * js.BT_front[static_cast<std::size_t>(i) + 1].transpose();
+        A_next.topLeftCorner<3, 3>().diagonal().array() -= Mb(0);
+        const Mat4 A_lower = A_next.transpose();
+        EXPECT_TRUE(same(js.thomas.lower(i + 1), A_lower)) << k << " " << i;
+        X_prev.noalias() = D_inv * A_next;
       }
-    });
-    EXPECT_EQ(rows, nj);
+    }
   }
 }
 
