@@ -182,8 +182,9 @@ void stage_joints(const StepInput& in, StepOutput& out, StepScratch& s) {
 // Rows in Lambda of the active contacts from `first` on, the ones not numbered yet (stage 4:
 // all, and stage 5's re-checks: those added), and their keys.
 void number_rows(const StepOptions& opt, std::size_t first, StepOutput& out, StepScratch& s) {
-  // rows and active_key keep their slots from step to step (a resize constructs only beyond the
-  // largest size so far), written through locals: the stores could alias the vectors' members.
+  // rows and active_key keep their slots from step to step (a resize within the capacity
+  // allocates nothing and value-initialises only the entries beyond the current size), written
+  // through locals: the stores could alias the vectors' members.
   const std::size_t end = out.active.size();
   out.rows.resize(end);
   out.active_key.resize(end);
@@ -227,9 +228,9 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   const StepOptions& opt = in.opt;
   const int n = model.n;
   const double dt = in.dt;
-  // The active set is written in place, into the slots (ContactPoint, ForceDirections) of the
-  // last step's, which every write fills in full: no construction of the 2n ground contacts a
-  // step (issue 29); a slot is added only when the set grows beyond its size so far.
+  // The active set is written in place, into the slots (ContactPoint, ForceDirections) the last
+  // step left, which every write fills in full (issue 29): only the slots beyond the last step's
+  // active count are constructed (within the reserved capacity), not all 2n ground contacts.
   std::size_t n_active = 0;
   auto next_slot = [&]() {
     if (n_active == out.active.size()) {
@@ -269,8 +270,8 @@ void stage_contacts(const StepInput& in, const State& state, StepOutput& out, St
   s.ground_W.clear();
   const double ground_mu = model.ground_friction.max_mu();
   if (model.has_ground) {
-    // 2n slots (constructed once, in the first step), written through local pointers: the
-    // vectors' members are not reloaded after every store.
+    // 2n slots (the ones beyond the last step's active count constructed here), written through
+    // local pointers: the vectors' members are not reloaded after every store.
     const std::size_t slots = 2 * static_cast<std::size_t>(n);
     if (out.active.size() < slots) {
       out.active.resize(slots);
