@@ -18,10 +18,11 @@ namespace {
 constexpr double kJointGapTol = 1e-12;
 }  // namespace
 
-// Per iteration, link k's displacement (M^-1 W_J lambda)_k is summed and applied in one sweep
-// (issue 29), without the zeroed 6n displacement vector of add_impulse and displace: the same
-// sums in the same order (same bytes). The poses stay link_poses' own loop: inlined here (with
-// the gaps in the same sweep) GCC contracts the products differently and the last bits change.
+// Per iteration, link k's displacement (M^-1 W_J lambda)_k (JointSystem::link_impulse) is applied
+// in one sweep (issue 29), without the zeroed 6n displacement vector of add_impulse and displace:
+// the same sums in the same order (same bytes). The poses stay link_poses' own loop: inlined here
+// (with the gaps in the same sweep) GCC contracts the products differently and the last bits
+// change.
 double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
                       std::vector<LinkPose>& P_E, StepScratch& s) {
   const int n = model.n;
@@ -48,26 +49,11 @@ double project_joints(const Model& model, int iterations, Eigen::VectorXd& q,
   // Gauss-Newton with the factor of A at the first iterate only: the displacements are tiny
   // (the gap after a step is 1e-8 to 3e-5 m), so a later iteration converges at a rate of that
   // order without refactoring.
-  const Vec6* Minv = s.joints.Minv.data();
-  const Mat12x4* W = s.joints.W_J.data();
-  const Mat43* Ba = s.joints.BT_front.data();
-  const Mat43* Bb = s.joints.BT_rear.data();
   for (int it = 0; it < iterations && nj > 0; ++it) {
     if (worst < kJointGapTol) break;
     if (it == 0) s.joints.factor(model, P);
     s.joints.solve(s.joint_rhs);  // lambda = A^-1 (-g_J), in b
-    for (int k = 0; k < n; ++k) {
-      // (M^-1 W_J lambda)_k from the joint behind link k (its rear side) and the one in front
-      // (its front side), summed onto zero in add_impulse's order.
-      Vec6 d = Vec6::Zero();
-      if (k > 0)
-        d += Minv[k].cwiseProduct(
-            JointSide::rear_of(W[k - 1], Bb[k - 1]).times(Eigen::Map<Vec4>(b + 4 * (k - 1))));
-      if (k < nj)
-        d += Minv[k].cwiseProduct(
-            JointSide::front_of(W[k], Ba[k]).times(Eigen::Map<Vec4>(b + 4 * k)));
-      displace_link(qd + 7 * k, d.data());
-    }
+    for (int k = 0; k < n; ++k) displace_link(qd + 7 * k, s.joints.link_impulse(k, b).data());
     link_poses(model, q, P);
     worst = gaps();
   }

@@ -98,6 +98,19 @@ struct JointSystem {
   void velocities(const Eigen::VectorXd& v, Eigen::VectorXd& b) const;
   /// v += M^-1 W_J x.
   void add_impulse(const Eigen::VectorXd& x, Eigen::VectorXd& v) const;
+  /// (M^-1 W_J x)_k, link k's part of add_impulse's sum for x (4 nj doubles): from the joint
+  /// behind link k (its rear side), then the one in front (its front side), summed onto zero in
+  /// add_impulse's order (so the same bits as add_impulse into a zero vector). Inline: the joint
+  /// projection applies it link by link.
+  EIGEN_ALWAYS_INLINE Vec6 link_impulse(int k, const double* x) const {
+    Vec6 d = Vec6::Zero();
+    if (k > 0)
+      d += Minv[k].cwiseProduct(
+          rear(k - 1).times(Eigen::Map<const Eigen::Vector4d>(x + 4 * (k - 1))));
+    if (k < nj)
+      d += Minv[k].cwiseProduct(front(k).times(Eigen::Map<const Eigen::Vector4d>(x + 4 * k)));
+    return d;
+  }
   /// L z = b in place (L unit lower), starting at joint block `first` (the blocks of b
   /// before it are zero). Then b^T A^-1 c = z_b^T D^-1 z_c.
   void forward(int first, Eigen::Ref<Eigen::VectorXd> b) const;
