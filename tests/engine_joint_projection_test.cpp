@@ -74,14 +74,18 @@ Model tapered(int n) {
   return m;
 }
 
+// An 11-link chain: the default uniform links, or tapered ones.
+Model eleven_links(bool uniform) {
+  if (!uniform) return tapered(11);
+  Model m;
+  m.n = 11;
+  return m;
+}
+
 TEST(JointProjection, ClosesEveryGapAndKeepsTheCentreOfGravity) {
   for (const bool uniform : {true, false})
     for (const double drift : {1e-7, 1e-5}) {
-      Model model;
-      if (uniform)
-        model.n = 11;
-      else
-        model = tapered(11);
+      const Model model = eleven_links(uniform);
       Workspace ws(model);
       double worst_t = 0.0, worst_phi = 0.0, worst_cg = 0.0, worst_move = 0.0;
       for (unsigned seed = 1; seed <= 20; ++seed) {
@@ -122,11 +126,7 @@ TEST(JointProjection, ClosesEveryGapAndKeepsTheCentreOfGravity) {
 // one sweep: the same sums in the same order), and P_E holds the poses of the result.
 TEST(JointProjection, OneIterationIsFactorSolveAddImpulseAndDisplaceBitForBit) {
   for (const bool uniform : {true, false}) {
-    Model model;
-    if (uniform)
-      model.n = 11;
-    else
-      model = tapered(11);
+    const Model model = eleven_links(uniform);
     Workspace ws(model);
     JointSystem joints;
     joints.resize(model);
